@@ -1,0 +1,214 @@
+/**
+ * @class   vtkPointMorphFilter
+ * @brief   Physically based morph of one point-sampled surface into another (meshless thin shell).
+ *
+ * vtkPointMorphFilter takes two point sets with corresponding points: the source on input port 0
+ * ("Input") and the target on input port 1 ("Target"). It produces the in-between shape at the
+ * requested time t in [0, 1]: t = 0 is the source, t = 1 the target. The in-between shapes minimise
+ * the stretching and bending energy of a thin elastic shell whose rest strains are interpolated
+ * linearly in t (Bao, Guo, Qin, "Physically based morphing of point-sampled surfaces", Computer
+ * Animation and Virtual Worlds 16, 2005, with the corrections of the PointMorph design notes).
+ * Method Linear gives the plain blend (1 - t) source + t target for comparison.
+ *
+ * Correspondence: by index (the point counts must agree) or, when CorrespondenceArrayName names a
+ * one-component point array of the target, the target point carrying id i corresponds to source
+ * point i (the ids must be a permutation of 0 .. n-1).
+ *
+ * Time: the filter reports NumberOfFrames time steps evenly spanning [0, 1] and the time range
+ * [0, 1]; any t in [0, 1] may be requested (values outside are clamped with a warning). The inputs
+ * are requested without a time, so a change of time never re-executes the upstream pipeline, and
+ * as a whole (piece 0 of 1) on every process, because the solve is global. In parallel, piece 0 of
+ * the output carries the whole frame and the other pieces are empty, so a parallel run gives the
+ * same frames as a serial one.
+ *
+ * Caching: the expensive parts are rebuilt only when what they depend on changes: the plan (nodes,
+ * neighbourhoods, charts, shape functions, factorisation) on the source points and cells and the
+ * geometry options; the target forms on the target; the continuation states on the material and
+ * the step options. A change of time only evaluates a frame from the cached states.
+ *
+ * Output: a vtkPolyData with the morphed points, the source's vertices, lines, polygons and strips
+ * (for a vtkPolyData source; 0-, 1- and 2-D cells for other point sets; vertex cells for a point
+ * cloud), the source's point data (except normals, which no longer apply) and the point arrays
+ * Displacement (3 components), StretchingEnergy, BendingEnergy and ResidualEnergy (energy per unit
+ * area; only with ComputeEnergies and Method Physical). Field data: TotalStretchingEnergy,
+ * TotalBendingEnergy, TotalResidualEnergy, MorphTime (the t used) and Solves (linear solves spent
+ * on the frame). The output's DATA_TIME_STEP is the requested time.
+ *
+ * Bad input (different counts without a correspondence array, bad ids, non-finite coordinates,
+ * too few points, parameters out of range) gives an error message naming the problem and the fix,
+ * and an empty output. The inputs are never modified.
+ *
+ * @sa vtkPolyDataAlgorithm, vtkWarpVector
+ */
+
+#ifndef vtkPointMorphFilter_h
+#define vtkPointMorphFilter_h
+
+#include "PointMorphFiltersModule.h" // for export macro
+#include "vtkPolyDataAlgorithm.h"
+
+class POINTMORPHFILTERS_EXPORT vtkPointMorphFilter : public vtkPolyDataAlgorithm
+{
+public:
+  static vtkPointMorphFilter* New();
+  vtkTypeMacro(vtkPointMorphFilter, vtkPolyDataAlgorithm);
+  void PrintSelf(ostream& os, vtkIndent indent) override;
+
+  /// How the in-between shapes are made.
+  enum MethodType
+  {
+    PHYSICAL = 0, ///< thin-shell energy minimisation (the default)
+    LINEAR = 1    ///< linear blend of positions (the baseline)
+  };
+
+  /// Polynomial basis of the moving least squares approximant.
+  enum BasisType
+  {
+    QUADRATIC = 0, ///< (1, x, y, x^2, xy, y^2): the default, carries bending
+    LINEAR_PAPER = 1 ///< the paper's (1, x, y): cannot carry bending; for comparison only
+  };
+
+  ///@{
+  /**
+   * Connect the target point set (input port 1). SetSourceConnection would clash with the usual
+   * meaning of "source" in VTK, so the second input is called the target.
+   */
+  void SetTargetConnection(vtkAlgorithmOutput* output);
+  void SetTargetData(vtkDataObject* target);
+  ///@}
+
+  ///@{
+  /**
+   * Number of time steps reported to the pipeline, evenly spanning [0, 1] (default 11, at least 2).
+   * Any time in [0, 1] can be requested, not only these.
+   */
+  vtkSetMacro(NumberOfFrames, int);
+  vtkGetMacro(NumberOfFrames, int);
+  ///@}
+
+  ///@{
+  /**
+   * Number of simulation nodes; 0 (default) chooses automatically (all points up to 4096, otherwise
+   * 4096 nodes by hierarchical clustering).
+   */
+  vtkSetMacro(NumberOfNodes, vtkIdType);
+  vtkGetMacro(NumberOfNodes, vtkIdType);
+  ///@}
+
+  ///@{
+  /**
+   * Number of nearest nodes in each point's neighbourhood (default 24; at least 6 for the quadratic
+   * basis, 3 for the linear one).
+   */
+  vtkSetMacro(NeighborhoodSize, int);
+  vtkGetMacro(NeighborhoodSize, int);
+  ///@}
+
+  ///@{
+  /** Young's modulus E of the shell (default 1, must be > 0). */
+  vtkSetMacro(YoungsModulus, double);
+  vtkGetMacro(YoungsModulus, double);
+  ///@}
+
+  ///@{
+  /** Poisson ratio nu of the shell (default 0.3, in [0, 0.5)). */
+  vtkSetMacro(PoissonRatio, double);
+  vtkGetMacro(PoissonRatio, double);
+  ///@}
+
+  ///@{
+  /**
+   * Shell thickness h in data units; 0 (default) uses 1% of the source's bounding-box diagonal.
+   * Thinner shells bend more easily than they stretch (alpha / beta = 12 / h^2).
+   */
+  vtkSetMacro(Thickness, double);
+  vtkGetMacro(Thickness, double);
+  ///@}
+
+  ///@{
+  /** Number of continuation steps N between t = 0 and t = 1 (default 10, at least 1). */
+  vtkSetMacro(IncrementalSteps, int);
+  vtkGetMacro(IncrementalSteps, int);
+  ///@}
+
+  ///@{
+  /** Gauss-Newton iterations per continuation step (default 2, at least 1). */
+  vtkSetMacro(IterationsPerStep, int);
+  vtkGetMacro(IterationsPerStep, int);
+  ///@}
+
+  ///@{
+  /** Method: PHYSICAL (0, default) or LINEAR (1, blend of positions). */
+  vtkSetMacro(Method, int);
+  vtkGetMacro(Method, int);
+  void SetMethodToPhysical() { this->SetMethod(PHYSICAL); }
+  void SetMethodToLinear() { this->SetMethod(LINEAR); }
+  ///@}
+
+  ///@{
+  /**
+   * Name of a one-component point array on the target holding, for each target point, the index of
+   * the source point it corresponds to. Empty (default) or "(by index)": correspondence by index.
+   */
+  vtkSetStringMacro(CorrespondenceArrayName);
+  vtkGetStringMacro(CorrespondenceArrayName);
+  ///@}
+
+  ///@{
+  /** Compute the energy density arrays and totals (default on). */
+  vtkSetMacro(ComputeEnergies, bool);
+  vtkGetMacro(ComputeEnergies, bool);
+  vtkBooleanMacro(ComputeEnergies, bool);
+  ///@}
+
+  ///@{
+  /**
+   * Carry each point's offset from the node approximant in its local frame (default on), so fine
+   * detail below the node spacing follows the surface.
+   */
+  vtkSetMacro(DetailOffsets, bool);
+  vtkGetMacro(DetailOffsets, bool);
+  vtkBooleanMacro(DetailOffsets, bool);
+  ///@}
+
+  ///@{
+  /** MLS basis: QUADRATIC (0, default) or LINEAR_PAPER (1, the paper's; for comparison). */
+  vtkSetMacro(Basis, int);
+  vtkGetMacro(Basis, int);
+  ///@}
+
+protected:
+  vtkPointMorphFilter();
+  ~vtkPointMorphFilter() override;
+
+  int FillInputPortInformation(int port, vtkInformation* info) override;
+  int RequestInformation(vtkInformation* request, vtkInformationVector** inputVector,
+    vtkInformationVector* outputVector) override;
+  int RequestUpdateExtent(vtkInformation* request, vtkInformationVector** inputVector,
+    vtkInformationVector* outputVector) override;
+  int RequestData(vtkInformation* request, vtkInformationVector** inputVector,
+    vtkInformationVector* outputVector) override;
+
+  int NumberOfFrames = 11;
+  vtkIdType NumberOfNodes = 0;
+  int NeighborhoodSize = 24;
+  double YoungsModulus = 1.0;
+  double PoissonRatio = 0.3;
+  double Thickness = 0.0;
+  int IncrementalSteps = 10;
+  int IterationsPerStep = 2;
+  int Method = PHYSICAL;
+  char* CorrespondenceArrayName = nullptr;
+  bool ComputeEnergies = true;
+  bool DetailOffsets = true;
+  int Basis = QUADRATIC;
+
+private:
+  vtkPointMorphFilter(const vtkPointMorphFilter&) = delete;
+  void operator=(const vtkPointMorphFilter&) = delete;
+
+  class vtkInternals;
+  vtkInternals* Internals;
+};
+
+#endif

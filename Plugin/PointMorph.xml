@@ -1,0 +1,262 @@
+<ServerManagerConfiguration>
+  <ProxyGroup name="filters">
+    <SourceProxy name="PointMorph" class="vtkPointMorphFilter" label="Point Morph">
+      <Documentation
+        short_help="Physically based morph of one point-sampled surface into another."
+        long_help="Morphs the Input surface (a point set, with or without triangles) into the Target with a meshless thin-shell model: the in-between shapes minimise stretching and bending energy.">
+        Point Morph computes the in-between shapes of a morph from the Input (source, t = 0) to
+        the Target (t = 1) by minimising the stretching and bending energy of a thin elastic shell
+        whose rest strains are interpolated in t (after Bao, Guo and Qin, "Physically based
+        morphing of point-sampled surfaces", 2005, with corrected mechanics). The morph parameter
+        is exposed as time: the filter reports NumberOfFrames time steps in [0, 1] and any time in
+        [0, 1] can be shown. Points correspond by index, or through a Target point array holding
+        the Input index of each Target point. The output carries the Input's cells and point data
+        and the arrays Displacement, StretchingEnergy, BendingEnergy and ResidualEnergy (energy
+        per unit area), with the totals in field data (use Plot Data Over Time to plot them
+        against t). Method Linear gives the plain blend of positions for comparison.
+      </Documentation>
+
+      <InputProperty name="Input" command="SetInputConnection" port_index="0">
+        <ProxyGroupDomain name="groups">
+          <Group name="sources"/>
+          <Group name="filters"/>
+        </ProxyGroupDomain>
+        <DataTypeDomain name="input_type">
+          <DataType value="vtkPointSet"/>
+        </DataTypeDomain>
+        <Documentation
+          short_help="The source surface (t = 0)."
+          long_help="The source point set: a surface mesh or a point cloud (any vtkPointSet).">
+          The source point set, shown at t = 0: a triangle mesh or a point cloud (vtkPolyData,
+          vtkUnstructuredGrid or any other vtkPointSet). Its cells and point data are passed to
+          the output.
+        </Documentation>
+      </InputProperty>
+
+      <InputProperty name="Target" command="SetInputConnection" port_index="1">
+        <ProxyGroupDomain name="groups">
+          <Group name="sources"/>
+          <Group name="filters"/>
+        </ProxyGroupDomain>
+        <DataTypeDomain name="input_type">
+          <DataType value="vtkPointSet"/>
+        </DataTypeDomain>
+        <InputArrayDomain name="target_point_arrays" attribute_type="point"
+          number_of_components="1" optional="1"/>
+        <Documentation
+          short_help="The target surface (t = 1)."
+          long_help="The target point set, with the same number of points as the Input.">
+          The target point set, reached at t = 1. It must have as many points as the Input; point
+          i corresponds to Input point i unless a Correspondence Array is given.
+        </Documentation>
+      </InputProperty>
+
+      <StringVectorProperty name="CorrespondenceArrayName" command="SetCorrespondenceArrayName"
+        label="Correspondence Array Name" number_of_elements="1" default_values="(by index)">
+        <ArrayListDomain name="array_list" input_domain_name="target_point_arrays"
+          none_string="(by index)">
+          <RequiredProperties>
+            <Property name="Target" function="Input"/>
+          </RequiredProperties>
+        </ArrayListDomain>
+        <Documentation
+          short_help="Optional Target point array giving the Input index of each Target point."
+          long_help="A one-component Target point array: the Target point carrying id i corresponds to Input point i. (by index): point i corresponds to point i.">
+          Optional one-component point array of the Target: the Target point carrying id i
+          corresponds to Input point i. The ids must be a permutation of 0 .. n-1. Choose
+          "(by index)" to match Target point i with Input point i.
+        </Documentation>
+      </StringVectorProperty>
+
+      <IntVectorProperty name="Method" command="SetMethod" number_of_elements="1"
+        default_values="0">
+        <EnumerationDomain name="enum">
+          <Entry value="0" text="Physical"/>
+          <Entry value="1" text="Linear"/>
+        </EnumerationDomain>
+        <Documentation
+          short_help="Physical (thin-shell energy) or Linear (blend of positions)."
+          long_help="Physical: shapes minimising the shell's stretching and bending energy. Linear: (1 - t) Input + t Target.">
+          Physical (default): each in-between shape minimises the stretching and bending energy of
+          a thin shell. Linear: the blend (1 - t) Input + t Target of positions, the baseline that
+          shrinks rotating parts; it has no energy arrays.
+        </Documentation>
+      </IntVectorProperty>
+
+      <IntVectorProperty name="NumberOfFrames" command="SetNumberOfFrames" number_of_elements="1"
+        default_values="11">
+        <IntRangeDomain name="range" min="2" max="1001"/>
+        <Documentation
+          short_help="Number of time steps reported, evenly spanning [0, 1]."
+          long_help="Number of time steps the filter reports for the animation, evenly spanning t in [0, 1].">
+          Number of time steps the filter reports, evenly spanning t in [0, 1] (at least 2). Any
+          time in [0, 1] can still be requested, for example with the animation in Sequence mode.
+        </Documentation>
+      </IntVectorProperty>
+
+      <DoubleVectorProperty name="YoungsModulus" command="SetYoungsModulus"
+        label="Young's Modulus" number_of_elements="1" default_values="1.0">
+        <DoubleRangeDomain name="range" min="1e-6" max="1e6"/>
+        <Documentation
+          short_help="Young's modulus E of the shell (positive)."
+          long_help="Young's modulus E of the shell. It scales both stiffnesses, so with a uniform material it changes the energies, not the shapes.">
+          Young's modulus E (positive). It scales the stretching and the bending stiffness alike,
+          so with a uniform material it changes the energy values, not the shapes.
+        </Documentation>
+      </DoubleVectorProperty>
+
+      <DoubleVectorProperty name="PoissonRatio" command="SetPoissonRatio" label="Poisson Ratio"
+        number_of_elements="1" default_values="0.3">
+        <DoubleRangeDomain name="range" min="0.0" max="0.49"/>
+        <Documentation
+          short_help="Poisson ratio nu of the shell, in [0, 0.5)."
+          long_help="Poisson ratio nu of the shell, in [0, 0.5): how much the shell resists changes of area compared with shear.">
+          Poisson ratio nu in [0, 0.5). With nu = 0 the energy is the Frobenius norm of the strain
+          change, as in the paper.
+        </Documentation>
+      </DoubleVectorProperty>
+
+      <DoubleVectorProperty name="Thickness" command="SetThickness" number_of_elements="1"
+        default_values="0.0">
+        <DoubleRangeDomain name="range" min="0.0"/>
+        <Documentation
+          short_help="Shell thickness h; 0 = 1% of the bounding-box diagonal."
+          long_help="Shell thickness h in data units; 0 uses 1% of the Input's bounding-box diagonal. Thinner shells bend more easily than they stretch.">
+          Shell thickness h in data units; 0 (default) uses 1% of the Input's bounding-box
+          diagonal. The ratio of stretching to bending stiffness is 12 / h^2: thinner shells bend
+          rather than stretch.
+        </Documentation>
+      </DoubleVectorProperty>
+
+      <IntVectorProperty name="NumberOfNodes" command="SetNumberOfNodes" number_of_elements="1"
+        default_values="0" panel_visibility="advanced">
+        <IntRangeDomain name="range" min="0" max="100000"/>
+        <Documentation
+          short_help="Number of simulation nodes; 0 = automatic."
+          long_help="Number of simulation nodes; 0 chooses automatically (every point up to 4096, else 4096 nodes by hierarchical clustering).">
+          Number of simulation nodes. 0 (default) uses every point up to 4096 points and 4096
+          nodes chosen by hierarchical clustering above that. Fewer nodes are faster; every point
+          is still evaluated from the nodes.
+        </Documentation>
+      </IntVectorProperty>
+
+      <IntVectorProperty name="NeighborhoodSize" command="SetNeighborhoodSize"
+        number_of_elements="1" default_values="24" panel_visibility="advanced">
+        <IntRangeDomain name="range" min="6" max="100"/>
+        <Documentation
+          short_help="Nearest nodes per point for the meshless approximation (20-30)."
+          long_help="Number K of nearest nodes in each point's neighbourhood for the moving least squares approximation; 20 to 30 is typical, at least 6.">
+          Number K of nearest nodes in each point's moving least squares neighbourhood (default
+          24). Smaller is faster but noisier; the quadratic basis needs at least 6.
+        </Documentation>
+      </IntVectorProperty>
+
+      <IntVectorProperty name="IncrementalSteps" command="SetIncrementalSteps"
+        number_of_elements="1" default_values="10" panel_visibility="advanced">
+        <IntRangeDomain name="range" min="1" max="200"/>
+        <Documentation
+          short_help="Continuation steps between t = 0 and t = 1."
+          long_help="Number N of continuation steps from t = 0 to t = 1; each step is solved and cached, other times start from the nearest cached step.">
+          Number N of continuation steps t_k = k / N (default 10). Each step is solved once and
+          cached; a time between steps starts from the nearest cached one. More steps follow large
+          rotations more reliably.
+        </Documentation>
+      </IntVectorProperty>
+
+      <IntVectorProperty name="IterationsPerStep" command="SetIterationsPerStep"
+        number_of_elements="1" default_values="2" panel_visibility="advanced">
+        <IntRangeDomain name="range" min="1" max="20"/>
+        <Documentation
+          short_help="Gauss-Newton iterations per continuation step."
+          long_help="Number of Gauss-Newton iterations per continuation step (default 2).">
+          Gauss-Newton iterations per continuation step (default 2). One is faster and less
+          accurate; more than three rarely helps.
+        </Documentation>
+      </IntVectorProperty>
+
+      <IntVectorProperty name="ComputeEnergies" command="SetComputeEnergies"
+        number_of_elements="1" default_values="1" panel_visibility="advanced">
+        <BooleanDomain name="bool"/>
+        <Documentation
+          short_help="Compute the energy density arrays and their totals."
+          long_help="Compute StretchingEnergy, BendingEnergy and ResidualEnergy point arrays and their totals in field data.">
+          Compute the point arrays StretchingEnergy, BendingEnergy and ResidualEnergy (energy per
+          unit area, measured from the Input) and their totals in field data. Off saves time when
+          only the shapes are needed.
+        </Documentation>
+      </IntVectorProperty>
+
+      <IntVectorProperty name="DetailOffsets" command="SetDetailOffsets" number_of_elements="1"
+        default_values="1" panel_visibility="advanced">
+        <BooleanDomain name="bool"/>
+        <Documentation
+          short_help="Carry fine detail as offsets in each point's local frame."
+          long_help="Carry each point's offset from the node approximation in its local frame, so detail finer than the node spacing follows the surface.">
+          Carry each point's offset from the smooth node approximation in its local frame, so
+          detail finer than the node spacing (or noise) follows the surface instead of being
+          smoothed away.
+        </Documentation>
+      </IntVectorProperty>
+
+      <IntVectorProperty name="Basis" command="SetBasis" number_of_elements="1"
+        default_values="0" panel_visibility="advanced">
+        <EnumerationDomain name="enum">
+          <Entry value="0" text="Quadratic"/>
+          <Entry value="1" text="Linear (paper)"/>
+        </EnumerationDomain>
+        <Documentation
+          short_help="Polynomial basis of the meshless approximation."
+          long_help="Quadratic (default) carries bending; Linear is the paper's basis, which cannot represent curvature and is kept for comparison only.">
+          Quadratic (default): (1, x, y, x^2, xy, y^2), which carries bending. Linear (paper):
+          (1, x, y), whose second derivatives vanish, so bending is not represented; kept to
+          compare with the paper.
+        </Documentation>
+      </IntVectorProperty>
+
+      <DoubleVectorProperty name="TimestepValues" information_only="1" repeatable="1">
+        <TimeStepsInformationHelper/>
+        <Documentation
+          short_help="The time steps the filter reports (t in [0, 1])."
+          long_help="The NumberOfFrames time steps the filter reports, evenly spanning [0, 1].">
+          The time steps the filter reports: NumberOfFrames values evenly spanning [0, 1].
+        </Documentation>
+      </DoubleVectorProperty>
+
+      <DoubleVectorProperty name="TimeRange" information_only="1">
+        <TimeRangeInformationHelper/>
+        <Documentation
+          short_help="The time range of the morph, [0, 1]."
+          long_help="The time range the filter reports: [0, 1].">
+          The time range the filter reports: [0, 1].
+        </Documentation>
+      </DoubleVectorProperty>
+
+      <PropertyGroup label="Morph">
+        <Property name="CorrespondenceArrayName"/>
+        <Property name="Method"/>
+        <Property name="NumberOfFrames"/>
+      </PropertyGroup>
+      <PropertyGroup label="Material">
+        <Property name="YoungsModulus"/>
+        <Property name="PoissonRatio"/>
+        <Property name="Thickness"/>
+      </PropertyGroup>
+      <PropertyGroup label="Discretisation">
+        <Property name="NumberOfNodes"/>
+        <Property name="NeighborhoodSize"/>
+        <Property name="Basis"/>
+        <Property name="DetailOffsets"/>
+      </PropertyGroup>
+      <PropertyGroup label="Solver">
+        <Property name="IncrementalSteps"/>
+        <Property name="IterationsPerStep"/>
+        <Property name="ComputeEnergies"/>
+      </PropertyGroup>
+
+      <Hints>
+        <ShowInMenu category="PointMorph"/>
+        <Visibility replace_input="1"/>
+      </Hints>
+    </SourceProxy>
+  </ProxyGroup>
+</ServerManagerConfiguration>
