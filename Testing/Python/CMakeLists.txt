@@ -1,0 +1,54 @@
+# pvpython / pvbatch tests of the PointMorph plugin. Each test finds the plugin through the
+# POINTMORPH_PLUGIN environment variable (LoadPlugin; --plugins does nothing in pvpython).
+find_program(POINTMORPH_PVPYTHON pvpython HINTS "${ParaView_PREFIX_PATH}/bin" REQUIRED)
+find_program(POINTMORPH_PVBATCH pvbatch HINTS "${ParaView_PREFIX_PATH}/bin" REQUIRED)
+find_program(POINTMORPH_XVFB_RUN xvfb-run)
+find_program(POINTMORPH_MPIEXEC NAMES mpiexec mpirun)
+find_program(POINTMORPH_PARAVIEW paraview HINTS "${ParaView_PREFIX_PATH}/bin")
+
+set(_pm_env
+  "POINTMORPH_PLUGIN=$<TARGET_FILE:PointMorph>"
+  "PYTHONPATH=${CMAKE_CURRENT_SOURCE_DIR}"
+  "POINTMORPH_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
+  "POINTMORPH_TEST_OUTPUT=${CMAKE_CURRENT_BINARY_DIR}/output")
+file(MAKE_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}/output")
+
+# pointmorph_python_test(<name> <script> [TIMEOUT s] [RENDER] [WILL_FAIL] [COMMAND ...] [ARGS ...])
+# RENDER runs under xvfb-run with offscreen rendering (this ParaView is GLX only).
+function (pointmorph_python_test name script)
+  cmake_parse_arguments(arg "RENDER;WILL_FAIL;BATCH" "TIMEOUT" "ARGS;LABELS" ${ARGN})
+  if (NOT arg_TIMEOUT)
+    set(arg_TIMEOUT 300)
+  endif ()
+  set(_exe "${POINTMORPH_PVPYTHON}")
+  set(_opts)
+  if (arg_BATCH OR arg_RENDER)
+    set(_exe "${POINTMORPH_PVBATCH}")
+  endif ()
+  if (arg_RENDER)
+    if (NOT POINTMORPH_XVFB_RUN)
+      message(STATUS "PointMorph: xvfb-run not found, skipping ${name}")
+      return ()
+    endif ()
+    set(_cmd "${POINTMORPH_XVFB_RUN}" -a -s "-screen 0 1280x1024x24"
+      "${_exe}" --force-offscreen-rendering)
+  else ()
+    set(_cmd "${_exe}")
+  endif ()
+  add_test(NAME "${name}"
+    COMMAND ${_cmd} "${script}" ${arg_ARGS}
+    WORKING_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}")
+  set_tests_properties("${name}" PROPERTIES
+    ENVIRONMENT "${_pm_env}"
+    TIMEOUT "${arg_TIMEOUT}"
+    LABELS "PointMorph;Python;${arg_LABELS}")
+  if (arg_WILL_FAIL)
+    set_tests_properties("${name}" PROPERTIES WILL_FAIL ON)
+  endif ()
+endfunction ()
+
+set(_dir "${CMAKE_CURRENT_SOURCE_DIR}")
+pointmorph_python_test(PointMorph.Python.Plugin "${_dir}/TestPointMorphPlugin.py")
+pointmorph_python_test(PointMorph.Python.Bar "${_dir}/TestPointMorphBar.py")
+pointmorph_python_test(PointMorph.Python.Linear "${_dir}/TestPointMorphLinear.py")
+pointmorph_python_test(PointMorph.Python.BadInput "${_dir}/TestPointMorphBadInput.py")

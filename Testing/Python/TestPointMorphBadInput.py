@@ -1,0 +1,117 @@
+"""Bad input gives an error message that names the problem and an empty output, without a crash,
+and the inputs are never modified: different point counts, correspondence ids missing, out of range
+or repeated, NaN coordinates, too few points, parameters out of range. A good input afterwards works
+again (no stale state)."""
+import numpy as np
+from paraview.simple import *  # noqa: F401,F403
+from vtkmodules.util import numpy_support
+from vtkmodules.vtkCommonDataModel import vtkPolyData
+
+import pointmorph_testing as pmt
+
+pmt.load_plugin(globals())
+ok = pmt.Checker()
+
+src_pd = pmt.grid_polydata(pmt.bar_points(), 40, 8)
+tgt_pd = pmt.grid_polydata(pmt.half_cylinder_points(), 40, 8)
+source = pmt.points_of(src_pd).copy()
+target = pmt.points_of(tgt_pd).copy()
+src = pmt.producer(src_pd)
+tgt = pmt.producer(tgt_pd)
+
+
+def cloud(xyz, ids=None, name="SourceId"):
+    pd = vtkPolyData()
+    pts = src_pd.GetPoints().NewInstance()
+    pts.SetDataTypeToDouble()
+    pts.SetData(numpy_support.numpy_to_vtk(np.ascontiguousarray(xyz, dtype=np.float64), deep=1))
+    pd.SetPoints(pts)
+    if ids is not None:
+        a = numpy_support.numpy_to_vtk(np.asarray(ids, dtype=np.int64), deep=1)
+        a.SetName(name)
+        pd.GetPointData().AddArray(a)
+    return pd
+
+
+def expect_error(label, morph, words, t=0.5):
+    catcher = pmt.ErrorCatcher(morph.GetClientSideObject())
+    d = pmt.fetch(morph, t)
+    text = " ".join(catcher.errors)
+    print("   message:", text.strip().splitlines()[-1] if text.strip() else "(none)")
+    ok.check(d.GetNumberOfPoints() == 0, "%s: empty output (%d points)" % (label, d.GetNumberOfPoints()))
+    ok.check(len(catcher.errors) > 0, "%s: an error is reported" % label)
+    for w in words:
+        ok.check(w.lower() in text.lower(), "%s: the message mentions '%s'" % (label, w))
+    return d
+
+
+for method in ("Physical", "Linear"):
+    # different counts without correspondence
+    few = pmt.producer(cloud(target[:300]))
+    m = PointMorph(Input=src, Target=few, Method=method)
+    expect_error(method + " count mismatch", m, ["320", "300", "CorrespondenceArrayName"])
+    Delete(m)
+
+    # correspondence array missing / out of range / repeated / wrong components
+    perm = np.arange(320)[::-1]
+    m = PointMorph(Input=src, Target=pmt.producer(cloud(target[perm], perm)), Method=method)
+    m.CorrespondenceArrayName = "NoSuchArray"
+    expect_error(method + " missing id array", m, ["NoSuchArray", "SourceId"])
+    Delete(m)
+    bad = perm.copy()
+    bad[7] = 320
+    m = PointMorph(Input=src, Target=pmt.producer(cloud(target[perm], bad)), Method=method,
+                   CorrespondenceArrayName="SourceId")
+    expect_error(method + " id out of range", m, ["320", "permutation"])
+    Delete(m)
+    bad = perm.copy()
+    bad[7] = bad[8]
+    m = PointMorph(Input=src, Target=pmt.producer(cloud(target[perm], bad)), Method=method,
+                   CorrespondenceArrayName="SourceId")
+    expect_error(method + " repeated id", m, ["repeated"])
+    Delete(m)
+
+    # NaN in the source and in the target
+    nan_src = source.copy()
+    nan_src[11, 1] = np.nan
+    m = PointMorph(Input=pmt.producer(cloud(nan_src)), Target=tgt, Method=method)
+    expect_error(method + " NaN source", m, ["11", "NaN"])
+    Delete(m)
+    nan_tgt = target.copy()
+    nan_tgt[5, 2] = np.inf
+    m = PointMorph(Input=src, Target=pmt.producer(cloud(nan_tgt)), Method=method)
+    expect_error(method + " infinite target", m, ["5", "non-finite"])
+    Delete(m)
+
+    # an empty source
+    m = PointMorph(Input=pmt.producer(vtkPolyData()), Target=tgt, Method=method)
+    expect_error(method + " empty source", m, ["no points"])
+    Delete(m)
+
+# too few points for the neighbourhood
+tiny = pmt.producer(cloud(source[:10]))
+m = PointMorph(Input=tiny, Target=pmt.producer(cloud(target[:10])))
+expect_error("too few points", m, ["NeighborhoodSize"])
+Delete(m)
+
+# parameters out of range (pvpython does not enforce the XML domains)
+m = PointMorph(Input=src, Target=tgt)
+for prop, value, word in (("NeighborhoodSize", 3, "NeighborhoodSize"),
+                          ("YoungsModulus", -1.0, "YoungsModulus"),
+                          ("PoissonRatio", 0.5, "PoissonRatio"),
+                          ("Thickness", -0.1, "Thickness"),
+                          ("IncrementalSteps", 0, "IncrementalSteps"),
+                          ("IterationsPerStep", 0, "IterationsPerStep"),
+                          ("NumberOfNodes", -5, "NumberOfNodes"),
+                          ("NumberOfFrames", 1, "NumberOfFrames")):
+    good = m.GetPropertyValue(prop)
+    m.SetPropertyWithName(prop, value)
+    expect_error("%s = %s" % (prop, value), m, [word])
+    m.SetPropertyWithName(prop, good)
+
+# after all that, a good request works again (no stale state)
+d = pmt.fetch(m, 1.0)
+ok.check(d.GetNumberOfPoints() == 320, "a good request after errors works again")
+ok.check(np.array_equal(pmt.points_of(src_pd), source), "source points unchanged")
+ok.check(np.array_equal(pmt.points_of(tgt_pd), target), "target points unchanged")
+ok.exit()

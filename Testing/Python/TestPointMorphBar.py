@@ -1,0 +1,82 @@
+"""Bar 40 x 8 on 1.0 x 0.2 bent into a half cylinder (DESIGN.md section 5): t = 0 is the source and
+t = 1 the target within 1e-4 of the bounding-box diagonal; an arbitrary t (0.37) gives finite arrays
+and non-negative energies; a repeated t is served from the cache; energy totals are in field data."""
+import builtins
+import tempfile
+
+import numpy as np
+from paraview.simple import *  # noqa: F401,F403
+
+import pointmorph_testing as pmt
+
+pmt.load_plugin(globals())
+ok = pmt.Checker()
+TOL = 1e-4
+
+workdir = tempfile.mkdtemp(prefix="pointmorph-bar-")
+src_file, tgt_file = pmt.bar_pair_files(workdir)
+src = XMLPolyDataReader(FileName=[src_file])
+tgt = XMLPolyDataReader(FileName=[tgt_file])
+morph = PointMorph(Input=src, Target=tgt)
+
+source = pmt.points_of(servermanager.Fetch(src))
+target = pmt.points_of(servermanager.Fetch(tgt))
+diag = pmt.diagonal(source)
+n = source.shape[0]
+ok.check(n == 320, "bar has 320 points")
+
+d0 = pmt.fetch(morph, 0.0)
+p0 = pmt.points_of(d0)
+err0 = np.abs(p0 - source).max() / diag
+ok.check(err0 < TOL, "t = 0 equals the source: max error %.2e of the diagonal" % err0)
+ok.check(d0.GetNumberOfPolys() == 2 * 39 * 7, "triangles passed through (%d)" % d0.GetNumberOfPolys())
+
+d1 = pmt.fetch(morph, 1.0)
+p1 = pmt.points_of(d1)
+rms1 = pmt.rms(p1, target) / diag
+max1 = np.linalg.norm(p1 - target, axis=1).max() / diag
+print("t = 1: RMS %.3e, max %.3e of the diagonal" % (rms1, max1))
+ok.check(rms1 < TOL, "t = 1 equals the target: RMS error %.2e of the diagonal" % rms1)
+ok.check(max1 < 10 * TOL, "t = 1 max error %.2e of the diagonal below 1e-3" % max1)
+
+d = pmt.fetch(morph, 0.37)
+p = pmt.points_of(d)
+ok.check(abs(pmt.field_value(d, "MorphTime") - 0.37) < 1e-15, "MorphTime = 0.37")
+ok.check(np.isfinite(p).all(), "t = 0.37 positions are finite")
+for name, comps in (("Displacement", 3), ("StretchingEnergy", 1), ("BendingEnergy", 1),
+                    ("ResidualEnergy", 1)):
+    a = pmt.point_array(d, name)
+    if ok.check(a is not None, "point array %s exists" % name):
+        ok.check(a.shape[0] == n and (a.ndim == 1 if comps == 1 else a.shape[1] == comps),
+                 "%s has %d tuples of %d components" % (name, n, comps))
+        ok.check(np.isfinite(a).all(), "%s is finite" % name)
+        if name != "Displacement":
+            ok.check(a.min() >= 0.0, "%s is non-negative (min %.3e)" % (name, a.min()))
+disp = pmt.point_array(d, "Displacement")
+if disp is not None:
+    ok.check(np.abs(disp - (p - source)).max() < 1e-12 * diag, "Displacement = positions - source")
+for name in ("TotalStretchingEnergy", "TotalBendingEnergy", "TotalResidualEnergy"):
+    v = pmt.field_value(d, name)
+    ok.check(v is not None and np.isfinite(v) and v >= 0, "field %s = %s" % (name, v))
+bend = pmt.field_value(d, "TotalBendingEnergy")
+ok.check(bend is not None and bend > 0, "bending a bar costs bending energy (%s)" % bend)
+# the in-between shape is not the linear blend: the centre line keeps its length
+mid = pmt.fetch(morph, 0.5)
+pm = pmt.points_of(mid).reshape(8, 40, 3)[4]
+blend = (0.5 * (source + target)).reshape(8, 40, 3)[4]
+length_physical = np.linalg.norm(np.diff(pm, axis=0), axis=1).sum()
+length_blend = np.linalg.norm(np.diff(blend, axis=0), axis=1).sum()
+print("centre line length at t = 0.5: physical %.4f, linear blend %.4f (rest 1.0)"
+      % (length_physical, length_blend))
+ok.check(abs(length_physical - 1.0) < 0.01, "physical morph keeps the length within 1%")
+
+# caching: the same t again costs no solve
+again = pmt.fetch(morph, 0.37)
+ok.check(np.array_equal(pmt.points_of(again), p), "repeating t = 0.37 gives the same frame")
+morph.ComputeEnergies = 0
+d = pmt.fetch(morph, 0.37)
+ok.check(d.GetPointData().GetArray("BendingEnergy") is None, "ComputeEnergies off: no energy arrays")
+ok.check(d.GetPointData().GetArray("Displacement") is not None, "ComputeEnergies off: Displacement")
+
+Delete(morph)
+ok.exit()

@@ -1,0 +1,180 @@
+"""Shared helpers of the PointMorph pvpython/pvbatch tests.
+
+The plugin is found from the POINTMORPH_PLUGIN environment variable (set by ctest to the built
+PointMorph.so) or from the first command-line argument ending in .so.
+"""
+import math
+import os
+import sys
+
+import numpy as np
+from vtkmodules.util import numpy_support
+from vtkmodules.util.misc import calldata_type
+from vtkmodules.vtkCommonCore import VTK_STRING, vtkCommand, vtkPoints
+from vtkmodules.vtkCommonDataModel import vtkCellArray, vtkPolyData
+from vtkmodules.vtkIOXML import vtkXMLPolyDataWriter
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+SOURCE_DIR = os.path.abspath(os.path.join(HERE, "..", ".."))
+DATA_DIR = os.path.join(SOURCE_DIR, "Data")
+
+
+def plugin_path():
+    path = os.environ.get("POINTMORPH_PLUGIN")
+    if not path:
+        for arg in sys.argv[1:]:
+            if arg.endswith(".so"):
+                path = arg
+    if not path or not os.path.exists(path):
+        raise SystemExit("PointMorph plugin not found: set POINTMORPH_PLUGIN=/path/PointMorph.so")
+    return path
+
+
+def load_plugin(ns):
+    """Load the plugin into the caller's namespace (ns=globals()) and return its path."""
+    from paraview.simple import LoadPlugin
+
+    path = plugin_path()
+    LoadPlugin(path, ns=ns)
+    return path
+
+
+def grid_polydata(points, nu, nv):
+    """A vtkPolyData of an nu x nv grid of points (row-major, u fastest) split into triangles."""
+    pts = vtkPoints()
+    pts.SetDataTypeToDouble()
+    pts.SetData(numpy_support.numpy_to_vtk(np.ascontiguousarray(points, dtype=np.float64), deep=1))
+    cells = vtkCellArray()
+    for j in range(nv - 1):
+        for i in range(nu - 1):
+            a = j * nu + i
+            b, c, d = a + 1, a + nu + 1, a + nu
+            cells.InsertNextCell(3, (a, b, c))
+            cells.InsertNextCell(3, (a, c, d))
+    pd = vtkPolyData()
+    pd.SetPoints(pts)
+    pd.SetPolys(cells)
+    return pd
+
+
+def bar_points(nu=40, nv=8, length=1.0, width=0.2):
+    """The flat bar of DESIGN.md section 5: nu x nv points on length x width in the z = 0 plane."""
+    u = np.linspace(0.0, length, nu)
+    v = np.linspace(0.0, width, nv)
+    uu, vv = np.meshgrid(u, v)  # rows: v, columns: u
+    return np.column_stack([uu.ravel(), vv.ravel(), np.zeros(uu.size)])
+
+
+def half_cylinder_points(nu=40, nv=8, length=1.0, width=0.2):
+    """The bar bent isometrically into a half cylinder of radius length / pi (axis along y)."""
+    bar = bar_points(nu, nv, length, width)
+    radius = length / math.pi
+    theta = bar[:, 0] / radius  # arc length -> angle in [0, pi]
+    x = length / 2 - radius * np.cos(theta)
+    z = radius * np.sin(theta)
+    return np.column_stack([x, bar[:, 1], z])
+
+
+def write_vtp(pd, path):
+    writer = vtkXMLPolyDataWriter()
+    writer.SetFileName(path)
+    writer.SetInputData(pd)
+    writer.SetDataModeToBinary()
+    if not writer.Write():
+        raise RuntimeError("could not write " + path)
+    return path
+
+
+def bar_pair_files(directory, nu=40, nv=8):
+    """Write bar.vtp and half_cylinder.vtp into directory; return both paths."""
+    os.makedirs(directory, exist_ok=True)
+    src = write_vtp(grid_polydata(bar_points(nu, nv), nu, nv), os.path.join(directory, "bar.vtp"))
+    tgt = write_vtp(
+        grid_polydata(half_cylinder_points(nu, nv), nu, nv),
+        os.path.join(directory, "half_cylinder.vtp"),
+    )
+    return src, tgt
+
+
+def producer(pd):
+    """A ParaView source proxy serving a given vtkPolyData (builtin sessions only)."""
+    from paraview.simple import TrivialProducer
+
+    tp = TrivialProducer()
+    tp.GetClientSideObject().SetOutput(pd)
+    tp.UpdatePipeline()
+    return tp
+
+
+def points_of(data):
+    return numpy_support.vtk_to_numpy(data.GetPoints().GetData()).astype(np.float64)
+
+
+def point_array(data, name):
+    array = data.GetPointData().GetArray(name)
+    return None if array is None else numpy_support.vtk_to_numpy(array).astype(np.float64)
+
+
+def field_value(data, name):
+    array = data.GetFieldData().GetArray(name)
+    return None if array is None else array.GetTuple1(0)
+
+
+def diagonal(xyz):
+    return float(np.linalg.norm(xyz.max(axis=0) - xyz.min(axis=0)))
+
+
+def rms(a, b):
+    return float(np.sqrt(np.mean(np.sum((a - b) ** 2, axis=1))))
+
+
+def fetch(proxy, t):
+    from paraview import servermanager
+
+    proxy.UpdatePipeline(t)
+    return servermanager.Fetch(proxy)
+
+
+class ErrorCatcher:
+    """Collects the ErrorEvent and WarningEvent messages of a VTK object instead of printing them."""
+
+    def __init__(self, vtk_object):
+        self.errors = []
+        self.warnings = []
+
+        @calldata_type(VTK_STRING)
+        def on_error(obj, event, message):
+            self.errors.append(str(message))
+
+        @calldata_type(VTK_STRING)
+        def on_warning(obj, event, message):
+            self.warnings.append(str(message))
+
+        self._observers = (on_error, on_warning)  # keep the callbacks alive
+        vtk_object.AddObserver(vtkCommand.ErrorEvent, on_error)
+        vtk_object.AddObserver(vtkCommand.WarningEvent, on_warning)
+
+    def clear(self):
+        self.errors.clear()
+        self.warnings.clear()
+
+
+class Checker:
+    """Counts failed checks; exit() returns non-zero if any failed."""
+
+    def __init__(self):
+        self.failures = 0
+
+    def check(self, condition, message):
+        if condition:
+            print("ok   ", message)
+        else:
+            print("FAIL ", message)
+            self.failures += 1
+        sys.stdout.flush()
+        return condition
+
+    def exit(self):
+        print("%d failure(s)" % self.failures)
+        sys.stdout.flush()
+        sys.exit(1 if self.failures else 0)
