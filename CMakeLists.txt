@@ -1,0 +1,55 @@
+cmake_minimum_required(VERSION 3.16)
+project(PointMorph VERSION 0.1.0 LANGUAGES C CXX)
+
+# PointMorph: physically based morphing of point-sampled surfaces as a ParaView plugin.
+# Core/ is VTK-free (Eigen, CHOLMOD, nanoflann); Filters/ wraps it as vtkPointMorphFilter; Plugin/ holds the
+# ParaView plugin and its server-manager XML.
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if (NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif ()
+
+option(POINTMORPH_BUILD_PLUGIN "Build the ParaView plugin (needs paraview-dev)" ON)
+option(POINTMORPH_SANITIZE "Build Core and its tests with AddressSanitizer and UBSan" OFF)
+include(CTest)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(OpenMP REQUIRED COMPONENTS CXX)
+# CHOLMOD ships no CMake config on Debian 12.
+find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
+find_library(CHOLMOD_LIBRARY cholmod REQUIRED)
+find_library(SUITESPARSECONFIG_LIBRARY suitesparseconfig REQUIRED)
+find_path(NANOFLANN_INCLUDE_DIR nanoflann.hpp REQUIRED)
+
+if (POINTMORPH_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif ()
+
+add_subdirectory(Core)
+
+if (POINTMORPH_BUILD_PLUGIN)
+  find_package(ParaView REQUIRED COMPONENTS RemotingCore RemotingServerManager)
+  include(GNUInstallDirs)
+  set(BUILD_SHARED_LIBS ON)
+  # Plugin/paraview.plugin is a link to the top-level paraview.plugin: ParaView builds a plugin from the
+  # directory holding its paraview.plugin, and that cannot be the top-level directory itself.
+  paraview_plugin_scan(
+    PLUGIN_FILES "${CMAKE_CURRENT_SOURCE_DIR}/Plugin/paraview.plugin"
+    PROVIDES_PLUGINS plugins
+    ENABLE_BY_DEFAULT ON)
+  paraview_plugin_build(
+    RUNTIME_DESTINATION "${CMAKE_INSTALL_BINDIR}"
+    LIBRARY_DESTINATION "${CMAKE_INSTALL_LIBDIR}"
+    LIBRARY_SUBDIRECTORY "paraview-${ParaView_VERSION_MAJOR}.${ParaView_VERSION_MINOR}/plugins"
+    PLUGINS ${plugins}
+    DISABLE_XML_DOCUMENTATION ON)
+endif ()
+
+if (BUILD_TESTING)
+  add_subdirectory(Testing)
+endif ()
+add_subdirectory(Benchmarks)

@@ -1,0 +1,19 @@
+# VTK-free morph library. Never include a VTK header here.
+add_library(PointMorphCore STATIC
+  Validation.cpp
+  NodeSampling.cpp
+  Neighborhoods.cpp
+  Charts.cpp
+  ShapeFunctions.cpp
+  SurfaceGeometry.cpp
+  ShellStrain.cpp
+  SparseSystem.cpp
+  RigidPlacement.cpp
+  MorphPlan.cpp)
+target_include_directories(PointMorphCore
+  PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
+  PRIVATE ${CHOLMOD_INCLUDE_DIR} ${NANOFLANN_INCLUDE_DIR})
+target_link_libraries(PointMorphCore
+  PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX
+  PRIVATE ${CHOLMOD_LIBRARY} ${SUITESPARSECONFIG_LIBRARY})
+target_compile_options(PointMorphCore PRIVATE -Wall -Wextra)

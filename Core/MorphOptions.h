@@ -1,0 +1,76 @@
+// PointMorph Core: the parameters of a morph, split by what they invalidate.
+#pragma once
+
+#include <cstddef>
+#include <vector>
+
+namespace pointmorph
+{
+
+/// Polynomial basis of the moving least squares approximant.
+enum class Basis
+{
+  Linear,   ///< the paper's (1, x, y): cannot carry bending; kept to show it is worse
+  Quadratic ///< (1, x, y, x^2, xy, y^2) in scaled coordinates: the default
+};
+
+/// How each continuation step forms its right-hand side.
+enum class UpdateRule
+{
+  Residual,      ///< f from eps*(t) - eps(X) measured on the current shape: errors do not accumulate
+  NaiveIncrement ///< the paper's reading: f from eps*(t_k) - eps*(t_k-1), one solve, errors accumulate
+};
+
+/// Sparse solver for the Gauss-Newton systems.
+enum class LinearSolver
+{
+  CholmodSupernodal, ///< CHOLMOD supernodal Cholesky, symbolic analysis reused: the default
+  CholmodSimplicial, ///< CHOLMOD simplicial LL^T
+  ConjugateGradient  ///< Eigen's Jacobi-preconditioned CG (for comparison)
+};
+
+/// Everything the plan's geometry depends on: changing any of these rebuilds the plan.
+struct GeometryOptions
+{
+  std::size_t numberOfNodes = 0; ///< 0 = automatic (all points up to 4096, else 4096 clustered)
+  int neighborhoodSize = 24;     ///< K nearest nodes per surfel (the quadratic basis needs >= 6)
+  Basis basis = Basis::Quadratic;
+  double conditionLimit = 1e6;   ///< grow the support until cond(A) is below this, then pseudo-invert
+  /// Optional per-point area weights (n values, e.g. one third of the incident triangle areas).
+  /// Empty: estimated from the K-nearest-neighbour radius.
+  std::vector<double> areas;
+};
+
+/// Shell material. alpha = E h / (1 - nu^2), beta = E h^3 / (12 (1 - nu^2)), or given directly.
+struct Material
+{
+  double youngsModulus = 1.0;
+  double poissonRatio = 0.3;
+  double thickness = 0.0; ///< 0 = automatic: 1% of the source's bounding-box diagonal
+  bool direct = false;    ///< use alpha and beta below instead of E, nu, h
+  double alpha = 1.0;
+  double beta = 1e-4;
+  /// Optional per-point scale of E (n values; heterogeneous materials). Empty = uniform.
+  std::vector<double> youngsModulusScale;
+  /// Optional per-point thickness (n values, absolute). Empty = uniform.
+  std::vector<double> thicknessPerPoint;
+};
+
+/// Continuation, solver and placement: changing these clears the cached states only.
+struct SolverOptions
+{
+  Material material;
+  int incrementalSteps = 10;   ///< continuation steps N, t_k = k / N
+  int iterationsPerStep = 2;   ///< Gauss-Newton iterations per step
+  /// Gauss-Newton iterations for a t between cached steps: the first reuses the cached factor of the
+  /// nearest step, each further one refactorises.
+  int frameIterations = 1;
+  UpdateRule update = UpdateRule::Residual;
+  LinearSolver solver = LinearSolver::CholmodSupernodal;
+  bool detailOffsets = true;   ///< carry each surfel's offset from the node approximant in its frame
+  bool computeEnergies = true; ///< energy densities are computed only when asked
+  /// Optional anchor mask (n values, nonzero = anchored): the rigid placement follows this region.
+  std::vector<unsigned char> anchors;
+};
+
+} // namespace pointmorph

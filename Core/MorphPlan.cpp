@@ -1,0 +1,1028 @@
+#include "MorphPlan.h"
+
+#include "Charts.h"
+#include "Neighborhoods.h"
+#include "NodeSampling.h"
+#include "RigidPlacement.h"
+#include "ShapeFunctions.h"
+#include "ShellStrain.h"
+#include "SparseSystem.h"
+#include "SurfaceGeometry.h"
+#include "Validation.h"
+
+#include <Eigen/Dense>
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+namespace pointmorph
+{
+
+namespace
+{
+constexpr std::size_t AutomaticNodeLimit = 4096;
+constexpr std::size_t AssemblyChunk = 1024;
+constexpr double Pi = 3.14159265358979323846;
+
+bool report(const ProgressCallback& cb, double fraction, const char* stage)
+{
+  return !cb || cb(std::min(1.0, std::max(0.0, fraction)), stage);
+}
+
+Eigen::Matrix3d cross(const Eigen::Vector3d& v)
+{
+  Eigen::Matrix3d m;
+  m << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
+  return m;
+}
+
+/// Orthonormal frame (e1, n x e1, n) of a geometry: carries each surfel's detail offset.
+Eigen::Matrix3d detailFrame(const SurfaceGeometry& g)
+{
+  Eigen::Matrix3d F;
+  const Eigen::Vector3d e1 = g.a1.normalized();
+  F.col(0) = e1;
+  F.col(1) = g.normal.cross(e1);
+  F.col(2) = g.normal;
+  return F;
+}
+} // namespace
+
+/// Per surfel (one per input point; each is also a quadrature point).
+struct Surfel
+{
+  std::vector<std::size_t> nodes; // sorted node indices
+  ShapeFunctions sf;
+  double area = 0.0;
+  bool valid = true;                       // source geometry well defined
+  Eigen::Matrix2d g0, b0;                  // source forms
+  Eigen::Vector3d position0;               // approximant at the source
+  Eigen::Vector3d detail0 = Eigen::Vector3d::Zero(); // p_q - position0 in the source detail frame
+};
+
+struct StepState
+{
+  std::vector<Eigen::Vector3d> x;                  // node positions
+  std::shared_ptr<const Factorization> factor;     // K assembled at x (lazily)
+};
+
+class MorphPlanImpl
+{
+public:
+  GeometryOptions geometry;
+  SolverOptions solver;
+  bool solverSet = false;
+  Points source;
+  std::vector<std::size_t> nodeIndex;
+  Points nodes0;
+  std::vector<Surfel> surfels;
+  SparseSystem system;
+  PlanStatistics stats;
+
+  // Target.
+  bool hasTarget = false;
+  Points target;
+  std::vector<Eigen::Matrix2d> gT, bT;
+  std::vector<Eigen::Vector3d> detailT;
+  bool rigidTarget = false;
+  RigidMotion rigidTargetMotion;
+
+  // Solver-derived.
+  std::vector<double> alpha, beta;
+  std::vector<Eigen::Matrix3d> D;
+  std::vector<StepState> states;
+  bool statesReady = false;
+  RigidMotion endAlignment; // y(1) -> target
+  std::vector<double> areaWeights;
+
+  Status buildPlan(const ProgressCallback& progress);
+  Status prepareTarget(const ProgressCallback& progress);
+  void prepareMaterial();
+  Status computeStates(const ProgressCallback& progress);
+  Status ensureFactor(StepState& s);
+  Status gaussNewtonStep(std::vector<Eigen::Vector3d>& x, double t, double tPrevious, bool naive,
+    const StepState* reuse, std::shared_ptr<const Factorization>* assembled);
+  Status assemble(const std::vector<Eigen::Vector3d>& x, double t, double tPrevious, bool naive,
+    bool matrix, Eigen::VectorXd& f);
+  void projectRigid(const std::vector<Eigen::Vector3d>& x, Eigen::VectorXd& dx) const;
+  static void removeRigidLoad(const std::vector<Eigen::Vector3d>& x, Eigen::VectorXd& f);
+  void evaluateFrame(const std::vector<Eigen::Vector3d>& x, double t, Frame& out) const;
+  Status frame(double t, Frame& out, const ProgressCallback& progress);
+};
+
+// ---------------------------------------------------------------------------------------------------
+// Plan: nodes, neighbourhoods, charts, shape functions, source forms, sparsity and symbolic analysis.
+Status MorphPlanImpl::buildPlan(const ProgressCallback& progress)
+{
+  const std::size_t n = source.size();
+  Eigen::Vector3d lo = source[0], hi = source[0];
+  for (const auto& p : source)
+  {
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  stats.diagonal = (hi - lo).norm();
+  stats.surfels = n;
+
+  std::size_t wanted = geometry.numberOfNodes;
+  if (wanted == 0)
+  {
+    wanted = std::min(n, AutomaticNodeLimit);
+  }
+  nodeIndex = selectNodesByClustering(source, wanted);
+  nodes0.resize(nodeIndex.size());
+  for (std::size_t i = 0; i < nodeIndex.size(); ++i)
+  {
+    nodes0[i] = source[nodeIndex[i]];
+  }
+  stats.nodes = nodes0.size();
+  const int K = std::min<int>(geometry.neighborhoodSize, int(nodes0.size()));
+  stats.neighbors = K;
+  if (!report(progress, 0.05, "neighbourhoods"))
+  {
+    return Status::cancelled();
+  }
+
+  const PointIndex nodeTree(nodes0);
+  std::unique_ptr<PointIndex> surfelTree;
+  const bool allNodes = nodes0.size() == n;
+  if (geometry.areas.empty() && !allNodes)
+  {
+    surfelTree = std::make_unique<PointIndex>(source);
+  }
+
+  surfels.assign(n, Surfel());
+  std::vector<double> growth(n, 1.0);
+  for (std::size_t begin = 0; begin < n; begin += AssemblyChunk)
+  {
+    const std::size_t end = std::min(n, begin + AssemblyChunk);
+#pragma omp parallel for schedule(dynamic, 64)
+    for (long long qq = (long long)begin; qq < (long long)end; ++qq)
+    {
+      const std::size_t q = std::size_t(qq);
+      Surfel& s = surfels[q];
+      std::vector<std::size_t> idx;
+      std::vector<double> d2;
+      nodeTree.nearest(source[q], K, idx, d2);
+      std::sort(idx.begin(), idx.end()); // ascending node index: a < b implies I_a < I_b in assembly
+      s.nodes = idx;
+      double rK = 0.0;
+      for (double d : d2)
+      {
+        rK = std::max(rK, std::sqrt(d));
+      }
+      if (geometry.areas.empty())
+      {
+        std::vector<std::size_t> sidx;
+        std::vector<double> sd2;
+        double rArea = rK;
+        if (surfelTree)
+        {
+          surfelTree->nearest(source[q], K + 1, sidx, sd2);
+          rArea = std::sqrt(sd2.back());
+        }
+        // K neighbours within rArea (plus the point itself when it is a node): area per point.
+        s.area = Pi * rArea * rArea / double(K + (surfelTree ? 1 : 0));
+      }
+      else
+      {
+        s.area = geometry.areas[q];
+      }
+      const Chart chart = computeChart(source[q], nodes0, s.nodes);
+      std::vector<Eigen::Vector2d> local(s.nodes.size());
+      for (std::size_t a = 0; a < s.nodes.size(); ++a)
+      {
+        local[a] = chart.local(nodes0[s.nodes[a]]);
+      }
+      // 5% beyond the K-th neighbour so that it keeps a (small) weight.
+      const double r0 = 1.05 * std::max(rK, 1e-300);
+      shapeFunctionsWithSupportGuard(local, r0, Eigen::Vector2d::Zero(), geometry.basis,
+        geometry.conditionLimit, s.sf);
+      growth[q] = s.sf.radius / r0;
+      SurfaceGeometry geo;
+      s.valid = evaluateGeometry(s.sf, s.nodes, nodes0, geo);
+      s.g0 = geo.g;
+      s.b0 = geo.b;
+      s.position0 = geo.position;
+      if (s.valid)
+      {
+        s.detail0 = detailFrame(geo).transpose() * (source[q] - geo.position);
+      }
+      else
+      {
+        s.g0.setIdentity();
+        s.b0.setZero();
+      }
+    }
+    if (!report(progress, 0.05 + 0.8 * double(end) / double(n), "shape functions"))
+    {
+      return Status::cancelled();
+    }
+  }
+  std::size_t valid = 0;
+  double growthSum = 0.0;
+  areaWeights.resize(n);
+  for (std::size_t q = 0; q < n; ++q)
+  {
+    const Surfel& s = surfels[q];
+    stats.pseudoInverseCharts += s.sf.pseudoInverse ? 1 : 0;
+    stats.maxMomentCondition = std::max(stats.maxMomentCondition, s.sf.condition);
+    growthSum += growth[q];
+    valid += s.valid ? 1 : 0;
+    areaWeights[q] = s.area;
+  }
+  stats.meanSupportGrowth = growthSum / double(n);
+  if (valid < n / 2 + 1)
+  {
+    return Status::invalid("the surface approximant is degenerate at " + std::to_string(n - valid) + " of " +
+      std::to_string(n) + " points (nearly coincident or collinear neighbourhoods): raise NeighborhoodSize "
+                          "or remove duplicate points");
+  }
+  return Status::success();
+}
+
+// ---------------------------------------------------------------------------------------------------
+// Target forms in the SOURCE charts: same shape functions, target node positions.
+Status MorphPlanImpl::prepareTarget(const ProgressCallback& progress)
+{
+  const std::size_t n = source.size();
+  Points targetNodes(nodes0.size());
+  for (std::size_t i = 0; i < nodeIndex.size(); ++i)
+  {
+    targetNodes[i] = target[nodeIndex[i]];
+  }
+  rigidTargetMotion = kabsch(source, target, areaWeights);
+  rigidTarget = rmsAfter(rigidTargetMotion, source, target, areaWeights) <= 1e-9 * stats.diagonal;
+  gT.assign(n, Eigen::Matrix2d::Identity());
+  bT.assign(n, Eigen::Matrix2d::Zero());
+  detailT.assign(n, Eigen::Vector3d::Zero());
+  std::vector<unsigned char> bad(n, 0);
+#pragma omp parallel for schedule(static)
+  for (long long qq = 0; qq < (long long)n; ++qq)
+  {
+    const std::size_t q = std::size_t(qq);
+    const Surfel& s = surfels[q];
+    SurfaceGeometry geo;
+    if (!evaluateGeometry(s.sf, s.nodes, targetNodes, geo))
+    {
+      bad[q] = s.valid ? 1 : 0;
+      gT[q] = s.g0;
+      bT[q] = s.b0;
+      continue;
+    }
+    gT[q] = geo.g;
+    bT[q] = geo.b;
+    detailT[q] = detailFrame(geo).transpose() * (target[q] - geo.position);
+  }
+  const std::size_t nbad = std::size_t(std::count(bad.begin(), bad.end(), 1));
+  if (nbad > n / 2)
+  {
+    return Status::invalid("the target collapses the surface at " + std::to_string(nbad) +
+      " points (the correspondence may be wrong): check that target point i matches source point i");
+  }
+  if (!report(progress, 1.0, "target forms"))
+  {
+    return Status::cancelled();
+  }
+  return Status::success();
+}
+
+void MorphPlanImpl::prepareMaterial()
+{
+  const std::size_t n = source.size();
+  const Material& m = solver.material;
+  const double nu = m.direct ? 0.0 : m.poissonRatio;
+  const double hAuto = m.thickness > 0.0 ? m.thickness : 0.01 * stats.diagonal;
+  alpha.resize(n);
+  beta.resize(n);
+  D.resize(n);
+  for (std::size_t q = 0; q < n; ++q)
+  {
+    if (m.direct)
+    {
+      alpha[q] = m.alpha;
+      beta[q] = m.beta;
+    }
+    else
+    {
+      const double E = m.youngsModulus * (m.youngsModulusScale.empty() ? 1.0 : m.youngsModulusScale[q]);
+      const double h = m.thicknessPerPoint.empty() ? hAuto : m.thicknessPerPoint[q];
+      alpha[q] = E * h / (1.0 - nu * nu);
+      beta[q] = E * h * h * h / (12.0 * (1.0 - nu * nu));
+    }
+    D[q] = constitutiveMatrix(surfels[q].g0, nu);
+  }
+  stats.alphaOverBeta = alpha[0] / beta[0];
+}
+
+// ---------------------------------------------------------------------------------------------------
+// Assembly of K (optional) and the right-hand side f at configuration x.
+Status MorphPlanImpl::assemble(const std::vector<Eigen::Vector3d>& x, double t, double tPrevious,
+  bool naive, bool matrix, Eigen::VectorXd& f)
+{
+  const std::size_t n = surfels.size();
+  f.setZero(Eigen::Index(3 * nodes0.size()));
+  if (matrix)
+  {
+    system.setZero();
+  }
+  std::vector<std::vector<double>> localK(AssemblyChunk);
+  std::vector<std::vector<Eigen::Vector3d>> localF(AssemblyChunk);
+  std::vector<unsigned char> ok(AssemblyChunk);
+  for (std::size_t begin = 0; begin < n; begin += AssemblyChunk)
+  {
+    const std::size_t end = std::min(n, begin + AssemblyChunk);
+#pragma omp parallel for schedule(dynamic, 32)
+    for (long long qq = (long long)begin; qq < (long long)end; ++qq)
+    {
+      const std::size_t q = std::size_t(qq), slot = q - begin;
+      const Surfel& s = surfels[q];
+      ok[slot] = 0;
+      SurfaceGeometry geo;
+      if (!s.valid || !evaluateGeometry(s.sf, s.nodes, x, geo))
+      {
+        continue;
+      }
+      ok[slot] = 1;
+      const std::size_t K = s.nodes.size();
+      const Eigen::Matrix3d& Dq = D[q];
+      // Residual against the interpolated target forms.
+      Voigt rm, rb;
+      if (naive)
+      {
+        rm = toVoigt(0.5 * (t - tPrevious) * (gT[q] - s.g0));
+        rb = toVoigt((t - tPrevious) * (bT[q] - s.b0));
+      }
+      else
+      {
+        rm = toVoigt(0.5 * (t * (gT[q] - s.g0) - (geo.g - s.g0)));
+        rb = toVoigt(t * (bT[q] - s.b0) - (geo.b - s.b0));
+      }
+      const double wa = s.area * alpha[q], wb = s.area * beta[q];
+      const Voigt m = wa * (Dq * rm), k = wb * (Dq * rb);
+      // S1 = [a1^T; 0; a2^T], S2 = [0; a2^T; a1^T]: M_a = phi_a,1 S1 + phi_a,2 S2.
+      const Eigen::Vector3d s1m = geo.a1 * m(0) + geo.a2 * m(2);
+      const Eigen::Vector3d s2m = geo.a2 * m(1) + geo.a1 * m(2);
+      std::vector<Eigen::Vector3d> c(K);
+      auto& lf = localF[slot];
+      lf.resize(K);
+      for (std::size_t a = 0; a < K; ++a)
+      {
+        c[a] = bendingCoefficients(geo, s.sf, a);
+        lf[a] = s.sf.d1[a] * s1m + s.sf.d2[a] * s2m + geo.normal * c[a].dot(k);
+      }
+      if (!matrix)
+      {
+        continue;
+      }
+      Eigen::Matrix3d S1, S2;
+      S1.row(0) = geo.a1.transpose();
+      S1.row(1).setZero();
+      S1.row(2) = geo.a2.transpose();
+      S2.row(0).setZero();
+      S2.row(1) = geo.a2.transpose();
+      S2.row(2) = geo.a1.transpose();
+      const Eigen::Matrix3d G11 = wa * S1.transpose() * Dq * S1;
+      const Eigen::Matrix3d G12 = wa * S1.transpose() * Dq * S2;
+      const Eigen::Matrix3d G22 = wa * S2.transpose() * Dq * S2;
+      const Eigen::Matrix3d nn = wb * geo.normal * geo.normal.transpose();
+      std::vector<Eigen::Vector3d> Dc(K);
+      for (std::size_t a = 0; a < K; ++a)
+      {
+        Dc[a] = Dq * c[a];
+      }
+      auto& lk = localK[slot];
+      lk.resize(K * (K + 1) / 2 * 9);
+      std::size_t p = 0;
+      for (std::size_t b = 0; b < K; ++b)
+      {
+        for (std::size_t a = 0; a <= b; ++a, p += 9)
+        {
+          const double p1a = s.sf.d1[a], p2a = s.sf.d2[a], p1b = s.sf.d1[b], p2b = s.sf.d2[b];
+          Eigen::Map<Eigen::Matrix3d> blk(lk.data() + p);
+          blk = (p1a * p1b) * G11 + (p1a * p2b) * G12 + (p2a * p1b) * G12.transpose() +
+            (p2a * p2b) * G22 + c[a].dot(Dc[b]) * nn;
+        }
+      }
+    }
+    // Deterministic scatter, in surfel order, whatever the thread count.
+    for (std::size_t q = begin; q < end; ++q)
+    {
+      const std::size_t slot = q - begin;
+      if (!ok[slot])
+      {
+        continue;
+      }
+      const Surfel& s = surfels[q];
+      const std::size_t K = s.nodes.size();
+      for (std::size_t a = 0; a < K; ++a)
+      {
+        f.segment<3>(Eigen::Index(3 * s.nodes[a])) += localF[slot][a];
+      }
+      if (matrix)
+      {
+        const auto& lk = localK[slot];
+        std::size_t p = 0;
+        for (std::size_t b = 0; b < K; ++b)
+        {
+          for (std::size_t a = 0; a <= b; ++a, p += 9)
+          {
+            system.addBlock(s.nodes[a], s.nodes[b], Eigen::Map<const Eigen::Matrix3d>(lk.data() + p));
+          }
+        }
+      }
+    }
+  }
+  return Status::success();
+}
+
+// Remove the rigid part of dx so that sum_q w_q u(p_q) = 0 and sum_q w_q (X_q - c) x u(p_q) = 0.
+void MorphPlanImpl::projectRigid(const std::vector<Eigen::Vector3d>& x, Eigen::VectorXd& dx) const
+{
+  const std::size_t n = surfels.size(), N = nodes0.size();
+  std::vector<Eigen::Vector3d> X(n);
+  Eigen::Vector3d c = Eigen::Vector3d::Zero();
+  double total = 0.0;
+  for (std::size_t q = 0; q < n; ++q)
+  {
+    const Surfel& s = surfels[q];
+    X[q].setZero();
+    for (std::size_t a = 0; a < s.nodes.size(); ++a)
+    {
+      X[q] += s.sf.phi[a] * x[s.nodes[a]];
+    }
+    c += s.area * X[q];
+    total += s.area;
+  }
+  c /= total;
+  // C dx and C T (T: the six rigid modes at the nodes) in one pass over the surfels.
+  Eigen::Matrix<double, 6, 1> Cdx = Eigen::Matrix<double, 6, 1>::Zero();
+  Eigen::Matrix<double, 6, 6> CT = Eigen::Matrix<double, 6, 6>::Zero();
+  for (std::size_t q = 0; q < n; ++q)
+  {
+    const Surfel& s = surfels[q];
+    Eigen::Vector3d u = Eigen::Vector3d::Zero();
+    Eigen::Matrix<double, 3, 6> Tq = Eigen::Matrix<double, 3, 6>::Zero();
+    for (std::size_t a = 0; a < s.nodes.size(); ++a)
+    {
+      const std::size_t I = s.nodes[a];
+      u += s.sf.phi[a] * dx.segment<3>(Eigen::Index(3 * I));
+      Tq.leftCols<3>() += s.sf.phi[a] * Eigen::Matrix3d::Identity();
+      Tq.rightCols<3>() += -s.sf.phi[a] * cross(x[I] - c);
+    }
+    const Eigen::Matrix3d Xc = cross(X[q] - c);
+    Cdx.head<3>() += s.area * u;
+    Cdx.tail<3>() += s.area * Xc * u;
+    CT.topRows<3>() += s.area * Tq;
+    CT.bottomRows<3>() += s.area * Xc * Tq;
+  }
+  const Eigen::Matrix<double, 6, 1> coef = CT.fullPivLu().solve(Cdx);
+  for (std::size_t I = 0; I < N; ++I)
+  {
+    dx.segment<3>(Eigen::Index(3 * I)) -= coef.head<3>() - cross(x[I] - c) * coef.tail<3>();
+  }
+}
+
+// Remove from a load f its components along the six rigid modes of configuration x (the null space of
+// K(x)). K(x) dx = f is then consistent. Needed when a factor is reused at a nearby configuration
+// (modified Newton): the residual there is orthogonal to ITS rigid modes, not to those of the factor,
+// and the regularised solve would amplify the difference by 1/rho.
+void MorphPlanImpl::removeRigidLoad(const std::vector<Eigen::Vector3d>& x, Eigen::VectorXd& f)
+{
+  const std::size_t N = x.size();
+  Eigen::Vector3d c = Eigen::Vector3d::Zero();
+  for (const auto& p : x)
+  {
+    c += p;
+  }
+  c /= double(N);
+  Eigen::Matrix<double, 6, 6> TT = Eigen::Matrix<double, 6, 6>::Zero();
+  Eigen::Matrix<double, 6, 1> Tf = Eigen::Matrix<double, 6, 1>::Zero();
+  for (std::size_t I = 0; I < N; ++I)
+  {
+    Eigen::Matrix<double, 3, 6> T;
+    T.leftCols<3>().setIdentity();
+    T.rightCols<3>() = -cross(x[I] - c);
+    TT += T.transpose() * T;
+    Tf += T.transpose() * f.segment<3>(Eigen::Index(3 * I));
+  }
+  const Eigen::Matrix<double, 6, 1> coef = TT.ldlt().solve(Tf);
+  for (std::size_t I = 0; I < N; ++I)
+  {
+    f.segment<3>(Eigen::Index(3 * I)) -= coef.head<3>() - cross(x[I] - c) * coef.tail<3>();
+  }
+}
+
+Status MorphPlanImpl::gaussNewtonStep(std::vector<Eigen::Vector3d>& x, double t, double tPrevious,
+  bool naive, const StepState* reuse, std::shared_ptr<const Factorization>* assembled)
+{
+  Eigen::VectorXd f, dx;
+  std::shared_ptr<const Factorization> fresh;
+  if (Status s = assemble(x, t, tPrevious, naive, reuse == nullptr, f); !s)
+  {
+    return s;
+  }
+  removeRigidLoad(reuse ? reuse->x : x, f);
+  const Factorization* use = reuse ? reuse->factor.get() : nullptr;
+  if (!use)
+  {
+    if (Status s = system.factorize(fresh); !s)
+    {
+      return s;
+    }
+    use = fresh.get();
+    stats.factorNonZeros = system.factorNonZeros(*fresh);
+    if (assembled)
+    {
+      *assembled = fresh;
+    }
+  }
+  if (Status s = system.solve(*use, f, dx); !s)
+  {
+    return s;
+  }
+  projectRigid(x, dx);
+  for (std::size_t I = 0; I < x.size(); ++I)
+  {
+    x[I] += dx.segment<3>(Eigen::Index(3 * I));
+  }
+  if (!dx.allFinite())
+  {
+    return Status::numerical("the Gauss-Newton update is not finite: the system is singular; raise "
+                             "NeighborhoodSize or Thickness");
+  }
+  return Status::success();
+}
+
+Status MorphPlanImpl::computeStates(const ProgressCallback& progress)
+{
+  if (statesReady)
+  {
+    return Status::success();
+  }
+  const int N = solver.incrementalSteps;
+  const bool naive = solver.update == UpdateRule::NaiveIncrement;
+  const int iterations = naive ? 1 : solver.iterationsPerStep;
+  states.assign(std::size_t(N) + 1, StepState());
+  states[0].x = nodes0;
+  if (!rigidTarget)
+  {
+    for (int k = 1; k <= N; ++k)
+    {
+      std::vector<Eigen::Vector3d> x = states[std::size_t(k) - 1].x;
+      const double t = double(k) / N, tPrev = double(k - 1) / N;
+      for (int it = 0; it < iterations; ++it)
+      {
+        std::shared_ptr<const Factorization> factor;
+        if (Status s = gaussNewtonStep(x, t, tPrev, naive, nullptr, &factor); !s)
+        {
+          return s;
+        }
+        if (it == 0)
+        {
+          states[std::size_t(k) - 1].factor = factor; // assembled exactly at x_{k-1}
+        }
+        if (!report(progress, (k - 1 + (it + 1.0) / iterations) / N, "continuation"))
+        {
+          states.clear();
+          return Status::cancelled();
+        }
+      }
+      states[std::size_t(k)].x = std::move(x);
+    }
+  }
+  else
+  {
+    for (int k = 1; k <= N; ++k)
+    {
+      states[std::size_t(k)].x = nodes0;
+    }
+  }
+  // End alignment: the solved t = 1 shape onto the target (no anchors) - computed from surfel positions.
+  Frame end;
+  evaluateFrame(states.back().x, 1.0, end);
+  Points y(source.size());
+  for (std::size_t q = 0; q < y.size(); ++q)
+  {
+    y[q] = Eigen::Vector3d(end.positions[3 * q], end.positions[3 * q + 1], end.positions[3 * q + 2]);
+  }
+  endAlignment = kabsch(y, target, areaWeights);
+  statesReady = true;
+  return Status::success();
+}
+
+Status MorphPlanImpl::ensureFactor(StepState& s)
+{
+  if (s.factor)
+  {
+    return Status::success();
+  }
+  Eigen::VectorXd f;
+  if (Status st = assemble(s.x, 0.0, 0.0, false, true, f); !st)
+  {
+    return st;
+  }
+  return system.factorize(s.factor);
+}
+
+// Unplaced surfel positions and energies of node configuration x (positions written to out.positions).
+void MorphPlanImpl::evaluateFrame(const std::vector<Eigen::Vector3d>& x, double t, Frame& out) const
+{
+  const std::size_t n = surfels.size();
+  out.positions.assign(3 * n, 0.0);
+  const bool energies = solver.computeEnergies;
+  out.stretchingEnergy.assign(energies ? n : 0, 0.0);
+  out.bendingEnergy.assign(energies ? n : 0, 0.0);
+  out.residualEnergy.assign(energies ? n : 0, 0.0);
+#pragma omp parallel for schedule(static)
+  for (long long qq = 0; qq < (long long)n; ++qq)
+  {
+    const std::size_t q = std::size_t(qq);
+    const Surfel& s = surfels[q];
+    SurfaceGeometry geo;
+    const bool ok = s.valid && evaluateGeometry(s.sf, s.nodes, x, geo);
+    if (!ok)
+    {
+      geo.position.setZero();
+      for (std::size_t a = 0; a < s.nodes.size(); ++a)
+      {
+        geo.position += s.sf.phi[a] * x[s.nodes[a]];
+      }
+    }
+    Eigen::Vector3d y;
+    if (solver.detailOffsets && ok)
+    {
+      y = geo.position + detailFrame(geo) * ((1.0 - t) * s.detail0 + t * detailT[q]);
+    }
+    else
+    {
+      y = source[q] + (geo.position - s.position0);
+    }
+    out.positions[3 * q] = y.x();
+    out.positions[3 * q + 1] = y.y();
+    out.positions[3 * q + 2] = y.z();
+    if (energies && ok)
+    {
+      const Voigt eps = membraneStrain(geo.g, s.g0), kap = bendingStrain(geo.b, s.b0);
+      const Voigt rm = toVoigt(0.5 * (t * (gT[q] - s.g0) - (geo.g - s.g0)));
+      const Voigt rb = toVoigt(t * (bT[q] - s.b0) - (geo.b - s.b0));
+      out.stretchingEnergy[q] = 0.5 * alpha[q] * eps.dot(D[q] * eps);
+      out.bendingEnergy[q] = 0.5 * beta[q] * kap.dot(D[q] * kap);
+      out.residualEnergy[q] = 0.5 * alpha[q] * rm.dot(D[q] * rm) + 0.5 * beta[q] * rb.dot(D[q] * rb);
+    }
+  }
+}
+
+Status MorphPlanImpl::frame(double t, Frame& out, const ProgressCallback& progress)
+{
+  if (!hasTarget)
+  {
+    return Status::invalid("no target set: connect a target point set with the same number of points");
+  }
+  if (!std::isfinite(t))
+  {
+    return Status::invalid("the requested time is not finite");
+  }
+  t = std::min(1.0, std::max(0.0, t));
+  const std::size_t n = source.size();
+  out = Frame();
+  out.t = t;
+  if (rigidTarget)
+  {
+    // A rigid motion of the source: no elastic solve at all.
+    const RigidMotion m = interpolate(rigidTargetMotion, t);
+    out.positions.resize(3 * n);
+    for (std::size_t q = 0; q < n; ++q)
+    {
+      const Eigen::Vector3d y = m.apply(source[q]);
+      for (int c = 0; c < 3; ++c)
+      {
+        out.positions[3 * q + c] = y[c];
+      }
+    }
+    const bool energies = solver.computeEnergies;
+    out.stretchingEnergy.assign(energies ? n : 0, 0.0);
+    out.bendingEnergy.assign(energies ? n : 0, 0.0);
+    out.residualEnergy.assign(energies ? n : 0, 0.0);
+    out.diagnostics.rigidShortcut = true;
+  }
+  else
+  {
+    if (Status s = computeStates(progress); !s)
+    {
+      return s;
+    }
+    const int N = solver.incrementalSteps;
+    const bool naive = solver.update == UpdateRule::NaiveIncrement;
+    const double kt = t * N;
+    int k = naive ? int(std::floor(kt + 1e-12)) : int(std::lround(kt));
+    k = std::min(std::max(k, 0), N);
+    std::vector<Eigen::Vector3d> x = states[std::size_t(k)].x;
+    out.diagnostics.nearestCachedStep = k;
+    if (std::abs(kt - k) > 1e-12)
+    {
+      StepState& base = states[std::size_t(k)];
+      if (Status s = ensureFactor(base); !s)
+      {
+        return s;
+      }
+      const int iterations = naive ? 1 : std::max(1, solver.frameIterations);
+      for (int it = 0; it < iterations; ++it)
+      {
+        // Only the first iteration may reuse the cached factor: it was assembled exactly at x_k. Reusing
+        // it further (modified Newton) diverges on thin shells, because the membrane stiffness alpha
+        // rotates with the tangents and swamps the soft bending modes (alpha / beta ~ 1e5).
+        if (Status s = gaussNewtonStep(x, t, double(k) / N, naive, it == 0 ? &base : nullptr, nullptr); !s)
+        {
+          return s;
+        }
+        ++out.diagnostics.solves;
+        if (!report(progress, (it + 1.0) / iterations, "frame"))
+        {
+          return Status::cancelled();
+        }
+      }
+    }
+    evaluateFrame(x, t, out);
+    // Rigid placement.
+    Points y(n);
+    for (std::size_t q = 0; q < n; ++q)
+    {
+      y[q] = Eigen::Vector3d(out.positions[3 * q], out.positions[3 * q + 1], out.positions[3 * q + 2]);
+    }
+    RigidMotion place;
+    if (solver.anchors.empty())
+    {
+      // R(t) = slerp(I, R1, t) about the frame's centroid; centroid moved linearly source -> target.
+      Eigen::Vector3d cy = Eigen::Vector3d::Zero();
+      double total = 0.0;
+      for (std::size_t q = 0; q < n; ++q)
+      {
+        cy += areaWeights[q] * y[q];
+        total += areaWeights[q];
+      }
+      cy /= total;
+      const RigidMotion r = interpolate(endAlignment, t);
+      place.rotation = r.rotation;
+      place.from = cy;
+      const Eigen::Vector3d c0 = rigidTargetMotion.from, cT = rigidTargetMotion.to;
+      place.to = (1.0 - t) * c0 + t * cT;
+    }
+    else
+    {
+      // The anchor region follows the interpolated rigid motion of source anchors -> target anchors.
+      Points a0, aT, ay;
+      for (std::size_t q = 0; q < n; ++q)
+      {
+        if (solver.anchors[q])
+        {
+          a0.push_back(source[q]);
+          aT.push_back(target[q]);
+          ay.push_back(y[q]);
+        }
+      }
+      const RigidMotion pt = interpolate(kabsch(a0, aT), t);
+      for (auto& p : a0)
+      {
+        p = pt.apply(p);
+      }
+      place = kabsch(ay, a0);
+    }
+    for (std::size_t q = 0; q < n; ++q)
+    {
+      const Eigen::Vector3d p = place.apply(y[q]);
+      for (int c = 0; c < 3; ++c)
+      {
+        out.positions[3 * q + c] = p[c];
+      }
+    }
+  }
+  out.displacement.resize(3 * n);
+  for (std::size_t q = 0; q < n; ++q)
+  {
+    for (int c = 0; c < 3; ++c)
+    {
+      out.displacement[3 * q + c] = out.positions[3 * q + c] - source[q][c];
+    }
+  }
+  double area = 0.0;
+  for (std::size_t q = 0; q < out.stretchingEnergy.size(); ++q)
+  {
+    out.totalStretchingEnergy += areaWeights[q] * out.stretchingEnergy[q];
+    out.totalBendingEnergy += areaWeights[q] * out.bendingEnergy[q];
+    out.totalResidualEnergy += areaWeights[q] * out.residualEnergy[q];
+    area += areaWeights[q];
+  }
+  out.diagnostics.residualNorm = area > 0 ? std::sqrt(out.totalResidualEnergy / area) : 0.0;
+  return Status::success();
+}
+
+// ---------------------------------------------------------------------------------------------------
+MorphPlan::MorphPlan(std::unique_ptr<MorphPlanImpl> impl)
+  : Impl(std::move(impl))
+{
+}
+
+MorphPlan::~MorphPlan() = default;
+
+std::unique_ptr<MorphPlan> MorphPlan::build(const std::vector<double>& source,
+  const GeometryOptions& options, Status& status, const ProgressCallback& progress)
+{
+  auto impl = std::make_unique<MorphPlanImpl>();
+  impl->geometry = options;
+  if ((status = readPoints(source, "source", impl->source)); !status)
+  {
+    return nullptr;
+  }
+  if ((status = checkGeometryOptions(options, impl->source.size())); !status)
+  {
+    return nullptr;
+  }
+  if ((status = checkSpansSurface(impl->source, "source")); !status)
+  {
+    return nullptr;
+  }
+  if ((status = impl->buildPlan(progress)); !status)
+  {
+    return nullptr;
+  }
+  std::vector<std::vector<std::size_t>> lists(impl->surfels.size());
+  for (std::size_t q = 0; q < lists.size(); ++q)
+  {
+    lists[q] = impl->surfels[q].nodes;
+  }
+  if ((status = impl->system.setPattern(impl->nodes0.size(), lists, impl->solver.solver)); !status)
+  {
+    return nullptr;
+  }
+  if (!report(progress, 1.0, "symbolic analysis"))
+  {
+    status = Status::cancelled();
+    return nullptr;
+  }
+  impl->prepareMaterial();
+  return std::unique_ptr<MorphPlan>(new MorphPlan(std::move(impl)));
+}
+
+Status MorphPlan::setTarget(const std::vector<double>& target, const ProgressCallback& progress)
+{
+  Points t;
+  if (Status s = readPoints(target, "target", t); !s)
+  {
+    return s;
+  }
+  if (t.size() != Impl->source.size())
+  {
+    return Status::invalid("the source has " + std::to_string(Impl->source.size()) + " points and the target " +
+      std::to_string(t.size()) + ": give both the same number of points corresponding by index, or name a "
+                                 "correspondence id array");
+  }
+  Impl->hasTarget = false;
+  Impl->statesReady = false;
+  Impl->states.clear();
+  Impl->target = std::move(t);
+  if (Status s = Impl->prepareTarget(progress); !s)
+  {
+    return s;
+  }
+  Impl->hasTarget = true;
+  return Status::success();
+}
+
+Status MorphPlan::setSolverOptions(const SolverOptions& options)
+{
+  if (Status s = checkSolverOptions(options, Impl->source.size()); !s)
+  {
+    return s;
+  }
+  const bool solverChanged = options.solver != Impl->solver.solver;
+  Impl->solver = options;
+  Impl->statesReady = false;
+  Impl->states.clear();
+  if (solverChanged)
+  {
+    std::vector<std::vector<std::size_t>> lists(Impl->surfels.size());
+    for (std::size_t q = 0; q < lists.size(); ++q)
+    {
+      lists[q] = Impl->surfels[q].nodes;
+    }
+    if (Status s = Impl->system.setPattern(Impl->nodes0.size(), lists, options.solver); !s)
+    {
+      return s;
+    }
+  }
+  Impl->prepareMaterial();
+  return Status::success();
+}
+
+Status MorphPlan::frame(double t, Frame& out, const ProgressCallback& progress)
+{
+  return Impl->frame(t, out, progress);
+}
+
+Status MorphPlan::stepState(int k, std::vector<double>& nodePositions, const ProgressCallback& progress)
+{
+  if (!Impl->hasTarget)
+  {
+    return Status::invalid("no target set");
+  }
+  if (Status s = Impl->computeStates(progress); !s)
+  {
+    return s;
+  }
+  if (k < 0 || k >= int(Impl->states.size()))
+  {
+    return Status::invalid("step index out of range");
+  }
+  const auto& x = Impl->states[std::size_t(k)].x;
+  nodePositions.resize(3 * x.size());
+  for (std::size_t i = 0; i < x.size(); ++i)
+  {
+    for (int c = 0; c < 3; ++c)
+    {
+      nodePositions[3 * i + c] = x[i][c];
+    }
+  }
+  return Status::success();
+}
+
+const PlanStatistics& MorphPlan::statistics() const
+{
+  return Impl->stats;
+}
+const GeometryOptions& MorphPlan::geometryOptions() const
+{
+  return Impl->geometry;
+}
+const SolverOptions& MorphPlan::solverOptions() const
+{
+  return Impl->solver;
+}
+bool MorphPlan::hasTarget() const
+{
+  return Impl->hasTarget;
+}
+const std::vector<std::size_t>& MorphPlan::nodeIndices() const
+{
+  return Impl->nodeIndex;
+}
+
+void MorphPlan::denseStiffnessAtSource(std::vector<double>& K, std::vector<double>& rigidModes) const
+{
+  MorphPlanImpl& p = *Impl;
+  if (p.gT.empty())
+  {
+    p.gT.assign(p.surfels.size(), Eigen::Matrix2d::Identity());
+    p.bT.assign(p.surfels.size(), Eigen::Matrix2d::Zero());
+    for (std::size_t q = 0; q < p.surfels.size(); ++q)
+    {
+      p.gT[q] = p.surfels[q].g0;
+      p.bT[q] = p.surfels[q].b0;
+    }
+  }
+  Eigen::VectorXd f;
+  p.assemble(p.nodes0, 0.0, 0.0, false, true, f);
+  const Eigen::MatrixXd Kd = p.system.dense();
+  K.assign(Kd.data(), Kd.data() + Kd.size());
+  const std::size_t N = p.nodes0.size();
+  Eigen::MatrixXd T = Eigen::MatrixXd::Zero(Eigen::Index(3 * N), 6);
+  for (std::size_t I = 0; I < N; ++I)
+  {
+    T.block<3, 3>(Eigen::Index(3 * I), 0).setIdentity();
+    T.block<3, 3>(Eigen::Index(3 * I), 3) = -cross(p.nodes0[I]);
+  }
+  rigidModes.assign(T.data(), T.data() + T.size());
+}
+
+Status morphFrame(const std::vector<double>& source, const std::vector<double>& target,
+  const GeometryOptions& geometry, const SolverOptions& solver, double t, Frame& out)
+{
+  Status status;
+  auto plan = MorphPlan::build(source, geometry, status);
+  if (!plan)
+  {
+    return status;
+  }
+  if (Status s = plan->setSolverOptions(solver); !s)
+  {
+    return s;
+  }
+  if (Status s = plan->setTarget(target); !s)
+  {
+    return s;
+  }
+  return plan->frame(t, out);
+}
+
+std::vector<double> linearBlend(const std::vector<double>& source, const std::vector<double>& target, double t)
+{
+  std::vector<double> out(source.size());
+  for (std::size_t i = 0; i < source.size() && i < target.size(); ++i)
+  {
+    out[i] = (1.0 - t) * source[i] + t * target[i];
+  }
+  return out;
+}
+
+} // namespace pointmorph

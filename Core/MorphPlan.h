@@ -1,0 +1,123 @@
+// PointMorph Core: the public interface of the physically based morph.
+//
+// Nothing in Core/ includes a VTK header (TTK's core/base rule): the VTK filter converts vtkPointSet
+// to the plain arrays below, calls Core, and converts back.
+#pragma once
+
+#include "MorphOptions.h"
+#include "Status.h"
+
+#include <cstddef>
+#include <functional>
+#include <memory>
+#include <vector>
+
+namespace pointmorph
+{
+
+/// Progress callback: fraction in [0,1] of the current stage and a short stage name.
+/// Return false to cancel; the plan then stops at the next check and returns a Status saying so.
+using ProgressCallback = std::function<bool(double fraction, const char* stage)>;
+
+/// Solver diagnostics of one frame.
+struct FrameDiagnostics
+{
+  int solves = 0;                    ///< linear solves spent on this frame (0 if served from cache)
+  int nearestCachedStep = 0;         ///< index of the cached continuation state it started from
+  double residualNorm = 0.0;         ///< sqrt(residual energy / total area) of the frame
+  bool rigidShortcut = false;        ///< target is a rigid motion of the source: no elastic solve
+};
+
+/// One in-between shape. Arrays are per surfel (per input point), 3 components where stated.
+struct Frame
+{
+  double t = 0.0;
+  std::vector<double> positions;        ///< 3n, placed rigidly (slerp of the end rotation)
+  std::vector<double> displacement;     ///< 3n, positions - source
+  std::vector<double> stretchingEnergy; ///< n, alpha/2 eps^T D eps, eps from the SOURCE forms
+  std::vector<double> bendingEnergy;    ///< n, beta/2 kappa^T D kappa, kappa from the SOURCE forms
+  std::vector<double> residualEnergy;   ///< n, energy density of the strain left against the target at t
+  double totalStretchingEnergy = 0.0;   ///< area-weighted sum of stretchingEnergy
+  double totalBendingEnergy = 0.0;      ///< area-weighted sum of bendingEnergy
+  double totalResidualEnergy = 0.0;     ///< area-weighted sum of residualEnergy
+  FrameDiagnostics diagnostics;
+};
+
+/// Set-up statistics of a plan (what was built, how well conditioned).
+struct PlanStatistics
+{
+  std::size_t surfels = 0;
+  std::size_t nodes = 0;
+  int neighbors = 0;
+  int pseudoInverseCharts = 0;   ///< charts whose moment matrix stayed ill-conditioned (pseudo-inverse)
+  double maxMomentCondition = 0; ///< largest cond(A) over charts, after support growth
+  double meanSupportGrowth = 1;  ///< mean factor by which supports were grown
+  double diagonal = 0;           ///< bounding-box diagonal of the source
+  double alphaOverBeta = 0;      ///< membrane to bending stiffness ratio (12 / h^2 for a uniform shell)
+  std::size_t factorNonZeros = 0;
+};
+
+class MorphPlanImpl;
+
+/**
+ * @class MorphPlan
+ * @brief Everything of the morph that does not depend on t, plus the cached continuation states.
+ *
+ * Invalidation follows what each part depends on (DESIGN.md section 2):
+ * - build(): the source and the GeometryOptions: nodes, neighbourhoods, charts, MLS shape functions,
+ *   sparsity pattern and CHOLMOD symbolic analysis;
+ * - setTarget(): the target: its forms in the source charts;
+ * - setSolverOptions(): material, steps, iterations, update rule, anchors;
+ * - frame(t): any t in [0,1]; continuation states x(t_k) are computed once and cached, a new t starts from
+ *   the nearest cached state.
+ */
+class MorphPlan
+{
+public:
+  /// Build the plan for a source point set (3n doubles, xyz interleaved).
+  /// Returns nullptr and an error Status on bad input; the inputs are never modified.
+  static std::unique_ptr<MorphPlan> build(const std::vector<double>& source,
+    const GeometryOptions& options, Status& status, const ProgressCallback& progress = {});
+
+  ~MorphPlan();
+  MorphPlan(const MorphPlan&) = delete;
+  MorphPlan& operator=(const MorphPlan&) = delete;
+
+  /// Target positions, same count as the source, corresponding by index. Clears the cached states.
+  Status setTarget(const std::vector<double>& target, const ProgressCallback& progress = {});
+
+  /// Material, continuation and placement. Clears the cached states if anything changed.
+  Status setSolverOptions(const SolverOptions& options);
+
+  /// Compute (or fetch from the cache) the frame at t in [0,1].
+  Status frame(double t, Frame& out, const ProgressCallback& progress = {});
+
+  const PlanStatistics& statistics() const;
+  const GeometryOptions& geometryOptions() const;
+  const SolverOptions& solverOptions() const;
+  bool hasTarget() const;
+
+  /// Indices (into the source points) of the simulation nodes.
+  const std::vector<std::size_t>& nodeIndices() const;
+
+  /// Node positions x_I of the continuation state at step k (0..steps), unplaced; for tests.
+  Status stepState(int k, std::vector<double>& nodePositions, const ProgressCallback& progress = {});
+
+  /// Assembled stiffness K (dense, 3N x 3N) and rigid modes (3N x 6) at the source; for tests only
+  /// (small N).
+  void denseStiffnessAtSource(std::vector<double>& K, std::vector<double>& rigidModes) const;
+
+private:
+  explicit MorphPlan(std::unique_ptr<MorphPlanImpl> impl);
+  std::unique_ptr<MorphPlanImpl> Impl;
+};
+
+/// One-call convenience: build, set target, solver options, frame(t).
+Status morphFrame(const std::vector<double>& source, const std::vector<double>& target,
+  const GeometryOptions& geometry, const SolverOptions& solver, double t, Frame& out);
+
+/// The linear blend of positions (the baseline a physical morph must beat).
+std::vector<double> linearBlend(
+  const std::vector<double>& source, const std::vector<double>& target, double t);
+
+} // namespace pointmorph

@@ -1,0 +1,33 @@
+// PointMorph Core: rigid alignment (Kabsch) and interpolation of rigid motions (slerp).
+#pragma once
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include <vector>
+
+namespace pointmorph
+{
+
+/// x -> R (x - from) + to: rotation about a centre `from`, then the centre moved to `to`.
+struct RigidMotion
+{
+  Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d from = Eigen::Vector3d::Zero();
+  Eigen::Vector3d to = Eigen::Vector3d::Zero();
+  Eigen::Vector3d apply(const Eigen::Vector3d& x) const { return rotation * (x - from) + to; }
+};
+
+/// Weighted Kabsch: the proper rotation and translation that best map a onto b (points with zero
+/// weight ignored; empty weights = uniform). Reflections are excluded.
+RigidMotion kabsch(const std::vector<Eigen::Vector3d>& a, const std::vector<Eigen::Vector3d>& b,
+  const std::vector<double>& weights = {});
+
+/// Interpolate the identity (t = 0) and `m` (t = 1): rotation by quaternion slerp, centre linearly.
+RigidMotion interpolate(const RigidMotion& m, double t);
+
+/// Weighted RMS of |R a + c - b| after the motion.
+double rmsAfter(const RigidMotion& m, const std::vector<Eigen::Vector3d>& a,
+  const std::vector<Eigen::Vector3d>& b, const std::vector<double>& weights = {});
+
+} // namespace pointmorph

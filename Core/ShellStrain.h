@@ -1,0 +1,54 @@
+// PointMorph Core: Kirchhoff-Love shell strains, their linearisation and the constitutive matrix.
+//
+// Corrected forms (DESIGN.md section 3): eps_ij = (g_ij - g0_ij)/2, kappa_ij = b_ij - b0_ij, and
+//   d eps_ij   = (a_i . u_,j + a_j . u_,i) / 2,
+//   d kappa_ij = n . (u_,ij - Gamma^k_ij u_,k)          (Koiter form; the paper's sign is wrong).
+// Voigt order [11, 22, 2*12] throughout.
+#pragma once
+
+#include "ShapeFunctions.h"
+#include "SurfaceGeometry.h"
+
+#include <Eigen/Core>
+
+namespace pointmorph
+{
+
+using Voigt = Eigen::Vector3d;
+
+/// [t11, t22, 2 t12] of a symmetric 2x2 tensor.
+inline Voigt toVoigt(const Eigen::Matrix2d& t)
+{
+  return { t(0, 0), t(1, 1), 2.0 * t(0, 1) };
+}
+
+/// Membrane strain (g - g0) / 2 in Voigt form.
+inline Voigt membraneStrain(const Eigen::Matrix2d& g, const Eigen::Matrix2d& g0)
+{
+  return toVoigt(0.5 * (g - g0));
+}
+
+/// Bending strain b - b0 in Voigt form.
+inline Voigt bendingStrain(const Eigen::Matrix2d& b, const Eigen::Matrix2d& b0)
+{
+  return toVoigt(b - b0);
+}
+
+/**
+ * D_q = Q^T D0 Q with D0 the isotropic plane-stress matrix [[1,nu,0],[nu,1,0],[0,0,(1-nu)/2]] and Q the
+ * map from covariant Voigt components to those in an orthonormal frame of the reference metric g0
+ * (g0 = L L^T, eps_hat = L^-1 eps L^-T). With nu = 0, e^T D e is the Frobenius norm of the strain,
+ * independent of the chart's parameterisation.
+ */
+Eigen::Matrix3d constitutiveMatrix(const Eigen::Matrix2d& g0, double poissonRatio);
+
+/// Strain blocks of node a: M (membrane) and B (bending), each 3x3, so that
+/// d eps = sum_a M_a u_a and d kappa = sum_a B_a u_a.
+void strainBlocks(const SurfaceGeometry& geometry, const ShapeFunctions& sf, std::size_t a,
+  Eigen::Matrix3d& M, Eigen::Matrix3d& B);
+
+/// Bending coefficients c = (c11, c22, 2 c12) of node a, c_ij = phi_,ij - Gamma^k_ij phi_,k,
+/// so that B_a = c n^T.
+Eigen::Vector3d bendingCoefficients(const SurfaceGeometry& geometry, const ShapeFunctions& sf, std::size_t a);
+
+} // namespace pointmorph

@@ -1,0 +1,310 @@
+#include "SparseSystem.h"
+
+#include <Eigen/IterativeLinearSolvers>
+#include <Eigen/SparseCore>
+
+#include <cholmod.h>
+
+#include <algorithm>
+#include <set>
+
+namespace pointmorph
+{
+
+struct CholmodContext
+{
+  cholmod_common common;
+  cholmod_factor* symbolic = nullptr;
+  CholmodContext() { cholmod_start(&common); }
+  ~CholmodContext()
+  {
+    if (symbolic)
+    {
+      cholmod_free_factor(&symbolic, &common);
+    }
+    cholmod_finish(&common);
+  }
+};
+
+struct Factorization
+{
+  std::shared_ptr<CholmodContext> context;
+  cholmod_factor* factor = nullptr;
+  std::vector<double> values; // the matrix K it factors (without rho), for refinement
+  LinearSolver solver = LinearSolver::CholmodSupernodal;
+  std::shared_ptr<Eigen::SparseMatrix<double>> matrix; // for CG
+  double rho = 0.0;
+  ~Factorization()
+  {
+    if (factor)
+    {
+      cholmod_free_factor(&factor, &context->common);
+    }
+  }
+};
+
+SparseSystem::SparseSystem() = default;
+SparseSystem::~SparseSystem() = default;
+
+Status SparseSystem::setPattern(
+  std::size_t nodes, const std::vector<std::vector<std::size_t>>& lists, LinearSolver solver)
+{
+  Solver = solver;
+  Dim = 3 * nodes;
+  std::vector<std::set<std::size_t>> rows(nodes);
+  for (const auto& list : lists)
+  {
+    for (std::size_t a : list)
+    {
+      for (std::size_t b : list)
+      {
+        if (a < b)
+        {
+          rows[b].insert(a);
+        }
+      }
+    }
+  }
+  RowNodes.assign(nodes, {});
+  ColumnStart.assign(Dim + 1, 0);
+  RowIndex.clear();
+  for (std::size_t J = 0; J < nodes; ++J)
+  {
+    RowNodes[J].assign(rows[J].begin(), rows[J].end());
+    for (int c = 0; c < 3; ++c)
+    {
+      for (std::size_t I : RowNodes[J])
+      {
+        for (int r = 0; r < 3; ++r)
+        {
+          RowIndex.push_back(int(3 * I + r));
+        }
+      }
+      for (int r = 0; r <= c; ++r)
+      {
+        RowIndex.push_back(int(3 * J + r));
+      }
+      ColumnStart[3 * J + c + 1] = int(RowIndex.size());
+    }
+  }
+  Values.assign(RowIndex.size(), 0.0);
+
+  Context = std::make_shared<CholmodContext>();
+  if (Solver == LinearSolver::ConjugateGradient)
+  {
+    return Status::success();
+  }
+  cholmod_common& c = Context->common;
+  c.supernodal = Solver == LinearSolver::CholmodSupernodal ? CHOLMOD_SUPERNODAL : CHOLMOD_SIMPLICIAL;
+  c.final_ll = 1;
+  cholmod_sparse A;
+  A.nrow = A.ncol = Dim;
+  A.nzmax = Values.size();
+  A.p = ColumnStart.data();
+  A.i = RowIndex.data();
+  A.nz = nullptr;
+  A.x = Values.data();
+  A.z = nullptr;
+  A.stype = 1;
+  A.itype = CHOLMOD_INT;
+  A.xtype = CHOLMOD_REAL;
+  A.dtype = CHOLMOD_DOUBLE;
+  A.sorted = 1;
+  A.packed = 1;
+  Context->symbolic = cholmod_analyze(&A, &c);
+  if (!Context->symbolic || c.status < CHOLMOD_OK)
+  {
+    return Status::numerical("CHOLMOD symbolic analysis failed (out of memory?): reduce NumberOfNodes");
+  }
+  return Status::success();
+}
+
+void SparseSystem::setZero()
+{
+  std::fill(Values.begin(), Values.end(), 0.0);
+}
+
+std::size_t SparseSystem::blockOffset(std::size_t I, std::size_t J) const
+{
+  const int base = ColumnStart[3 * J];
+  if (I == J)
+  {
+    return std::size_t(base) + 3 * RowNodes[J].size();
+  }
+  const auto& r = RowNodes[J];
+  const std::size_t rank = std::size_t(std::lower_bound(r.begin(), r.end(), I) - r.begin());
+  return std::size_t(base) + 3 * rank;
+}
+
+void SparseSystem::addBlockAt(std::size_t offset, std::size_t I, std::size_t J, const Eigen::Matrix3d& blk)
+{
+  // Within node column J the three scalar columns start at ColumnStart[3J + c]; the block's rows sit at
+  // the same relative offset in each.
+  const std::size_t rel = offset - std::size_t(ColumnStart[3 * J]);
+  for (int c = 0; c < 3; ++c)
+  {
+    double* col = Values.data() + ColumnStart[3 * J + c] + rel;
+    const int rmax = I == J ? c : 2;
+    for (int r = 0; r <= rmax; ++r)
+    {
+      col[r] += blk(r, c);
+    }
+  }
+}
+
+void SparseSystem::addBlock(std::size_t I, std::size_t J, const Eigen::Matrix3d& block)
+{
+  addBlockAt(blockOffset(I, J), I, J, block);
+}
+
+Status SparseSystem::factorize(std::shared_ptr<const Factorization>& out)
+{
+  auto f = std::make_shared<Factorization>();
+  f->context = Context;
+  f->values = Values;
+  f->solver = Solver;
+  double trace = 0.0;
+  for (std::size_t j = 0; j < Dim; ++j)
+  {
+    trace += Values[ColumnStart[j + 1] - 1]; // the diagonal is the last entry of each column
+  }
+  if (!(trace > 0.0))
+  {
+    return Status::numerical("the stiffness matrix has no positive diagonal: check the material parameters");
+  }
+  f->rho = 1e-10 * trace / double(Dim);
+  if (Solver == LinearSolver::ConjugateGradient)
+  {
+    auto M = std::make_shared<Eigen::SparseMatrix<double>>(int(Dim), int(Dim));
+    std::vector<Eigen::Triplet<double>> trip;
+    trip.reserve(Values.size());
+    for (std::size_t j = 0; j < Dim; ++j)
+    {
+      for (int p = ColumnStart[j]; p < ColumnStart[j + 1]; ++p)
+      {
+        trip.emplace_back(RowIndex[p], int(j), Values[p] + (std::size_t(RowIndex[p]) == j ? f->rho : 0.0));
+      }
+    }
+    M->setFromTriplets(trip.begin(), trip.end());
+    f->matrix = M;
+    out = f;
+    return Status::success();
+  }
+  cholmod_common& c = Context->common;
+  f->factor = cholmod_copy_factor(Context->symbolic, &c);
+  cholmod_sparse A;
+  A.nrow = A.ncol = Dim;
+  A.nzmax = f->values.size();
+  A.p = ColumnStart.data();
+  A.i = RowIndex.data();
+  A.nz = nullptr;
+  A.x = f->values.data();
+  A.z = nullptr;
+  A.stype = 1;
+  A.itype = CHOLMOD_INT;
+  A.xtype = CHOLMOD_REAL;
+  A.dtype = CHOLMOD_DOUBLE;
+  A.sorted = 1;
+  A.packed = 1;
+  double beta[2] = { f->rho, 0.0 };
+  cholmod_factorize_p(&A, beta, nullptr, 0, f->factor, &c);
+  if (c.status != CHOLMOD_OK)
+  {
+    return Status::numerical("CHOLMOD factorisation failed (matrix not positive definite after "
+                             "regularisation): the shell is too thin for double precision; raise Thickness");
+  }
+  out = f;
+  return Status::success();
+}
+
+void SparseSystem::multiply(const std::vector<double>& values, const Eigen::VectorXd& x, Eigen::VectorXd& y) const
+{
+  y.setZero(Eigen::Index(Dim));
+  for (std::size_t j = 0; j < Dim; ++j)
+  {
+    for (int p = ColumnStart[j]; p < ColumnStart[j + 1]; ++p)
+    {
+      const std::size_t i = std::size_t(RowIndex[p]);
+      y(Eigen::Index(i)) += values[p] * x(Eigen::Index(j));
+      if (i != j)
+      {
+        y(Eigen::Index(j)) += values[p] * x(Eigen::Index(i));
+      }
+    }
+  }
+}
+
+Status SparseSystem::solve(const Factorization& f, const Eigen::VectorXd& b, Eigen::VectorXd& x) const
+{
+  auto rawSolve = [&](const Eigen::VectorXd& rhs, Eigen::VectorXd& sol) -> bool {
+    if (f.solver == LinearSolver::ConjugateGradient)
+    {
+      Eigen::ConjugateGradient<Eigen::SparseMatrix<double>, Eigen::Upper> cg;
+      cg.setTolerance(1e-12);
+      cg.setMaxIterations(int(20 * Dim));
+      cg.compute(*f.matrix);
+      sol = cg.solve(rhs);
+      return cg.info() == Eigen::Success || cg.info() == Eigen::NoConvergence;
+    }
+    cholmod_common& c = f.context->common;
+    cholmod_dense B;
+    B.nrow = Dim;
+    B.ncol = 1;
+    B.nzmax = Dim;
+    B.d = Dim;
+    B.x = const_cast<double*>(rhs.data());
+    B.z = nullptr;
+    B.xtype = CHOLMOD_REAL;
+    B.dtype = CHOLMOD_DOUBLE;
+    cholmod_dense* X = cholmod_solve(CHOLMOD_A, f.factor, &B, &c);
+    if (!X)
+    {
+      return false;
+    }
+    sol = Eigen::Map<Eigen::VectorXd>(static_cast<double*>(X->x), Eigen::Index(Dim));
+    cholmod_free_dense(&X, &c);
+    return true;
+  };
+  if (!rawSolve(b, x))
+  {
+    return Status::numerical("the sparse solve failed");
+  }
+  // One step of iterative refinement against K itself (not K + rho I).
+  Eigen::VectorXd Kx, dx;
+  multiply(f.values, x, Kx);
+  if (!rawSolve(b - Kx, dx))
+  {
+    return Status::numerical("the sparse solve failed");
+  }
+  x += dx;
+  return Status::success();
+}
+
+std::size_t SparseSystem::factorNonZeros(const Factorization& f) const
+{
+  if (!f.factor)
+  {
+    return Values.size();
+  }
+  if (f.factor->is_super)
+  {
+    return f.factor->xsize;
+  }
+  return f.factor->nzmax;
+}
+
+Eigen::MatrixXd SparseSystem::dense() const
+{
+  Eigen::MatrixXd K = Eigen::MatrixXd::Zero(Eigen::Index(Dim), Eigen::Index(Dim));
+  for (std::size_t j = 0; j < Dim; ++j)
+  {
+    for (int p = ColumnStart[j]; p < ColumnStart[j + 1]; ++p)
+    {
+      K(RowIndex[p], Eigen::Index(j)) = Values[p];
+      K(Eigen::Index(j), RowIndex[p]) = Values[p];
+    }
+  }
+  return K;
+}
+
+} // namespace pointmorph

@@ -1,0 +1,36 @@
+// PointMorph Core: differential geometry of the MLS approximant x(theta) = sum_I phi_I(theta) x_I.
+#pragma once
+
+#include "ShapeFunctions.h"
+
+#include <Eigen/Core>
+
+#include <cstddef>
+#include <vector>
+
+namespace pointmorph
+{
+
+/// First and second fundamental forms and Christoffel symbols at a chart origin.
+struct SurfaceGeometry
+{
+  Eigen::Vector3d position = Eigen::Vector3d::Zero(); ///< sum_I phi_I x_I
+  Eigen::Vector3d a1, a2;                             ///< tangents X_,1 and X_,2
+  Eigen::Vector3d x11, x12, x22;                      ///< second derivatives X_,ij
+  Eigen::Vector3d normal;                             ///< (a1 x a2) / J
+  double jacobian = 0.0;                              ///< J = |a1 x a2|
+  Eigen::Matrix2d g;                                  ///< metric g_ij = a_i . a_j
+  Eigen::Matrix2d b;                                  ///< curvature b_ij = X_,ij . n
+  /// Christoffel symbols of the second kind, gamma[k](i, j) = a^k . X_,ij (a^k = g^kl a_l)
+  Eigen::Matrix2d gamma[2];
+};
+
+/// Geometry of the configuration x (node positions) at the origin of a chart whose shape functions
+/// are `sf` over the nodes `neighbors`. Returns false if the tangents are degenerate (J ~ 0).
+bool evaluateGeometry(const ShapeFunctions& sf, const std::vector<std::size_t>& neighbors,
+  const std::vector<Eigen::Vector3d>& x, SurfaceGeometry& out);
+
+/// Mean curvature H = (1/2) g^ij b_ij (sign follows the chart normal).
+double meanCurvature(const SurfaceGeometry& geometry);
+
+} // namespace pointmorph

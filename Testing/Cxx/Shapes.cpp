@@ -1,0 +1,297 @@
+#include "Shapes.h"
+
+#include <Eigen/Dense>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <random>
+#include <set>
+#include <sstream>
+
+namespace shapes
+{
+
+namespace
+{
+constexpr double Pi = 3.14159265358979323846;
+Eigen::Vector3d at(const Points& p, std::size_t i)
+{
+  return { p[3 * i], p[3 * i + 1], p[3 * i + 2] };
+}
+} // namespace
+
+Mesh barGrid(int nx, int ny, double length, double width)
+{
+  Mesh m;
+  for (int j = 0; j < ny; ++j)
+  {
+    for (int i = 0; i < nx; ++i)
+    {
+      m.points.push_back(-0.5 * length + length * i / (nx - 1));
+      m.points.push_back(-0.5 * width + width * j / (ny - 1));
+      m.points.push_back(0.0);
+    }
+  }
+  auto id = [nx](int i, int j) { return j * nx + i; };
+  for (int j = 0; j < ny; ++j)
+  {
+    for (int i = 0; i < nx; ++i)
+    {
+      if (i + 1 < nx)
+      {
+        m.edges.emplace_back(id(i, j), id(i + 1, j));
+      }
+      if (j + 1 < ny)
+      {
+        m.edges.emplace_back(id(i, j), id(i, j + 1));
+      }
+      if (i + 1 < nx && j + 1 < ny)
+      {
+        m.triangles.push_back({ id(i, j), id(i + 1, j), id(i + 1, j + 1) });
+        m.triangles.push_back({ id(i, j), id(i + 1, j + 1), id(i, j + 1) });
+      }
+    }
+  }
+  return m;
+}
+
+Points bendBar(const Points& flat, double k)
+{
+  Points out(flat.size());
+  for (std::size_t i = 0; i < flat.size() / 3; ++i)
+  {
+    const double s = flat[3 * i], y = flat[3 * i + 1];
+    if (std::abs(k) < 1e-14)
+    {
+      out[3 * i] = s;
+      out[3 * i + 1] = y;
+      out[3 * i + 2] = 0.0;
+      continue;
+    }
+    const double R = 1.0 / k, a = s * k;
+    out[3 * i] = R * std::sin(a);
+    out[3 * i + 1] = y;
+    out[3 * i + 2] = R * (1.0 - std::cos(a));
+  }
+  return out;
+}
+
+Points stretchX(const Points& flat, double s)
+{
+  Points out = flat;
+  for (std::size_t i = 0; i < flat.size() / 3; ++i)
+  {
+    out[3 * i] *= s;
+  }
+  return out;
+}
+
+Points twistBar(const Points& flat, double length, double angle)
+{
+  Points out = flat;
+  for (std::size_t i = 0; i < flat.size() / 3; ++i)
+  {
+    const double x = flat[3 * i], y = flat[3 * i + 1], z = flat[3 * i + 2];
+    const double a = angle * (x / length);
+    out[3 * i + 1] = std::cos(a) * y - std::sin(a) * z;
+    out[3 * i + 2] = std::sin(a) * y + std::cos(a) * z;
+  }
+  return out;
+}
+
+Points sphere(double radius, double spacing)
+{
+  const int n = std::max(20, int(std::lround(4.0 * Pi * radius * radius / (spacing * spacing))));
+  Points out;
+  const double golden = Pi * (3.0 - std::sqrt(5.0));
+  for (int i = 0; i < n; ++i)
+  {
+    const double z = 1.0 - 2.0 * (i + 0.5) / n;
+    const double r = std::sqrt(1.0 - z * z), a = golden * i;
+    out.push_back(radius * r * std::cos(a));
+    out.push_back(radius * r * std::sin(a));
+    out.push_back(radius * z);
+  }
+  return out;
+}
+
+Points cylinder(double radius, double height, double spacing)
+{
+  const int nu = std::max(8, int(std::lround(2.0 * Pi * radius / spacing)));
+  const int nz = std::max(2, int(std::lround(height / spacing)) + 1);
+  Points out;
+  for (int j = 0; j < nz; ++j)
+  {
+    for (int i = 0; i < nu; ++i)
+    {
+      const double a = 2.0 * Pi * (i + 0.5 * (j % 2)) / nu;
+      out.push_back(radius * std::cos(a));
+      out.push_back(radius * std::sin(a));
+      out.push_back(-0.5 * height + height * j / (nz - 1));
+    }
+  }
+  return out;
+}
+
+Mesh torus(double R, double r, int nu, int nv, double squeezeZ)
+{
+  Mesh m;
+  for (int j = 0; j < nv; ++j)
+  {
+    for (int i = 0; i < nu; ++i)
+    {
+      const double u = 2.0 * Pi * i / nu, v = 2.0 * Pi * j / nv;
+      m.points.push_back((R + r * std::cos(v)) * std::cos(u));
+      m.points.push_back((R + r * std::cos(v)) * std::sin(u));
+      m.points.push_back(squeezeZ * r * std::sin(v));
+    }
+  }
+  auto id = [nu, nv](int i, int j) { return ((j + nv) % nv) * nu + ((i + nu) % nu); };
+  for (int j = 0; j < nv; ++j)
+  {
+    for (int i = 0; i < nu; ++i)
+    {
+      m.triangles.push_back({ id(i, j), id(i + 1, j), id(i + 1, j + 1) });
+      m.triangles.push_back({ id(i, j), id(i + 1, j + 1), id(i, j + 1) });
+    }
+  }
+  m.edges = edgesOf(m.triangles);
+  return m;
+}
+
+bool readObj(const std::string& path, Mesh& mesh)
+{
+  std::ifstream in(path);
+  if (!in)
+  {
+    return false;
+  }
+  mesh = Mesh();
+  std::string line;
+  while (std::getline(in, line))
+  {
+    std::istringstream ls(line);
+    std::string tag;
+    ls >> tag;
+    if (tag == "v")
+    {
+      double x, y, z;
+      ls >> x >> y >> z;
+      mesh.points.insert(mesh.points.end(), { x, y, z });
+    }
+    else if (tag == "f")
+    {
+      std::array<int, 3> f{};
+      std::string tok;
+      for (int k = 0; k < 3 && (ls >> tok); ++k)
+      {
+        f[k] = std::stoi(tok.substr(0, tok.find('/'))) - 1;
+      }
+      mesh.triangles.push_back(f);
+    }
+  }
+  mesh.edges = edgesOf(mesh.triangles);
+  return !mesh.points.empty();
+}
+
+Edges edgesOf(const std::vector<std::array<int, 3>>& triangles)
+{
+  std::set<std::pair<int, int>> s;
+  for (const auto& t : triangles)
+  {
+    for (int k = 0; k < 3; ++k)
+    {
+      int a = t[k], b = t[(k + 1) % 3];
+      s.insert({ std::min(a, b), std::max(a, b) });
+    }
+  }
+  return Edges(s.begin(), s.end());
+}
+
+double diagonal(const Points& p)
+{
+  Eigen::Vector3d lo = at(p, 0), hi = lo;
+  for (std::size_t i = 0; i < p.size() / 3; ++i)
+  {
+    lo = lo.cwiseMin(at(p, i));
+    hi = hi.cwiseMax(at(p, i));
+  }
+  return (hi - lo).norm();
+}
+
+double rmsAfterAlignment(const Points& a, const Points& b)
+{
+  const std::size_t n = a.size() / 3;
+  Eigen::Vector3d ca = Eigen::Vector3d::Zero(), cb = Eigen::Vector3d::Zero();
+  for (std::size_t i = 0; i < n; ++i)
+  {
+    ca += at(a, i);
+    cb += at(b, i);
+  }
+  ca /= double(n);
+  cb /= double(n);
+  Eigen::Matrix3d H = Eigen::Matrix3d::Zero();
+  for (std::size_t i = 0; i < n; ++i)
+  {
+    H += (at(a, i) - ca) * (at(b, i) - cb).transpose();
+  }
+  Eigen::JacobiSVD<Eigen::Matrix3d> svd(H, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  Eigen::Matrix3d V = svd.matrixV();
+  if ((V * svd.matrixU().transpose()).determinant() < 0)
+  {
+    V.col(2) *= -1;
+  }
+  const Eigen::Matrix3d R = V * svd.matrixU().transpose();
+  double sum = 0.0;
+  for (std::size_t i = 0; i < n; ++i)
+  {
+    sum += (R * (at(a, i) - ca) + cb - at(b, i)).squaredNorm();
+  }
+  return std::sqrt(sum / double(n));
+}
+
+double edgeLengthRms(const Points& a, const Points& ref, const Edges& edges)
+{
+  double sum = 0.0;
+  for (const auto& e : edges)
+  {
+    const double l = (at(a, e.first) - at(a, e.second)).norm();
+    const double l0 = (at(ref, e.first) - at(ref, e.second)).norm();
+    sum += std::pow((l - l0) / l0, 2);
+  }
+  return std::sqrt(sum / double(edges.size()));
+}
+
+double edgeLengthDeviation(const Points& a, const Points& p0, const Points& p1, double t, const Edges& edges)
+{
+  double sum = 0.0;
+  for (const auto& e : edges)
+  {
+    const double l = (at(a, e.first) - at(a, e.second)).norm();
+    const double l0 = (at(p0, e.first) - at(p0, e.second)).norm();
+    const double l1 = (at(p1, e.first) - at(p1, e.second)).norm();
+    const double want = (1.0 - t) * l0 + t * l1;
+    sum += std::abs(l - want) / want;
+  }
+  return sum / double(edges.size());
+}
+
+Points addNoise(const Points& p, double sigma, unsigned seed)
+{
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> N(0.0, sigma);
+  Points out = p;
+  for (double& v : out)
+  {
+    v += N(rng);
+  }
+  return out;
+}
+
+std::string dataPath(const std::string& relative)
+{
+  return std::string(POINTMORPH_DATA_DIR) + "/" + relative;
+}
+
+} // namespace shapes

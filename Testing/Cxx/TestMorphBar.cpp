@@ -1,0 +1,141 @@
+// The bar of DESIGN.md section 5: a 40 x 8 grid on 1.0 x 0.2 bent into a half cylinder.
+#include "MorphPlan.h"
+#include "Shapes.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <omp.h>
+
+using namespace pointmorph;
+
+namespace
+{
+constexpr double Pi = 3.14159265358979323846;
+
+struct BarCase
+{
+  shapes::Mesh flat = shapes::barGrid(40, 8, 1.0, 0.2);
+  shapes::Points bent = shapes::bendBar(flat.points, Pi);
+  double diag = shapes::diagonal(flat.points);
+};
+
+std::unique_ptr<MorphPlan> makePlan(const BarCase& bar, const GeometryOptions& g, const SolverOptions& s)
+{
+  Status st;
+  auto plan = MorphPlan::build(bar.flat.points, g, st);
+  EXPECT_TRUE(st.ok()) << st.message;
+  EXPECT_TRUE(plan->setSolverOptions(s).ok());
+  EXPECT_TRUE(plan->setTarget(bar.bent).ok());
+  return plan;
+}
+} // namespace
+
+TEST(MorphBar, CorrectedMethodMeetsTheDesignNumbers)
+{
+  BarCase bar;
+  GeometryOptions g;
+  SolverOptions s;
+  auto plan = makePlan(bar, g, s);
+  Frame f1, fmid, f0;
+  ASSERT_TRUE(plan->frame(1.0, f1).ok());
+  ASSERT_TRUE(plan->frame(0.5, fmid).ok());
+  ASSERT_TRUE(plan->frame(0.0, f0).ok());
+  const double end = shapes::rmsAfterAlignment(f1.positions, bar.bent) / bar.diag;
+  const double mid = shapes::rmsAfterAlignment(fmid.positions, shapes::bendBar(bar.flat.points, Pi / 2)) / bar.diag;
+  const double edges = shapes::edgeLengthRms(fmid.positions, bar.flat.points, bar.flat.edges);
+  const auto blend = linearBlend(bar.flat.points, bar.bent, 0.5);
+  const double blendEdges = shapes::edgeLengthRms(blend, bar.flat.points, bar.flat.edges);
+  std::printf("bar: endpoint %.3g, mid-frame %.3g, edge RMS %.3g, blend edge RMS %.3g\n", end, mid, edges, blendEdges);
+  EXPECT_LT(end, 1e-4);
+  EXPECT_LT(mid, 3e-4);
+  EXPECT_LT(edges, 2e-3);
+  EXPECT_GT(blendEdges, 100.0 * edges);
+  // t = 0 is the source exactly; t = 1 lands on the target in place (not only up to a rigid motion).
+  for (std::size_t i = 0; i < f0.positions.size(); ++i)
+  {
+    EXPECT_NEAR(f0.positions[i], bar.flat.points[i], 1e-12);
+  }
+  double maxEnd = 0.0;
+  for (std::size_t i = 0; i < f1.positions.size(); ++i)
+  {
+    maxEnd = std::max(maxEnd, std::abs(f1.positions[i] - bar.bent[i]));
+  }
+  EXPECT_LT(maxEnd / bar.diag, 1e-3);
+  // Energy densities in the interior (away from the boundary's one-sided supports): an isometric bend
+  // has bending density beta/2 k^2 (kappa = [k, 0, 0], D11 = 1 for a unit metric) at t = 1 and a
+  // quarter of it at t = 0.5; the stretching density is a small fraction of it.
+  const double h = 0.01 * bar.diag, nu = 0.3;
+  const double beta = h * h * h / (12 * (1 - nu * nu));
+  const double exact = 0.5 * beta * Pi * Pi;
+  double b1 = 0, bm = 0, s1 = 0;
+  int count = 0;
+  for (int j = 2; j < 6; ++j)
+  {
+    for (int i = 5; i < 35; ++i, ++count)
+    {
+      b1 += f1.bendingEnergy[j * 40 + i];
+      bm += fmid.bendingEnergy[j * 40 + i];
+      s1 += f1.stretchingEnergy[j * 40 + i];
+    }
+  }
+  b1 /= count;
+  bm /= count;
+  s1 /= count;
+  std::printf("bar interior densities: bending %.4g (exact %.4g), mid %.4g, stretching %.3g\n", b1, exact, bm, s1);
+  EXPECT_NEAR(b1, exact, 0.02 * exact);
+  EXPECT_NEAR(bm, 0.25 * exact, 0.02 * 0.25 * exact);
+  EXPECT_LT(s1, 0.05 * b1);
+  EXPECT_GT(f1.totalBendingEnergy, 0.0);
+}
+
+TEST(MorphBar, ArbitraryTimeBetweenStepsIsOnTheArc)
+{
+  BarCase bar;
+  auto plan = makePlan(bar, GeometryOptions(), SolverOptions());
+  Frame f;
+  ASSERT_TRUE(plan->frame(0.37, f).ok());
+  EXPECT_GT(f.diagnostics.solves, 0);
+  const double err = shapes::rmsAfterAlignment(f.positions, shapes::bendBar(bar.flat.points, 0.37 * Pi)) / bar.diag;
+  std::printf("bar t=0.37: %.3g\n", err);
+  EXPECT_LT(err, 3e-4);
+}
+
+TEST(MorphBar, PaperReadingIsWorse)
+{
+  BarCase bar;
+  GeometryOptions g;
+  SolverOptions corrected, naive;
+  naive.update = UpdateRule::NaiveIncrement;
+  auto a = makePlan(bar, g, corrected);
+  auto b = makePlan(bar, g, naive);
+  Frame fa, fb;
+  ASSERT_TRUE(a->frame(1.0, fa).ok());
+  ASSERT_TRUE(b->frame(1.0, fb).ok());
+  const double ea = shapes::rmsAfterAlignment(fa.positions, bar.bent) / bar.diag;
+  const double eb = shapes::rmsAfterAlignment(fb.positions, bar.bent) / bar.diag;
+  std::printf("bar endpoint: corrected %.3g, naive increments %.3g\n", ea, eb);
+  EXPECT_GT(eb, 10.0 * ea);
+}
+
+TEST(MorphBar, ResultsDoNotDependOnTheThreadCount)
+{
+  BarCase bar;
+  Frame a, b;
+  omp_set_num_threads(2);
+  {
+    auto plan = makePlan(bar, GeometryOptions(), SolverOptions());
+    ASSERT_TRUE(plan->frame(0.5, a).ok());
+  }
+  omp_set_num_threads(1);
+  {
+    auto plan = makePlan(bar, GeometryOptions(), SolverOptions());
+    ASSERT_TRUE(plan->frame(0.5, b).ok());
+  }
+  omp_set_num_threads(2);
+  ASSERT_EQ(a.positions.size(), b.positions.size());
+  for (std::size_t i = 0; i < a.positions.size(); ++i)
+  {
+    ASSERT_EQ(a.positions[i], b.positions[i]) << "bit-identical frames expected at " << i;
+  }
+}
