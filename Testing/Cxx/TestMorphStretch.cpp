@@ -1,1 +1,56 @@
+// A strip stretched by 1.2: 1.2 at t = 1 and sqrt(1.22) at t = 0.5 (metric interpolated linearly).
+#include "MorphPlan.h"
+#include "Shapes.h"
+
 #include <gtest/gtest.h>
+
+#include <cmath>
+
+using namespace pointmorph;
+
+namespace
+{
+// Stretch of the centre region: distance between two interior points of the middle row over its rest length.
+double stretch(const std::vector<double>& p, const shapes::Points& rest, int nx, int row)
+{
+  const int a = row * nx + nx / 4, b = row * nx + 3 * nx / 4;
+  auto d = [&](const std::vector<double>& x) {
+    return std::sqrt(std::pow(x[3 * a] - x[3 * b], 2) + std::pow(x[3 * a + 1] - x[3 * b + 1], 2) +
+      std::pow(x[3 * a + 2] - x[3 * b + 2], 2));
+  };
+  return d(p) / d(rest);
+}
+} // namespace
+
+TEST(MorphStretch, StripStretchedByOnePointTwo)
+{
+  const int nx = 40, ny = 8;
+  const auto strip = shapes::barGrid(nx, ny, 1.0, 0.2);
+  const auto target = shapes::stretchX(strip.points, 1.2);
+  for (UpdateRule rule : { UpdateRule::Residual, UpdateRule::NaiveIncrement })
+  {
+    Status st;
+    auto plan = MorphPlan::build(strip.points, GeometryOptions(), st);
+    SolverOptions s;
+    s.update = rule;
+    ASSERT_TRUE(plan->setSolverOptions(s).ok());
+    ASSERT_TRUE(plan->setTarget(target).ok());
+    Frame end, mid;
+    ASSERT_TRUE(plan->frame(1.0, end).ok());
+    ASSERT_TRUE(plan->frame(0.5, mid).ok());
+    const double s1 = stretch(end.positions, strip.points, nx, ny / 2);
+    const double sm = stretch(mid.positions, strip.points, nx, ny / 2);
+    std::printf("%s: stretch at t=1 %.7f, at t=0.5 %.7f (sqrt(1.22) = %.7f)\n",
+      rule == UpdateRule::Residual ? "residual" : "naive increments", s1, sm, std::sqrt(1.22));
+    if (rule == UpdateRule::Residual)
+    {
+      EXPECT_NEAR(s1, 1.2, 1e-6);
+      EXPECT_NEAR(sm, std::sqrt(1.22), 1e-4);
+    }
+    else
+    {
+      // The paper's increments overshoot: the strain increments are applied to a stretched shape.
+      EXPECT_GT(std::abs(s1 - 1.2), 1e-3);
+    }
+  }
+}
