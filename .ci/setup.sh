@@ -1,0 +1,28 @@
+#!/usr/bin/env bash
+# Shared set-up for a fresh Debian 12 machine: install the Debian packages, configure, build.
+# Sourced by .ci/run (all tests) and .ci/main-job (the rendered morph). Idempotent.
+set -euo pipefail
+here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+build="${POINTMORPH_BUILD_DIR:-$here/build}"
+packages=(cmake g++ make pkg-config git ca-certificates
+  paraview paraview-dev python3-paraview libopenmpi-dev openmpi-bin libdouble-conversion-dev
+  libeigen3-dev libsuitesparse-dev libnanoflann-dev libgtest-dev libopenblas0-pthread
+  xvfb xauth python3-numpy python3-matplotlib)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ "${#missing[@]}" -gt 0 ]; then
+  echo "== installing: ${missing[*]}"
+  SUDO=""; [ "$(id -u)" -eq 0 ] || SUDO="sudo"
+  $SUDO apt-get update -q
+  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -q --no-install-recommends "${missing[@]}"
+fi
+data_dir="${POINTMORPH_DATA_DIR:-$here/../shared/data}"
+echo "== configure ($build)"
+cmake -S "$here" -B "$build" -DCMAKE_BUILD_TYPE=Release -DPOINTMORPH_DATA_DIR="$data_dir" >"$build.configure.log" 2>&1 \
+  || { cat "$build.configure.log"; exit 1; }
+echo "== build"
+cmake --build "$build" -j"$(nproc)"
+export POINTMORPH_BUILD_DIR="$build"
+export PV_PLUGIN_PATH="$build/lib/paraview-5.11/plugins/PointMorph"
