@@ -52,3 +52,13 @@ pointmorph_python_test(PointMorph.Python.Plugin "${_dir}/TestPointMorphPlugin.py
 pointmorph_python_test(PointMorph.Python.Bar "${_dir}/TestPointMorphBar.py")
 pointmorph_python_test(PointMorph.Python.Linear "${_dir}/TestPointMorphLinear.py")
 pointmorph_python_test(PointMorph.Python.BadInput "${_dir}/TestPointMorphBadInput.py")
+pointmorph_python_test(PointMorph.Python.Human "${_dir}/TestPointMorphHuman.py" TIMEOUT 600)
+
+# Image regression (pvbatch under xvfb-run) and proof that a wrong image fails the comparison.
+pointmorph_python_test(PointMorph.Render.Image "${_dir}/TestPointMorphImage.py" RENDER)
+pointmorph_python_test(PointMorph.Render.WrongImageFails.Linear "${_dir}/TestPointMorphImage.py"
+  RENDER ARGS --method Linear --expect-mismatch --name PointMorphBarLinear)
+pointmorph_python_test(PointMorph.Render.WrongImageFails.Time "${_dir}/TestPointMorphImage.py"
+  RENDER ARGS --time 0.45 --expect-mismatch --name PointMorphBarT045)
+pointmorph_python_test(PointMorph.Render.Script "${_dir}/TestRenderScript.py" RENDER
+  TIMEOUT 600 ARGS bar human)

@@ -1,0 +1,55 @@
+"""SMPL man -> SMPL woman (Data/, 6890 points, 13776 triangles, loaded with the OBJ reader):
+t = 0 equals the man and t = 1 the woman within 1e-4 of the bounding-box diagonal; the triangles
+come through; a second time is served from the cached plan quickly."""
+import os
+import time
+
+import numpy as np
+from paraview.simple import *  # noqa: F401,F403
+
+import pointmorph_testing as pmt
+
+pmt.load_plugin(globals())
+ok = pmt.Checker()
+TOL = 1e-4
+
+man = OpenDataFile(os.path.join(pmt.DATA_DIR, "human_man.obj"))
+woman = OpenDataFile(os.path.join(pmt.DATA_DIR, "human_woman.obj"))
+morph = PointMorph(Input=man, Target=woman)
+source = pmt.points_of(servermanager.Fetch(man))
+target = pmt.points_of(servermanager.Fetch(woman))
+diag = pmt.diagonal(source)
+
+start = time.time()
+d1 = pmt.fetch(morph, 1.0)
+first = time.time() - start
+p1 = pmt.points_of(d1)
+ok.check(d1.GetNumberOfPoints() == 6890 and d1.GetNumberOfPolys() == 13776,
+         "6890 points and 13776 triangles (%d, %d)" % (d1.GetNumberOfPoints(), d1.GetNumberOfPolys()))
+rms1 = pmt.rms(p1, target) / diag
+max1 = np.linalg.norm(p1 - target, axis=1).max() / diag
+print("t = 1 after %.2f s: RMS %.2e, max %.2e of the diagonal" % (first, rms1, max1))
+ok.check(max1 < TOL, "t = 1 equals the woman within 1e-4 of the diagonal (max %.2e)" % max1)
+
+start = time.time()
+d0 = pmt.fetch(morph, 0.0)
+err0 = np.linalg.norm(pmt.points_of(d0) - source, axis=1).max() / diag
+print("t = 0 after %.3f s" % (time.time() - start))
+ok.check(err0 < TOL, "t = 0 equals the man within 1e-4 of the diagonal (max %.2e)" % err0)
+
+start = time.time()
+d = pmt.fetch(morph, 0.37)
+elapsed = time.time() - start
+p = pmt.points_of(d)
+print("t = 0.37 after %.3f s, %s solve(s)" % (elapsed, pmt.field_value(d, "Solves")))
+ok.check(np.isfinite(p).all(), "t = 0.37 is finite")
+ok.check(elapsed < max(1.0, 0.5 * first), "a new time reuses the plan (%.3f s vs %.2f s)" % (elapsed, first))
+for name in ("StretchingEnergy", "BendingEnergy", "ResidualEnergy"):
+    a = pmt.point_array(d, name)
+    ok.check(a is not None and np.isfinite(a).all() and a.min() >= 0, "%s finite, >= 0" % name)
+# the in-between lies between the two bodies: its height is between theirs
+h = lambda xyz: xyz[:, 1].max() - xyz[:, 1].min()
+ok.check(min(h(source), h(target)) - 1e-9 <= h(p) <= max(h(source), h(target)) + 1e-9,
+         "height at t = 0.37 (%.4f) between the man's (%.4f) and the woman's (%.4f)"
+         % (h(p), h(source), h(target)))
+ok.exit()
