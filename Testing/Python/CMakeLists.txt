@@ -62,3 +62,21 @@ pointmorph_python_test(PointMorph.Render.WrongImageFails.Time "${_dir}/TestPoint
   RENDER ARGS --time 0.45 --expect-mismatch --name PointMorphBarT045)
 pointmorph_python_test(PointMorph.Render.Script "${_dir}/TestRenderScript.py" RENDER
   TIMEOUT 600 ARGS bar human)
+
+# Parallel: mpiexec -n 2 pvbatch must give the serial frames (a serial run writes the reference).
+if (POINTMORPH_MPIEXEC)
+  pointmorph_python_test(PointMorph.Parallel.SerialReference "${_dir}/TestPointMorphParallel.py"
+    BATCH ARGS --write "${CMAKE_CURRENT_BINARY_DIR}/output/parallel-serial.npz")
+  add_test(NAME PointMorph.Parallel.EqualsSerial
+    COMMAND "${POINTMORPH_MPIEXEC}" --allow-run-as-root --oversubscribe -n 2
+      "${POINTMORPH_PVBATCH}" "${_dir}/TestPointMorphParallel.py"
+      --compare "${CMAKE_CURRENT_BINARY_DIR}/output/parallel-serial.npz"
+    WORKING_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}")
+  set_tests_properties(PointMorph.Parallel.EqualsSerial PROPERTIES
+    ENVIRONMENT "${_pm_env};OMPI_MCA_rmaps_base_oversubscribe=1"
+    TIMEOUT 300 LABELS "PointMorph;Python;MPI")
+  set_tests_properties(PointMorph.Parallel.SerialReference PROPERTIES
+    FIXTURES_SETUP PointMorphParallelReference)
+  set_tests_properties(PointMorph.Parallel.EqualsSerial PROPERTIES
+    FIXTURES_REQUIRED PointMorphParallelReference)
+endif ()

@@ -174,7 +174,11 @@ class Checker:
         sys.stdout.flush()
         return condition
 
-    def exit(self):
+    def exit(self, clean=False):
+        """Exit with 1 on failure. clean=True returns normally on success instead of sys.exit(0):
+        under mpiexec, pvbatch's other ranks are killed (and mpiexec fails) if rank 0 calls
+        sys.exit, so a parallel script must end by falling off its end."""
         print("%d failure(s)" % self.failures)
         sys.stdout.flush()
-        sys.exit(1 if self.failures else 0)
+        if self.failures or not clean:
+            sys.exit(1 if self.failures else 0)
