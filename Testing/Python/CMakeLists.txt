@@ -80,3 +80,15 @@ if (POINTMORPH_MPIEXEC)
   set_tests_properties(PointMorph.Parallel.EqualsSerial PROPERTIES
     FIXTURES_REQUIRED PointMorphParallelReference)
 endif ()
+
+# GUI smoke test: the paraview client under xvfb auto-loads the plugin from PV_PLUGIN_PATH and runs
+# a morph; the script writes its verdict to a file, which the command checks.
+if (POINTMORPH_PARAVIEW AND POINTMORPH_XVFB_RUN)
+  set(_verdict "${CMAKE_CURRENT_BINARY_DIR}/output/gui-smoke.txt")
+  add_test(NAME PointMorph.GUI.Smoke
+    COMMAND /bin/sh -c "rm -f '${_verdict}'; '${POINTMORPH_XVFB_RUN}' -a -s '-screen 0 1280x1024x24' '${POINTMORPH_PARAVIEW}' --dr '--script=${_dir}/TestPointMorphGUI.py'; cat '${_verdict}' && grep -q 'RESULT PASS' '${_verdict}'"
+    WORKING_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}")
+  set_tests_properties(PointMorph.GUI.Smoke PROPERTIES
+    ENVIRONMENT "${_pm_env};POINTMORPH_GUI_QUIT=1;PV_PLUGIN_PATH=$<TARGET_FILE_DIR:PointMorph>"
+    TIMEOUT 180 LABELS "PointMorph;Python;GUI")
+endif ()
