@@ -52,6 +52,7 @@ pointmorph_python_test(PointMorph.Python.Plugin "${_dir}/TestPointMorphPlugin.py
 pointmorph_python_test(PointMorph.Python.Bar "${_dir}/TestPointMorphBar.py")
 pointmorph_python_test(PointMorph.Python.Linear "${_dir}/TestPointMorphLinear.py")
 pointmorph_python_test(PointMorph.Python.BadInput "${_dir}/TestPointMorphBadInput.py")
+pointmorph_python_test(PointMorph.Python.Caching "${_dir}/TestPointMorphCaching.py")
 pointmorph_python_test(PointMorph.Python.Human "${_dir}/TestPointMorphHuman.py" TIMEOUT 600)
 
 # Image regression (pvbatch under xvfb-run) and proof that a wrong image fails the comparison.
@@ -92,3 +93,7 @@ if (POINTMORPH_PARAVIEW AND POINTMORPH_XVFB_RUN)
     ENVIRONMENT "${_pm_env};POINTMORPH_GUI_QUIT=1;PV_PLUGIN_PATH=$<TARGET_FILE_DIR:PointMorph>"
     TIMEOUT 180 LABELS "PointMorph;Python;GUI")
 endif ()
+
+# Client-server: pvpython starts a pvserver, loads the plugin there and morphs remotely.
+pointmorph_python_test(PointMorph.ClientServer.Morph "${_dir}/TestPointMorphClientServer.py"
+  TIMEOUT 180 LABELS ClientServer)

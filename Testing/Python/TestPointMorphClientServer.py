@@ -1,0 +1,61 @@
+"""Client-server: pvpython connects to a pvserver it starts, loads the plugin on the server, and the
+morph of the bar (read on the server) comes back with the serial frames at t = 0, 0.37 and 1."""
+import os
+import socket
+import subprocess
+import sys
+import tempfile
+import time
+
+import numpy as np
+from paraview import simple, servermanager
+
+import pointmorph_testing as pmt
+
+ok = pmt.Checker()
+with socket.socket() as s:
+    s.bind(("localhost", 0))
+    port = s.getsockname()[1]
+pvserver = os.path.join(os.path.dirname(os.path.realpath(sys.executable)), "pvserver")
+if not os.path.exists(pvserver):
+    pvserver = "pvserver"
+log = tempfile.NamedTemporaryFile("w+", prefix="pvserver-", suffix=".log", delete=False,
+                                  dir=os.environ.get("POINTMORPH_TEST_OUTPUT"))
+server = subprocess.Popen([pvserver, "--server-port=%d" % port, "--force-offscreen-rendering"],
+                          stdout=log, stderr=subprocess.STDOUT)
+try:
+    for _ in range(300):  # wait (up to 30 s) until it listens
+        with open(log.name) as f:
+            if "Accepting connection" in f.read():
+                break
+        time.sleep(0.1)
+    connection = simple.Connect("localhost", port)
+    ok.check(connection is not None, "connected to pvserver on port %d" % port)
+    simple.LoadPlugin(pmt.plugin_path(), remote=True, ns=vars(simple))
+    ok.check(hasattr(simple, "PointMorph"), "PointMorph is available after loading on the server")
+
+    workdir = tempfile.mkdtemp(prefix="pointmorph-cs-")
+    src_file, tgt_file = pmt.bar_pair_files(workdir)
+    src = simple.XMLPolyDataReader(FileName=[src_file])
+    tgt = simple.XMLPolyDataReader(FileName=[tgt_file])
+    morph = simple.PointMorph(Input=src, Target=tgt)
+    ok.check(len(morph.TimestepValues) == 11, "11 time steps reach the client")
+    source = pmt.points_of(servermanager.Fetch(src))
+    target = pmt.points_of(servermanager.Fetch(tgt))
+    diag = pmt.diagonal(source)
+    for t, reference in ((0.0, source), (1.0, target)):
+        p = pmt.points_of(pmt.fetch(morph, t))
+        err = np.linalg.norm(p - reference, axis=1).max() / diag
+        ok.check(err < 1e-4, "t = %.0f reaches the %s (max %.1e of the diagonal)"
+                 % (t, "source" if t == 0 else "target", err))
+    d = pmt.fetch(morph, 0.37)
+    ok.check(d.GetNumberOfPoints() == 320 and d.GetPointData().GetArray("BendingEnergy"),
+             "t = 0.37: 320 points with BendingEnergy")
+    simple.Disconnect()
+finally:
+    server.terminate()
+    try:
+        server.wait(timeout=20)
+    except subprocess.TimeoutExpired:
+        server.kill()
+ok.exit()
