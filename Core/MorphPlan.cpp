@@ -11,8 +11,10 @@
 #include "Validation.h"
 
 #include <Eigen/Dense>
+#include <omp.h>
 
 #include <algorithm>
+#include <cstdint>
 #include <cmath>
 #include <numeric>
 
@@ -23,6 +25,8 @@ namespace
 {
 constexpr std::size_t AutomaticNodeLimit = 4096;
 constexpr std::size_t AssemblyChunk = 1024;
+constexpr std::size_t MaxNeighbors = 256;
+constexpr std::size_t QuadraturePerNode = 4;
 constexpr double Pi = 3.14159265358979323846;
 
 bool report(const ProgressCallback& cb, double fraction, const char* stage)
@@ -95,6 +99,17 @@ public:
   bool statesReady = false;
   RigidMotion endAlignment; // y(1) -> target
   std::vector<double> areaWeights;
+  std::vector<double> nodeMass;                  // lumped: sum_q w_q phi_I(q)
+  std::vector<std::size_t> quadrature;           // surfels that are quadrature points
+  std::vector<double> quadratureWeight;          // their areas (cluster sums when subsampled)
+  std::vector<std::uint32_t> blockOffsets;       // per quadrature point: value offset of each node pair
+  std::vector<std::size_t> blockOffsetStart;
+  std::vector<std::vector<double>> localK;       // assembly scratch, one per chunk slot
+  std::vector<std::vector<Eigen::Vector3d>> localF;
+  std::shared_ptr<const Factorization> scratchFactor; // reused for factors that are not cached
+
+  Status chooseQuadrature(const ProgressCallback& progress);
+  Status setPattern();
 
   Status buildPlan(const ProgressCallback& progress);
   Status prepareTarget(const ProgressCallback& progress);
@@ -242,6 +257,128 @@ Status MorphPlanImpl::buildPlan(const ProgressCallback& progress)
   return Status::success();
 }
 
+// Quadrature points: every surfel while the nodes are all the points; with fewer nodes, a clustered
+// subset (QuadraturePerNode per node) whose weights are the areas of the surfels nearest to each.
+// The energy then costs O(nodes), not O(surfels), per assembly: the nodes' approximant cannot resolve
+// more than a few quadrature points per node anyway.
+Status MorphPlanImpl::chooseQuadrature(const ProgressCallback& progress)
+{
+  const std::size_t n = surfels.size();
+  std::size_t wanted = geometry.numberOfQuadraturePoints;
+  if (wanted == 0)
+  {
+    wanted = nodes0.size() == n ? n : std::min(n, QuadraturePerNode * nodes0.size());
+  }
+  wanted = std::min(wanted, n);
+  std::vector<std::size_t> candidates;
+  quadrature.clear();
+  if (wanted == n)
+  {
+    for (std::size_t q = 0; q < n; ++q)
+    {
+      if (surfels[q].valid)
+      {
+        quadrature.push_back(q);
+      }
+    }
+    quadratureWeight.resize(quadrature.size());
+    for (std::size_t j = 0; j < quadrature.size(); ++j)
+    {
+      quadratureWeight[j] = surfels[quadrature[j]].area;
+    }
+  }
+  else
+  {
+    for (std::size_t q : selectNodesByClustering(source, wanted))
+    {
+      if (surfels[q].valid)
+      {
+        quadrature.push_back(q);
+      }
+    }
+    Points reps(quadrature.size());
+    for (std::size_t j = 0; j < reps.size(); ++j)
+    {
+      reps[j] = source[quadrature[j]];
+    }
+    const PointIndex index(reps);
+    quadratureWeight.assign(quadrature.size(), 0.0);
+    std::vector<std::size_t> idx;
+    std::vector<double> d2;
+    for (std::size_t q = 0; q < n; ++q)
+    {
+      index.nearest(source[q], 1, idx, d2);
+      quadratureWeight[idx[0]] += surfels[q].area;
+    }
+  }
+  if (!report(progress, 0.9, "quadrature"))
+  {
+    return Status::cancelled();
+  }
+  // Lumped node masses for the rigid-mode constraint.
+  nodeMass.assign(nodes0.size(), 0.0);
+  for (std::size_t q = 0; q < n; ++q)
+  {
+    const Surfel& s = surfels[q];
+    for (std::size_t a = 0; a < s.nodes.size(); ++a)
+    {
+      nodeMass[s.nodes[a]] += s.area * s.sf.phi[a];
+    }
+  }
+  double mean = 0.0;
+  for (double m : nodeMass)
+  {
+    mean += std::abs(m);
+  }
+  mean /= double(nodeMass.size());
+  for (double& m : nodeMass)
+  {
+    m = std::max(m, 1e-3 * mean); // MLS weights may dip below zero at a rim; keep the metric positive
+  }
+  return Status::success();
+}
+
+Status MorphPlanImpl::setPattern()
+{
+  std::vector<std::vector<std::size_t>> lists(quadrature.size());
+  for (std::size_t j = 0; j < quadrature.size(); ++j)
+  {
+    lists[j] = surfels[quadrature[j]].nodes;
+  }
+  if (Status s = system.setPattern(nodes0.size(), lists, solver.solver); !s)
+  {
+    return s;
+  }
+  if (system.matrixNonZeros() >= std::size_t(UINT32_MAX))
+  {
+    return Status::numerical("the stiffness matrix is too large: lower NumberOfNodes or NeighborhoodSize");
+  }
+  // Value offsets of every node pair of every quadrature point, found once instead of per assembly.
+  blockOffsetStart.resize(quadrature.size() + 1);
+  blockOffsetStart[0] = 0;
+  for (std::size_t j = 0; j < quadrature.size(); ++j)
+  {
+    const std::size_t K = lists[j].size();
+    blockOffsetStart[j + 1] = blockOffsetStart[j] + K * (K + 1) / 2;
+  }
+  blockOffsets.resize(blockOffsetStart.back());
+#pragma omp parallel for schedule(static)
+  for (long long jj = 0; jj < (long long)quadrature.size(); ++jj)
+  {
+    const auto& list = lists[std::size_t(jj)];
+    std::size_t p = blockOffsetStart[std::size_t(jj)];
+    for (std::size_t b = 0; b < list.size(); ++b)
+    {
+      for (std::size_t a = 0; a <= b; ++a)
+      {
+        blockOffsets[p++] = std::uint32_t(system.blockOffset(list[a], list[b]));
+      }
+    }
+  }
+  scratchFactor.reset();
+  return Status::success();
+}
+
 // ---------------------------------------------------------------------------------------------------
 // Target forms in the SOURCE charts: same shape functions, target node positions.
 Status MorphPlanImpl::prepareTarget(const ProgressCallback& progress)
@@ -317,118 +454,143 @@ void MorphPlanImpl::prepareMaterial()
 }
 
 // ---------------------------------------------------------------------------------------------------
-// Assembly of K (optional) and the right-hand side f at configuration x.
+// Assembly of K (optional) and the right-hand side f at configuration x, over the quadrature points.
 Status MorphPlanImpl::assemble(const std::vector<Eigen::Vector3d>& x, double t, double tPrevious,
   bool naive, bool matrix, Eigen::VectorXd& f)
 {
-  const std::size_t n = surfels.size();
-  f.setZero(Eigen::Index(3 * nodes0.size()));
+  const std::size_t nq = quadrature.size(), N = nodes0.size();
+  f.setZero(Eigen::Index(3 * N));
   if (matrix)
   {
     system.setZero();
   }
-  std::vector<std::vector<double>> localK(AssemblyChunk);
-  std::vector<std::vector<Eigen::Vector3d>> localF(AssemblyChunk);
+  localK.resize(AssemblyChunk);
+  localF.resize(AssemblyChunk);
   std::vector<unsigned char> ok(AssemblyChunk);
-  for (std::size_t begin = 0; begin < n; begin += AssemblyChunk)
+  for (std::size_t begin = 0; begin < nq; begin += AssemblyChunk)
   {
-    const std::size_t end = std::min(n, begin + AssemblyChunk);
-#pragma omp parallel for schedule(dynamic, 32)
-    for (long long qq = (long long)begin; qq < (long long)end; ++qq)
+    const std::size_t end = std::min(nq, begin + AssemblyChunk);
+#pragma omp parallel
     {
-      const std::size_t q = std::size_t(qq), slot = q - begin;
-      const Surfel& s = surfels[q];
-      ok[slot] = 0;
-      SurfaceGeometry geo;
-      if (!s.valid || !evaluateGeometry(s.sf, s.nodes, x, geo))
+#pragma omp for schedule(dynamic, 32)
+      for (long long jj = (long long)begin; jj < (long long)end; ++jj)
       {
-        continue;
-      }
-      ok[slot] = 1;
-      const std::size_t K = s.nodes.size();
-      const Eigen::Matrix3d& Dq = D[q];
-      // Residual against the interpolated target forms.
-      Voigt rm, rb;
-      if (naive)
-      {
-        rm = toVoigt(0.5 * (t - tPrevious) * (gT[q] - s.g0));
-        rb = toVoigt((t - tPrevious) * (bT[q] - s.b0));
-      }
-      else
-      {
-        rm = toVoigt(0.5 * (t * (gT[q] - s.g0) - (geo.g - s.g0)));
-        rb = toVoigt(t * (bT[q] - s.b0) - (geo.b - s.b0));
-      }
-      const double wa = s.area * alpha[q], wb = s.area * beta[q];
-      const Voigt m = wa * (Dq * rm), k = wb * (Dq * rb);
-      // S1 = [a1^T; 0; a2^T], S2 = [0; a2^T; a1^T]: M_a = phi_a,1 S1 + phi_a,2 S2.
-      const Eigen::Vector3d s1m = geo.a1 * m(0) + geo.a2 * m(2);
-      const Eigen::Vector3d s2m = geo.a2 * m(1) + geo.a1 * m(2);
-      std::vector<Eigen::Vector3d> c(K);
-      auto& lf = localF[slot];
-      lf.resize(K);
-      for (std::size_t a = 0; a < K; ++a)
-      {
-        c[a] = bendingCoefficients(geo, s.sf, a);
-        lf[a] = s.sf.d1[a] * s1m + s.sf.d2[a] * s2m + geo.normal * c[a].dot(k);
-      }
-      if (!matrix)
-      {
-        continue;
-      }
-      Eigen::Matrix3d S1, S2;
-      S1.row(0) = geo.a1.transpose();
-      S1.row(1).setZero();
-      S1.row(2) = geo.a2.transpose();
-      S2.row(0).setZero();
-      S2.row(1) = geo.a2.transpose();
-      S2.row(2) = geo.a1.transpose();
-      const Eigen::Matrix3d G11 = wa * S1.transpose() * Dq * S1;
-      const Eigen::Matrix3d G12 = wa * S1.transpose() * Dq * S2;
-      const Eigen::Matrix3d G22 = wa * S2.transpose() * Dq * S2;
-      const Eigen::Matrix3d nn = wb * geo.normal * geo.normal.transpose();
-      std::vector<Eigen::Vector3d> Dc(K);
-      for (std::size_t a = 0; a < K; ++a)
-      {
-        Dc[a] = Dq * c[a];
-      }
-      auto& lk = localK[slot];
-      lk.resize(K * (K + 1) / 2 * 9);
-      std::size_t p = 0;
-      for (std::size_t b = 0; b < K; ++b)
-      {
-        for (std::size_t a = 0; a <= b; ++a, p += 9)
+        const std::size_t slot = std::size_t(jj) - begin, q = quadrature[std::size_t(jj)];
+        const Surfel& s = surfels[q];
+        ok[slot] = 0;
+        SurfaceGeometry geo;
+        if (!s.valid || !evaluateGeometry(s.sf, s.nodes, x, geo))
         {
-          const double p1a = s.sf.d1[a], p2a = s.sf.d2[a], p1b = s.sf.d1[b], p2b = s.sf.d2[b];
-          Eigen::Map<Eigen::Matrix3d> blk(lk.data() + p);
-          blk = (p1a * p1b) * G11 + (p1a * p2b) * G12 + (p2a * p1b) * G12.transpose() +
-            (p2a * p2b) * G22 + c[a].dot(Dc[b]) * nn;
+          continue;
         }
-      }
-    }
-    // Deterministic scatter, in surfel order, whatever the thread count.
-    for (std::size_t q = begin; q < end; ++q)
-    {
-      const std::size_t slot = q - begin;
-      if (!ok[slot])
-      {
-        continue;
-      }
-      const Surfel& s = surfels[q];
-      const std::size_t K = s.nodes.size();
-      for (std::size_t a = 0; a < K; ++a)
-      {
-        f.segment<3>(Eigen::Index(3 * s.nodes[a])) += localF[slot][a];
-      }
-      if (matrix)
-      {
-        const auto& lk = localK[slot];
+        ok[slot] = 1;
+        const std::size_t K = s.nodes.size();
+        const Eigen::Matrix3d& Dq = D[q];
+        // Residual against the interpolated target forms.
+        Voigt rm, rb;
+        if (naive)
+        {
+          rm = toVoigt(0.5 * (t - tPrevious) * (gT[q] - s.g0));
+          rb = toVoigt((t - tPrevious) * (bT[q] - s.b0));
+        }
+        else
+        {
+          rm = toVoigt(0.5 * (t * (gT[q] - s.g0) - (geo.g - s.g0)));
+          rb = toVoigt(t * (bT[q] - s.b0) - (geo.b - s.b0));
+        }
+        const double w = quadratureWeight[std::size_t(jj)];
+        const double wa = w * alpha[q], wb = w * beta[q];
+        const Voigt m = wa * (Dq * rm), k = wb * (Dq * rb);
+        // S1 = [a1^T; 0; a2^T], S2 = [0; a2^T; a1^T]: M_a = phi_a,1 S1 + phi_a,2 S2, B_a = c_a n^T.
+        const Eigen::Vector3d s1m = geo.a1 * m(0) + geo.a2 * m(2);
+        const Eigen::Vector3d s2m = geo.a2 * m(1) + geo.a1 * m(2);
+        Eigen::Vector3d c[MaxNeighbors];
+        auto& lf = localF[slot];
+        lf.resize(K);
+        for (std::size_t a = 0; a < K; ++a)
+        {
+          c[a] = bendingCoefficients(geo, s.sf, a);
+          lf[a] = s.sf.d1[a] * s1m + s.sf.d2[a] * s2m + geo.normal * c[a].dot(k);
+        }
+        if (!matrix)
+        {
+          continue;
+        }
+        Eigen::Matrix3d S1, S2;
+        S1.row(0) = geo.a1.transpose();
+        S1.row(1).setZero();
+        S1.row(2) = geo.a2.transpose();
+        S2.row(0).setZero();
+        S2.row(1) = geo.a2.transpose();
+        S2.row(2) = geo.a1.transpose();
+        // Block (a, b) = sum_kl phi_a,k phi_b,l G_kl + (c_a^T D c_b) wb n n^T: 4 + 1 small products per
+        // pair instead of two 3x3x3 triple products.
+        const Eigen::Matrix3d G11 = wa * S1.transpose() * Dq * S1;
+        const Eigen::Matrix3d G12 = wa * S1.transpose() * Dq * S2;
+        const Eigen::Matrix3d G21 = G12.transpose();
+        const Eigen::Matrix3d G22 = wa * S2.transpose() * Dq * S2;
+        const Eigen::Matrix3d nn = wb * geo.normal * geo.normal.transpose();
+        Eigen::Vector3d Dc[MaxNeighbors];
+        for (std::size_t a = 0; a < K; ++a)
+        {
+          Dc[a] = Dq * c[a];
+        }
+        auto& lk = localK[slot];
+        lk.resize(K * (K + 1) / 2 * 9);
         std::size_t p = 0;
         for (std::size_t b = 0; b < K; ++b)
         {
+          const double p1b = s.sf.d1[b], p2b = s.sf.d2[b];
           for (std::size_t a = 0; a <= b; ++a, p += 9)
           {
-            system.addBlock(s.nodes[a], s.nodes[b], Eigen::Map<const Eigen::Matrix3d>(lk.data() + p));
+            const double p1a = s.sf.d1[a], p2a = s.sf.d2[a];
+            Eigen::Map<Eigen::Matrix3d> blk(lk.data() + p);
+            blk = (p1a * p1b) * G11 + (p1a * p2b) * G12 + (p2a * p1b) * G21 + (p2a * p2b) * G22 +
+              c[a].dot(Dc[b]) * nn;
+          }
+        }
+      }
+      // Scatter, in parallel by ownership of node columns: every entry is summed in quadrature-point
+      // order, so the result is bit-identical whatever the thread count.
+      const int threads = omp_get_num_threads(), id = omp_get_thread_num();
+      const std::size_t J0 = N * std::size_t(id) / std::size_t(threads);
+      const std::size_t J1 = N * std::size_t(id + 1) / std::size_t(threads);
+      for (std::size_t j = begin; j < end; ++j)
+      {
+        const std::size_t slot = j - begin;
+        if (!ok[slot])
+        {
+          continue;
+        }
+        const Surfel& s = surfels[quadrature[j]];
+        const std::size_t K = s.nodes.size();
+        for (std::size_t a = 0; a < K; ++a)
+        {
+          const std::size_t I = s.nodes[a];
+          if (I >= J0 && I < J1)
+          {
+            f.segment<3>(Eigen::Index(3 * I)) += localF[slot][a];
+          }
+        }
+        if (!matrix)
+        {
+          continue;
+        }
+        const auto& lk = localK[slot];
+        const std::uint32_t* offsets = blockOffsets.data() + blockOffsetStart[j];
+        std::size_t p = 0, pair = 0;
+        for (std::size_t b = 0; b < K; ++b)
+        {
+          const std::size_t J = s.nodes[b];
+          if (J < J0 || J >= J1)
+          {
+            p += 9 * (b + 1);
+            pair += b + 1;
+            continue;
+          }
+          for (std::size_t a = 0; a <= b; ++a, p += 9, ++pair)
+          {
+            system.addBlockAt(offsets[pair], s.nodes[a], J, Eigen::Map<const Eigen::Matrix3d>(lk.data() + p));
           }
         }
       }
@@ -437,45 +599,34 @@ Status MorphPlanImpl::assemble(const std::vector<Eigen::Vector3d>& x, double t, 
   return Status::success();
 }
 
-// Remove the rigid part of dx so that sum_q w_q u(p_q) = 0 and sum_q w_q (X_q - c) x u(p_q) = 0.
+// Remove the rigid part of dx with lumped node masses m_I = sum_q w_q phi_I(q):
+// sum_I m_I dx_I = 0 and sum_I m_I (x_I - c) x dx_I = 0. The constraint only fixes the frame in which
+// the elastic solution is expressed (the final placement is Kabsch + slerp), so the lumped form, O(N)
+// per solve, replaces the O(surfels K) surfel sum without changing the shapes.
 void MorphPlanImpl::projectRigid(const std::vector<Eigen::Vector3d>& x, Eigen::VectorXd& dx) const
 {
-  const std::size_t n = surfels.size(), N = nodes0.size();
-  std::vector<Eigen::Vector3d> X(n);
+  const std::size_t N = nodes0.size();
   Eigen::Vector3d c = Eigen::Vector3d::Zero();
   double total = 0.0;
-  for (std::size_t q = 0; q < n; ++q)
+  for (std::size_t I = 0; I < N; ++I)
   {
-    const Surfel& s = surfels[q];
-    X[q].setZero();
-    for (std::size_t a = 0; a < s.nodes.size(); ++a)
-    {
-      X[q] += s.sf.phi[a] * x[s.nodes[a]];
-    }
-    c += s.area * X[q];
-    total += s.area;
+    c += nodeMass[I] * x[I];
+    total += nodeMass[I];
   }
   c /= total;
-  // C dx and C T (T: the six rigid modes at the nodes) in one pass over the surfels.
   Eigen::Matrix<double, 6, 1> Cdx = Eigen::Matrix<double, 6, 1>::Zero();
   Eigen::Matrix<double, 6, 6> CT = Eigen::Matrix<double, 6, 6>::Zero();
-  for (std::size_t q = 0; q < n; ++q)
+  for (std::size_t I = 0; I < N; ++I)
   {
-    const Surfel& s = surfels[q];
-    Eigen::Vector3d u = Eigen::Vector3d::Zero();
-    Eigen::Matrix<double, 3, 6> Tq = Eigen::Matrix<double, 3, 6>::Zero();
-    for (std::size_t a = 0; a < s.nodes.size(); ++a)
-    {
-      const std::size_t I = s.nodes[a];
-      u += s.sf.phi[a] * dx.segment<3>(Eigen::Index(3 * I));
-      Tq.leftCols<3>() += s.sf.phi[a] * Eigen::Matrix3d::Identity();
-      Tq.rightCols<3>() += -s.sf.phi[a] * cross(x[I] - c);
-    }
-    const Eigen::Matrix3d Xc = cross(X[q] - c);
-    Cdx.head<3>() += s.area * u;
-    Cdx.tail<3>() += s.area * Xc * u;
-    CT.topRows<3>() += s.area * Tq;
-    CT.bottomRows<3>() += s.area * Xc * Tq;
+    const Eigen::Matrix3d X = cross(x[I] - c);
+    const Eigen::Vector3d u = dx.segment<3>(Eigen::Index(3 * I));
+    const double m = nodeMass[I];
+    Cdx.head<3>() += m * u;
+    Cdx.tail<3>() += m * X * u;
+    CT.block<3, 3>(0, 0) += m * Eigen::Matrix3d::Identity();
+    CT.block<3, 3>(0, 3) -= m * X;
+    CT.block<3, 3>(3, 0) += m * X;
+    CT.block<3, 3>(3, 3) -= m * X * X;
   }
   const Eigen::Matrix<double, 6, 1> coef = CT.fullPivLu().solve(Cdx);
   for (std::size_t I = 0; I < N; ++I)
@@ -527,9 +678,18 @@ Status MorphPlanImpl::gaussNewtonStep(std::vector<Eigen::Vector3d>& x, double t,
   const Factorization* use = reuse ? reuse->factor.get() : nullptr;
   if (!use)
   {
+    // A factor that will not be cached reuses the scratch factor's storage (no reallocation).
+    if (!assembled)
+    {
+      fresh = std::move(scratchFactor);
+    }
     if (Status s = system.factorize(fresh); !s)
     {
       return s;
+    }
+    if (!assembled)
+    {
+      scratchFactor = fresh;
     }
     use = fresh.get();
     stats.factorNonZeros = system.factorNonZeros(*fresh);
@@ -575,7 +735,7 @@ Status MorphPlanImpl::computeStates(const ProgressCallback& progress)
       for (int it = 0; it < iterations; ++it)
       {
         std::shared_ptr<const Factorization> factor;
-        if (Status s = gaussNewtonStep(x, t, tPrev, naive, nullptr, &factor); !s)
+        if (Status s = gaussNewtonStep(x, t, tPrev, naive, nullptr, it == 0 ? &factor : nullptr); !s)
         {
           return s;
         }
@@ -847,12 +1007,11 @@ std::unique_ptr<MorphPlan> MorphPlan::build(const std::vector<double>& source,
   {
     return nullptr;
   }
-  std::vector<std::vector<std::size_t>> lists(impl->surfels.size());
-  for (std::size_t q = 0; q < lists.size(); ++q)
+  if ((status = impl->chooseQuadrature(progress)); !status)
   {
-    lists[q] = impl->surfels[q].nodes;
+    return nullptr;
   }
-  if ((status = impl->system.setPattern(impl->nodes0.size(), lists, impl->solver.solver)); !status)
+  if ((status = impl->setPattern()); !status)
   {
     return nullptr;
   }
@@ -902,12 +1061,7 @@ Status MorphPlan::setSolverOptions(const SolverOptions& options)
   Impl->states.clear();
   if (solverChanged)
   {
-    std::vector<std::vector<std::size_t>> lists(Impl->surfels.size());
-    for (std::size_t q = 0; q < lists.size(); ++q)
-    {
-      lists[q] = Impl->surfels[q].nodes;
-    }
-    if (Status s = Impl->system.setPattern(Impl->nodes0.size(), lists, options.solver); !s)
+    if (Status s = Impl->setPattern(); !s)
     {
       return s;
     }

@@ -159,8 +159,19 @@ void SparseSystem::addBlock(std::size_t I, std::size_t J, const Eigen::Matrix3d&
 
 Status SparseSystem::factorize(std::shared_ptr<const Factorization>& out)
 {
-  auto f = std::make_shared<Factorization>();
-  f->context = Context;
+  // Refactor in place when the caller hands back a factor nobody else holds (same pattern and solver):
+  // no reallocation, no page faults for the factor's storage.
+  std::shared_ptr<Factorization> f;
+  if (out && out.use_count() == 1 && out->context == Context && out->solver == Solver)
+  {
+    f = std::const_pointer_cast<Factorization>(out);
+  }
+  else
+  {
+    f = std::make_shared<Factorization>();
+    f->context = Context;
+  }
+  out.reset();
   f->values = Values;
   f->solver = Solver;
   double trace = 0.0;
@@ -191,7 +202,10 @@ Status SparseSystem::factorize(std::shared_ptr<const Factorization>& out)
     return Status::success();
   }
   cholmod_common& c = Context->common;
-  f->factor = cholmod_copy_factor(Context->symbolic, &c);
+  if (!f->factor)
+  {
+    f->factor = cholmod_copy_factor(Context->symbolic, &c);
+  }
   cholmod_sparse A;
   A.nrow = A.ncol = Dim;
   A.nzmax = f->values.size();

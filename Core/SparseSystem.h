@@ -46,7 +46,8 @@ public:
   std::size_t blockOffset(std::size_t I, std::size_t J) const;
   void addBlockAt(std::size_t offset, std::size_t I, std::size_t J, const Eigen::Matrix3d& block);
 
-  /// Numeric factorisation of K + rho I; the result can be kept and reused (modified Newton).
+  /// Numeric factorisation of K + rho I; the result can be kept and reused. If `out` holds the only
+  /// reference to an earlier factor of this system, its storage is reused.
   Status factorize(std::shared_ptr<const Factorization>& out);
 
   /// Solve K dx = b with a kept factorisation (plus one refinement step against its own K).

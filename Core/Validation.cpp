@@ -83,6 +83,11 @@ Status checkGeometryOptions(const GeometryOptions& options, std::size_t numberOf
       " is smaller than the " + std::to_string(minimum) +
       " points the MLS basis needs: use 20-30 (24 is the default)");
   }
+  if (options.neighborhoodSize > 256)
+  {
+    return Status::invalid("NeighborhoodSize " + std::to_string(options.neighborhoodSize) +
+      " is above the supported 256: use 20-30 (24 is the default)");
+  }
   if (numberOfPoints < std::size_t(options.neighborhoodSize) + 1)
   {
     return Status::invalid("the source has " + std::to_string(numberOfPoints) +
