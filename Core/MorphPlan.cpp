@@ -100,6 +100,15 @@ public:
   RigidMotion endAlignment; // y(1) -> target
   std::vector<double> areaWeights;
   std::vector<double> nodeMass;                  // lumped: sum_q w_q phi_I(q)
+  std::size_t K = 0;                             // neighbours per surfel (the same for all)
+  std::vector<double> packed;                    // per surfel, per neighbour: phi, d1, d2, d11, d12, d22
+  std::vector<std::uint32_t> packedNodes;        // per surfel: its K node indices (ascending)
+  const double* coeffs(std::size_t q) const { return packed.data() + 6 * K * q; }
+  const std::uint32_t* nodesOf(std::size_t q) const { return packedNodes.data() + K * q; }
+  bool geometryAt(std::size_t q, const std::vector<Eigen::Vector3d>& x, SurfaceGeometry& g) const
+  {
+    return evaluateGeometry(coeffs(q), nodesOf(q), K, x, g);
+  }
   std::vector<std::size_t> quadrature;           // surfels that are quadrature points
   std::vector<double> quadratureWeight;          // their areas (cluster sums when subsampled)
   std::vector<std::uint32_t> blockOffsets;       // per quadrature point: value offset of each node pair
@@ -235,6 +244,19 @@ Status MorphPlanImpl::buildPlan(const ProgressCallback& progress)
       return Status::cancelled();
     }
   }
+  // Pack shape functions and node lists contiguously for the per-frame kernels; drop the loose copies.
+  this->K = std::size_t(K);
+  packed.clear();
+  packed.reserve(6 * this->K * n);
+  packedNodes.resize(this->K * n);
+  for (std::size_t q = 0; q < n; ++q)
+  {
+    Surfel& s = surfels[q];
+    packShapeFunctions(s.sf, packed);
+    std::copy(s.nodes.begin(), s.nodes.end(), packedNodes.begin() + std::ptrdiff_t(this->K * q));
+    s.sf.phi = std::vector<double>();
+    s.sf.d1 = s.sf.d2 = s.sf.d11 = s.sf.d12 = s.sf.d22 = std::vector<double>();
+  }
   std::size_t valid = 0;
   double growthSum = 0.0;
   areaWeights.resize(n);
@@ -319,10 +341,11 @@ Status MorphPlanImpl::chooseQuadrature(const ProgressCallback& progress)
   nodeMass.assign(nodes0.size(), 0.0);
   for (std::size_t q = 0; q < n; ++q)
   {
-    const Surfel& s = surfels[q];
-    for (std::size_t a = 0; a < s.nodes.size(); ++a)
+    const double* c = coeffs(q);
+    const std::uint32_t* nodes = nodesOf(q);
+    for (std::size_t a = 0; a < K; ++a)
     {
-      nodeMass[s.nodes[a]] += s.area * s.sf.phi[a];
+      nodeMass[nodes[a]] += surfels[q].area * c[6 * a];
     }
   }
   double mean = 0.0;
@@ -401,7 +424,7 @@ Status MorphPlanImpl::prepareTarget(const ProgressCallback& progress)
     const std::size_t q = std::size_t(qq);
     const Surfel& s = surfels[q];
     SurfaceGeometry geo;
-    if (!evaluateGeometry(s.sf, s.nodes, targetNodes, geo))
+    if (!geometryAt(q, targetNodes, geo))
     {
       bad[q] = s.valid ? 1 : 0;
       gT[q] = s.g0;
@@ -479,12 +502,12 @@ Status MorphPlanImpl::assemble(const std::vector<Eigen::Vector3d>& x, double t, 
         const Surfel& s = surfels[q];
         ok[slot] = 0;
         SurfaceGeometry geo;
-        if (!s.valid || !evaluateGeometry(s.sf, s.nodes, x, geo))
+        if (!s.valid || !geometryAt(q, x, geo))
         {
           continue;
         }
         ok[slot] = 1;
-        const std::size_t K = s.nodes.size();
+        const double* cf = coeffs(q);
         const Eigen::Matrix3d& Dq = D[q];
         // Residual against the interpolated target forms.
         Voigt rm, rb;
@@ -509,8 +532,12 @@ Status MorphPlanImpl::assemble(const std::vector<Eigen::Vector3d>& x, double t, 
         lf.resize(K);
         for (std::size_t a = 0; a < K; ++a)
         {
-          c[a] = bendingCoefficients(geo, s.sf, a);
-          lf[a] = s.sf.d1[a] * s1m + s.sf.d2[a] * s2m + geo.normal * c[a].dot(k);
+          // c_ij = phi_,ij - Gamma^k_ij phi_,k (Koiter), Voigt (c11, c22, 2 c12).
+          const double* ph = cf + 6 * a;
+          c[a] = Eigen::Vector3d(ph[3] - geo.gamma[0](0, 0) * ph[1] - geo.gamma[1](0, 0) * ph[2],
+            ph[5] - geo.gamma[0](1, 1) * ph[1] - geo.gamma[1](1, 1) * ph[2],
+            2.0 * (ph[4] - geo.gamma[0](0, 1) * ph[1] - geo.gamma[1](0, 1) * ph[2]));
+          lf[a] = ph[1] * s1m + ph[2] * s2m + geo.normal * c[a].dot(k);
         }
         if (!matrix)
         {
@@ -540,10 +567,10 @@ Status MorphPlanImpl::assemble(const std::vector<Eigen::Vector3d>& x, double t, 
         std::size_t p = 0;
         for (std::size_t b = 0; b < K; ++b)
         {
-          const double p1b = s.sf.d1[b], p2b = s.sf.d2[b];
+          const double p1b = cf[6 * b + 1], p2b = cf[6 * b + 2];
           for (std::size_t a = 0; a <= b; ++a, p += 9)
           {
-            const double p1a = s.sf.d1[a], p2a = s.sf.d2[a];
+            const double p1a = cf[6 * a + 1], p2a = cf[6 * a + 2];
             Eigen::Map<Eigen::Matrix3d> blk(lk.data() + p);
             blk = (p1a * p1b) * G11 + (p1a * p2b) * G12 + (p2a * p1b) * G21 + (p2a * p2b) * G22 +
               c[a].dot(Dc[b]) * nn;
@@ -562,11 +589,10 @@ Status MorphPlanImpl::assemble(const std::vector<Eigen::Vector3d>& x, double t, 
         {
           continue;
         }
-        const Surfel& s = surfels[quadrature[j]];
-        const std::size_t K = s.nodes.size();
+        const std::uint32_t* nodes = nodesOf(quadrature[j]);
         for (std::size_t a = 0; a < K; ++a)
         {
-          const std::size_t I = s.nodes[a];
+          const std::size_t I = nodes[a];
           if (I >= J0 && I < J1)
           {
             f.segment<3>(Eigen::Index(3 * I)) += localF[slot][a];
@@ -581,7 +607,7 @@ Status MorphPlanImpl::assemble(const std::vector<Eigen::Vector3d>& x, double t, 
         std::size_t p = 0, pair = 0;
         for (std::size_t b = 0; b < K; ++b)
         {
-          const std::size_t J = s.nodes[b];
+          const std::size_t J = nodes[b];
           if (J < J0 || J >= J1)
           {
             p += 9 * (b + 1);
@@ -590,7 +616,7 @@ Status MorphPlanImpl::assemble(const std::vector<Eigen::Vector3d>& x, double t, 
           }
           for (std::size_t a = 0; a <= b; ++a, p += 9, ++pair)
           {
-            system.addBlockAt(offsets[pair], s.nodes[a], J, Eigen::Map<const Eigen::Matrix3d>(lk.data() + p));
+            system.addBlockAt(offsets[pair], nodes[a], J, Eigen::Map<const Eigen::Matrix3d>(lk.data() + p));
           }
         }
       }
@@ -801,15 +827,7 @@ void MorphPlanImpl::evaluateFrame(const std::vector<Eigen::Vector3d>& x, double 
     const std::size_t q = std::size_t(qq);
     const Surfel& s = surfels[q];
     SurfaceGeometry geo;
-    const bool ok = s.valid && evaluateGeometry(s.sf, s.nodes, x, geo);
-    if (!ok)
-    {
-      geo.position.setZero();
-      for (std::size_t a = 0; a < s.nodes.size(); ++a)
-      {
-        geo.position += s.sf.phi[a] * x[s.nodes[a]];
-      }
-    }
+    const bool ok = geometryAt(q, x, geo) && s.valid; // position is set even where degenerate
     Eigen::Vector3d y;
     if (solver.detailOffsets && ok)
     {

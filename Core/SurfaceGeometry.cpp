@@ -5,25 +5,11 @@
 namespace pointmorph
 {
 
-bool evaluateGeometry(const ShapeFunctions& sf, const std::vector<std::size_t>& neighbors,
-  const std::vector<Eigen::Vector3d>& x, SurfaceGeometry& out)
+namespace
 {
-  out.position.setZero();
-  out.a1.setZero();
-  out.a2.setZero();
-  out.x11.setZero();
-  out.x12.setZero();
-  out.x22.setZero();
-  for (std::size_t a = 0; a < neighbors.size(); ++a)
-  {
-    const Eigen::Vector3d& xi = x[neighbors[a]];
-    out.position += sf.phi[a] * xi;
-    out.a1 += sf.d1[a] * xi;
-    out.a2 += sf.d2[a] * xi;
-    out.x11 += sf.d11[a] * xi;
-    out.x12 += sf.d12[a] * xi;
-    out.x22 += sf.d22[a] * xi;
-  }
+// Forms, normal and Christoffel symbols from the accumulated derivatives.
+bool finishGeometry(SurfaceGeometry& out)
+{
   const Eigen::Vector3d c = out.a1.cross(out.a2);
   out.jacobian = c.norm();
   const double scale = out.a1.norm() * out.a2.norm();
@@ -33,19 +19,63 @@ bool evaluateGeometry(const ShapeFunctions& sf, const std::vector<std::size_t>& 
     return false;
   }
   out.normal = c / out.jacobian;
-  out.g << out.a1.dot(out.a1), out.a1.dot(out.a2), out.a1.dot(out.a2), out.a2.dot(out.a2);
-  out.b << out.x11.dot(out.normal), out.x12.dot(out.normal), out.x12.dot(out.normal),
-    out.x22.dot(out.normal);
-  const Eigen::Matrix2d gi = out.g.inverse();
-  const Eigen::Vector3d dual1 = gi(0, 0) * out.a1 + gi(0, 1) * out.a2;
-  const Eigen::Vector3d dual2 = gi(1, 0) * out.a1 + gi(1, 1) * out.a2;
+  const double g11 = out.a1.dot(out.a1), g12 = out.a1.dot(out.a2), g22 = out.a2.dot(out.a2);
+  out.g << g11, g12, g12, g22;
+  const double b12 = out.x12.dot(out.normal);
+  out.b << out.x11.dot(out.normal), b12, b12, out.x22.dot(out.normal);
+  const double det = g11 * g22 - g12 * g12;
+  const double i11 = g22 / det, i12 = -g12 / det, i22 = g11 / det;
+  const Eigen::Vector3d dual1 = i11 * out.a1 + i12 * out.a2;
+  const Eigen::Vector3d dual2 = i12 * out.a1 + i22 * out.a2;
   const Eigen::Vector3d* dual[2] = { &dual1, &dual2 };
   for (int k = 0; k < 2; ++k)
   {
-    const double g11 = dual[k]->dot(out.x11), g12 = dual[k]->dot(out.x12), g22 = dual[k]->dot(out.x22);
-    out.gamma[k] << g11, g12, g12, g22;
+    const double c11 = dual[k]->dot(out.x11), c12 = dual[k]->dot(out.x12), c22 = dual[k]->dot(out.x22);
+    out.gamma[k] << c11, c12, c12, c22;
   }
   return true;
+}
+} // namespace
+
+bool evaluateGeometry(const double* packed, const std::uint32_t* nodes, std::size_t K,
+  const std::vector<Eigen::Vector3d>& x, SurfaceGeometry& out)
+{
+  Eigen::Vector3d p = Eigen::Vector3d::Zero(), a1 = p, a2 = p, x11 = p, x12 = p, x22 = p;
+  for (std::size_t a = 0; a < K; ++a, packed += 6)
+  {
+    const Eigen::Vector3d& xi = x[nodes[a]];
+    p += packed[0] * xi;
+    a1 += packed[1] * xi;
+    a2 += packed[2] * xi;
+    x11 += packed[3] * xi;
+    x12 += packed[4] * xi;
+    x22 += packed[5] * xi;
+  }
+  out.position = p;
+  out.a1 = a1;
+  out.a2 = a2;
+  out.x11 = x11;
+  out.x12 = x12;
+  out.x22 = x22;
+  return finishGeometry(out);
+}
+
+void packShapeFunctions(const ShapeFunctions& sf, std::vector<double>& packed)
+{
+  for (std::size_t a = 0; a < sf.size(); ++a)
+  {
+    packed.insert(packed.end(), { sf.phi[a], sf.d1[a], sf.d2[a], sf.d11[a], sf.d12[a], sf.d22[a] });
+  }
+}
+
+bool evaluateGeometry(const ShapeFunctions& sf, const std::vector<std::size_t>& neighbors,
+  const std::vector<Eigen::Vector3d>& x, SurfaceGeometry& out)
+{
+  std::vector<double> packed;
+  packed.reserve(6 * sf.size());
+  packShapeFunctions(sf, packed);
+  std::vector<std::uint32_t> nodes(neighbors.begin(), neighbors.end());
+  return evaluateGeometry(packed.data(), nodes.data(), nodes.size(), x, out);
 }
 
 double meanCurvature(const SurfaceGeometry& geometry)

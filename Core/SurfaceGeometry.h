@@ -6,6 +6,7 @@
 #include <Eigen/Core>
 
 #include <cstddef>
+#include <cstdint>
 #include <vector>
 
 namespace pointmorph
@@ -29,6 +30,15 @@ struct SurfaceGeometry
 /// are `sf` over the nodes `neighbors`. Returns false if the tangents are degenerate (J ~ 0).
 bool evaluateGeometry(const ShapeFunctions& sf, const std::vector<std::size_t>& neighbors,
   const std::vector<Eigen::Vector3d>& x, SurfaceGeometry& out);
+
+/// The same from packed coefficients: for each of the K neighbours, six values
+/// (phi, phi_,1, phi_,2, phi_,11, phi_,12, phi_,22) contiguous, and the neighbours' node indices.
+/// The hot per-surfel loops use this layout (one contiguous stream instead of six vectors).
+bool evaluateGeometry(const double* packed, const std::uint32_t* nodes, std::size_t K,
+  const std::vector<Eigen::Vector3d>& x, SurfaceGeometry& out);
+
+/// Pack shape functions in the layout above (appends 6 K values to `packed`).
+void packShapeFunctions(const ShapeFunctions& sf, std::vector<double>& packed);
 
 /// Mean curvature H = (1/2) g^ij b_ij (sign follows the chart normal).
 double meanCurvature(const SurfaceGeometry& geometry);
