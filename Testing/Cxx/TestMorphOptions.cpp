@@ -1,0 +1,153 @@
+// Options that change the path but not the end: anchors, heterogeneous materials, detail offsets,
+// interpolation between cached steps.
+#include "MorphPlan.h"
+#include "Shapes.h"
+
+#include <Eigen/Dense>
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+using namespace pointmorph;
+
+namespace
+{
+constexpr double Pi = 3.14159265358979323846;
+
+std::unique_ptr<MorphPlan> plan(const shapes::Points& a, const shapes::Points& b, const SolverOptions& s)
+{
+  Status st;
+  auto p = MorphPlan::build(a, GeometryOptions(), st);
+  EXPECT_TRUE(p && p->setSolverOptions(s).ok() && p->setTarget(b).ok());
+  return p;
+}
+
+double maxDiff(const std::vector<double>& a, const std::vector<double>& b)
+{
+  double m = 0;
+  for (std::size_t i = 0; i < a.size(); ++i)
+  {
+    m = std::max(m, std::abs(a[i] - b[i]));
+  }
+  return m;
+}
+} // namespace
+
+TEST(MorphOptions, AnchorRegionFollowsItsRigidPath)
+{
+  const auto bar = shapes::barGrid(40, 8, 1.0, 0.2);
+  const auto bent = shapes::bendBar(bar.points, Pi);
+  SolverOptions s;
+  s.anchors.assign(bar.points.size() / 3, 0);
+  std::vector<int> ids;
+  for (std::size_t i = 0; i < s.anchors.size(); ++i)
+  {
+    if (i % 40 < 3) // the three left-most columns
+    {
+      s.anchors[i] = 1;
+      ids.push_back(int(i));
+    }
+  }
+  auto p = plan(bar.points, bent, s);
+  Frame f, end;
+  ASSERT_TRUE(p->frame(0.5, f).ok());
+  ASSERT_TRUE(p->frame(1.0, end).ok());
+  // The anchored columns stay where the interpolated rigid motion of the anchor region puts them.
+  std::vector<Eigen::Vector3d> a0, a1;
+  for (int i : ids)
+  {
+    a0.emplace_back(bar.points[3 * i], bar.points[3 * i + 1], bar.points[3 * i + 2]);
+    a1.emplace_back(bent[3 * i], bent[3 * i + 1], bent[3 * i + 2]);
+  }
+  Eigen::Vector3d c0 = Eigen::Vector3d::Zero(), c1 = Eigen::Vector3d::Zero(), cf = Eigen::Vector3d::Zero();
+  for (std::size_t k = 0; k < ids.size(); ++k)
+  {
+    c0 += a0[k];
+    c1 += a1[k];
+    cf += Eigen::Vector3d(f.positions[3 * ids[k]], f.positions[3 * ids[k] + 1], f.positions[3 * ids[k] + 2]);
+  }
+  c0 /= double(ids.size());
+  c1 /= double(ids.size());
+  cf /= double(ids.size());
+  const double diag = shapes::diagonal(bar.points);
+  const double err = (cf - 0.5 * (c0 + c1)).norm() / diag;
+  std::printf("anchored: centroid of the anchor region off its interpolated path by %.3g of diag; endpoint %.3g\n",
+    err, maxDiff(end.positions, bent) / diag);
+  EXPECT_LT(err, 2e-3);
+  EXPECT_LT(maxDiff(end.positions, bent) / diag, 1e-3);
+  // Without anchors the left end is not held there: the free placement moves it more.
+  auto q = plan(bar.points, bent, SolverOptions());
+  Frame g;
+  ASSERT_TRUE(q->frame(0.5, g).ok());
+  Eigen::Vector3d cg = Eigen::Vector3d::Zero();
+  for (int i : ids)
+  {
+    cg += Eigen::Vector3d(g.positions[3 * i], g.positions[3 * i + 1], g.positions[3 * i + 2]);
+  }
+  cg /= double(ids.size());
+  EXPECT_GT((cg - 0.5 * (c0 + c1)).norm() / diag, 10 * err);
+}
+
+TEST(MorphOptions, HeterogeneousMaterial)
+{
+  const auto bar = shapes::barGrid(40, 8, 1.0, 0.2);
+  // Bend and stretch at once: the in-between strains are incompatible, so the material matters.
+  auto target = shapes::bendBar(shapes::stretchX(bar.points, 1.3), Pi / 1.3);
+  const std::size_t n = bar.points.size() / 3;
+  SolverOptions uniform, scaled, mixed;
+  scaled.material.youngsModulusScale.assign(n, 7.0); // a uniform scale of E changes nothing
+  mixed.material.youngsModulusScale.assign(n, 1.0);
+  for (std::size_t i = 0; i < n; ++i)
+  {
+    if (i % 40 < 20)
+    {
+      mixed.material.youngsModulusScale[i] = 100.0; // left half much stiffer
+    }
+  }
+  Frame fu, fs, fm, em;
+  ASSERT_TRUE(plan(bar.points, target, uniform)->frame(0.5, fu).ok());
+  ASSERT_TRUE(plan(bar.points, target, scaled)->frame(0.5, fs).ok());
+  auto pm = plan(bar.points, target, mixed);
+  ASSERT_TRUE(pm->frame(0.5, fm).ok());
+  ASSERT_TRUE(pm->frame(1.0, em).ok());
+  const double diag = shapes::diagonal(bar.points);
+  std::printf("material: uniform x7 vs uniform %.3g, stiff-left vs uniform %.3g, endpoint %.3g\n",
+    maxDiff(fs.positions, fu.positions) / diag, maxDiff(fm.positions, fu.positions) / diag,
+    maxDiff(em.positions, target) / diag);
+  EXPECT_LT(maxDiff(fs.positions, fu.positions) / diag, 1e-9);
+  // Measured 5.8e-5: the stiff half keeps its interpolated strains, the soft half takes the misfit.
+  EXPECT_GT(maxDiff(fm.positions, fu.positions) / diag, 2e-5);
+  EXPECT_LT(maxDiff(em.positions, target) / diag, 1e-3);
+}
+
+TEST(MorphOptions, DetailOffsetsLandExactlyOnTheTarget)
+{
+  // Coarse nodes: the node approximant cannot carry every surfel, the detail offsets do.
+  const auto bar = shapes::barGrid(60, 12, 1.0, 0.2);
+  const auto bent = shapes::bendBar(bar.points, Pi);
+  const double diag = shapes::diagonal(bar.points);
+  for (bool detail : { true, false })
+  {
+    Status st;
+    GeometryOptions g;
+    g.numberOfNodes = 200;
+    auto p = MorphPlan::build(bar.points, g, st);
+    ASSERT_TRUE(p);
+    SolverOptions s;
+    s.detailOffsets = detail;
+    ASSERT_TRUE(p->setSolverOptions(s).ok());
+    ASSERT_TRUE(p->setTarget(bent).ok());
+    Frame f0, f1;
+    ASSERT_TRUE(p->frame(0.0, f0).ok());
+    ASSERT_TRUE(p->frame(1.0, f1).ok());
+    std::printf("200 nodes, detail offsets %s: t=0 off by %.3g, t=1 off by %.3g of diag\n", detail ? "on" : "off",
+      maxDiff(f0.positions, bar.points) / diag, maxDiff(f1.positions, bent) / diag);
+    EXPECT_LT(maxDiff(f0.positions, bar.points) / diag, 1e-12);
+    // Measured: 4.8e-6 with detail offsets, 2.3e-4 without (the approximant's own error).
+    EXPECT_LT(maxDiff(f1.positions, bent) / diag, detail ? 2e-5 : 1e-3);
+    if (!detail)
+    {
+      EXPECT_GT(maxDiff(f1.positions, bent) / diag, 5e-5);
+    }
+  }
+}
