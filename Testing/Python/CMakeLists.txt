@@ -21,7 +21,6 @@ function (pointmorph_python_test name script)
     set(arg_TIMEOUT 300)
   endif ()
   set(_exe "${POINTMORPH_PVPYTHON}")
-  set(_opts)
   if (arg_BATCH OR arg_RENDER)
     set(_exe "${POINTMORPH_PVBATCH}")
   endif ()
@@ -30,8 +29,18 @@ function (pointmorph_python_test name script)
       message(STATUS "PointMorph: xvfb-run not found, skipping ${name}")
       return ()
     endif ()
-    set(_cmd "${POINTMORPH_XVFB_RUN}" -a -s "-screen 0 1280x1024x24"
-      "${_exe}" --force-offscreen-rendering)
+    # xvfb-run -a races for the first free display when several start at once (other build trees
+    # running these tests, other xvfb-run users: "bad X server connection"). Start the search at a
+    # number of this test's own, offset by the shell's process id.
+    get_property(_display GLOBAL PROPERTY POINTMORPH_NEXT_DISPLAY)
+    if (NOT _display)
+      set(_display 4200)
+    endif ()
+    math(EXPR _next "${_display} + 1000")
+    set_property(GLOBAL PROPERTY POINTMORPH_NEXT_DISPLAY "${_next}")
+    set(_cmd /bin/sh -c
+      "exec '${POINTMORPH_XVFB_RUN}' -a -n $((${_display} + $$ % 997)) -s '-screen 0 1280x1024x24' '${_exe}' --force-offscreen-rendering \"$@\""
+      xvfb-pvbatch)
   else ()
     set(_cmd "${_exe}")
   endif ()
@@ -44,6 +53,15 @@ function (pointmorph_python_test name script)
     LABELS "PointMorph;Python;${arg_LABELS}")
   if (arg_WILL_FAIL)
     set_tests_properties("${name}" PROPERTIES WILL_FAIL ON)
+  endif ()
+  if (arg_RENDER)
+    # xvfb-run -a races when two start at once (seen with ctest -j2: "problem while cleaning up
+    # temporary directory"): one X server at a time, and xvfb-run's temporary files in our tree.
+    set(_tmp "${CMAKE_CURRENT_BINARY_DIR}/output/tmp-${name}")
+    file(MAKE_DIRECTORY "${_tmp}")
+    set_tests_properties("${name}" PROPERTIES
+      RESOURCE_LOCK PointMorphXvfb
+      ENVIRONMENT "${_pm_env};TMPDIR=${_tmp}")
   endif ()
 endfunction ()
 
@@ -87,10 +105,11 @@ endif ()
 if (POINTMORPH_PARAVIEW AND POINTMORPH_XVFB_RUN)
   set(_verdict "${CMAKE_CURRENT_BINARY_DIR}/output/gui-smoke.txt")
   add_test(NAME PointMorph.GUI.Smoke
-    COMMAND /bin/sh -c "rm -f '${_verdict}'; '${POINTMORPH_XVFB_RUN}' -a -s '-screen 0 1280x1024x24' '${POINTMORPH_PARAVIEW}' --dr '--script=${_dir}/TestPointMorphGUI.py'; cat '${_verdict}' && grep -q 'RESULT PASS' '${_verdict}'"
+    COMMAND /bin/sh -c "rm -f '${_verdict}'; '${POINTMORPH_XVFB_RUN}' -a -n $((4100 + $$ % 97)) -s '-screen 0 1280x1024x24' '${POINTMORPH_PARAVIEW}' --dr '--script=${_dir}/TestPointMorphGUI.py'; cat '${_verdict}' && grep -q 'RESULT PASS' '${_verdict}'"
     WORKING_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}")
   set_tests_properties(PointMorph.GUI.Smoke PROPERTIES
     ENVIRONMENT "${_pm_env};POINTMORPH_GUI_QUIT=1;PV_PLUGIN_PATH=$<TARGET_FILE_DIR:PointMorph>"
+    RESOURCE_LOCK PointMorphXvfb
     TIMEOUT 180 LABELS "PointMorph;Python;GUI")
 endif ()
 
