@@ -1,1 +1,10 @@
-# Benchmarks: added by the benchmark issue
+# Speed-against-error benchmark (issue 4). Run everything with `bash Benchmarks/run.sh [--quick]`.
+# The shapes and error measures live in Testing/Cxx (PointMorphTestShapes), which exists only with
+# BUILD_TESTING=ON (the CTest default); without it the benchmark is skipped.
+if (TARGET PointMorphTestShapes)
+  add_executable(PointMorphBench PointMorphBench.cpp)
+  target_link_libraries(PointMorphBench PRIVATE PointMorphCore PointMorphTestShapes)
+  target_compile_options(PointMorphBench PRIVATE -Wall -Wextra)
+else ()
+  message(STATUS "PointMorph: Benchmarks need BUILD_TESTING=ON (PointMorphTestShapes); skipped")
+endif ()

@@ -1,0 +1,600 @@
+// PointMorph speed-against-error benchmark: ONE configuration per process (so that ru_maxrss is the peak
+// of that configuration alone), one JSON object on stdout. Driven by Benchmarks/run.sh and bench.py.
+//
+//   PointMorphBench case=bar|torus|sphere|horse|cat|human|scale [n=..] [nodes=..] [K=..] [quad=..]
+//     [basis=quadratic|linear] [update=residual|naive] [solver=supernodal|simplicial|cg] [steps=..]
+//     [iters=..] [frameIters=..] [frames=100] [metrics=1] [lowerbound=0] [energies=1]
+//
+// Timings (seconds, wall clock): build, setTarget, first frame (t = 0: includes the whole continuation),
+// each further frame t_i = i / (frames - 1); the linear blend of the same frames is timed and measured
+// in the same process. Errors are measured outside the timed regions.
+#include "MorphPlan.h"
+#include "Neighborhoods.h"
+#include "Shapes.h"
+#include "SparseSystem.h"
+
+#include <omp.h>
+#include <sys/resource.h>
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <map>
+#include <sstream>
+#include <string>
+#include <vector>
+
+using namespace pointmorph;
+using Clock = std::chrono::steady_clock;
+
+namespace
+{
+constexpr double Pi = 3.14159265358979323846;
+
+double seconds(Clock::time_point a, Clock::time_point b)
+{
+  return std::chrono::duration<double>(b - a).count();
+}
+
+double peakRssMb()
+{
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return double(u.ru_maxrss) / 1024.0; // Linux: kilobytes
+}
+
+double median(std::vector<double> v)
+{
+  if (v.empty())
+  {
+    return 0.0;
+  }
+  std::sort(v.begin(), v.end());
+  const std::size_t m = v.size() / 2;
+  return v.size() % 2 ? v[m] : 0.5 * (v[m - 1] + v[m]);
+}
+
+double signedVolume(const shapes::Points& p, const std::vector<std::array<int, 3>>& tris)
+{
+  double v = 0.0;
+  for (const auto& t : tris)
+  {
+    const double* a = &p[3 * std::size_t(t[0])];
+    const double* b = &p[3 * std::size_t(t[1])];
+    const double* c = &p[3 * std::size_t(t[2])];
+    v += a[0] * (b[1] * c[2] - b[2] * c[1]) - a[1] * (b[0] * c[2] - b[2] * c[0]) +
+      a[2] * (b[0] * c[1] - b[1] * c[0]);
+  }
+  return v / 6.0;
+}
+
+double inPlaceRms(const shapes::Points& a, const shapes::Points& b)
+{
+  double s = 0.0;
+  for (std::size_t i = 0; i < a.size(); ++i)
+  {
+    s += (a[i] - b[i]) * (a[i] - b[i]);
+  }
+  return std::sqrt(s / double(a.size() / 3));
+}
+
+// Sphere as a spherified cube (equal-angle), triangulated and outward oriented: m x m cells per face.
+shapes::Mesh cubeSphere(int m)
+{
+  shapes::Mesh mesh;
+  std::map<std::array<long long, 3>, int> ids;
+  const double axes[6][3][3] = {
+    { { 1, 0, 0 }, { 0, 1, 0 }, { 0, 0, 1 } }, { { -1, 0, 0 }, { 0, 0, 1 }, { 0, 1, 0 } },
+    { { 0, 1, 0 }, { 0, 0, 1 }, { 1, 0, 0 } }, { { 0, -1, 0 }, { 1, 0, 0 }, { 0, 0, 1 } },
+    { { 0, 0, 1 }, { 1, 0, 0 }, { 0, 1, 0 } }, { { 0, 0, -1 }, { 0, 1, 0 }, { 1, 0, 0 } }
+  };
+  for (const auto& f : axes)
+  {
+    std::vector<int> grid((m + 1) * (m + 1));
+    for (int j = 0; j <= m; ++j)
+    {
+      for (int i = 0; i <= m; ++i)
+      {
+        const double a = std::tan(0.25 * Pi * (-1.0 + 2.0 * i / m));
+        const double b = std::tan(0.25 * Pi * (-1.0 + 2.0 * j / m));
+        double p[3];
+        for (int c = 0; c < 3; ++c)
+        {
+          p[c] = f[0][c] + a * f[1][c] + b * f[2][c];
+        }
+        const double r = std::sqrt(p[0] * p[0] + p[1] * p[1] + p[2] * p[2]);
+        std::array<long long, 3> key;
+        for (int c = 0; c < 3; ++c)
+        {
+          p[c] /= r;
+          key[std::size_t(c)] = std::llround(p[c] * 1e9);
+        }
+        auto it = ids.find(key);
+        if (it == ids.end())
+        {
+          it = ids.emplace(key, int(mesh.points.size() / 3)).first;
+          mesh.points.insert(mesh.points.end(), p, p + 3);
+        }
+        grid[std::size_t(j * (m + 1) + i)] = it->second;
+      }
+    }
+    auto id = [&](int i, int j) { return grid[std::size_t(j * (m + 1) + i)]; };
+    for (int j = 0; j < m; ++j)
+    {
+      for (int i = 0; i < m; ++i)
+      {
+        mesh.triangles.push_back({ id(i, j), id(i + 1, j), id(i + 1, j + 1) });
+        mesh.triangles.push_back({ id(i, j), id(i + 1, j + 1), id(i, j + 1) });
+      }
+    }
+  }
+  mesh.edges = shapes::edgesOf(mesh.triangles);
+  return mesh;
+}
+
+// The sphere's target: elongated 1.6x along z with six bumps around it.
+shapes::Points bumpyEllipsoid(const shapes::Points& s)
+{
+  shapes::Points out(s.size());
+  for (std::size_t i = 0; i < s.size() / 3; ++i)
+  {
+    const double x = s[3 * i], y = s[3 * i + 1], z = s[3 * i + 2];
+    const double bump = 1.0 + 0.12 * std::cos(6.0 * std::atan2(y, x)) * (1.0 - z * z);
+    out[3 * i] = bump * x;
+    out[3 * i + 1] = bump * y;
+    out[3 * i + 2] = 1.6 * z;
+  }
+  return out;
+}
+
+struct Args
+{
+  std::map<std::string, std::string> kv;
+  std::string get(const std::string& k, const std::string& d) const
+  {
+    auto it = kv.find(k);
+    return it == kv.end() ? d : it->second;
+  }
+  long long num(const std::string& k, long long d) const { return std::atoll(get(k, std::to_string(d)).c_str()); }
+};
+
+std::string jsonEscape(const std::string& s)
+{
+  std::string o;
+  for (char c : s)
+  {
+    if (c == '"' || c == '\\')
+    {
+      o += '\\';
+    }
+    o += c;
+  }
+  return o;
+}
+
+class Json
+{
+public:
+  void add(const std::string& k, double v)
+  {
+    std::ostringstream o;
+    o.precision(9);
+    if (std::isfinite(v))
+    {
+      o << v;
+    }
+    else
+    {
+      o << "null";
+    }
+    items.push_back("\"" + k + "\": " + o.str());
+  }
+  void add(const std::string& k, const std::string& v) { items.push_back("\"" + k + "\": \"" + jsonEscape(v) + "\""); }
+  void addList(const std::string& k, const std::vector<double>& v)
+  {
+    std::ostringstream o;
+    o.precision(6);
+    o << "[";
+    for (std::size_t i = 0; i < v.size(); ++i)
+    {
+      o << (i ? ", " : "") << (std::isfinite(v[i]) ? v[i] : -1.0);
+    }
+    o << "]";
+    items.push_back("\"" + k + "\": " + o.str());
+  }
+  std::string str() const
+  {
+    std::string s = "{";
+    for (std::size_t i = 0; i < items.size(); ++i)
+    {
+      s += (i ? ", " : "") + items[i];
+    }
+    return s + "}";
+  }
+
+private:
+  std::vector<std::string> items;
+};
+} // namespace
+
+int main(int argc, char** argv)
+{
+  Args args;
+  for (int i = 1; i < argc; ++i)
+  {
+    std::string a = argv[i];
+    const auto eq = a.find('=');
+    if (eq == std::string::npos)
+    {
+      std::fprintf(stderr, "argument without '=': %s\n", a.c_str());
+      return 2;
+    }
+    args.kv[a.substr(0, eq)] = a.substr(eq + 1);
+  }
+  const std::string name = args.get("case", "bar");
+  Json js;
+  js.add("case", name);
+  js.add("label", args.get("label", ""));
+  js.add("threads", double(omp_get_max_threads()));
+
+  // ---- shapes
+  shapes::Mesh src;
+  shapes::Points tgt, flat;
+  double barCurvature = 0.0;
+  const auto tShape = Clock::now();
+  if (name == "bar")
+  {
+    const int nx = int(args.num("nx", 200)), ny = int(args.num("ny", 20));
+    src = shapes::barGrid(nx, ny, 1.0, 0.1);
+    flat = src.points;
+    barCurvature = Pi / 1.0;
+    tgt = shapes::bendBar(flat, barCurvature);
+  }
+  else if (name == "torus" || name == "scale")
+  {
+    const long long n = args.num("n", name == "torus" ? 12000 : 100000);
+    // nu : nv = 5 : 2 (R / r = 2.5 keeps the samples about square)
+    int nv = std::max(8, int(std::lround(std::sqrt(double(n) / 2.5))));
+    for (int d = 0; d < nv / 4; ++d) // prefer an exact count (12000 = 150 x 80)
+    {
+      if (n % (nv + d) == 0)
+      {
+        nv += d;
+        break;
+      }
+    }
+    int nu = int(std::lround(double(n) / nv));
+    src = shapes::torus(1.0, 0.4, nu, nv, 1.0);
+    tgt = shapes::torus(1.0, 0.4, nu, nv, 0.5).points; // Figure 7: squeezed in z
+  }
+  else if (name == "sphere")
+  {
+    // 6 m^2 + 2 points: m = 41 gives 10088 (the paper's 10000)
+    const int m = int(args.num("m", 41));
+    src = cubeSphere(m);
+    tgt = bumpyEllipsoid(src.points);
+  }
+  else
+  {
+    const std::map<std::string, std::pair<std::string, std::string>> real = {
+      { "horse", { "horse/horse_ref.obj", "horse/horse-03.obj" } },
+      { "cat", { "cat/cat-reference.obj", "cat/cat-05.obj" } },
+      { "human", { "human/human_man.obj", "human/human_woman.obj" } },
+    };
+    auto it = real.find(name);
+    shapes::Mesh t;
+    if (it == real.end() || !shapes::readObj(shapes::dataPath(it->second.first), src) ||
+      !shapes::readObj(shapes::dataPath(it->second.second), t) || t.points.size() != src.points.size())
+    {
+      std::printf("{\"case\": \"%s\", \"error\": \"cannot read the pair (../shared/data)\"}\n", name.c_str());
+      return 1;
+    }
+    tgt = t.points;
+  }
+  if (src.edges.empty() && !src.triangles.empty())
+  {
+    src.edges = shapes::edgesOf(src.triangles);
+  }
+  const std::size_t n = src.points.size() / 3;
+  const double diag = shapes::diagonal(src.points);
+  js.add("surfels", double(n));
+  js.add("shape_s", seconds(tShape, Clock::now()));
+  js.add("rss_shapes_mb", peakRssMb());
+
+  const int frames = int(std::max<long long>(2, args.num("frames", 100)));
+  const bool metrics = args.num("metrics", 1) != 0;
+  const bool hasVolume = !src.triangles.empty();
+  const double v0 = hasVolume ? signedVolume(src.points, src.triangles) : 0.0;
+  const double v1 = hasVolume ? signedVolume(tgt, src.triangles) : 0.0;
+
+  struct Measures
+  {
+    std::vector<double> arc, edge, vol, resid, time;
+  };
+  auto measure = [&](const shapes::Points& p, double t, Measures& m)
+  {
+    if (!metrics && t != 1.0 && t != 0.5)
+    {
+      return;
+    }
+    if (barCurvature != 0.0)
+    {
+      m.arc.push_back(shapes::rmsAfterAlignment(p, shapes::bendBar(flat, t * barCurvature)) / diag);
+    }
+    if (!src.edges.empty())
+    {
+      m.edge.push_back(shapes::edgeLengthDeviation(p, src.points, tgt, t, src.edges));
+    }
+    if (hasVolume)
+    {
+      const double want = (1.0 - t) * v0 + t * v1;
+      m.vol.push_back(std::abs(signedVolume(p, src.triangles) / want - 1.0));
+    }
+  };
+  auto summarize = [&](const std::string& prefix, const Measures& m)
+  {
+    auto mx = [](const std::vector<double>& v) { return v.empty() ? NAN : *std::max_element(v.begin(), v.end()); };
+    auto mean = [](const std::vector<double>& v)
+    {
+      double s = 0;
+      for (double x : v)
+      {
+        s += x;
+      }
+      return v.empty() ? NAN : s / double(v.size());
+    };
+    js.add(prefix + "arc_max", mx(m.arc));
+    js.add(prefix + "arc_mid", m.arc.empty() ? NAN : m.arc[m.arc.size() / 2]);
+    js.add(prefix + "edge_mean", mean(m.edge));
+    js.add(prefix + "edge_max", mx(m.edge));
+    js.add(prefix + "volume_max", mx(m.vol));
+    if (!m.resid.empty())
+    {
+      js.add(prefix + "residual_energy_mean", mean(m.resid));
+      js.add(prefix + "residual_energy_max", mx(m.resid));
+    }
+  };
+
+  // ---- the linear blend of the same frames (the baseline), timed the same way
+  {
+    Measures m;
+    double total = 0.0;
+    shapes::Points p;
+    for (int i = 0; i < frames; ++i)
+    {
+      const double t = double(i) / (frames - 1);
+      const auto a = Clock::now();
+      p = linearBlend(src.points, tgt, t);
+      total += seconds(a, Clock::now());
+      measure(p, t, m);
+    }
+    js.add("blend_total_s", total);
+    js.add("blend_endpoint_aligned", shapes::rmsAfterAlignment(p, tgt) / diag);
+    summarize("blend_", m);
+  }
+  if (args.get("blend", "0") == "1")
+  {
+    std::printf("%s\n", js.str().c_str());
+    return 0;
+  }
+
+  // ---- options
+  GeometryOptions geo;
+  geo.numberOfNodes = std::size_t(args.num("nodes", 0));
+  geo.neighborhoodSize = int(args.num("K", geo.neighborhoodSize));
+  geo.numberOfQuadraturePoints = std::size_t(args.num("quad", 0));
+  geo.basis = args.get("basis", "quadratic") == "linear" ? Basis::Linear : Basis::Quadratic;
+  SolverOptions so;
+  so.incrementalSteps = int(args.num("steps", so.incrementalSteps));
+  so.iterationsPerStep = int(args.num("iters", so.iterationsPerStep));
+  so.frameIterations = int(args.num("frameIters", so.frameIterations));
+  so.update = args.get("update", "residual") == "naive" ? UpdateRule::NaiveIncrement : UpdateRule::Residual;
+  const std::string solver = args.get("solver", "supernodal");
+  so.solver = solver == "cg" ? LinearSolver::ConjugateGradient
+    : solver == "simplicial" ? LinearSolver::CholmodSimplicial
+                             : LinearSolver::CholmodSupernodal;
+  so.computeEnergies = args.num("energies", 1) != 0;
+  // The solver is chosen in the plan (symbolic analysis): GeometryOptions has no solver field, so the
+  // SolverOptions are set right after build, before the target, as the public API orders it.
+  for (const char* k : { "nodes", "K", "quad" })
+  {
+    js.add(std::string("opt_") + k, double(args.num(k, k[0] == 'K' ? geo.neighborhoodSize : 0)));
+  }
+  js.add("opt_basis", args.get("basis", "quadratic"));
+  js.add("opt_update", args.get("update", "residual"));
+  js.add("opt_solver", solver);
+  js.add("opt_steps", double(so.incrementalSteps));
+  js.add("opt_iters", double(so.iterationsPerStep));
+  js.add("opt_frameIters", double(so.frameIterations));
+
+  // ---- setup
+  Status st;
+  const auto t0 = Clock::now();
+  auto plan = MorphPlan::build(src.points, geo, st);
+  const auto t1 = Clock::now();
+  if (!plan)
+  {
+    js.add("error", "build: " + st.message);
+    std::printf("%s\n", js.str().c_str());
+    return 1;
+  }
+  if (Status s = plan->setSolverOptions(so); !s)
+  {
+    js.add("error", "setSolverOptions: " + s.message);
+    std::printf("%s\n", js.str().c_str());
+    return 1;
+  }
+  const auto t2 = Clock::now();
+  if (Status s = plan->setTarget(tgt); !s)
+  {
+    js.add("error", "setTarget: " + s.message);
+    std::printf("%s\n", js.str().c_str());
+    return 1;
+  }
+  const auto t3 = Clock::now();
+  js.add("build_s", seconds(t0, t1));
+  js.add("solver_options_s", seconds(t1, t2));
+  js.add("target_s", seconds(t2, t3));
+  js.add("setup_s", seconds(t0, t3));
+  js.add("rss_setup_mb", peakRssMb());
+  const PlanStatistics& ps = plan->statistics();
+  js.add("nodes", double(ps.nodes));
+  js.add("neighbors", double(ps.neighbors));
+  js.add("pseudo_inverse_charts", double(ps.pseudoInverseCharts));
+  js.add("alpha_over_beta", ps.alphaOverBeta);
+
+  if (args.num("setuponly", 0) != 0)
+  {
+    std::printf("%s\n", js.str().c_str());
+    return 0;
+  }
+
+  // ---- frames
+  Measures m;
+  std::vector<double> frameTimes;
+  int solves = 0;
+  Frame f;
+  for (int i = 0; i < frames; ++i)
+  {
+    const double t = double(i) / (frames - 1);
+    const auto a = Clock::now();
+    if (Status s = plan->frame(t, f); !s)
+    {
+      js.add("error", "frame: " + s.message);
+      std::printf("%s\n", js.str().c_str());
+      return 1;
+    }
+    frameTimes.push_back(seconds(a, Clock::now()));
+    solves += f.diagnostics.solves;
+    m.resid.push_back(f.totalResidualEnergy);
+    measure(f.positions, t, m);
+  }
+  double further = 0.0;
+  for (int i = 1; i < frames; ++i)
+  {
+    further += frameTimes[std::size_t(i)];
+  }
+  std::vector<double> rest(frameTimes.begin() + 1, frameTimes.end());
+  js.add("frames", double(frames));
+  js.add("first_frame_s", frameTimes[0]);
+  js.add("further_frame_mean_s", further / (frames - 1));
+  js.add("further_frame_median_s", median(rest));
+  js.add("further_frame_max_s", *std::max_element(rest.begin(), rest.end()));
+  js.add("frames_total_s", frameTimes[0] + further);
+  js.add("total_s", seconds(t0, t3) + frameTimes[0] + further);
+  js.add("frame_solves", double(solves));
+  js.add("endpoint_aligned", shapes::rmsAfterAlignment(f.positions, tgt) / diag);
+  js.add("endpoint_inplace", inPlaceRms(f.positions, tgt) / diag);
+  js.add("endpoint_residual_energy", f.totalResidualEnergy);
+  js.add("endpoint_residual_norm", f.diagnostics.residualNorm);
+  summarize("", m);
+  if (const std::string dump = args.get("dump", ""); !dump.empty())
+  {
+    // the frame at t = 0.5 (untimed), raw little-endian doubles, for comparison with a reference run
+    Frame mid;
+    plan->frame(0.5, mid);
+    if (FILE* fp = std::fopen(dump.c_str(), "wb"))
+    {
+      std::fwrite(mid.positions.data(), sizeof(double), mid.positions.size(), fp);
+      std::fclose(fp);
+    }
+  }
+  js.add("factor_nnz", double(ps.factorNonZeros));
+  js.add("rss_peak_mb", peakRssMb());
+
+  // ---- lower bound pieces: a frame at a cached step (surfel evaluation and placement only), a frame
+  // between steps, and one triangular solve pair on a system of the same pattern (timed directly).
+  if (args.num("lowerbound", 0) != 0)
+  {
+    const int N = so.incrementalSteps;
+    const int reps = int(args.num("reps", 7));
+    std::vector<double> cached, between;
+    const double tc = double(N / 2) / N, tb = (N / 2 + 0.3) / N;
+    for (int r = 0; r < reps; ++r)
+    {
+      auto a = Clock::now();
+      plan->frame(tc, f);
+      cached.push_back(seconds(a, Clock::now()));
+      a = Clock::now();
+      plan->frame(tb, f);
+      between.push_back(seconds(a, Clock::now()));
+    }
+    js.add("cached_frame_s", median(cached));
+    js.add("between_frame_s", median(between));
+    {
+      std::vector<double> bl;
+      for (int r = 0; r < reps; ++r)
+      {
+        const auto a = Clock::now();
+        auto p = linearBlend(src.points, tgt, tb);
+        bl.push_back(seconds(a, Clock::now()));
+      }
+      js.add("blend_frame_s", median(bl));
+    }
+    // Pattern: K nearest nodes of every surfel (a superset of the plan's quadrature lists).
+    const auto& nodeIdx = plan->nodeIndices();
+    std::vector<Eigen::Vector3d> nodes(nodeIdx.size());
+    for (std::size_t i = 0; i < nodes.size(); ++i)
+    {
+      nodes[i] = Eigen::Vector3d(src.points[3 * nodeIdx[i]], src.points[3 * nodeIdx[i] + 1], src.points[3 * nodeIdx[i] + 2]);
+    }
+    PointIndex index(nodes);
+    std::vector<std::vector<std::size_t>> lists(n);
+    std::vector<double> d2;
+    for (std::size_t q = 0; q < n; ++q)
+    {
+      index.nearest(Eigen::Vector3d(src.points[3 * q], src.points[3 * q + 1], src.points[3 * q + 2]),
+        ps.neighbors, lists[q], d2);
+      std::sort(lists[q].begin(), lists[q].end());
+    }
+    SparseSystem sys;
+    if (sys.setPattern(nodes.size(), lists, so.solver))
+    {
+      sys.setZero();
+      std::vector<double> degree(nodes.size(), 0.0);
+      const Eigen::Matrix3d I3 = Eigen::Matrix3d::Identity();
+      std::map<std::pair<std::size_t, std::size_t>, bool> seen;
+      for (const auto& l : lists)
+      {
+        for (std::size_t a = 0; a < l.size(); ++a)
+        {
+          for (std::size_t b = a + 1; b < l.size(); ++b)
+          {
+            if (seen.emplace(std::make_pair(l[a], l[b]), true).second)
+            {
+              sys.addBlock(l[a], l[b], -I3);
+              degree[l[a]] += 1;
+              degree[l[b]] += 1;
+            }
+          }
+        }
+      }
+      for (std::size_t i = 0; i < nodes.size(); ++i)
+      {
+        sys.addBlock(i, i, (degree[i] + 0.01) * I3); // diagonally dominant: SPD
+      }
+      std::shared_ptr<const Factorization> fac;
+      const auto a = Clock::now();
+      if (sys.factorize(fac))
+      {
+        js.add("lb_factorize_s", seconds(a, Clock::now()));
+        js.add("lb_factor_nnz", double(sys.factorNonZeros(*fac)));
+        Eigen::VectorXd b = Eigen::VectorXd::Ones(Eigen::Index(sys.dimension())), x;
+        std::vector<double> ts;
+        for (int r = 0; r < reps; ++r)
+        {
+          const auto s0 = Clock::now();
+          sys.solve(*fac, b, x);
+          ts.push_back(seconds(s0, Clock::now()));
+        }
+        // SparseSystem::solve is one solve pair plus one refinement step (a second pair + a multiply).
+        js.add("lb_solve_with_refinement_s", median(ts));
+      }
+    }
+  }
+  std::printf("%s\n", js.str().c_str());
+  return 0;
+}
