@@ -32,7 +32,7 @@ enum class LinearSolver
 /// Everything the plan's geometry depends on: changing any of these rebuilds the plan.
 struct GeometryOptions
 {
-  std::size_t numberOfNodes = 0; ///< 0 = automatic (all points up to 4096, else 4096 clustered)
+  std::size_t numberOfNodes = 0; ///< 0 = automatic (all points up to 2048, else 2048 clustered)
   int neighborhoodSize = 24;     ///< K nearest nodes per surfel (the quadratic basis needs >= 6, at most 256)
   /// Quadrature points of the energy: 0 = automatic (every surfel when all points are nodes, else
   /// 4 per node chosen by clustering, weighted by the area they stand for).
@@ -63,11 +63,13 @@ struct Material
 struct SolverOptions
 {
   Material material;
-  int incrementalSteps = 10;   ///< continuation steps N, t_k = k / N
+  int incrementalSteps = 5;    ///< continuation steps N, t_k = k / N (5: the knee of speed vs error)
   int iterationsPerStep = 2;   ///< Gauss-Newton iterations per step
-  /// Gauss-Newton iterations for a t between cached steps: the first reuses the cached factor of the
-  /// nearest step, each further one refactorises.
-  int frameIterations = 1;
+  int finalIterations = 1;     ///< extra iterations at t = 1 (the target is exactly reachable there)
+  /// A t between cached steps is served by cubic Hermite interpolation of the cached path (states x_k and
+  /// tangents dx/dt solved at each state): no solve per frame. frameIterations > 0 adds that many
+  /// Gauss-Newton iterations (each assembles and factorises) for frames that must be converged at t.
+  int frameIterations = 0;
   UpdateRule update = UpdateRule::Residual;
   LinearSolver solver = LinearSolver::CholmodSupernodal;
   bool detailOffsets = true;   ///< carry each surfel's offset from the node approximant in its frame

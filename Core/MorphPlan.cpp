@@ -23,7 +23,7 @@ namespace pointmorph
 
 namespace
 {
-constexpr std::size_t AutomaticNodeLimit = 4096;
+constexpr std::size_t AutomaticNodeLimit = 2048;
 constexpr std::size_t AssemblyChunk = 1024;
 constexpr std::size_t MaxNeighbors = 256;
 constexpr std::size_t QuadraturePerNode = 4;
@@ -67,8 +67,8 @@ struct Surfel
 
 struct StepState
 {
-  std::vector<Eigen::Vector3d> x;                  // node positions
-  std::shared_ptr<const Factorization> factor;     // K assembled at x (lazily)
+  std::vector<Eigen::Vector3d> x; // node positions x(t_k)
+  std::vector<Eigen::Vector3d> v; // path tangent dx/dt at t_k (K(x_k) v = d f / d t)
 };
 
 class MorphPlanImpl
@@ -124,9 +124,10 @@ public:
   Status prepareTarget(const ProgressCallback& progress);
   void prepareMaterial();
   Status computeStates(const ProgressCallback& progress);
-  Status ensureFactor(StepState& s);
+  Status tangent(const std::vector<Eigen::Vector3d>& at, const Factorization& factor,
+    std::vector<Eigen::Vector3d>& v);
   Status gaussNewtonStep(std::vector<Eigen::Vector3d>& x, double t, double tPrevious, bool naive,
-    const StepState* reuse, std::shared_ptr<const Factorization>* assembled);
+    std::shared_ptr<const Factorization>* assembled, std::vector<Eigen::Vector3d>* assembledAt = nullptr);
   Status assemble(const std::vector<Eigen::Vector3d>& x, double t, double tPrevious, bool naive,
     bool matrix, Eigen::VectorXd& f);
   void projectRigid(const std::vector<Eigen::Vector3d>& x, Eigen::VectorXd& dx) const;
@@ -692,41 +693,40 @@ void MorphPlanImpl::removeRigidLoad(const std::vector<Eigen::Vector3d>& x, Eigen
 }
 
 Status MorphPlanImpl::gaussNewtonStep(std::vector<Eigen::Vector3d>& x, double t, double tPrevious,
-  bool naive, const StepState* reuse, std::shared_ptr<const Factorization>* assembled)
+  bool naive, std::shared_ptr<const Factorization>* assembled, std::vector<Eigen::Vector3d>* assembledAt)
 {
   Eigen::VectorXd f, dx;
   std::shared_ptr<const Factorization> fresh;
-  if (Status s = assemble(x, t, tPrevious, naive, reuse == nullptr, f); !s)
+  if (Status s = assemble(x, t, tPrevious, naive, true, f); !s)
   {
     return s;
   }
-  removeRigidLoad(reuse ? reuse->x : x, f);
-  const Factorization* use = reuse ? reuse->factor.get() : nullptr;
-  if (!use)
+  removeRigidLoad(x, f);
+  // A factor that will not be kept reuses the scratch factor's storage (no reallocation).
+  if (!assembled)
   {
-    // A factor that will not be cached reuses the scratch factor's storage (no reallocation).
-    if (!assembled)
-    {
-      fresh = std::move(scratchFactor);
-    }
-    if (Status s = system.factorize(fresh); !s)
-    {
-      return s;
-    }
-    if (!assembled)
-    {
-      scratchFactor = fresh;
-    }
-    use = fresh.get();
-    stats.factorNonZeros = system.factorNonZeros(*fresh);
-    if (assembled)
-    {
-      *assembled = fresh;
-    }
+    fresh = std::move(scratchFactor);
   }
-  if (Status s = system.solve(*use, f, dx); !s)
+  if (Status s = system.factorize(fresh); !s)
   {
     return s;
+  }
+  stats.factorNonZeros = system.factorNonZeros(*fresh);
+  if (Status s = system.solve(*fresh, f, dx); !s)
+  {
+    return s;
+  }
+  if (assembled)
+  {
+    *assembled = fresh;
+  }
+  else
+  {
+    scratchFactor = fresh;
+  }
+  if (assembledAt)
+  {
+    *assembledAt = x;
   }
   projectRigid(x, dx);
   for (std::size_t I = 0; I < x.size(); ++I)
@@ -741,6 +741,30 @@ Status MorphPlanImpl::gaussNewtonStep(std::vector<Eigen::Vector3d>& x, double t,
   return Status::success();
 }
 
+// Path tangent at `at`: differentiating J^T W (r*(t) - r(x)) = 0 in t gives K dx/dt = J^T W dr*/dt,
+// the naive-increment right-hand side for a unit step. One solve with the factor assembled at `at`.
+Status MorphPlanImpl::tangent(const std::vector<Eigen::Vector3d>& at, const Factorization& factor,
+  std::vector<Eigen::Vector3d>& v)
+{
+  Eigen::VectorXd f, dx;
+  if (Status s = assemble(at, 1.0, 0.0, true, false, f); !s)
+  {
+    return s;
+  }
+  removeRigidLoad(at, f);
+  if (Status s = system.solve(factor, f, dx); !s)
+  {
+    return s;
+  }
+  projectRigid(at, dx);
+  v.resize(at.size());
+  for (std::size_t I = 0; I < at.size(); ++I)
+  {
+    v[I] = dx.segment<3>(Eigen::Index(3 * I));
+  }
+  return dx.allFinite() ? Status::success() : Status::numerical("the path tangent is not finite");
+}
+
 Status MorphPlanImpl::computeStates(const ProgressCallback& progress)
 {
   if (statesReady)
@@ -749,25 +773,41 @@ Status MorphPlanImpl::computeStates(const ProgressCallback& progress)
   }
   const int N = solver.incrementalSteps;
   const bool naive = solver.update == UpdateRule::NaiveIncrement;
-  const int iterations = naive ? 1 : solver.iterationsPerStep;
   states.assign(std::size_t(N) + 1, StepState());
   states[0].x = nodes0;
   if (!rigidTarget)
   {
     for (int k = 1; k <= N; ++k)
     {
+      const int iterations = naive ? 1 : solver.iterationsPerStep + (k == N ? solver.finalIterations : 0);
       std::vector<Eigen::Vector3d> x = states[std::size_t(k) - 1].x;
       const double t = double(k) / N, tPrev = double(k - 1) / N;
+      // The first iteration from x_{k-1} is the tangent predictor x_{k-1} + dt v_{k-1} plus a correction
+      // of x_{k-1}'s own residual; its factor, assembled exactly at x_{k-1}, also gives v_{k-1}.
       for (int it = 0; it < iterations; ++it)
       {
         std::shared_ptr<const Factorization> factor;
-        if (Status s = gaussNewtonStep(x, t, tPrev, naive, nullptr, it == 0 ? &factor : nullptr); !s)
+        std::vector<Eigen::Vector3d> at;
+        const bool last = k == N && it == iterations - 1;
+        const bool keep = !naive && (it == 0 || last);
+        if (Status s = gaussNewtonStep(x, t, tPrev, naive, keep ? &factor : nullptr, keep ? &at : nullptr); !s)
         {
           return s;
         }
-        if (it == 0)
+        if (keep && it == 0)
         {
-          states[std::size_t(k) - 1].factor = factor; // assembled exactly at x_{k-1}
+          if (Status s = tangent(at, *factor, states[std::size_t(k) - 1].v); !s)
+          {
+            return s;
+          }
+        }
+        if (keep && last)
+        {
+          // The final iterate is converged to ~1e-6: the factor before it gives the end tangent.
+          if (Status s = tangent(at, *factor, states.back().v); !s)
+          {
+            return s;
+          }
         }
         if (!report(progress, (k - 1 + (it + 1.0) / iterations) / N, "continuation"))
         {
@@ -796,20 +836,6 @@ Status MorphPlanImpl::computeStates(const ProgressCallback& progress)
   endAlignment = kabsch(y, target, areaWeights);
   statesReady = true;
   return Status::success();
-}
-
-Status MorphPlanImpl::ensureFactor(StepState& s)
-{
-  if (s.factor)
-  {
-    return Status::success();
-  }
-  Eigen::VectorXd f;
-  if (Status st = assemble(s.x, 0.0, 0.0, false, true, f); !st)
-  {
-    return st;
-  }
-  return system.factorize(s.factor);
 }
 
 // Unplaced surfel positions and energies of node configuration x (positions written to out.positions).
@@ -894,29 +920,36 @@ Status MorphPlanImpl::frame(double t, Frame& out, const ProgressCallback& progre
     const int N = solver.incrementalSteps;
     const bool naive = solver.update == UpdateRule::NaiveIncrement;
     const double kt = t * N;
-    int k = naive ? int(std::floor(kt + 1e-12)) : int(std::lround(kt));
+    int k = int(std::floor(kt + 1e-12));
     k = std::min(std::max(k, 0), N);
     std::vector<Eigen::Vector3d> x = states[std::size_t(k)].x;
-    out.diagnostics.nearestCachedStep = k;
-    if (std::abs(kt - k) > 1e-12)
+    out.diagnostics.nearestCachedStep = int(std::lround(kt));
+    if (k < N && kt - k > 1e-12)
     {
-      StepState& base = states[std::size_t(k)];
-      if (Status s = ensureFactor(base); !s)
+      // Between t_k and t_k+1: cubic Hermite interpolation of the path from the cached states and their
+      // tangents (third order in the step; linear for the paper's naive increments, which have none).
+      const double s = kt - k, dt = 1.0 / N;
+      const StepState& A = states[std::size_t(k)];
+      const StepState& B = states[std::size_t(k) + 1];
+      const bool hermite = !A.v.empty() && !B.v.empty();
+      const double h00 = hermite ? (2 * s - 3) * s * s + 1 : 1 - s, h01 = 1 - h00;
+      const double h10 = hermite ? ((s - 2) * s + 1) * s * dt : 0.0, h11 = hermite ? (s - 1) * s * s * dt : 0.0;
+      for (std::size_t I = 0; I < x.size(); ++I)
       {
-        return s;
-      }
-      const int iterations = naive ? 1 : std::max(1, solver.frameIterations);
-      for (int it = 0; it < iterations; ++it)
-      {
-        // Only the first iteration may reuse the cached factor: it was assembled exactly at x_k. Reusing
-        // it further (modified Newton) diverges on thin shells, because the membrane stiffness alpha
-        // rotates with the tangents and swamps the soft bending modes (alpha / beta ~ 1e5).
-        if (Status s = gaussNewtonStep(x, t, double(k) / N, naive, it == 0 ? &base : nullptr, nullptr); !s)
+        x[I] = h00 * A.x[I] + h01 * B.x[I];
+        if (hermite)
         {
-          return s;
+          x[I] += h10 * A.v[I] + h11 * B.v[I];
+        }
+      }
+      for (int it = 0; it < solver.frameIterations && !naive; ++it)
+      {
+        if (Status st = gaussNewtonStep(x, t, t, false, nullptr); !st)
+        {
+          return st;
         }
         ++out.diagnostics.solves;
-        if (!report(progress, (it + 1.0) / iterations, "frame"))
+        if (!report(progress, (it + 1.0) / solver.frameIterations, "frame"))
         {
           return Status::cancelled();
         }

@@ -95,10 +95,23 @@ TEST(MorphBar, ArbitraryTimeBetweenStepsIsOnTheArc)
   auto plan = makePlan(bar, GeometryOptions(), SolverOptions());
   Frame f;
   ASSERT_TRUE(plan->frame(0.37, f).ok());
-  EXPECT_GT(f.diagnostics.solves, 0);
-  const double err = shapes::rmsAfterAlignment(f.positions, shapes::bendBar(bar.flat.points, 0.37 * Pi)) / bar.diag;
-  std::printf("bar t=0.37: %.3g\n", err);
+  // Served by Hermite interpolation of the cached path: no solve.
+  EXPECT_EQ(f.diagnostics.solves, 0);
+  const auto arc = shapes::bendBar(bar.flat.points, 0.37 * Pi);
+  const double err = shapes::rmsAfterAlignment(f.positions, arc) / bar.diag;
+  // Converging that frame at t with two more Gauss-Newton iterations changes it by less than its error.
+  SolverOptions exact;
+  exact.frameIterations = 2;
+  auto converged = makePlan(bar, GeometryOptions(), exact);
+  Frame g;
+  ASSERT_TRUE(converged->frame(0.37, g).ok());
+  EXPECT_EQ(g.diagnostics.solves, 2);
+  const double errConverged = shapes::rmsAfterAlignment(g.positions, arc) / bar.diag;
+  const double gap = shapes::rmsAfterAlignment(f.positions, g.positions) / bar.diag;
+  std::printf("bar t=0.37: interpolated %.3g, converged %.3g, gap %.3g\n", err, errConverged, gap);
   EXPECT_LT(err, 3e-4);
+  EXPECT_LT(errConverged, 3e-4);
+  EXPECT_LT(gap, 1e-4);
 }
 
 TEST(MorphBar, PaperReadingIsWorse)
