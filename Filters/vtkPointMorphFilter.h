@@ -195,7 +195,7 @@ protected:
   double YoungsModulus = 1.0;
   double PoissonRatio = 0.3;
   double Thickness = 0.0;
-  int IncrementalSteps = 10;
+  int IncrementalSteps = 5;
   int IterationsPerStep = 2;
   int Method = PHYSICAL;
   char* CorrespondenceArrayName = nullptr;

@@ -152,14 +152,15 @@
       </IntVectorProperty>
 
       <IntVectorProperty name="IncrementalSteps" command="SetIncrementalSteps"
-        number_of_elements="1" default_values="10" panel_visibility="advanced">
+        number_of_elements="1" default_values="5" panel_visibility="advanced">
         <IntRangeDomain name="range" min="1" max="200"/>
         <Documentation
           short_help="Continuation steps between t = 0 and t = 1."
-          long_help="Number N of continuation steps from t = 0 to t = 1; each step is solved and cached, other times start from the nearest cached step.">
-          Number N of continuation steps t_k = k / N (default 10). Each step is solved once and
-          cached; a time between steps starts from the nearest cached one. More steps follow large
-          rotations more reliably.
+          long_help="Number N of continuation steps from t = 0 to t = 1; each step is solved and cached with its path tangent, other times are interpolated from the two cached steps around them.">
+          Number N of continuation steps t_k = k / N (default 5, the knee of the speed-against-error
+          curve). Each step is solved once and cached with the tangent of the path; a time between
+          steps is a cubic Hermite interpolation of the cached path (no solve). More steps follow
+          large rotations more reliably.
         </Documentation>
       </IntVectorProperty>
 

@@ -39,7 +39,7 @@ ok.check(pmt.rms(p, target2) / diag < 1e-3, "a new target is reached at t = 1 (R
 morph.Target = tgt
 
 # material and geometry options: the frame is recomputed and still lands on the target
-for prop, value in (("Thickness", 0.02), ("PoissonRatio", 0.0), ("IncrementalSteps", 5),
+for prop, value in (("Thickness", 0.02), ("PoissonRatio", 0.0), ("IncrementalSteps", 7),
                     ("NeighborhoodSize", 20), ("NumberOfNodes", 160), ("DetailOffsets", 0)):
     old = morph.GetPropertyValue(prop)
     morph.SetPropertyWithName(prop, value)

@@ -44,7 +44,7 @@ expected = {
     "YoungsModulus": 1.0,
     "PoissonRatio": 0.3,
     "Thickness": 0.0,
-    "IncrementalSteps": 10,
+    "IncrementalSteps": 5,
     "IterationsPerStep": 2,
     "Method": "Physical",
     "CorrespondenceArrayName": "(by index)",
