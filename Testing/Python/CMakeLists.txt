@@ -31,7 +31,9 @@ function (pointmorph_python_test name script)
     endif ()
     # xvfb-run -a races for the first free display when several start at once (other build trees
     # running these tests, other xvfb-run users: "bad X server connection"). Start the search at a
-    # number of this test's own, offset by the shell's process id.
+    # number of this test's own, offset by the shell's process id. -noreset: by default Xvfb resets
+    # when its last client leaves, and a window opened during the reset fails with "bad X server
+    # connection" (pvbatch opens and closes a probe window for every new view).
     get_property(_display GLOBAL PROPERTY POINTMORPH_NEXT_DISPLAY)
     if (NOT _display)
       set(_display 4200)
@@ -39,7 +41,7 @@ function (pointmorph_python_test name script)
     math(EXPR _next "${_display} + 1000")
     set_property(GLOBAL PROPERTY POINTMORPH_NEXT_DISPLAY "${_next}")
     set(_cmd /bin/sh -c
-      "exec '${POINTMORPH_XVFB_RUN}' -a -n $((${_display} + $$ % 997)) -s '-screen 0 1280x1024x24' '${_exe}' --force-offscreen-rendering \"$@\""
+      "exec '${POINTMORPH_XVFB_RUN}' -a -n $((${_display} + $$ % 997)) -s '-screen 0 1280x1024x24 -noreset' '${_exe}' --force-offscreen-rendering \"$@\""
       xvfb-pvbatch)
   else ()
     set(_cmd "${_exe}")
@@ -105,7 +107,7 @@ endif ()
 if (POINTMORPH_PARAVIEW AND POINTMORPH_XVFB_RUN)
   set(_verdict "${CMAKE_CURRENT_BINARY_DIR}/output/gui-smoke.txt")
   add_test(NAME PointMorph.GUI.Smoke
-    COMMAND /bin/sh -c "rm -f '${_verdict}'; '${POINTMORPH_XVFB_RUN}' -a -n $((4100 + $$ % 97)) -s '-screen 0 1280x1024x24' '${POINTMORPH_PARAVIEW}' --dr '--script=${_dir}/TestPointMorphGUI.py'; cat '${_verdict}' && grep -q 'RESULT PASS' '${_verdict}'"
+    COMMAND /bin/sh -c "rm -f '${_verdict}'; '${POINTMORPH_XVFB_RUN}' -a -n $((4100 + $$ % 97)) -s '-screen 0 1280x1024x24 -noreset' '${POINTMORPH_PARAVIEW}' --dr '--script=${_dir}/TestPointMorphGUI.py'; cat '${_verdict}' && grep -q 'RESULT PASS' '${_verdict}'"
     WORKING_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}")
   set_tests_properties(PointMorph.GUI.Smoke PROPERTIES
     ENVIRONMENT "${_pm_env};POINTMORPH_GUI_QUIT=1;PV_PLUGIN_PATH=$<TARGET_FILE_DIR:PointMorph>"
