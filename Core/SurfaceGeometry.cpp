@@ -40,10 +40,14 @@ bool finishGeometry(SurfaceGeometry& out)
 bool evaluateGeometry(const double* packed, const std::uint32_t* nodes, std::size_t K,
   const std::vector<Eigen::Vector3d>& x, SurfaceGeometry& out)
 {
+  // Sum relative to the first neighbour: the derivative weights sum to zero and the values to one, so this
+  // is the same approximant, without the cancellation in sum_I phi_I,kl x_I when the surface lies far
+  // from the origin (a unit bar moved by 1e10 ended 3.3 diagonals off its target; now 2.8e-6).
+  const Eigen::Vector3d reference = K > 0 ? x[nodes[0]] : Eigen::Vector3d::Zero();
   Eigen::Vector3d p = Eigen::Vector3d::Zero(), a1 = p, a2 = p, x11 = p, x12 = p, x22 = p;
   for (std::size_t a = 0; a < K; ++a, packed += 6)
   {
-    const Eigen::Vector3d& xi = x[nodes[a]];
+    const Eigen::Vector3d xi = x[nodes[a]] - reference;
     p += packed[0] * xi;
     a1 += packed[1] * xi;
     a2 += packed[2] * xi;
@@ -51,7 +55,7 @@ bool evaluateGeometry(const double* packed, const std::uint32_t* nodes, std::siz
     x12 += packed[4] * xi;
     x22 += packed[5] * xi;
   }
-  out.position = p;
+  out.position = p + reference;
   out.a1 = a1;
   out.a2 = a2;
   out.x11 = x11;
