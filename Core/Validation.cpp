@@ -3,10 +3,30 @@
 #include <Eigen/Eigenvalues>
 
 #include <cmath>
+#include <cstdio>
 #include <string>
 
 namespace pointmorph
 {
+
+namespace
+{
+// The plan multiplies areas (L^2) by stiffnesses (beta ~ h^3 ~ L^3): at a size L of 1e-70 or 1e70 that
+// underflows (bending silently lost: endpoint error 0.12) or overflows (a misleading "no positive
+// diagonal"). 1e-60 .. 1e60 was measured to work; accept 1e-30 .. 1e30.
+constexpr double MaxCoordinate = 1e30;
+constexpr double MinExtent = 1e-30;
+// Beyond this ratio of distance from the origin to size, fewer than four significant digits describe the
+// shape (the bar test still reaches 5e-5 at 1e12, 1.2e-2 at 1e14).
+constexpr double MaxOffsetOverSize = 1e12;
+
+std::string shortNumber(double v)
+{
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.3g", v);
+  return buffer;
+}
+} // namespace
 
 int basisSize(Basis basis)
 {
@@ -39,6 +59,13 @@ Status readPoints(const std::vector<double>& xyz, const char* what, Points& out)
         return Status::invalid(std::string("the ") + what + " point " + std::to_string(i) +
           " has a non-finite coordinate (NaN or Inf): remove or repair such points first");
       }
+      if (std::abs(v) > MaxCoordinate)
+      {
+        out.clear();
+        return Status::invalid(std::string("the ") + what + " point " + std::to_string(i) + " has a coordinate of " +
+          shortNumber(v) + ", beyond 1e30 in magnitude: rescale the data (areas and stiffnesses grow with the "
+                              "fifth power of the size and overflow double precision)");
+      }
       out[i][c] = v;
     }
   }
@@ -70,6 +97,25 @@ Status checkSpansSurface(const Points& points, const char* what)
   {
     return Status::invalid(std::string("all points of the ") + what +
       " lie on a line: a thin shell needs a two-dimensional surface; sample the surface, not a curve");
+  }
+  Eigen::Vector3d lo = points[0], hi = points[0];
+  for (const auto& p : points)
+  {
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  const double extent = (hi - lo).norm();
+  const double offset = lo.cwiseAbs().cwiseMax(hi.cwiseAbs()).norm();
+  if (extent < MinExtent)
+  {
+    return Status::invalid(std::string("the ") + what + " is " + shortNumber(extent) +
+      " across, below 1e-30: rescale the data (areas times stiffnesses underflow double precision)");
+  }
+  if (offset > MaxOffsetOverSize * extent)
+  {
+    return Status::invalid(std::string("the ") + what +
+      " lies more than 1e12 times its own size from the origin: too few significant digits describe its "
+      "shape; translate it near the origin first");
   }
   return Status::success();
 }
