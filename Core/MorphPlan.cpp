@@ -633,14 +633,7 @@ Status MorphPlanImpl::assemble(const std::vector<Eigen::Vector3d>& x, double t, 
 void MorphPlanImpl::projectRigid(const std::vector<Eigen::Vector3d>& x, Eigen::VectorXd& dx) const
 {
   const std::size_t N = nodes0.size();
-  Eigen::Vector3d c = Eigen::Vector3d::Zero();
-  double total = 0.0;
-  for (std::size_t I = 0; I < N; ++I)
-  {
-    c += nodeMass[I] * x[I];
-    total += nodeMass[I];
-  }
-  c /= total;
+  const Eigen::Vector3d c = weightedCentroid(x, nodeMass);
   Eigen::Matrix<double, 6, 1> Cdx = Eigen::Matrix<double, 6, 1>::Zero();
   Eigen::Matrix<double, 6, 6> CT = Eigen::Matrix<double, 6, 6>::Zero();
   for (std::size_t I = 0; I < N; ++I)
@@ -669,12 +662,7 @@ void MorphPlanImpl::projectRigid(const std::vector<Eigen::Vector3d>& x, Eigen::V
 void MorphPlanImpl::removeRigidLoad(const std::vector<Eigen::Vector3d>& x, Eigen::VectorXd& f)
 {
   const std::size_t N = x.size();
-  Eigen::Vector3d c = Eigen::Vector3d::Zero();
-  for (const auto& p : x)
-  {
-    c += p;
-  }
-  c /= double(N);
+  const Eigen::Vector3d c = weightedCentroid(x);
   Eigen::Matrix<double, 6, 6> TT = Eigen::Matrix<double, 6, 6>::Zero();
   Eigen::Matrix<double, 6, 1> Tf = Eigen::Matrix<double, 6, 1>::Zero();
   for (std::size_t I = 0; I < N; ++I)
@@ -966,14 +954,7 @@ Status MorphPlanImpl::frame(double t, Frame& out, const ProgressCallback& progre
     if (solver.anchors.empty())
     {
       // R(t) = slerp(I, R1, t) about the frame's centroid; centroid moved linearly source -> target.
-      Eigen::Vector3d cy = Eigen::Vector3d::Zero();
-      double total = 0.0;
-      for (std::size_t q = 0; q < n; ++q)
-      {
-        cy += areaWeights[q] * y[q];
-        total += areaWeights[q];
-      }
-      cy /= total;
+      const Eigen::Vector3d cy = weightedCentroid(y, areaWeights);
       const RigidMotion r = interpolate(endAlignment, t);
       place.rotation = r.rotation;
       place.from = cy;

@@ -7,6 +7,19 @@
 namespace pointmorph
 {
 
+Eigen::Vector3d weightedCentroid(const std::vector<Eigen::Vector3d>& points, const std::vector<double>& w)
+{
+  Eigen::Vector3d c = Eigen::Vector3d::Zero();
+  double total = 0.0;
+  for (std::size_t i = 0; i < points.size(); ++i)
+  {
+    const double wi = w.empty() ? 1.0 : w[i];
+    c += wi * points[i];
+    total += wi;
+  }
+  return total > 0.0 ? Eigen::Vector3d(c / total) : c;
+}
+
 RigidMotion kabsch(const std::vector<Eigen::Vector3d>& a, const std::vector<Eigen::Vector3d>& b,
   const std::vector<double>& w)
 {

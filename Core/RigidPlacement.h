@@ -18,6 +18,9 @@ struct RigidMotion
   Eigen::Vector3d apply(const Eigen::Vector3d& x) const { return rotation * (x - from) + to; }
 };
 
+/// Weighted centroid (empty weights = uniform).
+Eigen::Vector3d weightedCentroid(const std::vector<Eigen::Vector3d>& points, const std::vector<double>& weights = {});
+
 /// Weighted Kabsch: the proper rotation and translation that best map a onto b (points with zero
 /// weight ignored; empty weights = uniform). Reflections are excluded.
 RigidMotion kabsch(const std::vector<Eigen::Vector3d>& a, const std::vector<Eigen::Vector3d>& b,

@@ -43,6 +43,29 @@ struct Factorization
   }
 };
 
+namespace
+{
+// A CHOLMOD view (no copy) of an upper-triangular CSC matrix.
+cholmod_sparse upperView(std::size_t dim, std::vector<int>& colStart, std::vector<int>& rows, std::vector<double>& values)
+{
+  cholmod_sparse A;
+  A.nrow = A.ncol = dim;
+  A.nzmax = values.size();
+  A.p = colStart.data();
+  A.i = rows.data();
+  A.nz = nullptr;
+  A.x = values.data();
+  A.z = nullptr;
+  A.stype = 1;
+  A.itype = CHOLMOD_INT;
+  A.xtype = CHOLMOD_REAL;
+  A.dtype = CHOLMOD_DOUBLE;
+  A.sorted = 1;
+  A.packed = 1;
+  return A;
+}
+} // namespace
+
 SparseSystem::SparseSystem() = default;
 SparseSystem::~SparseSystem() = default;
 
@@ -97,20 +120,7 @@ Status SparseSystem::setPattern(
   cholmod_common& c = Context->common;
   c.supernodal = Solver == LinearSolver::CholmodSupernodal ? CHOLMOD_SUPERNODAL : CHOLMOD_SIMPLICIAL;
   c.final_ll = 1;
-  cholmod_sparse A;
-  A.nrow = A.ncol = Dim;
-  A.nzmax = Values.size();
-  A.p = ColumnStart.data();
-  A.i = RowIndex.data();
-  A.nz = nullptr;
-  A.x = Values.data();
-  A.z = nullptr;
-  A.stype = 1;
-  A.itype = CHOLMOD_INT;
-  A.xtype = CHOLMOD_REAL;
-  A.dtype = CHOLMOD_DOUBLE;
-  A.sorted = 1;
-  A.packed = 1;
+  cholmod_sparse A = upperView(Dim, ColumnStart, RowIndex, Values);
   Context->symbolic = cholmod_analyze(&A, &c);
   if (!Context->symbolic || c.status < CHOLMOD_OK)
   {
@@ -206,20 +216,7 @@ Status SparseSystem::factorize(std::shared_ptr<const Factorization>& out)
   {
     f->factor = cholmod_copy_factor(Context->symbolic, &c);
   }
-  cholmod_sparse A;
-  A.nrow = A.ncol = Dim;
-  A.nzmax = f->values.size();
-  A.p = ColumnStart.data();
-  A.i = RowIndex.data();
-  A.nz = nullptr;
-  A.x = f->values.data();
-  A.z = nullptr;
-  A.stype = 1;
-  A.itype = CHOLMOD_INT;
-  A.xtype = CHOLMOD_REAL;
-  A.dtype = CHOLMOD_DOUBLE;
-  A.sorted = 1;
-  A.packed = 1;
+  cholmod_sparse A = upperView(Dim, ColumnStart, RowIndex, f->values);
   double beta[2] = { f->rho, 0.0 };
   cholmod_factorize_p(&A, beta, nullptr, 0, f->factor, &c);
   if (c.status != CHOLMOD_OK)

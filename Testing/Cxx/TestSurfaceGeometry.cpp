@@ -15,12 +15,8 @@ using namespace pointmorph;
 
 namespace
 {
-struct Measured
-{
-  std::vector<double> H, K, normalErrorDeg;
-};
-
-Measured measure(const shapes::Points& xyz, int K, Basis basis = Basis::Quadratic)
+// MLS geometry at every point of a cloud, each point a chart origin with its K nearest neighbours.
+std::vector<SurfaceGeometry> measure(const shapes::Points& xyz, int K, Basis basis = Basis::Quadratic)
 {
   std::vector<Eigen::Vector3d> p(xyz.size() / 3);
   for (std::size_t i = 0; i < p.size(); ++i)
@@ -28,7 +24,7 @@ Measured measure(const shapes::Points& xyz, int K, Basis basis = Basis::Quadrati
     p[i] = Eigen::Vector3d(xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2]);
   }
   PointIndex index(p);
-  Measured m;
+  std::vector<SurfaceGeometry> out(p.size());
   for (std::size_t q = 0; q < p.size(); ++q)
   {
     std::vector<std::size_t> nb;
@@ -42,14 +38,14 @@ Measured measure(const shapes::Points& xyz, int K, Basis basis = Basis::Quadrati
     }
     ShapeFunctions sf;
     shapeFunctionsWithSupportGuard(local, 1.05 * std::sqrt(d2.back()), Eigen::Vector2d::Zero(), basis, 1e6, sf);
-    SurfaceGeometry g;
-    EXPECT_TRUE(evaluateGeometry(sf, nb, p, g));
-    // Orient by the outward radial direction in the xy plane (sphere: radial in 3D).
-    m.H.push_back(meanCurvature(g));
-    m.K.push_back((g.g.inverse() * g.b).determinant());
-    m.normalErrorDeg.push_back(0.0);
+    EXPECT_TRUE(evaluateGeometry(sf, nb, p, out[q]));
   }
-  return m;
+  return out;
+}
+
+double gaussCurvature(const SurfaceGeometry& g)
+{
+  return (g.g.inverse() * g.b).determinant();
 }
 } // namespace
 
@@ -58,39 +54,22 @@ TEST(SurfaceGeometry, UnitSphereCurvatureAndNormals)
   const auto xyz = shapes::sphere(1.0, 0.1);
   for (int K : { 20, 24, 30 })
   {
-    std::vector<Eigen::Vector3d> p(xyz.size() / 3);
-    for (std::size_t i = 0; i < p.size(); ++i)
-    {
-      p[i] = Eigen::Vector3d(xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2]);
-    }
-    PointIndex index(p);
+    const auto geometry = measure(xyz, K);
     double maxH = 0, maxKg = 0, maxAngle = 0;
-    for (std::size_t q = 0; q < p.size(); ++q)
+    for (std::size_t q = 0; q < geometry.size(); ++q)
     {
-      std::vector<std::size_t> nb;
-      std::vector<double> d2;
-      index.nearest(p[q], K, nb, d2);
-      const Chart chart = computeChart(p[q], p, nb);
-      std::vector<Eigen::Vector2d> local;
-      for (std::size_t i : nb)
-      {
-        local.push_back(chart.local(p[i]));
-      }
-      ShapeFunctions sf;
-      shapeFunctionsWithSupportGuard(local, 1.05 * std::sqrt(d2.back()), Eigen::Vector2d::Zero(),
-        Basis::Quadratic, 1e6, sf);
-      SurfaceGeometry g;
-      ASSERT_TRUE(evaluateGeometry(sf, nb, p, g));
-      const Eigen::Vector3d radial = p[q].normalized();
+      const SurfaceGeometry& g = geometry[q];
+      const Eigen::Vector3d radial = Eigen::Vector3d(xyz[3 * q], xyz[3 * q + 1], xyz[3 * q + 2]).normalized();
       const double sign = g.normal.dot(radial) > 0 ? 1.0 : -1.0;
       // Outward normal: b = X_,ij . n with X_,ij pointing inward gives H = -1 for the unit sphere.
       maxH = std::max(maxH, std::abs(-sign * meanCurvature(g) - 1.0));
-      maxKg = std::max(maxKg, std::abs((g.g.inverse() * g.b).determinant() - 1.0));
+      maxKg = std::max(maxKg, std::abs(gaussCurvature(g) - 1.0));
       const double c = std::min(1.0, std::abs(g.normal.dot(radial)));
       maxAngle = std::max(maxAngle, std::acos(c) * 180.0 / 3.14159265358979323846);
     }
     std::printf("sphere K=%d: max |H-1| %.3g, max |Kg-1| %.3g, max normal error %.3g deg\n", K, maxH, maxKg, maxAngle);
     EXPECT_LT(maxH, 0.01);
+    EXPECT_LT(maxKg, 0.03);
     EXPECT_LT(maxAngle, 0.1);
   }
 }
@@ -99,13 +78,13 @@ TEST(SurfaceGeometry, CylinderInteriorAndBoundary)
 {
   const double R = 0.5, height = 1.0, h = 0.05;
   const auto xyz = shapes::cylinder(R, height, h);
-  const Measured m = measure(xyz, 24);
+  const auto geometry = measure(xyz, 24);
   double interiorH = 0, interiorK = 0, boundaryH = 0;
-  for (std::size_t q = 0; q < m.H.size(); ++q)
+  for (std::size_t q = 0; q < geometry.size(); ++q)
   {
     const double z = xyz[3 * q + 2];
-    const double eH = std::abs(std::abs(m.H[q]) - 1.0 / (2.0 * R)) * 2.0 * R; // relative to 1/(2R)
-    const double eK = std::abs(m.K[q]) * R * R;                            // relative to 1/R^2
+    const double eH = std::abs(std::abs(meanCurvature(geometry[q])) - 1.0 / (2.0 * R)) * 2.0 * R; // rel. to 1/(2R)
+    const double eK = std::abs(gaussCurvature(geometry[q])) * R * R;                            // rel. to 1/R^2
     if (std::abs(z) < 0.5 * height - 3 * h)
     {
       interiorH = std::max(interiorH, eH);
@@ -120,6 +99,6 @@ TEST(SurfaceGeometry, CylinderInteriorAndBoundary)
     interiorK, boundaryH);
   EXPECT_LT(interiorH, 0.01);
   EXPECT_LT(interiorK, 0.01);
-  // One-sided supports at the rim: the quadratic basis still holds the curvature to a few percent.
-  EXPECT_LT(boundaryH, 0.1);
+  // One-sided supports at the rim: measured 0.9%, three times the interior error.
+  EXPECT_LT(boundaryH, 0.03);
 }
