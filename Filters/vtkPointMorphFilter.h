@@ -88,8 +88,8 @@ public:
 
   ///@{
   /**
-   * Number of simulation nodes; 0 (default) chooses automatically (all points up to 4096, otherwise
-   * 4096 nodes by hierarchical clustering).
+   * Number of simulation nodes; 0 (default) chooses automatically (all points up to 2048, otherwise
+   * 2048 nodes by hierarchical clustering).
    */
   vtkSetMacro(NumberOfNodes, vtkIdType);
   vtkGetMacro(NumberOfNodes, vtkIdType);
@@ -126,7 +126,7 @@ public:
   ///@}
 
   ///@{
-  /** Number of continuation steps N between t = 0 and t = 1 (default 10, at least 1). */
+  /** Number of continuation steps N between t = 0 and t = 1 (default 5, at least 1). */
   vtkSetMacro(IncrementalSteps, int);
   vtkGetMacro(IncrementalSteps, int);
   ///@}

@@ -133,8 +133,8 @@
         <IntRangeDomain name="range" min="0" max="100000"/>
         <Documentation
           short_help="Number of simulation nodes; 0 = automatic."
-          long_help="Number of simulation nodes; 0 chooses automatically (every point up to 4096, else 4096 nodes by hierarchical clustering).">
-          Number of simulation nodes. 0 (default) uses every point up to 4096 points and 4096
+          long_help="Number of simulation nodes; 0 chooses automatically (every point up to 2048, else 2048 nodes by hierarchical clustering).">
+          Number of simulation nodes. 0 (default) uses every point up to 2048 points and 2048
           nodes chosen by hierarchical clustering above that. Fewer nodes are faster; every point
           is still evaluated from the nodes.
         </Documentation>
