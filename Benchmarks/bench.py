@@ -40,22 +40,26 @@ def uptime():
 machine = {"nproc": os.cpu_count(), "cpu": cpu_model(), "uptime_start": uptime(),
            "omp_threads": env["OMP_NUM_THREADS"], "quick": quick, "date": time.strftime("%Y-%m-%d %H:%M:%S"),
            "mem_total_gb": round(os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES") / 2**30, 1)}
-try:
-    machine["git"] = subprocess.run(["git", "rev-parse", "--short", "HEAD"], capture_output=True, text=True,
-                                    cwd=os.path.dirname(os.path.abspath(__file__))).stdout.strip()
-    machine["core_dirty"] = bool(subprocess.run(["git", "status", "--porcelain", "Core"], capture_output=True,
-                                                text=True, cwd=os.path.dirname(os.path.abspath(__file__)) + "/..").stdout.strip())
-except OSError:
-    pass
+here = os.path.dirname(os.path.abspath(__file__))
+if os.environ.get("BENCH_GIT"):  # built from an exported tree: say which commit it is
+    machine["git"], machine["core_dirty"] = os.environ["BENCH_GIT"], False
+else:
+    try:
+        machine["git"] = subprocess.run(["git", "rev-parse", "--short", "HEAD"], capture_output=True,
+                                        text=True, cwd=here).stdout.strip()
+        machine["core_dirty"] = bool(subprocess.run(["git", "status", "--porcelain", "Core"], capture_output=True,
+                                                    text=True, cwd=os.path.join(here, "..")).stdout.strip())
+    except OSError:
+        pass
 
 
-def run(group, label, timeout=300, **kw):
+def run(group, label, timeout=300, extra_env=None, **kw):
     if group == "sweep" and not kw.get("solver") == "cg":
         kw["dump"] = os.path.join(out, "mid_%s_%s.bin" % (kw["case"], label.replace(" ", "_").replace("=", "")))
     args = [exe] + ["%s=%s" % (k, v) for k, v in kw.items()] + ["label=" + label]
     t0 = time.time()
     try:
-        p = subprocess.run(args, capture_output=True, text=True, timeout=timeout, env=env)
+        p = subprocess.run(args, capture_output=True, text=True, timeout=timeout, env=dict(env, **(extra_env or {})))
         line = p.stdout.strip().splitlines()[-1] if p.stdout.strip() else "{}"
         d = json.loads(line)
         if p.returncode != 0 and "error" not in d:
@@ -64,6 +68,7 @@ def run(group, label, timeout=300, **kw):
         d = {"case": kw.get("case"), "error": "timed out after %d s" % timeout, "timeout_s": timeout}
     d["group"], d["label"], d["wall_s"] = group, label, time.time() - t0
     d["args"] = kw
+    d["env"] = extra_env or {}
     with open(results_path, "a") as f:
         f.write(json.dumps(d) + "\n")
     msg = d.get("error") or "setup %.2fs first %.2fs frame %.3fs" % (
@@ -81,8 +86,15 @@ for case, nodes in paper_rows:
         continue
     run("table", "ours", case=case, nodes=nodes, frames=F, lowerbound=1)
     run("table", "paper-cholmod", case=case, nodes=nodes, frames=F, basis="linear", update="naive", steps=10)
-    run("table", "paper-cg", timeout=40 if quick else 60, case=case, nodes=nodes, frames=3, basis="linear",
+    run("table", "paper-cg", timeout=40, case=case, nodes=nodes, frames=3, basis="linear",
         update="naive", steps=10, solver="cg")
+
+# --- the same rows with one OpenMP thread, and with two passive-waiting threads: on a loaded 2-core
+# machine a descheduled OpenMP thread stalls every parallel region of a frame
+for case, nodes in paper_rows[:1 if quick else 2]:
+    for lab, e in [("ours 1 thread", {"OMP_NUM_THREADS": "1"}),
+                   ("ours 2 threads passive", {"OMP_WAIT_POLICY": "passive"})]:
+        run("threads", lab, extra_env=e, case=case, nodes=nodes, frames=10 if quick else 20, lowerbound=1)
 
 # --- real pairs (default options: automatic nodes)
 for case in (["human"] if quick else ["horse", "cat", "human"]):
@@ -112,7 +124,7 @@ for case, sw in sweeps.items():
             kw = dict(base)
             kw[param] = v
             # combinations that cost more than the budget allows on 2 cores: cut by time
-            tmo = 45 if param == "solver" and v == "cg" else 240
+            tmo = 30 if param == "solver" and v == "cg" else 240
             run("sweep", "%s=%s" % (param, v), timeout=tmo, case=case, frames=3 if v == "cg" else (10 if quick or case == "torus" else 20),
                 **kw)
     if not quick:

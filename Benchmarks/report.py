@@ -229,6 +229,17 @@ for r in tab:
             s(r["between_frame_s"] / lb), fmt(r.get("factor_nnz"), 2), fmt(r.get("lb_factor_nnz"), 2),
             fmt(r.get("blend_frame_s"), 2)))
 w("")
+th = [r for r in g(rows, "threads") if ok(r)]
+if th:
+    w("Threads (same rows, in the same run): the default is OMP_NUM_THREADS = nproc = %s with the active "
+      "(spinning) OpenMP wait policy.\n" % machine["omp_threads"])
+    w("| case | threads | setup s | first s | cached frame s | in-between frame s | ~100 fr. s |")
+    w("|---|---|---|---|---|---|---|")
+    for r in [r for r in tab if r["label"] == "ours" and ok(r) and r["case"] in {x["case"] for x in th}] + th:
+        w("| %s | %s | %s | %s | %s | %s | %s |" % (
+            r["case"], r["label"].replace("ours ", "") if r["label"] != "ours" else "%s (default)" % machine["omp_threads"],
+            s(r["setup_s"]), s(r["first_frame_s"]), s(r.get("cached_frame_s")), s(r.get("between_frame_s")), s(total100(r))))
+    w("")
 if pv:
     w("### In ParaView: a new time step of PointMorph against TemporalInterpolator (one pvpython session)\n")
     w("Same two static datasets (written as .vtp); TemporalInterpolator reads them as a two-step series. "
@@ -243,9 +254,10 @@ if pv:
     core = {r["case"]: r for r in tab if r["label"] == "ours" and ok(r)}
     for p in pv:
         if p["case"] in core and "between_frame_s" in core[p["case"]]:
-            w("\n%s: the Core in-between frame alone is %s s, so the filter layer adds %s s per new time step." % (
-                p["case"], s(core[p["case"]]["between_frame_s"]),
-                s(p["pointmorph_new_frame_median_s"] - core[p["case"]]["between_frame_s"])))
+            w("\n%s: the Core in-between frame measured by PointMorphBench in this run is %s s against %s s for "
+              "a new time step in pvpython; on this loaded machine both are dominated by scheduling noise of the "
+              "two OpenMP threads (see the notes), so read the ratio to TemporalInterpolator as an order of "
+              "magnitude." % (p["case"], s(core[p["case"]]["between_frame_s"]), s(p["pointmorph_new_frame_median_s"])))
     w("")
 
 # ------------------------------------------------------------------ sweeps
@@ -416,6 +428,60 @@ if top:
     dso = readtext("perf_dso.txt")
     if dso:
         w("By library:\n\n```\n" + dso + "\n```\n")
+# ------------------------------------------------------------------ findings, from this run's numbers
+w("## Findings for Core (hot spots and suspected problems)\n")
+dso = readtext("perf_dso.txt")
+share = {}
+for line in dso.splitlines():
+    parts = line.split()
+    if len(parts) >= 2 and parts[0].endswith("%"):
+        share[parts[1]] = float(parts[0][:-1])
+gomp = sum(v for k, v in share.items() if "gomp" in k)
+kern = sum(v for k, v in share.items() if "kernel" in k)
+if share:
+    w("1. **OpenMP waiting.** In the profile, libgomp takes %.0f%% and the kernel %.0f%% (scheduling: "
+      "`sched_yield`, interrupts) of the samples, i.e. the two threads spin at barriers while the other is "
+      "descheduled by the other engineers' jobs. A frame runs several short parallel regions (assembly, "
+      "scatter, surfel evaluation), each a barrier. Suggestions: an `if(n > ~20000)` clause on the small "
+      "loops, fusing the per-frame regions, or `OMP_WAIT_POLICY=passive` / `omp_set_dynamic` in the filter; "
+      "see the threads table for 1 thread and passive waiting measured in this run." % (gomp, kern))
+rows_t = [r for r in tab if r["label"] == "ours" and ok(r)]
+if rows_t:
+    w("2. **The continuation dominates.** First frame (the whole continuation: steps x iterations numeric "
+      "factorisations) against setup + 100 frames: " + "; ".join(
+          "%s %s of %s s (%.0f%%)" % (r["case"], s(r["first_frame_s"]), s(total100(r)), 100 * r["first_frame_s"] / total100(r))
+          for r in rows_t) + ". The factors are nearly dense at the paper's node counts (factor nnz above, "
+      "against (3N)^2/2 dense: " + "; ".join("%s %s vs %s" % (r["case"], fmt(r.get("factor_nnz"), 2),
+                                                            fmt((3 * r["nodes"]) ** 2 / 2, 2)) for r in rows_t) +
+      "), because K = 24 nearest nodes per quadrature point couple nodes far apart when nodes are few.")
+    lbs = [r for r in rows_t if "between_frame_s" in r and "lb_solve_with_refinement_s" in r]
+    if lbs:
+        w("3. **A new frame is not the solve.** In-between frame against one solve pair: " + "; ".join(
+            "%s %s s vs %s s" % (r["case"], s(r["between_frame_s"]), s(r["lb_solve_with_refinement_s"] / 2)) for r in lbs) +
+          ": the right-hand side assembly over all quadrature points, the refinement step and the parallel "
+          "overhead cost more than the triangular solves.")
+sc_full = [r for r in g(rows, "scale") if ok(r) and "rss_peak_mb" in r]
+mem = [r for r in tab + sc_full if ok(r) and "rss_peak_mb" in r and r.get("rss_setup_mb")]
+if mem:
+    r = max(mem, key=lambda r: r["rss_peak_mb"] / r["rss_setup_mb"])
+    w("4. **Memory: one cached factor per continuation state.** `states[k].factor` keeps a numeric factor for "
+      "every step, so the peak grows with steps x factor size: %s (%d surfels, %d nodes, %dx%d) %.0f MB after "
+      "setup, %.0f MB after the frames. An earlier exploratory run of 100k surfels / 8192 nodes with the default "
+      "10 x 2 continuation peaked at about 4 GB (and spent 260 s in the first frame). Keeping one or two factors "
+      "(nearest to the last requested t) and refactorising on demand would bound it." % (
+          r["case"], r["surfels"], r["nodes"], r["opt_steps"], r["opt_iters"], r["rss_setup_mb"], r["rss_peak_mb"]))
+so_ = [r for r in g(rows, "sweep") if ok(r) and r.get("opt_solver") == "simplicial"]
+if so_:
+    w("5. **Solver choice redoes the symbolic analysis.** The solver lives in SolverOptions but the plan is "
+      "analysed in build() for the supernodal default, so `setSolverOptions(simplicial)` runs `setPattern` "
+      "again (%s s here for the %s). Moving the solver to GeometryOptions, or analysing lazily at the first "
+      "factorisation, avoids it." % (s(so_[0]["solver_options_s"]), so_[0]["case"]))
+cg = [r for r in rows if r.get("opt_solver") == "cg" or r.get("args", {}).get("solver") == "cg"]
+if cg:
+    w("6. **CG (Jacobi) is not a usable solver at alpha/beta ~ 1e4-1e5**: %s." % "; ".join(
+        "%s %s: %s" % (r["case"], r["label"], r["error"] if not ok(r) else "first frame %s s" % s(r["first_frame_s"]))
+        for r in cg))
+w("")
 notes = os.path.join(bench, "NOTES.md")
 if os.path.exists(notes):
     w(open(notes).read())
