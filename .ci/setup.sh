@@ -25,4 +25,4 @@ cmake -S "$here" -B "$build" -DCMAKE_BUILD_TYPE=Release -DPOINTMORPH_DATA_DIR="$
 echo "== build"
 cmake --build "$build" -j"$(nproc)"
 export POINTMORPH_BUILD_DIR="$build"
-export PV_PLUGIN_PATH="$build/lib/paraview-5.11/plugins/PointMorph"
+export POINTMORPH_PLUGIN_DIR="$build/lib/paraview-5.11/plugins/PointMorph"

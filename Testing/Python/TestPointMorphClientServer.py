@@ -21,8 +21,12 @@ if not os.path.exists(pvserver):
     pvserver = "pvserver"
 log = tempfile.NamedTemporaryFile("w+", prefix="pvserver-", suffix=".log", delete=False,
                                   dir=os.environ.get("POINTMORPH_TEST_OUTPUT"))
+# A pvserver with PV_PLUGIN_PATH loads the plugin at start-up and then refuses the explicit remote
+# load below ("No plugin loaded yet"): start it without, so the test loads it the way a user would.
+server_env = dict(os.environ)
+server_env.pop("PV_PLUGIN_PATH", None)
 server = subprocess.Popen([pvserver, "--server-port=%d" % port, "--force-offscreen-rendering"],
-                          stdout=log, stderr=subprocess.STDOUT)
+                          stdout=log, stderr=subprocess.STDOUT, env=server_env)
 try:
     for _ in range(300):  # wait (up to 30 s) until it listens
         with open(log.name) as f:
