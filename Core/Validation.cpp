@@ -234,9 +234,13 @@ Status checkSolverOptions(const SolverOptions& options, std::size_t numberOfPoin
   {
     return Status::invalid("IterationsPerStep must be between 1 and 50 (2 is the default)");
   }
+  if (options.finalIterations < 0 || options.finalIterations > 50)
+  {
+    return Status::invalid("final iterations must be between 0 and 50 (1 is the default)");
+  }
   if (options.frameIterations < 0 || options.frameIterations > 50)
   {
-    return Status::invalid("frame iterations must be between 0 and 50 (2 is the default)");
+    return Status::invalid("frame iterations must be between 0 and 50 (0, the default, interpolates the cached path)");
   }
   if (!options.anchors.empty() && options.anchors.size() != numberOfPoints)
   {
