@@ -13,11 +13,21 @@ set(core_tests
   TestMorphBar
   TestMorphStretch
   TestMorphRealPair
+  TestMorphOptions
   TestValidation
-  TestHardCases)
+  TestHardCases
+  TestHardSampling
+  TestHardRealMeshes)
 foreach (t IN LISTS core_tests)
   add_executable(${t} ${t}.cpp)
   target_link_libraries(${t} PRIVATE PointMorphCore PointMorphTestShapes GTest::gtest_main)
   add_test(NAME Core.${t} COMMAND ${t})
   set_tests_properties(Core.${t} PROPERTIES TIMEOUT 600 ENVIRONMENT "OMP_NUM_THREADS=2")
 endforeach ()
+
+# Seeded random fuzz driver (a plain executable): a short run in every build; the long run under
+# -DPOINTMORPH_SANITIZE=ON is described at the top of FuzzCore.cpp.
+add_executable(FuzzCore FuzzCore.cpp)
+target_link_libraries(FuzzCore PRIVATE PointMorphCore PointMorphTestShapes)
+add_test(NAME Core.FuzzCore COMMAND FuzzCore 300 1)
+set_tests_properties(Core.FuzzCore PROPERTIES TIMEOUT 600 ENVIRONMENT "OMP_NUM_THREADS=2")

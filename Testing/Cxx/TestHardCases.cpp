@@ -2,9 +2,12 @@
 #include "MorphPlan.h"
 #include "Shapes.h"
 
+#include <Eigen/Dense>
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
+#include <memory>
 
 using namespace pointmorph;
 
@@ -43,4 +46,297 @@ TEST(HardCases, ScaleInvariance)
     // neighbourhoods differ. That is 50x below the method's own mid-frame error (1e-4).
     EXPECT_LT(worst, 1e-5);
   }
+}
+
+namespace
+{
+struct Morph
+{
+  Status status;
+  std::unique_ptr<MorphPlan> plan;
+  Frame end, mid;
+};
+
+// Build, set the target, compute t = 1 and t = 0.5; every ok frame must be finite.
+Morph runMorph(const shapes::Points& src, const shapes::Points& tgt, const GeometryOptions& g = GeometryOptions(),
+  const SolverOptions& s = SolverOptions())
+{
+  Morph m;
+  m.plan = MorphPlan::build(src, g, m.status);
+  if (!m.plan)
+  {
+    return m;
+  }
+  if ((m.status = m.plan->setSolverOptions(s)); !m.status)
+  {
+    return m;
+  }
+  if ((m.status = m.plan->setTarget(tgt)); !m.status)
+  {
+    return m;
+  }
+  if ((m.status = m.plan->frame(1.0, m.end)); !m.status)
+  {
+    return m;
+  }
+  m.status = m.plan->frame(0.5, m.mid);
+  return m;
+}
+
+bool finite(const std::vector<double>& v)
+{
+  for (double x : v)
+  {
+    if (!std::isfinite(x))
+    {
+      return false;
+    }
+  }
+  return true;
+}
+} // namespace
+
+TEST(HardCases, FarFromTheOrigin)
+{
+  // A unit bar translated by 1e10: the approximant sums sum_I phi_I,kl x_I with |x_I| ~ 1e10 cancel
+  // catastrophically unless they are taken relative to a local reference.
+  const auto bar = shapes::barGrid(40, 8, 1.0, 0.2);
+  const auto bent = shapes::bendBar(bar.points, Pi);
+  const double diag = shapes::diagonal(bar.points);
+  for (double offset : { 1e6, 1e10 })
+  {
+    auto a = bar.points, b = bent;
+    for (std::size_t i = 0; i < a.size(); ++i)
+    {
+      a[i] += offset;
+      b[i] += offset;
+    }
+    Morph m = runMorph(a, b);
+    ASSERT_TRUE(m.status.ok()) << m.status.message;
+    for (double& v : m.end.positions)
+    {
+      v -= offset;
+    }
+    const double err = shapes::rmsAfterAlignment(m.end.positions, bent) / diag;
+    std::printf("offset %.0e: endpoint %.3g\n", offset, err);
+    // Measured 9.5e-9 (1e6) and 1.3e-6 (1e10; 3.3, i.e. garbage, before the approximant was summed
+    // relative to a local reference). The input itself is only resolved to 1e10 * 1.1e-16 = 1.1e-6 there.
+    EXPECT_LT(err, 1e-5);
+  }
+  // Beyond 1e12 times its size from the origin the set is rejected with a clear message.
+  auto far = bar.points;
+  for (double& v : far)
+  {
+    v += 1e13;
+  }
+  Status st;
+  EXPECT_EQ(MorphPlan::build(far, GeometryOptions(), st), nullptr);
+  EXPECT_NE(st.message.find("from the origin"), std::string::npos) << st.message;
+}
+
+namespace
+{
+// Mid-frame distortion: RMS relative edge-length change from the source (an isometric bend keeps every
+// edge), ours against the linear blend of positions.
+struct BendMeasures
+{
+  double end = 0, mid = 0, edges = 0, blendEdges = 0;
+};
+
+BendMeasures measureBend(const Morph& m, const shapes::Mesh& flat, const shapes::Points& bent, double curvature)
+{
+  BendMeasures r;
+  const double diag = shapes::diagonal(flat.points);
+  r.end = shapes::rmsAfterAlignment(m.end.positions, bent) / diag;
+  r.mid = shapes::rmsAfterAlignment(m.mid.positions, shapes::bendBar(flat.points, 0.5 * curvature)) / diag;
+  r.edges = shapes::edgeLengthRms(m.mid.positions, flat.points, flat.edges);
+  r.blendEdges = shapes::edgeLengthRms(linearBlend(flat.points, bent, 0.5), flat.points, flat.edges);
+  return r;
+}
+} // namespace
+
+TEST(HardCases, NarrowStripsTwoAndThreePointsWide)
+{
+  // 60 x 2 and 60 x 3 grids at spacing h = 1/59, bent into a half cylinder. Across the strip the moment
+  // matrix cannot see y^2 (two rows) or barely (three rows): the support guard grows the radius, then
+  // falls back to the pseudo-inverse.
+  for (int rows : { 2, 3 })
+  {
+    const double h = 1.0 / 59.0;
+    const auto flat = shapes::barGrid(60, rows, 1.0, (rows - 1) * h);
+    const auto bent = shapes::bendBar(flat.points, Pi);
+    Morph m = runMorph(flat.points, bent);
+    ASSERT_TRUE(m.status.ok()) << rows << " rows: " << m.status.message;
+    ASSERT_TRUE(finite(m.end.positions) && finite(m.mid.positions));
+    const PlanStatistics& st = m.plan->statistics();
+    const BendMeasures b = measureBend(m, flat, bent, Pi);
+    std::printf("strip 60x%d: pseudo-inverse charts %d of %zu, max cond(A) %.3g, mean support growth %.3g; "
+                "endpoint %.3g, mid-frame %.3g, edge RMS %.3g (blend %.3g)\n",
+      rows, st.pseudoInverseCharts, st.surfels, st.maxMomentCondition, st.meanSupportGrowth, b.end, b.mid,
+      b.edges, b.blendEdges);
+    // Measured (2 rows / 3 rows): pseudo-inverse charts 120 of 120 (cond inf: y^2 is invisible) / 0 of 180
+    // (max cond 1.7e4, no growth needed); endpoint 9.4e-9 / 9.2e-9; mid-frame 5.1e-5 / 3.0e-5; edge RMS
+    // 3.9e-4 / 3.1e-4 against 0.108 / 0.103 for the blend. The bend runs along the strip, where the
+    // pseudo-inverse keeps the full quadratic; a bend across a two-point strip cannot be represented.
+    if (rows == 2)
+    {
+      EXPECT_EQ(st.pseudoInverseCharts, int(st.surfels));
+    }
+    else
+    {
+      EXPECT_EQ(st.pseudoInverseCharts, 0);
+      EXPECT_LT(st.maxMomentCondition, 1e5);
+    }
+    EXPECT_LT(b.end, 1e-6);
+    EXPECT_LT(b.mid, 2e-4);
+    EXPECT_LT(b.edges, 1.5e-3);
+    EXPECT_GT(b.blendEdges, 50 * b.edges);
+  }
+}
+
+TEST(HardCases, StripRolledIntoAFullCircle)
+{
+  // Curvature 2 pi / L: the two ends meet at t = 1; the mid-frame is a half circle.
+  const auto flat = shapes::barGrid(80, 8, 1.0, 7.0 / 79.0);
+  const auto ring = shapes::bendBar(flat.points, 2 * Pi);
+  Morph m = runMorph(flat.points, ring);
+  ASSERT_TRUE(m.status.ok()) << m.status.message;
+  const BendMeasures b = measureBend(m, flat, ring, 2 * Pi);
+  std::printf("full circle: endpoint %.3g, mid-frame %.3g, edge RMS %.3g (blend %.3g)\n", b.end, b.mid, b.edges,
+    b.blendEdges);
+  // Measured: endpoint 2.1e-6, mid-frame 4.5e-4, edge RMS 3.9e-3 (blend 0.347: it shrinks the half
+  // circle's chord instead of bending it).
+  EXPECT_LT(b.end, 1e-5);
+  EXPECT_LT(b.mid, 1.5e-3);
+  EXPECT_LT(b.edges, 1e-2);
+  EXPECT_GT(b.blendEdges, 20 * b.edges);
+}
+
+TEST(HardCases, StripTwisted180Degrees)
+{
+  // Twist about the long axis by pi end to end. Not isometric (the long edges become helices 5% longer),
+  // so the mid-frame is compared with the half twist only loosely; the blend collapses the far end onto
+  // the axis at t = 0.5.
+  const auto flat = shapes::barGrid(40, 8, 1.0, 0.2);
+  const auto twisted = shapes::twistBar(flat.points, 1.0, Pi);
+  Morph m = runMorph(flat.points, twisted);
+  ASSERT_TRUE(m.status.ok()) << m.status.message;
+  const double diag = shapes::diagonal(flat.points);
+  const double end = shapes::rmsAfterAlignment(m.end.positions, twisted) / diag;
+  const double mid = shapes::rmsAfterAlignment(m.mid.positions, shapes::twistBar(flat.points, 1.0, Pi / 2)) / diag;
+  const auto blend = linearBlend(flat.points, twisted, 0.5);
+  const double blendMid = shapes::rmsAfterAlignment(blend, shapes::twistBar(flat.points, 1.0, Pi / 2)) / diag;
+  const double ours = shapes::edgeLengthDeviation(m.mid.positions, flat.points, twisted, 0.5, flat.edges);
+  const double theirs = shapes::edgeLengthDeviation(blend, flat.points, twisted, 0.5, flat.edges);
+  std::printf("twist 180: endpoint %.3g, mid-frame vs half twist %.3g (blend %.3g), edge deviation %.3g "
+              "(blend %.3g)\n",
+    end, mid, blendMid, ours, theirs);
+  // Measured: endpoint 5.8e-10; mid-frame against the half twist 1.0e-2 (the path is not the half twist:
+  // the membrane target is interpolated linearly in g, the half twist's is not); mean edge deviation
+  // from the interpolated lengths 6.1e-4 against 5.2e-2 for the blend.
+  EXPECT_LT(end, 1e-7);
+  EXPECT_LT(mid, 2e-2);
+  EXPECT_LT(ours, 2e-3);
+  EXPECT_GT(theirs, 20 * ours);
+}
+
+TEST(HardCases, VeryThinAndVeryThickShells)
+{
+  // alpha / beta from 1e-2 (thick: bending dominates) to 1e8 (very thin: 12 / h^2 with h = 3.5e-4 L).
+  // Conditioning from the dense stiffness of a small bar (the complement of the six rigid modes),
+  // accuracy from the 40 x 8 half-cylinder bend.
+  const auto small = shapes::barGrid(20, 4, 1.0, 0.2);
+  const auto flat = shapes::barGrid(40, 8, 1.0, 0.2);
+  const auto bent = shapes::bendBar(flat.points, Pi);
+  // Measured cond(K) on the complement of the rigid modes: 4.0e9, 4.0e7, 4.0e5, 5.6e4, 5.6e6, 5.6e8 for the
+  // ratios below: membrane-limited (1/ratio) when thick, bending-limited (ratio) when thin, best near the
+  // automatic thickness (12 / h^2 = 1.2e5). Endpoint 6.5e-9 .. 1.4e-8 throughout. Mid-frame 4.1e-5 ..
+  // 9.9e-5 up to 1e6, 1.7e-3 at 1e8: there two Gauss-Newton iterations per step no longer converge the
+  // in-between states (the membrane swamps the bending that carries the shape).
+  const double measured[] = { 4.03e9, 4.03e7, 4.03e5, 5.56e4, 5.55e6, 5.55e8 };
+  int index = 0;
+  for (double ratio : { 1e-2, 1e0, 1e2, 1e4, 1e6, 1e8 })
+  {
+    SolverOptions s;
+    s.material.direct = true;
+    s.material.alpha = 1.0;
+    s.material.beta = 1.0 / ratio;
+    Status st;
+    auto plan = MorphPlan::build(small.points, GeometryOptions(), st);
+    ASSERT_TRUE(plan);
+    ASSERT_TRUE(plan->setSolverOptions(s).ok());
+    std::vector<double> Kv, Tv;
+    plan->denseStiffnessAtSource(Kv, Tv);
+    const Eigen::Index n = Eigen::Index(std::sqrt(double(Kv.size())));
+    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(Eigen::Map<const Eigen::MatrixXd>(Kv.data(), n, n));
+    const Eigen::VectorXd ev = eig.eigenvalues();
+    const double condition = ev(n - 1) / ev(6);
+    Morph m = runMorph(flat.points, bent, GeometryOptions(), s);
+    ASSERT_TRUE(m.status.ok()) << ratio << ": " << m.status.message;
+    const BendMeasures b = measureBend(m, flat, bent, Pi);
+    std::printf("alpha/beta %.0e: cond(K) on the complement %.3g, ev6/lmax %.3g; endpoint %.3g, mid %.3g, "
+                "edges %.3g\n",
+      ratio, condition, ev(6) / ev(n - 1), b.end, b.mid, b.edges);
+    EXPECT_LT(condition, 3 * measured[index]);
+    EXPECT_GT(condition, measured[index] / 3);
+    EXPECT_LT(b.end, 1e-6);
+    EXPECT_LT(b.mid, ratio < 1e7 ? 3e-4 : 5e-3);
+    EXPECT_LT(b.edges, 3e-3);
+    ++index;
+  }
+}
+
+TEST(HardCases, RepeatedRunsAreBitIdenticalAndInputsUntouched)
+{
+  const auto flat = shapes::barGrid(30, 6, 1.0, 0.2);
+  const auto twisted = shapes::twistBar(flat.points, 1.0, 2.0);
+  const auto srcCopy = flat.points, tgtCopy = twisted;
+  GeometryOptions g;
+  g.areas.assign(flat.points.size() / 3, 1.0 / 180.0);
+  const auto areasCopy = g.areas;
+  SolverOptions s;
+  s.anchors.assign(flat.points.size() / 3, 0);
+  for (int i = 0; i < 12; ++i)
+  {
+    s.anchors[std::size_t(i)] = 1;
+  }
+  const auto anchorsCopy = s.anchors;
+  std::vector<Frame> a(3), b(3);
+  const double times[3] = { 0.37, 1.0, 0.5 };
+  {
+    Status st;
+    auto plan = MorphPlan::build(flat.points, g, st);
+    ASSERT_TRUE(plan && plan->setSolverOptions(s).ok() && plan->setTarget(twisted).ok());
+    for (int i = 0; i < 3; ++i)
+    {
+      ASSERT_TRUE(plan->frame(times[i], a[std::size_t(i)]).ok());
+    }
+  }
+  {
+    // A second plan, the frames asked in the opposite order (the cache is filled differently).
+    Status st;
+    auto plan = MorphPlan::build(flat.points, g, st);
+    ASSERT_TRUE(plan && plan->setSolverOptions(s).ok() && plan->setTarget(twisted).ok());
+    for (int i = 2; i >= 0; --i)
+    {
+      ASSERT_TRUE(plan->frame(times[i], b[std::size_t(i)]).ok());
+    }
+    Frame again;
+    ASSERT_TRUE(plan->frame(times[0], again).ok());
+    ASSERT_EQ(std::memcmp(again.positions.data(), b[0].positions.data(), again.positions.size() * sizeof(double)), 0);
+  }
+  for (int i = 0; i < 3; ++i)
+  {
+    const auto& pa = a[std::size_t(i)].positions;
+    const auto& pb = b[std::size_t(i)].positions;
+    ASSERT_EQ(pa.size(), pb.size());
+    EXPECT_EQ(std::memcmp(pa.data(), pb.data(), pa.size() * sizeof(double)), 0) << "t = " << times[i];
+    EXPECT_EQ(std::memcmp(a[std::size_t(i)].bendingEnergy.data(), b[std::size_t(i)].bendingEnergy.data(),
+                pa.size() / 3 * sizeof(double)),
+      0);
+  }
+  EXPECT_EQ(flat.points, srcCopy);
+  EXPECT_EQ(twisted, tgtCopy);
+  EXPECT_EQ(g.areas, areasCopy);
+  EXPECT_EQ(s.anchors, anchorsCopy);
 }

@@ -124,3 +124,136 @@ TEST(Validation, CancelReturnsCancelledAndLeavesThePlanUsable)
   EXPECT_TRUE(plan->frame(1.0, f).ok());
   EXPECT_EQ(f.positions.size(), bar.points.size());
 }
+
+TEST(Validation, MoreBadInput)
+{
+  const auto bar = shapes::barGrid(20, 6, 1.0, 0.2);
+  const std::size_t n = bar.points.size() / 3;
+  GeometryOptions g;
+  // A single point, and three points (a triangle: fewer than the neighbourhood).
+  expectBuildError({ 1.0, 2.0, 3.0 }, g, "fewer than NeighborhoodSize");
+  expectBuildError({ 0, 0, 0, 1, 0, 0, 0, 1, 0 }, g, "fewer than NeighborhoodSize");
+  // Neighbourhood sizes the basis cannot be fitted with, for both bases.
+  for (int K : { -1, 0, 2, 5 })
+  {
+    GeometryOptions k;
+    k.neighborhoodSize = K;
+    expectBuildError(bar.points, k, "basis");
+  }
+  GeometryOptions linear;
+  linear.basis = Basis::Linear;
+  linear.neighborhoodSize = 2;
+  expectBuildError(bar.points, linear, "the 3 points");
+  linear.neighborhoodSize = 3; // enough for the linear basis, but on a grid the 3 nearest are often collinear
+  Status st;
+  MorphPlan::build(bar.points, linear, st);
+  // Measured: "the surface approximant is degenerate at 80 of 120 points ...": a clear error, not a crash.
+  EXPECT_TRUE(st.ok() || st.message.find("degenerate") != std::string::npos) << st.message;
+  // Condition limit and area weights out of range.
+  for (double limit : { 1.0, 0.0, -5.0, std::nan("") })
+  {
+    GeometryOptions c;
+    c.conditionLimit = limit;
+    expectBuildError(bar.points, c, "condition limit");
+  }
+  GeometryOptions areas;
+  areas.areas.assign(n - 1, 0.01);
+  expectBuildError(bar.points, areas, "area array");
+  areas.areas.assign(n, 0.01);
+  areas.areas[3] = -1.0;
+  expectBuildError(bar.points, areas, "area weight");
+  areas.areas[3] = std::nan("");
+  expectBuildError(bar.points, areas, "area weight");
+  // More nodes than points is the same as all points.
+  GeometryOptions many;
+  many.numberOfNodes = 10 * n;
+  auto plan = MorphPlan::build(bar.points, many, st);
+  ASSERT_NE(plan, nullptr) << st.message;
+  EXPECT_EQ(plan->statistics().nodes, n);
+  // Coordinates out of the range double precision can carry through areas times stiffnesses.
+  auto huge = bar.points;
+  huge[5] = 1e31;
+  expectBuildError(huge, g, "beyond 1e30");
+  auto tiny = bar.points;
+  for (double& v : tiny)
+  {
+    v *= 1e-31;
+  }
+  expectBuildError(tiny, g, "below 1e-30");
+  ASSERT_TRUE(plan->setTarget(shapes::bendBar(bar.points, 1.0)).ok());
+  EXPECT_NE(plan->setTarget(huge).message.find("beyond 1e30"), std::string::npos);
+}
+
+TEST(Validation, MoreSolverErrors)
+{
+  const auto bar = shapes::barGrid(20, 6, 1.0, 0.2);
+  const std::size_t n = bar.points.size() / 3;
+  Status st;
+  auto plan = MorphPlan::build(bar.points, GeometryOptions(), st);
+  ASSERT_TRUE(plan);
+  auto expectSolverError = [&](const SolverOptions& s, const char* words) {
+    const Status e = plan->setSolverOptions(s);
+    EXPECT_EQ(e.code, Status::Code::InvalidInput);
+    EXPECT_NE(e.message.find(words), std::string::npos) << e.message;
+  };
+  for (double bad : { 0.0, -1.0, std::nan(""), double(INFINITY) })
+  {
+    SolverOptions s;
+    s.material.direct = true;
+    s.material.alpha = bad;
+    expectSolverError(s, "alpha and beta");
+    s.material.alpha = 1.0;
+    s.material.beta = bad;
+    expectSolverError(s, "alpha and beta");
+    s = SolverOptions();
+    s.material.youngsModulus = bad;
+    expectSolverError(s, "YoungsModulus");
+  }
+  SolverOptions s;
+  s.material.thickness = std::nan("");
+  expectSolverError(s, "Thickness");
+  s = SolverOptions();
+  s.material.poissonRatio = std::nan("");
+  expectSolverError(s, "PoissonRatio");
+  s = SolverOptions();
+  s.incrementalSteps = 1001;
+  expectSolverError(s, "IncrementalSteps");
+  s = SolverOptions();
+  s.iterationsPerStep = 0;
+  expectSolverError(s, "IterationsPerStep");
+  s.iterationsPerStep = 51;
+  expectSolverError(s, "IterationsPerStep");
+  s = SolverOptions();
+  s.finalIterations = -1;
+  expectSolverError(s, "final iterations");
+  s.finalIterations = 51;
+  expectSolverError(s, "final iterations");
+  s = SolverOptions();
+  s.frameIterations = -1;
+  expectSolverError(s, "frame iterations");
+  s = SolverOptions();
+  s.material.thicknessPerPoint.assign(n + 1, 0.01);
+  expectSolverError(s, "per-point thickness");
+  s.material.thicknessPerPoint.assign(n, 0.01);
+  s.material.thicknessPerPoint[0] = 0.0;
+  expectSolverError(s, "thickness is <= 0");
+  s = SolverOptions();
+  s.material.youngsModulusScale.assign(n, 1.0);
+  s.material.youngsModulusScale[2] = std::nan("");
+  expectSolverError(s, "Young's modulus scale");
+  s = SolverOptions();
+  s.anchors.assign(n, 0);
+  s.anchors[0] = s.anchors[1] = 1;
+  expectSolverError(s, "fewer than 3");
+  // The plan is still usable, t outside [0, 1] is clamped, a step index out of range is an error.
+  ASSERT_TRUE(plan->setSolverOptions(SolverOptions()).ok());
+  ASSERT_TRUE(plan->setTarget(shapes::bendBar(bar.points, 1.0)).ok());
+  Frame below, zero;
+  ASSERT_TRUE(plan->frame(-3.0, below).ok());
+  ASSERT_TRUE(plan->frame(0.0, zero).ok());
+  EXPECT_EQ(below.positions, zero.positions);
+  std::vector<double> x;
+  EXPECT_FALSE(plan->stepState(-1, x).ok());
+  EXPECT_FALSE(plan->stepState(SolverOptions().incrementalSteps + 1, x).ok());
+  EXPECT_TRUE(plan->stepState(SolverOptions().incrementalSteps, x).ok());
+}
