@@ -20,6 +20,13 @@ constexpr double MinExtent = 1e-30;
 // shape (the bar test still reaches 5e-5 at 1e12, 1.2e-2 at 1e14).
 constexpr double MaxOffsetOverSize = 1e12;
 
+// Stiffnesses only scale the energy (the shapes do not depend on them), but the energy densities
+// multiply them by squared strains and areas: E = 1e300 overflowed them to inf on an ok status (fuzz).
+bool inStiffnessRange(double v)
+{
+  return v >= 1e-100 && v <= 1e100;
+}
+
 std::string shortNumber(double v)
 {
   char buffer[32];
@@ -184,9 +191,10 @@ Status checkPerPoint(const std::vector<double>& values, std::size_t n, const cha
   }
   for (double v : values)
   {
-    if (!std::isfinite(v) || v <= 0.0)
+    if (!std::isfinite(v) || v <= 0.0 || v > 1e30)
     {
-      return Status::invalid(std::string("a per-point ") + name + " is <= 0 or not finite: values must be positive");
+      return Status::invalid(std::string("a per-point ") + name +
+        " is <= 0, above 1e30 or not finite: values must be positive");
     }
   }
   return Status::success();
@@ -198,24 +206,26 @@ Status checkSolverOptions(const SolverOptions& options, std::size_t numberOfPoin
   const Material& m = options.material;
   if (m.direct)
   {
-    if (!(m.alpha > 0.0) || !(m.beta > 0.0) || !std::isfinite(m.alpha) || !std::isfinite(m.beta))
+    if (!inStiffnessRange(m.alpha) || !inStiffnessRange(m.beta))
     {
-      return Status::invalid("alpha and beta must be positive and finite (membrane and bending stiffness)");
+      return Status::invalid("alpha and beta must be positive and finite, within 1e-100 .. 1e100 (membrane and "
+                             "bending stiffness)");
     }
   }
   else
   {
-    if (!(m.youngsModulus > 0.0) || !std::isfinite(m.youngsModulus))
+    if (!inStiffnessRange(m.youngsModulus))
     {
-      return Status::invalid("YoungsModulus must be > 0 (it only scales the energy; 1 is fine)");
+      return Status::invalid("YoungsModulus must be > 0, within 1e-100 .. 1e100 (it only scales the energy; 1 is "
+                             "fine)");
     }
     if (!(m.poissonRatio > -1.0 && m.poissonRatio < 0.5))
     {
       return Status::invalid("PoissonRatio must lie in (-1, 0.5): 0.3 is typical, 0 gives the paper's norm");
     }
-    if (!(m.thickness >= 0.0) || !std::isfinite(m.thickness))
+    if (!(m.thickness >= 0.0) || !(m.thickness <= 1e30))
     {
-      return Status::invalid("Thickness must be >= 0 (0 = automatic: 1% of the bounding-box diagonal)");
+      return Status::invalid("Thickness must be >= 0 and at most 1e30 (0 = automatic: 1% of the bounding-box diagonal)");
     }
   }
   if (Status s = checkPerPoint(m.youngsModulusScale, numberOfPoints, "Young's modulus scale"); !s)
