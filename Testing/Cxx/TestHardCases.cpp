@@ -251,8 +251,9 @@ TEST(HardCases, VeryThinAndVeryThickShells)
   // Measured cond(K) on the complement of the rigid modes: 4.0e9, 4.0e7, 4.0e5, 5.6e4, 5.6e6, 5.6e8 for the
   // ratios below: membrane-limited (1/ratio) when thick, bending-limited (ratio) when thin, best near the
   // automatic thickness (12 / h^2 = 1.2e5). Endpoint 6.5e-9 .. 1.4e-8 throughout. Mid-frame 4.1e-5 ..
-  // 9.9e-5 up to 1e6, 1.7e-3 at 1e8: there two Gauss-Newton iterations per step no longer converge the
-  // in-between states (the membrane swamps the bending that carries the shape).
+  // 9.9e-5 up to 1e6, 1.7e-3 at 1e8. Not a convergence problem (4 iterations per step, or 2 frame
+  // iterations, give the same 1.8e-3): membrane locking. The discrete membrane strain of the exact arcs is
+  // not exactly zero, and at 1e8 it outweighs the bending target that carries the shape.
   const double measured[] = { 4.03e9, 4.03e7, 4.03e5, 5.56e4, 5.55e6, 5.55e8 };
   int index = 0;
   for (double ratio : { 1e-2, 1e0, 1e2, 1e4, 1e6, 1e8 })

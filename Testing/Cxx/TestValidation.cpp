@@ -257,3 +257,41 @@ TEST(Validation, MoreSolverErrors)
   EXPECT_FALSE(plan->stepState(SolverOptions().incrementalSteps + 1, x).ok());
   EXPECT_TRUE(plan->stepState(SolverOptions().incrementalSteps, x).ok());
 }
+
+TEST(Validation, StiffnessRange)
+{
+  // Found by FuzzCore (case 5039 of seed 1): YoungsModulus 1e300 overflowed the energy densities to inf
+  // on an ok status. Stiffnesses only scale the energy; accept 1e-100 .. 1e100.
+  const auto bar = shapes::barGrid(20, 6, 1.0, 0.2);
+  Status st;
+  auto plan = MorphPlan::build(bar.points, GeometryOptions(), st);
+  ASSERT_TRUE(plan);
+  SolverOptions s;
+  s.material.youngsModulus = 1e300;
+  EXPECT_NE(plan->setSolverOptions(s).message.find("YoungsModulus"), std::string::npos);
+  s.material.youngsModulus = 1e-300;
+  EXPECT_FALSE(plan->setSolverOptions(s).ok());
+  s = SolverOptions();
+  s.material.direct = true;
+  s.material.beta = 1e200;
+  EXPECT_NE(plan->setSolverOptions(s).message.find("alpha and beta"), std::string::npos);
+  s = SolverOptions();
+  s.material.thickness = 1e40;
+  EXPECT_NE(plan->setSolverOptions(s).message.find("Thickness"), std::string::npos);
+  s = SolverOptions();
+  s.material.youngsModulusScale.assign(bar.points.size() / 3, 1e31);
+  EXPECT_FALSE(plan->setSolverOptions(s).ok());
+  // The ends of the range work and give finite energies.
+  for (double E : { 1e-100, 1e100 })
+  {
+    s = SolverOptions();
+    s.material.youngsModulus = E;
+    ASSERT_TRUE(plan->setSolverOptions(s).ok());
+    ASSERT_TRUE(plan->setTarget(shapes::bendBar(bar.points, 2.0)).ok());
+    Frame f;
+    const Status fs = plan->frame(0.5, f);
+    ASSERT_TRUE(fs.ok()) << E << ": " << fs.message;
+    EXPECT_TRUE(std::isfinite(f.totalBendingEnergy) && f.totalBendingEnergy > 0.0) << E;
+    EXPECT_TRUE(std::isfinite(f.totalStretchingEnergy)) << E;
+  }
+}
