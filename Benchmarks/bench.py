@@ -54,6 +54,8 @@ else:
 
 
 def run(group, label, timeout=300, extra_env=None, **kw):
+    if group == "sweep" and extra_env is None:
+        extra_env = {"OMP_WAIT_POLICY": "passive"}
     if group == "sweep" and not kw.get("solver") == "cg":
         kw["dump"] = os.path.join(out, "mid_%s_%s.bin" % (kw["case"], label.replace(" ", "_").replace("=", "")))
     args = [exe] + ["%s=%s" % (k, v) for k, v in kw.items()] + ["label=" + label]
@@ -91,7 +93,7 @@ for case, nodes in paper_rows:
 
 # --- the same rows with one OpenMP thread, and with two passive-waiting threads: on a loaded 2-core
 # machine a descheduled OpenMP thread stalls every parallel region of a frame
-for case, nodes in paper_rows[:1 if quick else 2]:
+for case, nodes in paper_rows[:1 if quick else 3]:
     for lab, e in [("ours 1 thread", {"OMP_NUM_THREADS": "1"}),
                    ("ours 2 threads passive", {"OMP_WAIT_POLICY": "passive"})]:
         run("threads", lab, extra_env=e, case=case, nodes=nodes, frames=10 if quick else 20, lowerbound=1)

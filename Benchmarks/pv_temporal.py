@@ -15,6 +15,8 @@ from vtkmodules.vtkIOXML import vtkXMLPolyDataWriter
 
 plugin, outdir = sys.argv[1], sys.argv[2]
 quick = "--quick" in sys.argv
+tag = os.environ.get("OMP_WAIT_POLICY", "").lower()
+suffix = "_passive" if tag == "passive" else ""
 LoadPlugin(plugin, ns=globals())
 os.makedirs(os.path.join(outdir, "pv"), exist_ok=True)
 
@@ -123,5 +125,5 @@ for name, (p0, tris), (p1, _), nodes in cases:
     print(json.dumps(r), flush=True)
     for p in (lin, ti, series, morph, tgt, src):
         Delete(p)
-with open(os.path.join(outdir, "pv_temporal.json"), "w") as f:
+with open(os.path.join(outdir, "pv_temporal%s.json" % suffix), "w") as f:
     json.dump(results, f, indent=1)

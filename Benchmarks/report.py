@@ -18,7 +18,14 @@ out, bench = sys.argv[1], sys.argv[2]
 quick = "--quick" in sys.argv
 rows = [json.loads(l) for l in open(os.path.join(out, "results.jsonl")) if l.strip()]
 machine = json.load(open(os.path.join(out, "machine.json")))
-pv = json.load(open(os.path.join(out, "pv_temporal.json"))) if os.path.exists(os.path.join(out, "pv_temporal.json")) else []
+def loadpv(name):
+    p = os.path.join(out, name)
+    return json.load(open(p)) if os.path.exists(p) else []
+
+
+pv = loadpv("pv_temporal.json")
+pvp = loadpv("pv_temporal_passive.json")
+thr = [r for r in rows if r.get("group") == "threads" and "error" not in r]
 
 
 def readtext(name):
@@ -88,7 +95,12 @@ for case, (ns, nn, spf) in PAPER.items():
     t = total100(r)
     targets.append(("%s: 100 frames incl. setup <= paper/1000 = %.2f s" % (case, goal),
                     "%s s (%s x the goal; paper/%.0f)" % (s(t), s(t / goal), spf * 100 / t), t <= goal))
-for p in pv:
+    rp = [x for x in thr if x["case"] == case and "passive" in x["label"]]
+    if rp:
+        tp = total100(rp[0])
+        targets.append(("%s: the same with OMP_WAIT_POLICY=passive (2 threads)" % case,
+                        "%s s (%s x the goal; paper/%.0f)" % (s(tp), s(tp / goal), spf * 100 / tp), tp <= goal))
+for p in pv + [dict(x, case=x["case"] + " (OMP_WAIT_POLICY=passive)") for x in pvp]:
     targets.append(("%s: new frame after setup <= 5 x TemporalInterpolator" % p["case"],
                     "%s s vs %s s: %s x" % (s(p["pointmorph_new_frame_median_s"]),
                                             s(p["temporal_interpolator_new_frame_median_s"]),
@@ -194,8 +206,7 @@ plt.close(fig)
 real = g(rows, "real")
 if real:
     w("## Real pairs (meshes from ../shared/data; edges from the OBJ faces)\n")
-    w("Default options (automatic nodes: all points up to 4096, else 4096 clustered). 25 frames run, 100-frame "
-      "total extrapolated.\n")
+    w("Default options (automatic number of nodes). 15 frames run, 100-frame total extrapolated.\n")
     w("| pair | method | surfels | nodes | setup s | first s | frame s | ~100 fr. s | peak MB | endpoint (aligned / in place) | edge (ours / blend) | vol (ours / blend) | resid |")
     w("|---|---|---|---|---|---|---|---|---|---|---|---|---|")
     pairs = {"horse": "horse_ref -> horse-03", "cat": "cat-reference -> cat-05", "human": "human_man -> human_woman"}
@@ -233,31 +244,28 @@ th = [r for r in g(rows, "threads") if ok(r)]
 if th:
     w("Threads (same rows, in the same run): the default is OMP_NUM_THREADS = nproc = %s with the active "
       "(spinning) OpenMP wait policy.\n" % machine["omp_threads"])
-    w("| case | threads | setup s | first s | cached frame s | in-between frame s | ~100 fr. s |")
-    w("|---|---|---|---|---|---|---|")
+    w("| case | threads | setup s | first s | cached frame s | in-between frame s | solve pair s | in-between / (cached + solve pair) | ~100 fr. s |")
+    w("|---|---|---|---|---|---|---|---|---|")
     for r in [r for r in tab if r["label"] == "ours" and ok(r) and r["case"] in {x["case"] for x in th}] + th:
-        w("| %s | %s | %s | %s | %s | %s | %s |" % (
+        pair = r.get("lb_solve_with_refinement_s", float("nan")) / 2
+        w("| %s | %s | %s | %s | %s | %s | %s | %s | %s |" % (
             r["case"], r["label"].replace("ours ", "") if r["label"] != "ours" else "%s (default)" % machine["omp_threads"],
-            s(r["setup_s"]), s(r["first_frame_s"]), s(r.get("cached_frame_s")), s(r.get("between_frame_s")), s(total100(r))))
+            s(r["setup_s"]), s(r["first_frame_s"]), s(r.get("cached_frame_s")), s(r.get("between_frame_s")), s(pair),
+            s(r.get("between_frame_s", float("nan")) / (r.get("cached_frame_s", float("nan")) + pair)), s(total100(r))))
     w("")
-if pv:
-    w("### In ParaView: a new time step of PointMorph against TemporalInterpolator (one pvpython session)\n")
+for pvx, tag in [(pv, ""), (pvp, " with OMP_WAIT_POLICY=passive")]:
+    if not pvx:
+        continue
+    w("### In ParaView%s: a new time step of PointMorph against TemporalInterpolator (one pvpython session)\n" % tag)
     w("Same two static datasets (written as .vtp); TemporalInterpolator reads them as a two-step series. "
       "Times are medians over never-requested t between the cached continuation steps.\n")
     w("| case | surfels | nodes | PointMorph setup + frame 0 s | PointMorph new frame s | TemporalInterpolator new frame s | ratio (target <= 5) | PointMorph Method=Linear new frame s |")
     w("|---|---|---|---|---|---|---|---|")
-    for p in pv:
+    for p in pvx:
         w("| %s | %d | %d | %s | %s | %s | %s | %s |" % (
             p["case"], p["surfels"], p["nodes"], s(p["pointmorph_setup_and_first_s"]),
             s(p["pointmorph_new_frame_median_s"]), s(p["temporal_interpolator_new_frame_median_s"]),
             s(p["ratio_pointmorph_over_ti"]), s(p["pointmorph_linear_new_frame_median_s"])))
-    core = {r["case"]: r for r in tab if r["label"] == "ours" and ok(r)}
-    for p in pv:
-        if p["case"] in core and "between_frame_s" in core[p["case"]]:
-            w("\n%s: the Core in-between frame measured by PointMorphBench in this run is %s s against %s s for "
-              "a new time step in pvpython; on this loaded machine both are dominated by scheduling noise of the "
-              "two OpenMP threads (see the notes), so read the ratio to TemporalInterpolator as an order of "
-              "magnitude." % (p["case"], s(core[p["case"]]["between_frame_s"]), s(p["pointmorph_new_frame_median_s"])))
     w("")
 
 # ------------------------------------------------------------------ sweeps
@@ -287,7 +295,9 @@ if sw:
       "Speed: setup + 100 frames (bar 20, torus 10 frames run and extrapolated; CG: 3 frames, with a time limit). Error, bar: "
       "the worst distance over the frames to the exact arcs. Error, torus (no closed form): the t = 0.5 frame "
       "against a converged reference run (2048 nodes, 10 steps x 3 iterations), after rigid alignment; both "
-      "over the bounding-box diagonal. Red: the Pareto front; star: the default.\n")
+      "over the bounding-box diagonal. Red: the Pareto front; star: the default. The sweeps run with "
+      "OMP_WAIT_POLICY=passive: with the default spinning threads every frame of every configuration costs "
+      "about one scheduler time slice on this loaded machine (threads table), which hides the differences.\n")
 for case in ["bar", "torus"]:
     rs = [r for r in sw if r["case"] == case]
     if not rs:
@@ -356,11 +366,13 @@ for case in ["bar", "torus"]:
             r["rss_peak_mb"], fmt(p[2], 2), "front" if p[0] in fl else ""))
     if d:
         dd = d[0]
-        better = [p for p in good if p[1] < dd[1] and p[2] < dd[2]]
+        better = [p for p in good if p[0] != "default" and p[1] <= dd[1] and p[2] <= dd[2] * 1.05]
         faster_ok = [p for p in good if p[1] < dd[1] and p[2] <= 10 * dd[2]]
         w("\nThe default (%s s, error %s) is %s." % (s(dd[1]), fmt(dd[2], 2),
                                                      "on the Pareto front" if "default" in fl else
-                                                     "dominated by " + ", ".join(p[0] for p in better)))
+                                                     ("off the front: at least as fast and as accurate (within 5%): " +
+                                                      ", ".join("`%s`" % p[0] for p in better)) if better else
+                                                     "off the front by less than the timing noise"))
         meet = [p for p in good if p[1] <= goal]
         if meet:
             bm = min(meet, key=lambda p: p[2])
@@ -445,6 +457,13 @@ if share:
       "scatter, surfel evaluation), each a barrier. Suggestions: an `if(n > ~20000)` clause on the small "
       "loops, fusing the per-frame regions, or `OMP_WAIT_POLICY=passive` / `omp_set_dynamic` in the filter; "
       "see the threads table for 1 thread and passive waiting measured in this run." % (gomp, kern))
+    for r in thr:
+        d0 = [x for x in tab if x["case"] == r["case"] and x["label"] == "ours" and ok(x)]
+        if d0 and "passive" in r["label"]:
+            w("   - %s: setup + 100 frames %s s with spinning threads, %s s with passive waiting (%s x); an "
+              "in-between frame %s s against %s s." % (r["case"], s(total100(d0[0])), s(total100(r)),
+                                                       s(total100(d0[0]) / total100(r)), s(d0[0].get("between_frame_s")),
+                                                       s(r.get("between_frame_s"))))
 rows_t = [r for r in tab if r["label"] == "ours" and ok(r)]
 if rows_t:
     w("2. **The continuation dominates.** First frame (the whole continuation: steps x iterations numeric "

@@ -48,6 +48,8 @@ $py "$here/bench.py" "$exe" "$out" $quick "${extra[@]}"
 if [ -f "$plugin" ] && command -v pvpython >/dev/null; then
   echo "pvpython: PointMorph vs TemporalInterpolator"
   pvpython "$here/pv_temporal.py" "$plugin" "$out" $quick 2>&1 | grep -v '^$' | tail -n 4 || true
+  echo "pvpython again with OMP_WAIT_POLICY=passive"
+  OMP_WAIT_POLICY=passive pvpython "$here/pv_temporal.py" "$plugin" "$out" $quick 2>&1 | grep -v '^$' | tail -n 4 || true
 else
   echo "no plugin or pvpython: skipping the TemporalInterpolator comparison"
 fi
