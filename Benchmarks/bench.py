@@ -112,7 +112,7 @@ sweeps = {
 if quick:
     sweeps = {"bar": dict(base=dict(nodes=512), nodes=[256, 1024], steps=[1, 5], iters=[1], K=[16],
                           solver=["simplicial"])}
-defaults = dict(nodes=None, steps=10, iters=2, K=24, solver="supernodal")
+defaults = dict(nodes=None, steps=5, iters=2, K=24, solver="supernodal")  # Core defaults at 49f5bf9
 for case, sw in sweeps.items():
     base = sw["base"]
     run("sweep", "default", case=case, frames=10 if quick else 20, **base)

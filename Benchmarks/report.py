@@ -229,6 +229,13 @@ w("Measured on the Table 1 rows (ours), medians of 7 repetitions: a frame at a c
   "timed directly on a CHOLMOD factor of the same pattern (K nearest nodes of every surfel, a superset of "
   "the plan's quadrature lists; `SparseSystem::solve` = two triangular-solve pairs and one multiply, halved "
   "for one pair). Lower bound = one solve pair + one surfel evaluation.\n")
+fi = [r.get("opt_frameIters") for r in tab if r["label"] == "ours" and ok(r)]
+if fi and fi[0] == 0:
+    w("With the Core defaults of this run (frameIterations = 0), a frame between steps does **no solve**: it "
+      "is a cubic Hermite interpolation of the cached states and their tangents, then the surfel evaluation. "
+      "So the in-between frame costs about what a cached frame costs and is *below* the 'one solve pair + one "
+      "evaluation' bound (ratio < 1 in the tables); the remaining per-frame cost is the surfel evaluation, and "
+      "with spinning OpenMP threads on this loaded machine, about one scheduler time slice (~8 ms) per frame.\n")
 w("| case | nodes | cached frame s | in-between frame s | solve pair s | lower bound s | in-between / lower bound | factor nnz (plan / pattern) | linear blend s |")
 w("|---|---|---|---|---|---|---|---|---|")
 for r in tab:
@@ -290,8 +297,12 @@ def diag(a):
 sw = g(rows, "sweep")
 if sw:
     w("## Sweeps: speed against error\n")
-    w("One parameter at a time around the default (K 24, 10 steps, 2 iterations, CHOLMOD supernodal, quadratic "
-      "basis, residual update) at the paper's node count, plus a few combined points toward the fast corner. "
+    d0 = [r for r in sw if r["label"] == "default" and ok(r)]
+    d0 = d0[0] if d0 else {}
+    w("One parameter at a time around the default (K %s, %s steps, %s iterations per step, %s frame "
+      "iterations, CHOLMOD supernodal, quadratic basis, residual update) at the paper's node count,"
+      % (fmt(d0.get("opt_K")), fmt(d0.get("opt_steps")), fmt(d0.get("opt_iters")), fmt(d0.get("opt_frameIters"))) +
+      " plus a few combined points toward the fast corner. "
       "Speed: setup + 100 frames (bar 20, torus 10 frames run and extrapolated; CG: 3 frames, with a time limit). Error, bar: "
       "the worst distance over the frames to the exact arcs. Error, torus (no closed form): the t = 0.5 frame "
       "against a converged reference run (2048 nodes, 10 steps x 3 iterations), after rigid alignment; both "
@@ -475,10 +486,12 @@ if rows_t:
       "), because K = 24 nearest nodes per quadrature point couple nodes far apart when nodes are few.")
     lbs = [r for r in rows_t if "between_frame_s" in r and "lb_solve_with_refinement_s" in r]
     if lbs:
-        w("3. **A new frame is not the solve.** In-between frame against one solve pair: " + "; ".join(
-            "%s %s s vs %s s" % (r["case"], s(r["between_frame_s"]), s(r["lb_solve_with_refinement_s"] / 2)) for r in lbs) +
-          ": the right-hand side assembly over all quadrature points, the refinement step and the parallel "
-          "overhead cost more than the triangular solves.")
+        w("3. **A new frame is already below the solve-pair bound** (no solve per frame at frameIterations = 0). "
+          "In-between frame, cached frame and one solve pair (passive waiting, from the threads table): " + "; ".join(
+              "%s %s / %s / %s s" % (r["case"], s(r["between_frame_s"]), s(r["cached_frame_s"]),
+                                     s(r["lb_solve_with_refinement_s"] / 2))
+              for r in (thr if thr else lbs) if "passive" in r.get("label", "passive")) +
+          ". What is left is the surfel evaluation (and, with spinning threads under load, the wait at its barrier).")
 sc_full = [r for r in g(rows, "scale") if ok(r) and "rss_peak_mb" in r]
 mem = [r for r in tab + sc_full if ok(r) and "rss_peak_mb" in r and r.get("rss_setup_mb")]
 if mem:
