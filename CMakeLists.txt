@@ -17,7 +17,7 @@ option(POINTMORPH_SANITIZE "Build Core and its tests with AddressSanitizer and U
 include(CTest)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
-find_package(OpenMP REQUIRED COMPONENTS CXX)
+find_package(Threads REQUIRED)
 # CHOLMOD ships no CMake config on Debian 12.
 find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
 find_library(CHOLMOD_LIBRARY cholmod REQUIRED)

@@ -13,7 +13,7 @@
 #include "Shapes.h"
 #include "SparseSystem.h"
 
-#include <omp.h>
+#include "Parallel.h"
 #include <sys/resource.h>
 
 #include <algorithm>
@@ -238,7 +238,7 @@ int main(int argc, char** argv)
   Json js;
   js.add("case", name);
   js.add("label", args.get("label", ""));
-  js.add("threads", double(omp_get_max_threads()));
+  js.add("threads", double(pointmorph::threadCount()));
 
   // ---- shapes
   shapes::Mesh src;

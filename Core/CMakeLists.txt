@@ -9,11 +9,12 @@ add_library(PointMorphCore STATIC
   ShellStrain.cpp
   SparseSystem.cpp
   RigidPlacement.cpp
+  Parallel.cpp
   MorphPlan.cpp)
 target_include_directories(PointMorphCore
   PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
   PRIVATE ${CHOLMOD_INCLUDE_DIR} ${NANOFLANN_INCLUDE_DIR})
 target_link_libraries(PointMorphCore
-  PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX
+  PUBLIC Eigen3::Eigen Threads::Threads
   PRIVATE ${CHOLMOD_LIBRARY} ${SUITESPARSECONFIG_LIBRARY})
 target_compile_options(PointMorphCore PRIVATE -Wall -Wextra)

@@ -3,6 +3,7 @@
 #include "Charts.h"
 #include "Neighborhoods.h"
 #include "NodeSampling.h"
+#include "Parallel.h"
 #include "RigidPlacement.h"
 #include "ShapeFunctions.h"
 #include "ShellStrain.h"
@@ -11,7 +12,6 @@
 #include "Validation.h"
 
 #include <Eigen/Dense>
-#include <omp.h>
 
 #include <algorithm>
 #include <cstdint>
@@ -27,6 +27,10 @@ constexpr std::size_t AutomaticNodeLimit = 2048;
 constexpr std::size_t AssemblyChunk = 1024;
 constexpr std::size_t MaxNeighbors = 256;
 constexpr std::size_t QuadraturePerNode = 4;
+// Light loops (a frame's surfel evaluation, a right-hand side) go parallel only above this much work
+// (surfels x neighbours): below it, waking and spin-waiting OpenMP threads costs more than the loop
+// (measured: a 4000-surfel frame 8 ms with two threads on a loaded 2-core machine, 0.5 ms with one).
+constexpr std::size_t ParallelWork = 500000;
 constexpr double Pi = 3.14159265358979323846;
 
 bool report(const ProgressCallback& cb, double fraction, const char* stage)
@@ -182,8 +186,8 @@ Status MorphPlanImpl::buildPlan(const ProgressCallback& progress)
   for (std::size_t begin = 0; begin < n; begin += AssemblyChunk)
   {
     const std::size_t end = std::min(n, begin + AssemblyChunk);
-#pragma omp parallel for schedule(dynamic, 64)
-    for (long long qq = (long long)begin; qq < (long long)end; ++qq)
+    parallelFor(end - begin, 8, [&](std::size_t chunkBegin, std::size_t chunkEnd) {
+    for (long long qq = (long long)(begin + chunkBegin); qq < (long long)(begin + chunkEnd); ++qq)
     {
       const std::size_t q = std::size_t(qq);
       Surfel& s = surfels[q];
@@ -240,6 +244,7 @@ Status MorphPlanImpl::buildPlan(const ProgressCallback& progress)
         s.b0.setZero();
       }
     }
+    });
     if (!report(progress, 0.05 + 0.8 * double(end) / double(n), "shape functions"))
     {
       return Status::cancelled();
@@ -386,8 +391,8 @@ Status MorphPlanImpl::setPattern()
     blockOffsetStart[j + 1] = blockOffsetStart[j] + K * (K + 1) / 2;
   }
   blockOffsets.resize(blockOffsetStart.back());
-#pragma omp parallel for schedule(static)
-  for (long long jj = 0; jj < (long long)quadrature.size(); ++jj)
+  parallelFor(quadrature.size(), 64, [&](std::size_t chunkBegin, std::size_t chunkEnd) {
+  for (long long jj = (long long)chunkBegin; jj < (long long)chunkEnd; ++jj)
   {
     const auto& list = lists[std::size_t(jj)];
     std::size_t p = blockOffsetStart[std::size_t(jj)];
@@ -399,6 +404,7 @@ Status MorphPlanImpl::setPattern()
       }
     }
   }
+  });
   scratchFactor.reset();
   return Status::success();
 }
@@ -419,8 +425,8 @@ Status MorphPlanImpl::prepareTarget(const ProgressCallback& progress)
   bT.assign(n, Eigen::Matrix2d::Zero());
   detailT.assign(n, Eigen::Vector3d::Zero());
   std::vector<unsigned char> bad(n, 0);
-#pragma omp parallel for schedule(static)
-  for (long long qq = 0; qq < (long long)n; ++qq)
+  parallelFor(n, 256, [&](std::size_t chunkBegin, std::size_t chunkEnd) {
+  for (long long qq = (long long)chunkBegin; qq < (long long)chunkEnd; ++qq)
   {
     const std::size_t q = std::size_t(qq);
     const Surfel& s = surfels[q];
@@ -436,6 +442,7 @@ Status MorphPlanImpl::prepareTarget(const ProgressCallback& progress)
     bT[q] = geo.b;
     detailT[q] = detailFrame(geo).transpose() * (target[q] - geo.position);
   }
+  });
   const std::size_t nbad = std::size_t(std::count(bad.begin(), bad.end(), 1));
   if (nbad > n / 2)
   {
@@ -494,10 +501,9 @@ Status MorphPlanImpl::assemble(const std::vector<Eigen::Vector3d>& x, double t, 
   for (std::size_t begin = 0; begin < nq; begin += AssemblyChunk)
   {
     const std::size_t end = std::min(nq, begin + AssemblyChunk);
-#pragma omp parallel
-    {
-#pragma omp for schedule(dynamic, 32)
-      for (long long jj = (long long)begin; jj < (long long)end; ++jj)
+    const bool parallel = matrix || nq * K > ParallelWork;
+    parallelFor(end - begin, parallel ? 16 : AssemblyChunk + 1, [&](std::size_t chunkBegin, std::size_t chunkEnd) {
+      for (long long jj = (long long)(begin + chunkBegin); jj < (long long)(begin + chunkEnd); ++jj)
       {
         const std::size_t slot = std::size_t(jj) - begin, q = quadrature[std::size_t(jj)];
         const Surfel& s = surfels[q];
@@ -578,9 +584,10 @@ Status MorphPlanImpl::assemble(const std::vector<Eigen::Vector3d>& x, double t, 
           }
         }
       }
+    });
       // Scatter, in parallel by ownership of node columns: every entry is summed in quadrature-point
       // order, so the result is bit-identical whatever the thread count.
-      const int threads = omp_get_num_threads(), id = omp_get_thread_num();
+    parallelWorkers(matrix || parallel ? threadCount() : 1, [&](int id, int threads) {
       const std::size_t J0 = N * std::size_t(id) / std::size_t(threads);
       const std::size_t J1 = N * std::size_t(id + 1) / std::size_t(threads);
       for (std::size_t j = begin; j < end; ++j)
@@ -621,7 +628,7 @@ Status MorphPlanImpl::assemble(const std::vector<Eigen::Vector3d>& x, double t, 
           }
         }
       }
-    }
+    });
   }
   return Status::success();
 }
@@ -823,6 +830,8 @@ Status MorphPlanImpl::computeStates(const ProgressCallback& progress)
   }
   endAlignment = kabsch(y, target, areaWeights);
   statesReady = true;
+  // Frames need no factor (Hermite interpolation of the cached path): give its memory back.
+  scratchFactor.reset();
   return Status::success();
 }
 
@@ -835,8 +844,8 @@ void MorphPlanImpl::evaluateFrame(const std::vector<Eigen::Vector3d>& x, double 
   out.stretchingEnergy.assign(energies ? n : 0, 0.0);
   out.bendingEnergy.assign(energies ? n : 0, 0.0);
   out.residualEnergy.assign(energies ? n : 0, 0.0);
-#pragma omp parallel for schedule(static)
-  for (long long qq = 0; qq < (long long)n; ++qq)
+  parallelFor(n, ParallelWork / std::max<std::size_t>(K, 1), [&](std::size_t chunkBegin, std::size_t chunkEnd) {
+  for (long long qq = (long long)chunkBegin; qq < (long long)chunkEnd; ++qq)
   {
     const std::size_t q = std::size_t(qq);
     const Surfel& s = surfels[q];
@@ -864,6 +873,7 @@ void MorphPlanImpl::evaluateFrame(const std::vector<Eigen::Vector3d>& x, double 
       out.residualEnergy[q] = 0.5 * alpha[q] * rm.dot(D[q] * rm) + 0.5 * beta[q] * rb.dot(D[q] * rb);
     }
   }
+  });
 }
 
 Status MorphPlanImpl::frame(double t, Frame& out, const ProgressCallback& progress)

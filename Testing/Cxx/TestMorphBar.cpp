@@ -5,7 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <omp.h>
+#include "Parallel.h"
 
 using namespace pointmorph;
 
@@ -135,17 +135,17 @@ TEST(MorphBar, ResultsDoNotDependOnTheThreadCount)
 {
   BarCase bar;
   Frame a, b;
-  omp_set_num_threads(2);
+  setThreadCount(2);
   {
     auto plan = makePlan(bar, GeometryOptions(), SolverOptions());
     ASSERT_TRUE(plan->frame(0.5, a).ok());
   }
-  omp_set_num_threads(1);
+  setThreadCount(1);
   {
     auto plan = makePlan(bar, GeometryOptions(), SolverOptions());
     ASSERT_TRUE(plan->frame(0.5, b).ok());
   }
-  omp_set_num_threads(2);
+  setThreadCount(2);
   ASSERT_EQ(a.positions.size(), b.positions.size());
   for (std::size_t i = 0; i < a.positions.size(); ++i)
   {
