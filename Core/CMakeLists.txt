@@ -16,5 +16,5 @@ target_include_directories(PointMorphCore
   PRIVATE ${CHOLMOD_INCLUDE_DIR} ${NANOFLANN_INCLUDE_DIR})
 target_link_libraries(PointMorphCore
   PUBLIC Eigen3::Eigen Threads::Threads
-  PRIVATE ${CHOLMOD_LIBRARY} ${SUITESPARSECONFIG_LIBRARY})
+  PRIVATE ${CHOLMOD_LIBRARY} ${SUITESPARSECONFIG_LIBRARY} ${CMAKE_DL_LIBS})
 target_compile_options(PointMorphCore PRIVATE -Wall -Wextra)

@@ -557,17 +557,22 @@ Status MorphPlanImpl::assemble(const std::vector<Eigen::Vector3d>& x, double t, 
         S2.row(0).setZero();
         S2.row(1) = geo.a2.transpose();
         S2.row(2) = geo.a1.transpose();
-        // Block (a, b) = sum_kl phi_a,k phi_b,l G_kl + (c_a^T D c_b) wb n n^T: 4 + 1 small products per
-        // pair instead of two 3x3x3 triple products.
+        // Block (a, b) = sum_kl phi_a,k phi_b,l G_kl + (c_a^T D c_b) wb n n^T.
+        // With H_a,l = sum_k phi_a,k G_kl precomputed per neighbour, a block is two scaled 3x3 sums
+        // and a rank-one term (about 60 flops).
         const Eigen::Matrix3d G11 = wa * S1.transpose() * Dq * S1;
         const Eigen::Matrix3d G12 = wa * S1.transpose() * Dq * S2;
         const Eigen::Matrix3d G21 = G12.transpose();
         const Eigen::Matrix3d G22 = wa * S2.transpose() * Dq * S2;
         const Eigen::Matrix3d nn = wb * geo.normal * geo.normal.transpose();
         Eigen::Vector3d Dc[MaxNeighbors];
+        Eigen::Matrix3d H1[MaxNeighbors], H2[MaxNeighbors];
         for (std::size_t a = 0; a < K; ++a)
         {
           Dc[a] = Dq * c[a];
+          const double p1a = cf[6 * a + 1], p2a = cf[6 * a + 2];
+          H1[a] = p1a * G11 + p2a * G21;
+          H2[a] = p1a * G12 + p2a * G22;
         }
         auto& lk = localK[slot];
         lk.resize(K * (K + 1) / 2 * 9);
@@ -577,10 +582,8 @@ Status MorphPlanImpl::assemble(const std::vector<Eigen::Vector3d>& x, double t, 
           const double p1b = cf[6 * b + 1], p2b = cf[6 * b + 2];
           for (std::size_t a = 0; a <= b; ++a, p += 9)
           {
-            const double p1a = cf[6 * a + 1], p2a = cf[6 * a + 2];
             Eigen::Map<Eigen::Matrix3d> blk(lk.data() + p);
-            blk = (p1a * p1b) * G11 + (p1a * p2b) * G12 + (p2a * p1b) * G21 + (p2a * p2b) * G22 +
-              c[a].dot(Dc[b]) * nn;
+            blk = p1b * H1[a] + p2b * H2[a] + c[a].dot(Dc[b]) * nn;
           }
         }
       }

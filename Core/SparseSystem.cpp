@@ -4,6 +4,7 @@
 #include <Eigen/SparseCore>
 
 #include <cholmod.h>
+#include <dlfcn.h>
 
 #include <algorithm>
 #include <set>
@@ -15,6 +16,7 @@ struct CholmodContext
 {
   cholmod_common common;
   cholmod_factor* symbolic = nullptr;
+  double flops = 0.0; // of one numeric factorisation, from the analysis
   CholmodContext() { cholmod_start(&common); }
   ~CholmodContext()
   {
@@ -45,6 +47,37 @@ struct Factorization
 
 namespace
 {
+// OpenBLAS (Debian's libopenblas0-pthread behind libblas.so.3) keeps its worker threads yielding between
+// calls; on the small dense blocks of a small factor they cost more than they give (measured on the
+// 4000-surfel bar: 14% of the time in sched_yield). Looked up at run time: with the reference BLAS or
+// another implementation these are absent and nothing changes.
+struct BlasThreads
+{
+  using Set = void (*)(int);
+  using Get = int (*)();
+  Set set = reinterpret_cast<Set>(dlsym(RTLD_DEFAULT, "openblas_set_num_threads"));
+  Get get = reinterpret_cast<Get>(dlsym(RTLD_DEFAULT, "openblas_get_num_threads"));
+  int saved = 0;
+  explicit BlasThreads(bool single)
+  {
+    if (single && set && get)
+    {
+      saved = get();
+      set(1);
+    }
+  }
+  ~BlasThreads()
+  {
+    if (saved > 0)
+    {
+      set(saved);
+    }
+  }
+};
+
+// Below this many flops a factorisation runs BLAS on one thread.
+constexpr double SingleThreadBlasFlops = 5e8;
+
 // A CHOLMOD view (no copy) of an upper-triangular CSC matrix.
 cholmod_sparse upperView(std::size_t dim, std::vector<int>& colStart, std::vector<int>& rows, std::vector<double>& values)
 {
@@ -122,6 +155,7 @@ Status SparseSystem::setPattern(
   c.final_ll = 1;
   cholmod_sparse A = upperView(Dim, ColumnStart, RowIndex, Values);
   Context->symbolic = cholmod_analyze(&A, &c);
+  Context->flops = c.fl;
   if (!Context->symbolic || c.status < CHOLMOD_OK)
   {
     return Status::numerical("CHOLMOD symbolic analysis failed (out of memory?): reduce NumberOfNodes");
@@ -218,7 +252,10 @@ Status SparseSystem::factorize(std::shared_ptr<const Factorization>& out)
   }
   cholmod_sparse A = upperView(Dim, ColumnStart, RowIndex, f->values);
   double beta[2] = { f->rho, 0.0 };
-  cholmod_factorize_p(&A, beta, nullptr, 0, f->factor, &c);
+  {
+    const BlasThreads blas(Context->flops < SingleThreadBlasFlops);
+    cholmod_factorize_p(&A, beta, nullptr, 0, f->factor, &c);
+  }
   if (c.status != CHOLMOD_OK)
   {
     return Status::numerical("CHOLMOD factorisation failed (matrix not positive definite after "
@@ -267,6 +304,7 @@ Status SparseSystem::solve(const Factorization& f, const Eigen::VectorXd& b, Eig
     B.z = nullptr;
     B.xtype = CHOLMOD_REAL;
     B.dtype = CHOLMOD_DOUBLE;
+    const BlasThreads blas(true); // triangular solves are memory bound: one BLAS thread
     cholmod_dense* X = cholmod_solve(CHOLMOD_A, f.factor, &B, &c);
     if (!X)
     {
