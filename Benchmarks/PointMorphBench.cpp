@@ -3,7 +3,7 @@
 //
 //   PointMorphBench case=bar|torus|sphere|horse|cat|human|scale [n=..] [nodes=..] [K=..] [quad=..]
 //     [basis=quadratic|linear] [update=residual|naive] [solver=supernodal|simplicial|cg] [steps=..]
-//     [iters=..] [frameIters=..] [frames=100] [metrics=1] [lowerbound=0] [energies=1]
+//     [iters=..] [final=..] [frameIters=..] [frames=100] [metrics=1] [lowerbound=0] [energies=1]
 //
 // Timings (seconds, wall clock): build, setTarget, first frame (t = 0: includes the whole continuation),
 // each further frame t_i = i / (frames - 1); the linear blend of the same frames is timed and measured
@@ -390,6 +390,7 @@ int main(int argc, char** argv)
   SolverOptions so;
   so.incrementalSteps = int(args.num("steps", so.incrementalSteps));
   so.iterationsPerStep = int(args.num("iters", so.iterationsPerStep));
+  so.finalIterations = int(args.num("final", so.finalIterations));
   so.frameIterations = int(args.num("frameIters", so.frameIterations));
   so.update = args.get("update", "residual") == "naive" ? UpdateRule::NaiveIncrement : UpdateRule::Residual;
   const std::string solver = args.get("solver", "supernodal");
@@ -408,6 +409,7 @@ int main(int argc, char** argv)
   js.add("opt_solver", solver);
   js.add("opt_steps", double(so.incrementalSteps));
   js.add("opt_iters", double(so.iterationsPerStep));
+  js.add("opt_final", double(so.finalIterations));
   js.add("opt_frameIters", double(so.frameIterations));
 
   // ---- setup
