@@ -18,7 +18,8 @@ quick = "--quick" in sys.argv
 with1m = "--with-1m" in sys.argv
 os.makedirs(out, exist_ok=True)
 env = dict(os.environ)
-env.setdefault("OMP_NUM_THREADS", str(os.cpu_count() or 2))
+# Core threads come from POINTMORPH_THREADS (OMP_NUM_THREADS is only a fallback; Core has no OpenMP)
+env.setdefault("POINTMORPH_THREADS", str(os.cpu_count() or 2))
 results_path = os.path.join(out, "results.jsonl")
 open(results_path, "w").close()
 
@@ -38,7 +39,7 @@ def uptime():
 
 
 machine = {"nproc": os.cpu_count(), "cpu": cpu_model(), "uptime_start": uptime(),
-           "omp_threads": env["OMP_NUM_THREADS"], "quick": quick, "date": time.strftime("%Y-%m-%d %H:%M:%S"),
+           "threads": env["POINTMORPH_THREADS"], "quick": quick, "date": time.strftime("%Y-%m-%d %H:%M:%S"),
            "mem_total_gb": round(os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES") / 2**30, 1)}
 here = os.path.dirname(os.path.abspath(__file__))
 if os.environ.get("BENCH_GIT"):  # built from an exported tree: say which commit it is
@@ -54,8 +55,6 @@ else:
 
 
 def run(group, label, timeout=300, extra_env=None, **kw):
-    if group == "sweep" and extra_env is None:
-        extra_env = {"OMP_WAIT_POLICY": "passive"}
     if group == "sweep" and not kw.get("solver") == "cg":
         kw["dump"] = os.path.join(out, "mid_%s_%s.bin" % (kw["case"], label.replace(" ", "_").replace("=", "")))
     args = [exe] + ["%s=%s" % (k, v) for k, v in kw.items()] + ["label=" + label]
@@ -91,11 +90,11 @@ for case, nodes in paper_rows:
     run("table", "paper-cg", timeout=40, case=case, nodes=nodes, frames=3, basis="linear",
         update="naive", steps=10, solver="cg")
 
-# --- the same rows with one OpenMP thread, and with two passive-waiting threads: on a loaded 2-core
-# machine a descheduled OpenMP thread stalls every parallel region of a frame
+# --- the same rows with POINTMORPH_THREADS=1 and with the default thread count, back to back: the
+# machine is shared, and under load two fork-join threads may lose to one
 for case, nodes in paper_rows[:1 if quick else 3]:
-    for lab, e in [("ours 1 thread", {"OMP_NUM_THREADS": "1"}),
-                   ("ours 2 threads passive", {"OMP_WAIT_POLICY": "passive"})]:
+    for lab, e in [("ours 1 thread", {"POINTMORPH_THREADS": "1"}),
+                   ("ours default threads", {"POINTMORPH_THREADS": env["POINTMORPH_THREADS"]})]:
         run("threads", lab, extra_env=e, case=case, nodes=nodes, frames=10 if quick else 20, lowerbound=1)
 
 # --- real pairs (default options: automatic nodes)
@@ -105,21 +104,25 @@ for case in (["human"] if quick else ["horse", "cat", "human"]):
 # --- sweeps around the default at the paper's node count (one parameter at a time)
 sweeps = {
     "bar": dict(base=dict(nodes=512), nodes=[256, 512, 1024, 2048, 4000], steps=[1, 2, 5, 10, 20],
-                iters=[1, 2, 3], K=[12, 16, 24, 32, 40], solver=["supernodal", "simplicial", "cg"]),
+                iters=[1, 2, 3], final=[0, 1, 2], K=[12, 16, 24, 32, 40],
+                solver=["supernodal", "simplicial", "cg"]),
     "torus": dict(base=dict(nodes=1024), nodes=[256, 512, 1024, 2048], steps=[1, 2, 5, 10, 20],
-                  iters=[1, 2, 3], K=[12, 16, 24, 32, 40], solver=["supernodal", "simplicial", "cg"]),
+                  iters=[1, 2, 3], final=[0, 1, 2], K=[12, 16, 24, 32, 40],
+                  solver=["supernodal", "simplicial", "cg"]),
 }
 if quick:
-    sweeps = {"bar": dict(base=dict(nodes=512), nodes=[256, 1024], steps=[1, 5], iters=[1], K=[16],
+    sweeps = {"bar": dict(base=dict(nodes=512), nodes=[256, 1024], steps=[1, 5, 10], iters=[1], final=[0], K=[16],
                           solver=["simplicial"])}
-defaults = dict(nodes=None, steps=5, iters=2, K=24, solver="supernodal")  # Core defaults at 49f5bf9
+# Core defaults (MorphOptions.h): 5 steps x 2 iterations + 1 final iteration, K 24, supernodal
+defaults = dict(nodes=None, steps=5, iters=2, final=1, K=24, solver="supernodal")
 for case, sw in sweeps.items():
     base = sw["base"]
     run("sweep", "default", case=case, frames=10 if quick else 20, **base)
     if case == "torus":
         # the torus has no closed-form in-betweens: a finer, more converged run is the reference
-        run("sweep", "reference", timeout=400, case=case, frames=3, nodes=2048, steps=10, iters=3, K=24)
-    for param in ["nodes", "steps", "iters", "K", "solver"]:
+        run("sweep", "reference", timeout=400, case=case, frames=3, nodes=2048, steps=10, iters=3, final=2,
+            K=24)
+    for param in ["nodes", "steps", "iters", "final", "K", "solver"]:
         for v in sw[param]:
             if v == base.get(param, defaults[param]):
                 continue

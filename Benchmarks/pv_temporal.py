@@ -15,8 +15,9 @@ from vtkmodules.vtkIOXML import vtkXMLPolyDataWriter
 
 plugin, outdir = sys.argv[1], sys.argv[2]
 quick = "--quick" in sys.argv
-tag = os.environ.get("OMP_WAIT_POLICY", "").lower()
-suffix = "_passive" if tag == "passive" else ""
+# one pass with the default Core threads (POINTMORPH_THREADS); POINTMORPH_THREADS=1 gives the serial pass
+threads = os.environ.get("POINTMORPH_THREADS", "")
+suffix = "_1thread" if threads == "1" else ""
 LoadPlugin(plugin, ns=globals())
 os.makedirs(os.path.join(outdir, "pv"), exist_ok=True)
 

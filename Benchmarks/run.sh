@@ -19,7 +19,8 @@ for a in "$@"; do
     *) echo "usage: $0 [--quick] [--with-1m]" >&2; exit 2 ;;
   esac
 done
-export OMP_NUM_THREADS="${OMP_NUM_THREADS:-$(nproc)}"
+# Core threads (std::thread fork-join; OMP_NUM_THREADS is only its fallback)
+export POINTMORPH_THREADS="${POINTMORPH_THREADS:-$(nproc)}"
 mkdir -p "$out"
 rm -f "$out"/*.json "$out"/*.jsonl "$out"/*.bin "$out"/perf*.txt
 
@@ -43,13 +44,12 @@ elif command -v pvpython >/dev/null; then
 fi
 
 start=$(date +%s)
+echo "load at start: $(uptime)"
 $py "$here/bench.py" "$exe" "$out" $quick "${extra[@]}"
 
 if [ -f "$plugin" ] && command -v pvpython >/dev/null; then
   echo "pvpython: PointMorph vs TemporalInterpolator"
   pvpython "$here/pv_temporal.py" "$plugin" "$out" $quick 2>&1 | grep -v '^$' | tail -n 4 || true
-  echo "pvpython again with OMP_WAIT_POLICY=passive"
-  OMP_WAIT_POLICY=passive pvpython "$here/pv_temporal.py" "$plugin" "$out" $quick 2>&1 | grep -v '^$' | tail -n 4 || true
 else
   echo "no plugin or pvpython: skipping the TemporalInterpolator comparison"
 fi
@@ -66,4 +66,5 @@ if command -v perf >/dev/null; then
 fi
 
 $py "$here/report.py" "$out" "$here" $quick
+echo "load at end: $(uptime)"
 echo "done in $(( $(date +%s) - start )) s: $here/REPORT.md"
