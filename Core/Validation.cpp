@@ -225,7 +225,8 @@ Status checkSolverOptions(const SolverOptions& options, std::size_t numberOfPoin
     }
     if (!(m.thickness >= 0.0) || !(m.thickness <= 1e30))
     {
-      return Status::invalid("Thickness must be >= 0 and at most 1e30 (0 = automatic: 1% of the bounding-box diagonal)");
+      return Status::invalid(
+        "Thickness must be >= 0 and at most 1e30 (0 = automatic: 1% of the bounding-box diagonal)");
     }
   }
   if (Status s = checkPerPoint(m.youngsModulusScale, numberOfPoints, "Young's modulus scale"); !s)

@@ -11,7 +11,9 @@
 //   cmake -S . -B /tmp/pm-asan -DPOINTMORPH_BUILD_PLUGIN=OFF -DCMAKE_BUILD_TYPE=RelWithDebInfo \
 //     -DPOINTMORPH_SANITIZE=ON
 //   cmake --build /tmp/pm-asan -j2 --target FuzzCore
-//   OMP_NUM_THREADS=2 /tmp/pm-asan/Testing/Cxx/FuzzCore 10000 1
+//   POINTMORPH_THREADS=2 /tmp/pm-asan/Testing/Cxx/FuzzCore 10000 1
+// (or two processes on disjoint ranges: `FuzzCore 5000 1 0` and `FuzzCore 5000 1 5000`; about 4 + 11 min on
+// 2 shared cores)
 // (POINTMORPH_SANITIZE adds -fsanitize=address,undefined -fno-sanitize-recover=all to everything, so any
 // finding aborts with a report and a non-zero exit code.)
 #include "MorphPlan.h"

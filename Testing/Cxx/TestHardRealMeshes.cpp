@@ -1,7 +1,7 @@
 // Hard real pairs (issue "Numerical stability"): large rotations (the cat's poses, its tail twisted) and
 // thin features (the horse's legs). Skipped when ../shared/data is absent. The meshes have 7207 (cat) and
-// 8431 (horse) points; 1000 (cat) and 1500 (horse) nodes instead of the automatic 2048 keep the whole
-// executable near 30 s on 2 shared cores.
+// 8431 (horse) points; 1000 (cat) and 1500 (horse) nodes instead of the automatic 2048 kept the whole
+// executable near 25 s on 2 shared cores before the fork-join threading (6 s since).
 #include "MorphPlan.h"
 #include "Shapes.h"
 
