@@ -646,7 +646,8 @@ void describe(long i, const Case& c)
     g.basis == Basis::Linear ? "linear" : "quadratic", g.conditionLimit, g.areas.size(), int(m.direct), m.alpha,
     m.beta, m.youngsModulus, m.poissonRatio, m.thickness, m.youngsModulusScale.size(), m.thicknessPerPoint.size(),
     s.incrementalSteps, s.iterationsPerStep, s.finalIterations, s.frameIterations,
-    int(s.update == UpdateRule::NaiveIncrement), int(s.solver), int(s.detailOffsets), int(s.computeEnergies), s.anchors.size());
+    int(s.update == UpdateRule::NaiveIncrement), int(s.solver), int(s.detailOffsets), int(s.computeEnergies),
+    s.anchors.size());
   for (double t : c.times)
   {
     std::printf(" %.3g", t);
