@@ -15,6 +15,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <limits>
 #include <cmath>
 #include <numeric>
 
@@ -27,6 +28,8 @@ constexpr std::size_t AutomaticNodeLimit = 2048;
 constexpr std::size_t AssemblyChunk = 1024;
 constexpr std::size_t MaxNeighbors = 256;
 constexpr std::size_t QuadraturePerNode = 4;
+constexpr double FinalTolerance = 1e-8;
+constexpr int MaxExtraFinalIterations = 20;
 // Light loops (a frame's surfel evaluation, a right-hand side) go parallel only above this much work
 // (surfels x neighbours): below it, waking and spin-waiting OpenMP threads costs more than the loop
 // (measured: a 4000-surfel frame 8 ms with two threads on a loaded 2-core machine, 0.5 ms with one).
@@ -94,6 +97,7 @@ public:
   std::vector<Eigen::Matrix2d> gT, bT;
   std::vector<Eigen::Vector3d> detailT;
   bool rigidTarget = false;
+  double targetDiagonal = 0.0;
   RigidMotion rigidTargetMotion;
 
   // Solver-derived.
@@ -131,7 +135,8 @@ public:
   Status tangent(const std::vector<Eigen::Vector3d>& at, const Factorization& factor,
     std::vector<Eigen::Vector3d>& v);
   Status gaussNewtonStep(std::vector<Eigen::Vector3d>& x, double t, double tPrevious, bool naive,
-    std::shared_ptr<const Factorization>* assembled, std::vector<Eigen::Vector3d>* assembledAt = nullptr);
+    std::shared_ptr<const Factorization>* assembled, std::vector<Eigen::Vector3d>* assembledAt = nullptr,
+    double* stepSize = nullptr);
   Status assemble(const std::vector<Eigen::Vector3d>& x, double t, double tPrevious, bool naive,
     bool matrix, Eigen::VectorXd& f);
   void projectRigid(const std::vector<Eigen::Vector3d>& x, Eigen::VectorXd& dx) const;
@@ -419,6 +424,15 @@ Status MorphPlanImpl::prepareTarget(const ProgressCallback& progress)
   {
     targetNodes[i] = target[nodeIndex[i]];
   }
+  {
+    Eigen::Vector3d lo = target[0], hi = target[0];
+    for (const auto& p : target)
+    {
+      lo = lo.cwiseMin(p);
+      hi = hi.cwiseMax(p);
+    }
+    targetDiagonal = (hi - lo).norm();
+  }
   rigidTargetMotion = kabsch(source, target, areaWeights);
   rigidTarget = rmsAfter(rigidTargetMotion, source, target, areaWeights) <= 1e-9 * stats.diagonal;
   gT.assign(n, Eigen::Matrix2d::Identity());
@@ -691,7 +705,8 @@ void MorphPlanImpl::removeRigidLoad(const std::vector<Eigen::Vector3d>& x, Eigen
 }
 
 Status MorphPlanImpl::gaussNewtonStep(std::vector<Eigen::Vector3d>& x, double t, double tPrevious,
-  bool naive, std::shared_ptr<const Factorization>* assembled, std::vector<Eigen::Vector3d>* assembledAt)
+  bool naive, std::shared_ptr<const Factorization>* assembled, std::vector<Eigen::Vector3d>* assembledAt,
+  double* stepSize)
 {
   Eigen::VectorXd f, dx;
   std::shared_ptr<const Factorization> fresh;
@@ -710,6 +725,7 @@ Status MorphPlanImpl::gaussNewtonStep(std::vector<Eigen::Vector3d>& x, double t,
     return s;
   }
   stats.factorNonZeros = system.factorNonZeros(*fresh);
+  ++stats.factorizations;
   if (Status s = system.solve(*fresh, f, dx); !s)
   {
     return s;
@@ -727,14 +743,31 @@ Status MorphPlanImpl::gaussNewtonStep(std::vector<Eigen::Vector3d>& x, double t,
     *assembledAt = x;
   }
   projectRigid(x, dx);
-  for (std::size_t I = 0; I < x.size(); ++I)
-  {
-    x[I] += dx.segment<3>(Eigen::Index(3 * I));
-  }
   if (!dx.allFinite())
   {
     return Status::numerical("the Gauss-Newton update is not finite: the system is singular; raise "
                              "NeighborhoodSize or Thickness");
+  }
+  double largest = 0.0;
+  for (std::size_t I = 0; I < x.size(); ++I)
+  {
+    largest = std::max(largest, dx.segment<3>(Eigen::Index(3 * I)).norm());
+  }
+  // Divergence guard (found by the fuzz driver): no step of a morph between two shapes of size D moves a
+  // node by more than a few D; a larger one means the iteration has left the basin.
+  if (largest > 10.0 * std::max(stats.diagonal, targetDiagonal))
+  {
+    return Status::numerical("the Gauss-Newton iteration diverged (a step moved a node " +
+      std::to_string(largest / stats.diagonal) + " diagonals): check the correspondence, or raise "
+                                                 "IncrementalSteps or Thickness");
+  }
+  for (std::size_t I = 0; I < x.size(); ++I)
+  {
+    x[I] += dx.segment<3>(Eigen::Index(3 * I));
+  }
+  if (stepSize)
+  {
+    *stepSize = largest;
   }
   return Status::success();
 }
@@ -782,13 +815,25 @@ Status MorphPlanImpl::computeStates(const ProgressCallback& progress)
       const double t = double(k) / N, tPrev = double(k - 1) / N;
       // The first iteration from x_{k-1} is the tangent predictor x_{k-1} + dt v_{k-1} plus a correction
       // of x_{k-1}'s own residual; its factor, assembled exactly at x_{k-1}, also gives v_{k-1}.
-      for (int it = 0; it < iterations; ++it)
+      // At t = 1 the target is exactly reachable: iterate on until the update is below
+      // FinalTolerance x diagonal (at most MaxExtraFinalIterations more), so that the last frame lands on
+      // the target even where a fixed count does not converge (cat-07 at the defaults: 2e-2 otherwise).
+      const bool finalStep = k == N && !naive;
+      std::shared_ptr<const Factorization> lastFactor;
+      std::vector<Eigen::Vector3d> lastAt;
+      double step = std::numeric_limits<double>::infinity();
+      for (int it = 0;; ++it)
       {
+        const bool more = it < iterations ||
+          (finalStep && step > FinalTolerance * stats.diagonal && it < iterations + MaxExtraFinalIterations);
+        if (!more)
+        {
+          break;
+        }
         std::shared_ptr<const Factorization> factor;
         std::vector<Eigen::Vector3d> at;
-        const bool last = k == N && it == iterations - 1;
-        const bool keep = !naive && (it == 0 || last);
-        if (Status s = gaussNewtonStep(x, t, tPrev, naive, keep ? &factor : nullptr, keep ? &at : nullptr); !s)
+        const bool keep = !naive && (it == 0 || finalStep);
+        if (Status s = gaussNewtonStep(x, t, tPrev, naive, keep ? &factor : nullptr, keep ? &at : nullptr, &step); !s)
         {
           return s;
         }
@@ -799,18 +844,25 @@ Status MorphPlanImpl::computeStates(const ProgressCallback& progress)
             return s;
           }
         }
-        if (keep && last)
+        if (finalStep)
         {
-          // The final iterate is converged to ~1e-6: the factor before it gives the end tangent.
-          if (Status s = tangent(at, *factor, states.back().v); !s)
-          {
-            return s;
-          }
+          lastFactor = std::move(factor);
+          lastAt = std::move(at);
+          stats.iterationsAtEnd = it + 1;
         }
-        if (!report(progress, (k - 1 + (it + 1.0) / iterations) / N, "continuation"))
+        if (!report(progress, (k - 1 + std::min(1.0, (it + 1.0) / iterations)) / N, "continuation"))
         {
           states.clear();
           return Status::cancelled();
+        }
+      }
+      if (finalStep)
+      {
+        // The factor of the last iteration (assembled at an iterate within the tolerance of x_N) gives
+        // the end tangent.
+        if (Status s = tangent(lastAt, *lastFactor, states.back().v); !s)
+        {
+          return s;
         }
       }
       states[std::size_t(k)].x = std::move(x);
@@ -1020,6 +1072,16 @@ Status MorphPlanImpl::frame(double t, Frame& out, const ProgressCallback& progre
     area += areaWeights[q];
   }
   out.diagnostics.residualNorm = area > 0 ? std::sqrt(out.totalResidualEnergy / area) : 0.0;
+  const auto finite = [](const std::vector<double>& v) {
+    return std::all_of(v.begin(), v.end(), [](double d) { return std::isfinite(d); });
+  };
+  if (!finite(out.positions) || !finite(out.stretchingEnergy) || !finite(out.bendingEnergy) ||
+    !std::isfinite(out.totalResidualEnergy))
+  {
+    out = Frame();
+    return Status::numerical("the frame is not finite (the solve broke down): raise IncrementalSteps or "
+                             "Thickness, or check the correspondence");
+  }
   return Status::success();
 }
 

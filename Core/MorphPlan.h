@@ -55,6 +55,8 @@ struct PlanStatistics
   double diagonal = 0;           ///< bounding-box diagonal of the source
   double alphaOverBeta = 0;      ///< membrane to bending stiffness ratio (12 / h^2 for a uniform shell)
   std::size_t factorNonZeros = 0;
+  int iterationsAtEnd = 0;       ///< Gauss-Newton iterations the last step needed to converge
+  int factorizations = 0;        ///< numeric factorisations of the continuation
 };
 
 class MorphPlanImpl;

@@ -17,7 +17,11 @@ struct CholmodContext
   cholmod_common common;
   cholmod_factor* symbolic = nullptr;
   double flops = 0.0; // of one numeric factorisation, from the analysis
-  CholmodContext() { cholmod_start(&common); }
+  CholmodContext()
+  {
+    cholmod_start(&common);
+    common.print = 0; // errors come back as a Status; nothing printed into the ParaView terminal
+  }
   ~CholmodContext()
   {
     if (symbolic)
@@ -288,8 +292,10 @@ Status SparseSystem::solve(const Factorization& f, const Eigen::VectorXd& b, Eig
     if (f.solver == LinearSolver::ConjugateGradient)
     {
       Eigen::ConjugateGradient<Eigen::SparseMatrix<double>, Eigen::Upper> cg;
-      cg.setTolerance(1e-12);
-      cg.setMaxIterations(int(20 * Dim));
+      // K + rho I is very ill-conditioned (alpha / beta ~ 1e5): a tight tolerance is never reached and
+      // every solve would run to the cap. CG is a comparison option, not the default.
+      cg.setTolerance(1e-8);
+      cg.setMaxIterations(int(std::min<std::size_t>(5 * Dim, 5000)));
       cg.compute(*f.matrix);
       sol = cg.solve(rhs);
       return cg.info() == Eigen::Success || cg.info() == Eigen::NoConvergence;

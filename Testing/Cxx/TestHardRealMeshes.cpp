@@ -117,13 +117,13 @@ TEST(HardRealMeshes, CatReferenceToPose07)
   {
     GTEST_SKIP() << "../shared/data/cat not found";
   }
-  // The tail turns by about 180 degrees. With the default options (5 steps, 2 iterations, 1 final) t = 1
-  // does NOT land on the target: measured endpoint RMS 2.0e-2 of the diagonal (max 4.3e-2); Gauss-Newton
-  // is still in its slow phase there. Ten final iterations converge it to rounding (measured 1.3e-15):
-  // the fix is a convergence-controlled final step (reported to the MorphPlan owner).
+  // The tail turns by about 180 degrees. With a fixed count (5 steps, 2 iterations, 1 final) t = 1 used
+  // to miss the target: endpoint RMS 2.0e-2 of the diagonal (max 4.3e-2), Gauss-Newton still in its slow
+  // phase. The last step now iterates until its update is below 1e-8 of the diagonal: measured 6.2e-16
+  // at the defaults, the same as with ten final iterations.
   const PairResult defaults = p.run(SolverOptions().finalIterations);
   const PairResult converged = p.run(10);
-  EXPECT_LT(defaults.endRms, 5e-2);
+  EXPECT_LT(defaults.endRms, 1e-9);
   EXPECT_LT(converged.endRms, 1e-9);
   // Mean edge deviation at t = 0.5: 0.025 against 0.334 for the blend.
   EXPECT_LT(converged.ours, 0.04);
