@@ -65,7 +65,9 @@ struct SolverOptions
   Material material;
   int incrementalSteps = 5;    ///< continuation steps N, t_k = k / N (5: the knee of speed vs error)
   int iterationsPerStep = 2;   ///< Gauss-Newton iterations per step
-  int finalIterations = 1;     ///< extra iterations at t = 1 (the target is exactly reachable there)
+  /// Extra iterations at t = 1 beyond those the convergence test asks for (the last step iterates until
+  /// its update is below 1e-6 of the diagonal, at most 20 more).
+  int finalIterations = 0;
   /// A t between cached steps is served by cubic Hermite interpolation of the cached path (states x_k and
   /// tangents dx/dt solved at each state): no solve per frame. frameIterations > 0 adds that many
   /// Gauss-Newton iterations (each assembles and factorises) for frames that must be converged at t.

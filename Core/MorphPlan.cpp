@@ -28,7 +28,7 @@ constexpr std::size_t AutomaticNodeLimit = 2048;
 constexpr std::size_t AssemblyChunk = 1024;
 constexpr std::size_t MaxNeighbors = 256;
 constexpr std::size_t QuadraturePerNode = 4;
-constexpr double FinalTolerance = 1e-8;
+constexpr double FinalTolerance = 1e-6;
 constexpr int MaxExtraFinalIterations = 20;
 // Light loops (a frame's surfel evaluation, a right-hand side) go parallel only above this much work
 // (surfels x neighbours): below it, waking and spin-waiting OpenMP threads costs more than the loop
