@@ -132,6 +132,11 @@ public:
   Status prepareTarget(const ProgressCallback& progress);
   void prepareMaterial();
   Status computeStates(const ProgressCallback& progress);
+  // The continuation's progress callback, polled inside each Gauss-Newton iteration (between assembly,
+  // factorisation and solve) so that an abort is honoured within one of those pieces.
+  const ProgressCallback* polling = nullptr;
+  double pollingFraction = 0.0;
+  bool cancelRequested() const { return polling && *polling && !(*polling)(pollingFraction, "continuation"); }
   Status tangent(const std::vector<Eigen::Vector3d>& at, const Factorization& factor,
     std::vector<Eigen::Vector3d>& v);
   Status gaussNewtonStep(std::vector<Eigen::Vector3d>& x, double t, double tPrevious, bool naive,
@@ -715,6 +720,10 @@ Status MorphPlanImpl::gaussNewtonStep(std::vector<Eigen::Vector3d>& x, double t,
     return s;
   }
   removeRigidLoad(x, f);
+  if (cancelRequested())
+  {
+    return Status::cancelled();
+  }
   // A factor that will not be kept reuses the scratch factor's storage (no reallocation).
   if (!assembled)
   {
@@ -726,6 +735,11 @@ Status MorphPlanImpl::gaussNewtonStep(std::vector<Eigen::Vector3d>& x, double t,
   }
   stats.factorNonZeros = system.factorNonZeros(*fresh);
   ++stats.factorizations;
+  if (cancelRequested())
+  {
+    scratchFactor = fresh;
+    return Status::cancelled();
+  }
   if (Status s = system.solve(*fresh, f, dx); !s)
   {
     return s;
@@ -805,6 +819,16 @@ Status MorphPlanImpl::computeStates(const ProgressCallback& progress)
   const int N = solver.incrementalSteps;
   const bool naive = solver.update == UpdateRule::NaiveIncrement;
   states.assign(std::size_t(N) + 1, StepState());
+  struct Polling
+  {
+    MorphPlanImpl& plan;
+    Polling(MorphPlanImpl& p, const ProgressCallback& cb)
+      : plan(p)
+    {
+      plan.polling = &cb;
+    }
+    ~Polling() { plan.polling = nullptr; }
+  } polling(*this, progress);
   states[0].x = nodes0;
   if (!rigidTarget)
   {
@@ -850,7 +874,8 @@ Status MorphPlanImpl::computeStates(const ProgressCallback& progress)
           lastAt = std::move(at);
           stats.iterationsAtEnd = it + 1;
         }
-        if (!report(progress, (k - 1 + std::min(1.0, (it + 1.0) / iterations)) / N, "continuation"))
+        pollingFraction = (k - 1 + std::min(1.0, (it + 1.0) / iterations)) / N;
+        if (!report(progress, pollingFraction, "continuation"))
         {
           states.clear();
           return Status::cancelled();

@@ -5,7 +5,12 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <atomic>
+#include <chrono>
+#include <cstdio>
 #include <limits>
+#include <string>
+#include <thread>
 
 using namespace pointmorph;
 
@@ -293,5 +298,68 @@ TEST(Validation, StiffnessRange)
     ASSERT_TRUE(fs.ok()) << E << ": " << fs.message;
     EXPECT_TRUE(std::isfinite(f.totalBendingEnergy) && f.totalBendingEnergy > 0.0) << E;
     EXPECT_TRUE(std::isfinite(f.totalStretchingEnergy)) << E;
+  }
+}
+
+TEST(Validation, CancelIsHonouredWithinHalfASecond)
+{
+  // The torus of the paper's Table 1 (12000 surfels, 1024 nodes). A second thread raises the abort flag
+  // (as ParaView's Abort button does) while the set-up or the continuation runs; the progress callback
+  // only polls it. The call must return within 0.5 s of the flag.
+  const auto torus = shapes::torus(1.0, 0.35, 150, 80, 1.0);
+  const auto squeezed = shapes::torus(1.0, 0.35, 150, 80, 0.5);
+  GeometryOptions g;
+  g.numberOfNodes = 1024;
+  using Clock = std::chrono::steady_clock;
+  for (double delay : { 0.05, 0.3 })
+  {
+    for (bool duringBuild : { true, false })
+    {
+      std::atomic<bool> abort{ false };
+      std::atomic<long long> raisedAt{ 0 };
+      auto progress = [&](double, const char*) { return !abort.load(); };
+      std::unique_ptr<MorphPlan> ready;
+      if (!duringBuild)
+      {
+        Status st;
+        ready = MorphPlan::build(torus.points, g, st);
+        ASSERT_TRUE(ready && ready->setTarget(squeezed.points).ok());
+      }
+      const Clock::time_point start = Clock::now();
+      std::thread raiser([&] {
+        std::this_thread::sleep_for(std::chrono::duration<double>(delay));
+        raisedAt = (Clock::now() - start).count();
+        abort = true;
+      });
+      Status st;
+      Frame f;
+      if (duringBuild)
+      {
+        auto plan = MorphPlan::build(torus.points, g, st, progress);
+        EXPECT_TRUE(st.ok() ? plan != nullptr : plan == nullptr);
+      }
+      else
+      {
+        st = ready->frame(0.5, f, progress);
+      }
+      const Clock::time_point returned = Clock::now();
+      raiser.join();
+      if (st.ok())
+      {
+        continue; // finished before the flag was raised
+      }
+      EXPECT_EQ(st.code, Status::Code::Cancelled) << st.message;
+      const double latency =
+        std::chrono::duration<double>(returned - start).count() - double(raisedAt) * Clock::period::num / Clock::period::den;
+      std::printf("abort %.2f s into the %s: returned %.3f s after the flag\n", delay,
+        duringBuild ? "set-up" : "continuation", latency);
+      EXPECT_LT(latency, 0.5);
+      if (ready)
+      {
+        // Still usable: the next request computes the frame.
+        EXPECT_TRUE(ready->frame(0.5, f).ok());
+        EXPECT_EQ(f.positions.size(), torus.points.size());
+      }
+    }
   }
 }
