@@ -1,5 +1,6 @@
 // Hard cases (issue "Numerical stability"): each states and asserts a measured bound.
 #include "MorphPlan.h"
+#include "MorphTesting.h"
 #include "Shapes.h"
 
 #include <Eigen/Dense>
@@ -50,50 +51,9 @@ TEST(HardCases, ScaleInvariance)
 
 namespace
 {
-struct Morph
-{
-  Status status;
-  std::unique_ptr<MorphPlan> plan;
-  Frame end, mid;
-};
-
-// Build, set the target, compute t = 1 and t = 0.5; every ok frame must be finite.
-Morph runMorph(const shapes::Points& src, const shapes::Points& tgt, const GeometryOptions& g = GeometryOptions(),
-  const SolverOptions& s = SolverOptions())
-{
-  Morph m;
-  m.plan = MorphPlan::build(src, g, m.status);
-  if (!m.plan)
-  {
-    return m;
-  }
-  if ((m.status = m.plan->setSolverOptions(s)); !m.status)
-  {
-    return m;
-  }
-  if ((m.status = m.plan->setTarget(tgt)); !m.status)
-  {
-    return m;
-  }
-  if ((m.status = m.plan->frame(1.0, m.end)); !m.status)
-  {
-    return m;
-  }
-  m.status = m.plan->frame(0.5, m.mid);
-  return m;
-}
-
-bool finite(const std::vector<double>& v)
-{
-  for (double x : v)
-  {
-    if (!std::isfinite(x))
-    {
-      return false;
-    }
-  }
-  return true;
-}
+using morphtesting::finite;
+using morphtesting::Morph;
+using morphtesting::runMorph;
 } // namespace
 
 TEST(HardCases, FarFromTheOrigin)

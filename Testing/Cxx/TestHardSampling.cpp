@@ -1,6 +1,7 @@
 // Hard cases of the sampling (issue "Numerical stability"): noise, strongly non-uniform density, exact and
 // near duplicates. Each states and asserts a measured bound.
 #include "MorphPlan.h"
+#include "MorphTesting.h"
 #include "Shapes.h"
 
 #include <gtest/gtest.h>
@@ -16,37 +17,9 @@ namespace
 {
 constexpr double Pi = 3.14159265358979323846;
 
-struct Morph
-{
-  Status status;
-  std::unique_ptr<MorphPlan> plan;
-  Frame end, mid;
-};
-
-Morph runMorph(const shapes::Points& src, const shapes::Points& tgt, const GeometryOptions& g = GeometryOptions())
-{
-  Morph m;
-  m.plan = MorphPlan::build(src, g, m.status);
-  if (!m.plan)
-  {
-    return m;
-  }
-  if ((m.status = m.plan->setTarget(tgt)); !m.status)
-  {
-    return m;
-  }
-  if ((m.status = m.plan->frame(1.0, m.end)); !m.status)
-  {
-    return m;
-  }
-  m.status = m.plan->frame(0.5, m.mid);
-  return m;
-}
-
-bool finite(const std::vector<double>& v)
-{
-  return std::all_of(v.begin(), v.end(), [](double x) { return std::isfinite(x); });
-}
+using morphtesting::finite;
+using morphtesting::Morph;
+using morphtesting::runMorph;
 
 /// Bend keeping each point's offset z along the bent normal: (s, y, z) -> (s, y) on the arc + z n.
 shapes::Points bendWithOffset(const shapes::Points& p, double k)
