@@ -35,7 +35,7 @@ struct GeometryOptions
   std::size_t numberOfNodes = 0; ///< 0 = automatic (all points up to 2048, else 2048 clustered)
   int neighborhoodSize = 24;     ///< K nearest nodes per surfel (the quadratic basis needs >= 6, at most 256)
   /// Quadrature points of the energy: 0 = automatic (every surfel when all points are nodes, else
-  /// 4 per node chosen by clustering, weighted by the area they stand for).
+  /// 2 per node chosen by clustering, weighted by the area they stand for).
   std::size_t numberOfQuadraturePoints = 0;
   Basis basis = Basis::Quadratic;
   double conditionLimit = 1e6;   ///< grow the support until cond(A) is below this, then pseudo-invert

@@ -27,7 +27,10 @@ namespace
 constexpr std::size_t AutomaticNodeLimit = 2048;
 constexpr std::size_t AssemblyChunk = 1024;
 constexpr std::size_t MaxNeighbors = 256;
-constexpr std::size_t QuadraturePerNode = 4;
+// Quadrature points per node when the nodes are a subset: 2 is the knee (measured: bar 4000/512 same arc
+// error 3.5e-5 as with 4 in 0.25 s instead of 0.46 s; torus 12000/1024 same edge error, 24% faster;
+// horse and cat edge deviation +5-6%, 17-30% faster).
+constexpr std::size_t QuadraturePerNode = 2;
 constexpr double FinalTolerance = 1e-6;
 constexpr int MaxExtraFinalIterations = 20;
 // Light loops (a frame's surfel evaluation, a right-hand side) go parallel only above this much work
