@@ -34,9 +34,9 @@ constexpr std::size_t QuadraturePerNode = 2;
 constexpr double FinalTolerance = 1e-6;
 constexpr int MaxExtraFinalIterations = 20;
 // Light loops (a frame's surfel evaluation, a right-hand side) go parallel only above this much work
-// (surfels x neighbours): below it, waking and spin-waiting OpenMP threads costs more than the loop
-// (measured: a 4000-surfel frame 8 ms with two threads on a loaded 2-core machine, 0.5 ms with one).
-constexpr std::size_t ParallelWork = 500000;
+// (surfels x neighbours, ~4000 surfels at K = 24): below it, starting and joining threads costs more than
+// the loop saves (torus 12000 surfels: 1.35 ms per frame on two threads against 1.6 ms on one).
+constexpr std::size_t ParallelWork = 100000;
 constexpr double Pi = 3.14159265358979323846;
 
 bool report(const ProgressCallback& cb, double fraction, const char* stage)
