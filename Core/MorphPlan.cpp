@@ -727,11 +727,9 @@ Status MorphPlanImpl::gaussNewtonStep(std::vector<Eigen::Vector3d>& x, double t,
   {
     return Status::cancelled();
   }
-  // A factor that will not be kept reuses the scratch factor's storage (no reallocation).
-  if (!assembled)
-  {
-    fresh = std::move(scratchFactor);
-  }
+  // Factorise into the scratch factor's storage whenever nobody else still holds it (no reallocation,
+  // no page faults: measured 5% memset and a third of the bar's time in the kernel before).
+  fresh = std::move(scratchFactor);
   if (Status s = system.factorize(fresh); !s)
   {
     return s;
@@ -751,10 +749,7 @@ Status MorphPlanImpl::gaussNewtonStep(std::vector<Eigen::Vector3d>& x, double t,
   {
     *assembled = fresh;
   }
-  else
-  {
-    scratchFactor = fresh;
-  }
+  scratchFactor = fresh;
   if (assembledAt)
   {
     *assembledAt = x;
@@ -846,8 +841,6 @@ Status MorphPlanImpl::computeStates(const ProgressCallback& progress)
       // FinalTolerance x diagonal (at most MaxExtraFinalIterations more), so that the last frame lands on
       // the target even where a fixed count does not converge (cat-07 at the defaults: 2e-2 otherwise).
       const bool finalStep = k == N && !naive;
-      std::shared_ptr<const Factorization> lastFactor;
-      std::vector<Eigen::Vector3d> lastAt;
       double step = std::numeric_limits<double>::infinity();
       for (int it = 0;; ++it)
       {
@@ -873,8 +866,12 @@ Status MorphPlanImpl::computeStates(const ProgressCallback& progress)
         }
         if (finalStep)
         {
-          lastFactor = std::move(factor);
-          lastAt = std::move(at);
+          // The end tangent from this iteration's factor (assembled within one update of x_N); the
+          // last iteration's wins. A solve is cheap; holding the factor would force a new allocation.
+          if (Status s = tangent(at, *factor, states.back().v); !s)
+          {
+            return s;
+          }
           stats.iterationsAtEnd = it + 1;
         }
         pollingFraction = (k - 1 + std::min(1.0, (it + 1.0) / iterations)) / N;
@@ -882,15 +879,6 @@ Status MorphPlanImpl::computeStates(const ProgressCallback& progress)
         {
           states.clear();
           return Status::cancelled();
-        }
-      }
-      if (finalStep)
-      {
-        // The factor of the last iteration (assembled at an iterate within the tolerance of x_N) gives
-        // the end tangent.
-        if (Status s = tangent(lastAt, *lastFactor, states.back().v); !s)
-        {
-          return s;
         }
       }
       states[std::size_t(k)].x = std::move(x);
