@@ -11,13 +11,8 @@ import pointmorph_testing as pmt
 pmt.load_plugin(globals())
 ok = pmt.Checker()
 
-src_pd = pmt.grid_polydata(pmt.bar_points(), 40, 8)
-tgt_pd = pmt.grid_polydata(pmt.half_cylinder_points(), 40, 8)
-source = pmt.points_of(src_pd).copy()
-target = pmt.points_of(tgt_pd).copy()
+src_pd, tgt_pd, source, target, src, tgt = pmt.bar_pair()
 diag = pmt.diagonal(source)
-src = pmt.producer(src_pd)
-tgt = pmt.producer(tgt_pd)
 morph = PointMorph(Input=src, Target=tgt)
 vtk_filter = morph.GetClientSideObject()
 

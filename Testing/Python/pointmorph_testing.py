@@ -96,6 +96,15 @@ def bar_pair_files(directory, nu=40, nv=8):
     return src, tgt
 
 
+def bar_pair():
+    """The bar of issue "Core" and its half cylinder as polydata, their points (copies) and producers:
+    (src_pd, tgt_pd, source, target, src, tgt)."""
+    src_pd = grid_polydata(bar_points(), 40, 8)
+    tgt_pd = grid_polydata(half_cylinder_points(), 40, 8)
+    return (src_pd, tgt_pd, points_of(src_pd).copy(), points_of(tgt_pd).copy(),
+            producer(src_pd), producer(tgt_pd))
+
+
 def producer(pd):
     """A ParaView source proxy serving a given vtkPolyData (builtin sessions only)."""
     from paraview.simple import TrivialProducer
