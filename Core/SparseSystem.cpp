@@ -51,32 +51,61 @@ struct Factorization
 
 namespace
 {
+// Threads inside the libraries CHOLMOD calls, set for the duration of one CHOLMOD call.
+//
 // OpenBLAS (Debian's libopenblas0-pthread behind libblas.so.3) keeps its worker threads yielding between
 // calls; on the small dense blocks of a small factor they cost more than they give (measured on the
-// 4000-surfel bar: 14% of the time in sched_yield). Looked up at run time: with the reference BLAS or
-// another implementation these are absent and nothing changes.
-struct BlasThreads
+// 4000-surfel bar: 14% of the time in sched_yield).
+//
+// CHOLMOD 5.12's supernodal factorisation scatters each descendant's update with
+// `#pragma omp parallel for num_threads(4)` (CHOLMOD_OMP_NUM_THREADS is a compile-time 4, no run-time
+// setting): four OpenMP threads per supernode update on this 2-core machine, each region a futex
+// wake-up. Measured (medians of 5 and 3 runs, one run each, 2 cores): with OpenMP limited to one
+// thread the continuation took 0.168 s instead of 0.254 s on the bar 4000/512, 0.90 instead of
+// 1.03 s on the torus 12000/1024 and 2.36 instead of 2.62 s on the sphere 10088/2048; limiting it to two
+// threads was 5x slower. So every CHOLMOD call runs with max-active-levels 0 (OpenMP 5: regions become
+// inactive, one thread) and the previous value is restored afterwards; it is a per-task ICV, so only
+// this thread's CHOLMOD calls are affected. The BLAS underneath still uses its own threads for
+// large factors.
+//
+// Both are looked up at run time: with the reference BLAS, another BLAS, or a CHOLMOD built without
+// OpenMP these symbols are absent and nothing changes.
+struct LibraryThreads
 {
   using Set = void (*)(int);
   using Get = int (*)();
-  Set set = reinterpret_cast<Set>(dlsym(RTLD_DEFAULT, "openblas_set_num_threads"));
-  Get get = reinterpret_cast<Get>(dlsym(RTLD_DEFAULT, "openblas_get_num_threads"));
-  int saved = 0;
-  explicit BlasThreads(bool single)
+  Set setBlas = reinterpret_cast<Set>(dlsym(RTLD_DEFAULT, "openblas_set_num_threads"));
+  Get getBlas = reinterpret_cast<Get>(dlsym(RTLD_DEFAULT, "openblas_get_num_threads"));
+  Set setLevels = reinterpret_cast<Set>(dlsym(RTLD_DEFAULT, "omp_set_max_active_levels"));
+  Get getLevels = reinterpret_cast<Get>(dlsym(RTLD_DEFAULT, "omp_get_max_active_levels"));
+  int savedBlas = 0;
+  int savedLevels = -1;
+  explicit LibraryThreads(bool singleBlas)
   {
-    if (single && set && get)
+    if (singleBlas && setBlas && getBlas)
     {
-      saved = get();
-      set(1);
+      savedBlas = getBlas();
+      setBlas(1);
+    }
+    if (setLevels && getLevels)
+    {
+      savedLevels = getLevels();
+      setLevels(0);
     }
   }
-  ~BlasThreads()
+  ~LibraryThreads()
   {
-    if (saved > 0)
+    if (savedBlas > 0)
     {
-      set(saved);
+      setBlas(savedBlas);
+    }
+    if (savedLevels >= 0)
+    {
+      setLevels(savedLevels);
     }
   }
+  LibraryThreads(const LibraryThreads&) = delete;
+  LibraryThreads& operator=(const LibraryThreads&) = delete;
 };
 
 // Below this many flops a factorisation runs BLAS on one thread.
@@ -257,7 +286,7 @@ Status SparseSystem::factorize(std::shared_ptr<const Factorization>& out)
   cholmod_sparse A = upperView(Dim, ColumnStart, RowIndex, f->values);
   double beta[2] = { f->rho, 0.0 };
   {
-    const BlasThreads blas(Context->flops < SingleThreadBlasFlops);
+    const LibraryThreads threads(Context->flops < SingleThreadBlasFlops);
     cholmod_factorize_p(&A, beta, nullptr, 0, f->factor, &c);
   }
   if (c.status != CHOLMOD_OK)
@@ -310,7 +339,7 @@ Status SparseSystem::solve(const Factorization& f, const Eigen::VectorXd& b, Eig
     B.z = nullptr;
     B.xtype = CHOLMOD_REAL;
     B.dtype = CHOLMOD_DOUBLE;
-    const BlasThreads blas(true); // triangular solves are memory bound: one BLAS thread
+    const LibraryThreads threads(true); // triangular solves are memory bound: one BLAS thread
     cholmod_dense* X = cholmod_solve(CHOLMOD_A, f.factor, &B, &c);
     if (!X)
     {
