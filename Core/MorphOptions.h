@@ -72,6 +72,11 @@ struct SolverOptions
   /// tangents dx/dt solved at each state): no solve per frame. frameIterations > 0 adds that many
   /// Gauss-Newton iterations (each assembles and factorises) for frames that must be converged at t.
   int frameIterations = 0;
+  /// Keep, for every cached state, the per-surfel jets (approximant and derivatives) of its positions
+  /// and tangent, so that a frame combines four jets instead of summing K neighbours (frames 1.7-3x
+  /// cheaper; 1.7 kB per surfel at 5 steps, skipped above 256 MB). Off: less memory, the same frames
+  /// to rounding.
+  bool frameCache = true;
   UpdateRule update = UpdateRule::Residual;
   LinearSolver solver = LinearSolver::CholmodSupernodal;
   bool detailOffsets = true;   ///< carry each surfel's offset from the node approximant in its frame

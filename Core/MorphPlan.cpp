@@ -37,6 +37,9 @@ constexpr int MaxExtraFinalIterations = 20;
 // (surfels x neighbours, ~4000 surfels at K = 24): below it, starting and joining threads costs more than
 // the loop saves (torus 12000 surfels: 1.35 ms per frame on two threads against 1.6 ms on one).
 constexpr std::size_t ParallelWork = 100000;
+// The frame cache (jets of every cached state and tangent, see cacheStateJets) is kept up to this size;
+// larger plans evaluate frames from the node positions instead.
+constexpr std::size_t FrameCacheBudgetBytes = std::size_t(256) << 20;
 constexpr double Pi = 3.14159265358979323846;
 
 bool report(const ProgressCallback& cb, double fraction, const char* stage)
@@ -108,6 +111,9 @@ public:
   std::vector<Eigen::Matrix3d> D;
   std::vector<StepState> states;
   bool statesReady = false;
+  // Frame cache: per cached state k, per surfel, the jets of x_k and of v_k (2 x 18 doubles). A frame
+  // between t_k and t_k+1 combines four jets with the Hermite weights instead of summing K neighbours.
+  std::vector<std::vector<ApproximantJet>> stateJets;
   RigidMotion endAlignment; // y(1) -> target
   std::vector<double> areaWeights;
   std::vector<double> nodeMass;                  // lumped: sum_q w_q phi_I(q)
@@ -150,6 +156,16 @@ public:
   void projectRigid(const std::vector<Eigen::Vector3d>& x, Eigen::VectorXd& dx) const;
   static void removeRigidLoad(const std::vector<Eigen::Vector3d>& x, Eigen::VectorXd& f);
   void evaluateFrame(const std::vector<Eigen::Vector3d>& x, double t, Frame& out) const;
+  template <class JetAt>
+  void evaluateSurfels(const JetAt& jetAt, double t, Frame& out) const;
+  void cacheStateJets();
+  void clearStates()
+  {
+    statesReady = false;
+    states.clear();
+    stateJets.clear();
+    stats.frameCacheBytes = 0;
+  }
   Status frame(double t, Frame& out, const ProgressCallback& progress);
 };
 
@@ -877,7 +893,7 @@ Status MorphPlanImpl::computeStates(const ProgressCallback& progress)
         pollingFraction = (k - 1 + std::min(1.0, (it + 1.0) / iterations)) / N;
         if (!report(progress, pollingFraction, "continuation"))
         {
-          states.clear();
+          clearStates();
           return Status::cancelled();
         }
       }
@@ -900,14 +916,63 @@ Status MorphPlanImpl::computeStates(const ProgressCallback& progress)
     y[q] = Eigen::Vector3d(end.positions[3 * q], end.positions[3 * q + 1], end.positions[3 * q + 2]);
   }
   endAlignment = kabsch(y, target, areaWeights);
+  cacheStateJets();
   statesReady = true;
   // Frames need no factor (Hermite interpolation of the cached path): give its memory back.
   scratchFactor.reset();
   return Status::success();
 }
 
+// The frame cache. The jet (approximant and its derivatives) is linear in the node values, so the jet of
+// the Hermite interpolant h00 x_k + h01 x_k+1 + h10 v_k + h11 v_k+1 is the same combination of the four
+// cached jets: a frame costs 4 x 18 multiply-adds per surfel instead of 6 K x 3 (K = 24: 72 against 432)
+// and reads 576 bytes per surfel instead of the 1248 bytes of its shape functions. Identical to the
+// direct evaluation up to rounding. Skipped above FrameCacheBudgetBytes (1M surfels at 5 steps would need
+// 1.7 GB); frames are then evaluated from the interpolated node positions.
+void MorphPlanImpl::cacheStateJets()
+{
+  stateJets.clear();
+  stats.frameCacheBytes = 0;
+  const std::size_t n = surfels.size();
+  const std::size_t bytes = states.size() * 2 * n * sizeof(ApproximantJet);
+  if (!solver.frameCache || rigidTarget || bytes > FrameCacheBudgetBytes)
+  {
+    return;
+  }
+  stateJets.resize(states.size());
+  for (std::size_t k = 0; k < states.size(); ++k)
+  {
+    const StepState& state = states[k];
+    std::vector<ApproximantJet>& jets = stateJets[k];
+    jets.resize(2 * n);
+    parallelFor(n, ParallelWork / std::max<std::size_t>(K, 1), [&](std::size_t begin, std::size_t end) {
+      for (std::size_t q = begin; q < end; ++q)
+      {
+        evaluateJet(coeffs(q), nodesOf(q), K, state.x, jets[2 * q]);
+        if (state.v.empty())
+        {
+          jets[2 * q + 1].columns.setZero();
+        }
+        else
+        {
+          evaluateJet(coeffs(q), nodesOf(q), K, state.v, jets[2 * q + 1]);
+        }
+      }
+    });
+  }
+  stats.frameCacheBytes = bytes;
+}
+
 // Unplaced surfel positions and energies of node configuration x (positions written to out.positions).
 void MorphPlanImpl::evaluateFrame(const std::vector<Eigen::Vector3d>& x, double t, Frame& out) const
+{
+  evaluateSurfels(
+    [&](std::size_t q, ApproximantJet& jet) { evaluateJet(coeffs(q), nodesOf(q), K, x, jet); }, t, out);
+}
+
+// The same from any source of per-surfel jets: jetAt(q, jet) fills surfel q's jet.
+template <class JetAt>
+void MorphPlanImpl::evaluateSurfels(const JetAt& jetAt, double t, Frame& out) const
 {
   const std::size_t n = surfels.size();
   out.positions.assign(3 * n, 0.0);
@@ -920,8 +985,10 @@ void MorphPlanImpl::evaluateFrame(const std::vector<Eigen::Vector3d>& x, double 
   {
     const std::size_t q = std::size_t(qq);
     const Surfel& s = surfels[q];
+    ApproximantJet jet;
+    jetAt(q, jet);
     SurfaceGeometry geo;
-    const bool ok = geometryAt(q, x, geo) && s.valid; // position is set even where degenerate
+    const bool ok = geometryFromJet(jet, geo, false) && s.valid; // position is set even where degenerate
     Eigen::Vector3d y;
     if (solver.detailOffsets && ok)
     {
@@ -991,40 +1058,63 @@ Status MorphPlanImpl::frame(double t, Frame& out, const ProgressCallback& progre
     const double kt = t * N;
     int k = int(std::floor(kt + 1e-12));
     k = std::min(std::max(k, 0), N);
-    std::vector<Eigen::Vector3d> x = states[std::size_t(k)].x;
     out.diagnostics.nearestCachedStep = int(std::lround(kt));
-    if (k < N && kt - k > 1e-12)
+    // Between t_k and t_k+1: cubic Hermite interpolation of the path from the cached states and their
+    // tangents (third order in the step; linear for the paper's naive increments, which have none).
+    const bool between = k < N && kt - k > 1e-12;
+    const StepState& A = states[std::size_t(k)];
+    const StepState& B = states[std::size_t(std::min(k + 1, N))];
+    const bool hermite = between && !A.v.empty() && !B.v.empty();
+    const double s = between ? kt - k : 0.0, dt = 1.0 / N;
+    const double h00 = hermite ? (2 * s - 3) * s * s + 1 : 1 - s, h01 = 1 - h00;
+    const double h10 = hermite ? ((s - 2) * s + 1) * s * dt : 0.0, h11 = hermite ? (s - 1) * s * s * dt : 0.0;
+    const int frameIterations = between && !naive ? solver.frameIterations : 0;
+    if (!stateJets.empty() && frameIterations == 0)
     {
-      // Between t_k and t_k+1: cubic Hermite interpolation of the path from the cached states and their
-      // tangents (third order in the step; linear for the paper's naive increments, which have none).
-      const double s = kt - k, dt = 1.0 / N;
-      const StepState& A = states[std::size_t(k)];
-      const StepState& B = states[std::size_t(k) + 1];
-      const bool hermite = !A.v.empty() && !B.v.empty();
-      const double h00 = hermite ? (2 * s - 3) * s * s + 1 : 1 - s, h01 = 1 - h00;
-      const double h10 = hermite ? ((s - 2) * s + 1) * s * dt : 0.0, h11 = hermite ? (s - 1) * s * s * dt : 0.0;
-      for (std::size_t I = 0; I < x.size(); ++I)
+      const std::vector<ApproximantJet>& JA = stateJets[std::size_t(k)];
+      const std::vector<ApproximantJet>& JB = stateJets[std::size_t(std::min(k + 1, N))];
+      if (between)
       {
-        x[I] = h00 * A.x[I] + h01 * B.x[I];
-        if (hermite)
+        evaluateSurfels(
+          [&](std::size_t q, ApproximantJet& jet) {
+            jet.columns = h00 * JA[2 * q].columns + h01 * JB[2 * q].columns + h10 * JA[2 * q + 1].columns +
+              h11 * JB[2 * q + 1].columns;
+          },
+          t, out);
+      }
+      else
+      {
+        evaluateSurfels([&](std::size_t q, ApproximantJet& jet) { jet = JA[2 * q]; }, t, out);
+      }
+    }
+    else
+    {
+      std::vector<Eigen::Vector3d> x = A.x;
+      if (between)
+      {
+        for (std::size_t I = 0; I < x.size(); ++I)
         {
-          x[I] += h10 * A.v[I] + h11 * B.v[I];
+          x[I] = h00 * A.x[I] + h01 * B.x[I];
+          if (hermite)
+          {
+            x[I] += h10 * A.v[I] + h11 * B.v[I];
+          }
         }
       }
-      for (int it = 0; it < solver.frameIterations && !naive; ++it)
+      for (int it = 0; it < frameIterations; ++it)
       {
         if (Status st = gaussNewtonStep(x, t, t, false, nullptr); !st)
         {
           return st;
         }
         ++out.diagnostics.solves;
-        if (!report(progress, (it + 1.0) / solver.frameIterations, "frame"))
+        if (!report(progress, (it + 1.0) / frameIterations, "frame"))
         {
           return Status::cancelled();
         }
       }
+      evaluateFrame(x, t, out);
     }
-    evaluateFrame(x, t, out);
     // Rigid placement.
     Points y(n);
     for (std::size_t q = 0; q < n; ++q)
@@ -1161,8 +1251,7 @@ Status MorphPlan::setTarget(const std::vector<double>& target, const ProgressCal
                                  "correspondence id array");
   }
   Impl->hasTarget = false;
-  Impl->statesReady = false;
-  Impl->states.clear();
+  Impl->clearStates();
   Impl->target = std::move(t);
   if (Status s = Impl->prepareTarget(progress); !s)
   {
@@ -1180,8 +1269,7 @@ Status MorphPlan::setSolverOptions(const SolverOptions& options)
   }
   const bool solverChanged = options.solver != Impl->solver.solver;
   Impl->solver = options;
-  Impl->statesReady = false;
-  Impl->states.clear();
+  Impl->clearStates();
   if (solverChanged)
   {
     if (Status s = Impl->setPattern(); !s)

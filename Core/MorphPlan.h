@@ -57,6 +57,7 @@ struct PlanStatistics
   std::size_t factorNonZeros = 0;
   int iterationsAtEnd = 0;       ///< Gauss-Newton iterations the last step needed to converge
   int factorizations = 0;        ///< numeric factorisations of the continuation
+  std::size_t frameCacheBytes = 0; ///< memory of the frame cache (jets of the cached states), 0 if over budget
 };
 
 class MorphPlanImpl;

@@ -2,27 +2,36 @@
 
 #include <Eigen/Dense>
 
+#include <cmath>
+
 namespace pointmorph
 {
 
-namespace
+bool geometryFromJet(const ApproximantJet& jet, SurfaceGeometry& out, bool withChristoffel)
 {
-// Forms, normal and Christoffel symbols from the accumulated derivatives.
-bool finishGeometry(SurfaceGeometry& out)
-{
+  out.position = jet.columns.col(0);
+  out.a1 = jet.columns.col(1);
+  out.a2 = jet.columns.col(2);
+  out.x11 = jet.columns.col(3);
+  out.x12 = jet.columns.col(4);
+  out.x22 = jet.columns.col(5);
+  const double g11 = out.a1.dot(out.a1), g12 = out.a1.dot(out.a2), g22 = out.a2.dot(out.a2);
   const Eigen::Vector3d c = out.a1.cross(out.a2);
   out.jacobian = c.norm();
-  const double scale = out.a1.norm() * out.a2.norm();
+  const double scale = std::sqrt(g11 * g22); // |a1| |a2|
   if (!(out.jacobian > 1e-12 * scale) || !(scale > 0.0))
   {
     out.normal = Eigen::Vector3d::UnitZ();
     return false;
   }
   out.normal = c / out.jacobian;
-  const double g11 = out.a1.dot(out.a1), g12 = out.a1.dot(out.a2), g22 = out.a2.dot(out.a2);
   out.g << g11, g12, g12, g22;
   const double b12 = out.x12.dot(out.normal);
   out.b << out.x11.dot(out.normal), b12, b12, out.x22.dot(out.normal);
+  if (!withChristoffel)
+  {
+    return true;
+  }
   const double det = g11 * g22 - g12 * g12;
   const double i11 = g22 / det, i12 = -g12 / det, i22 = g11 / det;
   const Eigen::Vector3d dual1 = i11 * out.a1 + i12 * out.a2;
@@ -35,10 +44,9 @@ bool finishGeometry(SurfaceGeometry& out)
   }
   return true;
 }
-} // namespace
 
-bool evaluateGeometry(const double* packed, const std::uint32_t* nodes, std::size_t K,
-  const std::vector<Eigen::Vector3d>& x, SurfaceGeometry& out)
+void evaluateJet(const double* packed, const std::uint32_t* nodes, std::size_t K,
+  const std::vector<Eigen::Vector3d>& x, ApproximantJet& out)
 {
   // Sum relative to the first neighbour: the derivative weights sum to zero and the values to one, so this
   // is the same approximant, without the cancellation in sum_I phi_I,kl x_I when the surface lies far
@@ -55,13 +63,15 @@ bool evaluateGeometry(const double* packed, const std::uint32_t* nodes, std::siz
     x12 += packed[4] * xi;
     x22 += packed[5] * xi;
   }
-  out.position = p + reference;
-  out.a1 = a1;
-  out.a2 = a2;
-  out.x11 = x11;
-  out.x12 = x12;
-  out.x22 = x22;
-  return finishGeometry(out);
+  out.columns << p + reference, a1, a2, x11, x12, x22;
+}
+
+bool evaluateGeometry(const double* packed, const std::uint32_t* nodes, std::size_t K,
+  const std::vector<Eigen::Vector3d>& x, SurfaceGeometry& out)
+{
+  ApproximantJet jet;
+  evaluateJet(packed, nodes, K, x, jet);
+  return geometryFromJet(jet, out);
 }
 
 void packShapeFunctions(const ShapeFunctions& sf, std::vector<double>& packed)

@@ -26,6 +26,24 @@ struct SurfaceGeometry
   Eigen::Matrix2d gamma[2];
 };
 
+/// The approximant and its first and second derivatives at a chart origin: sum_I phi_I x_I,
+/// sum_I phi_I,k x_I and sum_I phi_I,kl x_I. Linear in the node values x, so the jet of a linear
+/// combination of configurations is the same combination of their jets (the frame cache uses this).
+/// Columns: value, d1, d2, d11, d12, d22.
+struct ApproximantJet
+{
+  Eigen::Matrix<double, 3, 6> columns;
+};
+
+/// The jet of node values x at one chart from packed coefficients (layout below).
+void evaluateJet(const double* packed, const std::uint32_t* nodes, std::size_t K,
+  const std::vector<Eigen::Vector3d>& x, ApproximantJet& out);
+
+/// Forms, normal and (unless withChristoffel is false: frames do not need them) Christoffel symbols from
+/// a jet of node positions. Returns false if the tangents are degenerate (J ~ 0); the position is set
+/// either way.
+bool geometryFromJet(const ApproximantJet& jet, SurfaceGeometry& out, bool withChristoffel = true);
+
 /// Geometry of the configuration x (node positions) at the origin of a chart whose shape functions
 /// are `sf` over the nodes `neighbors`. Returns false if the tangents are degenerate (J ~ 0).
 bool evaluateGeometry(const ShapeFunctions& sf, const std::vector<std::size_t>& neighbors,

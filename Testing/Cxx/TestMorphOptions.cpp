@@ -151,3 +151,40 @@ TEST(MorphOptions, DetailOffsetsLandExactlyOnTheTarget)
     }
   }
 }
+
+TEST(MorphOptions, FrameCacheGivesTheDirectFrames)
+{
+  // The frame cache combines cached jets; without it a frame sums the K neighbours of the Hermite-
+  // interpolated node positions. The jet is linear in the node values, so both agree to rounding:
+  // positions, energy densities, totals, at cached steps and between them.
+  const auto bar = shapes::barGrid(60, 12, 1.0, 0.2);
+  const auto bent = shapes::bendBar(bar.points, Pi);
+  const double diag = shapes::diagonal(bar.points);
+  SolverOptions cached, direct;
+  direct.frameCache = false;
+  auto a = plan(bar.points, bent, cached);
+  auto b = plan(bar.points, bent, direct);
+  ASSERT_TRUE(a && b);
+  for (double t : { 0.0, 0.13, 0.4, 0.5, 0.77, 1.0 })
+  {
+    Frame fa, fb;
+    ASSERT_TRUE(a->frame(t, fa).ok());
+    ASSERT_TRUE(b->frame(t, fb).ok());
+    ASSERT_EQ(fa.positions.size(), fb.positions.size());
+    double maxBending = 0;
+    for (double e : fb.bendingEnergy)
+    {
+      maxBending = std::max(maxBending, e);
+    }
+    // Measured: positions 0 .. 1.1e-16 of the diagonal, bending densities 0 .. 4.4e-13 relative.
+    EXPECT_LT(maxDiff(fa.positions, fb.positions) / diag, 1e-13) << "t = " << t;
+    EXPECT_LT(maxDiff(fa.bendingEnergy, fb.bendingEnergy), 1e-9 * maxBending + 1e-300) << "t = " << t;
+    EXPECT_NEAR(fa.totalBendingEnergy, fb.totalBendingEnergy, 1e-9 * std::abs(fb.totalBendingEnergy));
+    EXPECT_NEAR(fa.totalStretchingEnergy, fb.totalStretchingEnergy,
+      1e-9 * std::abs(fb.totalBendingEnergy) + 1e-300);
+    std::printf("t = %.2f: positions differ by %.2g of the diagonal, bending density by %.2g relative\n", t,
+      maxDiff(fa.positions, fb.positions) / diag, maxDiff(fa.bendingEnergy, fb.bendingEnergy) / std::max(maxBending, 1e-300));
+  }
+  EXPECT_GT(a->statistics().frameCacheBytes, 0u);
+  EXPECT_EQ(b->statistics().frameCacheBytes, 0u);
+}
