@@ -33,6 +33,10 @@ constexpr std::size_t MaxNeighbors = 256;
 constexpr std::size_t QuadraturePerNode = 2;
 constexpr double FinalTolerance = 1e-6;
 constexpr int MaxExtraFinalIterations = 20;
+// The tangent predictor extrapolates from a step only if its last update was below this fraction of
+// its motion (bar 4000/512: 1.9e-3 after step 1, 1.3e-4 after predicted steps; cat-05: 0.07 after
+// step 1, where extrapolating diverged).
+constexpr double PredictorTrust = 1e-2;
 // Light loops (a frame's surfel evaluation, a right-hand side) go parallel only above this much work
 // (surfels x neighbours, ~4000 surfels at K = 24): below it, starting and joining threads costs more than
 // the loop saves (torus 12000 surfels: 1.35 ms per frame on two threads against 1.6 ms on one).
@@ -130,8 +134,7 @@ public:
   std::vector<double> quadratureWeight;          // their areas (cluster sums when subsampled)
   std::vector<std::uint32_t> blockOffsets;       // per quadrature point: value offset of each node pair
   std::vector<std::size_t> blockOffsetStart;
-  std::vector<std::vector<double>> localK;       // assembly scratch, one per chunk slot
-  std::vector<std::vector<Eigen::Vector3d>> localF;
+  std::vector<double> columnWork;                // per node column: stiffness blocks added per assembly
   std::shared_ptr<const Factorization> scratchFactor; // reused for factors that are not cached
 
   Status chooseQuadrature(const ProgressCallback& progress);
@@ -420,6 +423,15 @@ Status MorphPlanImpl::setPattern()
     blockOffsetStart[j + 1] = blockOffsetStart[j] + K * (K + 1) / 2;
   }
   blockOffsets.resize(blockOffsetStart.back());
+  // Work per node column (blocks (a, b), a <= b, land in column nodes[b]): splits the assembly.
+  columnWork.assign(nodes0.size(), 0.0);
+  for (const auto& list : lists)
+  {
+    for (std::size_t b = 0; b < list.size(); ++b)
+    {
+      columnWork[list[b]] += double(b + 1);
+    }
+  }
   parallelFor(quadrature.size(), 64, [&](std::size_t chunkBegin, std::size_t chunkEnd) {
   for (long long jj = (long long)chunkBegin; jj < (long long)chunkEnd; ++jj)
   {
@@ -529,148 +541,129 @@ Status MorphPlanImpl::assemble(const std::vector<Eigen::Vector3d>& x, double t, 
 {
   const std::size_t nq = quadrature.size(), N = nodes0.size();
   f.setZero(Eigen::Index(3 * N));
-  if (matrix)
+  // Parallel by ownership of node columns: each worker owns a range of columns (balanced by their block
+  // counts), walks all quadrature points in order and adds only the blocks and load entries of its own
+  // columns. Every entry is summed by one thread in quadrature-point order, so the result is
+  // bit-identical whatever the thread count, with no scratch storage: the chunked compute-then-scatter
+  // this replaces kept a K(K+1)/2 x 9 buffer per quadrature point (22 MB on the bar 4000/512), and its
+  // first touch alone took ~40 ms there. The per-point geometry (a tenth of the block work at K = 24)
+  // is repeated by each worker that owns one of the point's nodes. A load alone is light: one thread.
+  const int workers = matrix ? std::max(1, std::min(threadCount(), int(N))) : 1;
+  std::vector<std::size_t> bounds(std::size_t(workers) + 1, N);
+  bounds[0] = 0;
+  if (workers > 1)
   {
-    system.setZero();
-  }
-  localK.resize(AssemblyChunk);
-  localF.resize(AssemblyChunk);
-  std::vector<unsigned char> ok(AssemblyChunk);
-  for (std::size_t begin = 0; begin < nq; begin += AssemblyChunk)
-  {
-    const std::size_t end = std::min(nq, begin + AssemblyChunk);
-    const bool parallel = matrix || nq * K > ParallelWork;
-    parallelFor(end - begin, parallel ? 16 : AssemblyChunk + 1, [&](std::size_t chunkBegin, std::size_t chunkEnd) {
-      for (long long jj = (long long)(begin + chunkBegin); jj < (long long)(begin + chunkEnd); ++jj)
+    const double total = std::accumulate(columnWork.begin(), columnWork.end(), 0.0);
+    double sum = 0.0;
+    int w = 1;
+    for (std::size_t J = 0; J < N && w < workers; ++J)
+    {
+      sum += columnWork[J];
+      while (w < workers && sum >= total * double(w) / double(workers))
       {
-        const std::size_t slot = std::size_t(jj) - begin, q = quadrature[std::size_t(jj)];
-        const Surfel& s = surfels[q];
-        ok[slot] = 0;
-        SurfaceGeometry geo;
-        if (!s.valid || !geometryAt(q, x, geo))
+        bounds[std::size_t(w++)] = J + 1;
+      }
+    }
+  }
+  parallelWorkers(workers, [&](int worker, int) {
+    const std::size_t J0 = bounds[std::size_t(worker)], J1 = bounds[std::size_t(worker) + 1];
+    if (matrix)
+    {
+      system.setZeroColumns(J0, J1);
+    }
+    Eigen::Vector3d c[MaxNeighbors], Dc[MaxNeighbors];
+    Eigen::Matrix3d H1[MaxNeighbors], H2[MaxNeighbors];
+    for (std::size_t j = 0; j < nq && J0 < J1; ++j)
+    {
+      const std::size_t q = quadrature[j];
+      const std::uint32_t* nodes = nodesOf(q);
+      // Neighbours are sorted by node index: [b0, b1) are the ones in this worker's columns.
+      const std::size_t b0 = std::size_t(std::lower_bound(nodes, nodes + K, std::uint32_t(J0)) - nodes);
+      if (b0 == K || nodes[b0] >= J1)
+      {
+        continue;
+      }
+      const std::size_t b1 = std::size_t(std::lower_bound(nodes + b0, nodes + K, std::uint32_t(J1)) - nodes);
+      const Surfel& s = surfels[q];
+      SurfaceGeometry geo;
+      if (!s.valid || !geometryAt(q, x, geo))
+      {
+        continue;
+      }
+      const double* cf = coeffs(q);
+      const Eigen::Matrix3d& Dq = D[q];
+      // Residual against the interpolated target forms.
+      Voigt rm, rb;
+      if (naive)
+      {
+        rm = toVoigt(0.5 * (t - tPrevious) * (gT[q] - s.g0));
+        rb = toVoigt((t - tPrevious) * (bT[q] - s.b0));
+      }
+      else
+      {
+        rm = toVoigt(0.5 * (t * (gT[q] - s.g0) - (geo.g - s.g0)));
+        rb = toVoigt(t * (bT[q] - s.b0) - (geo.b - s.b0));
+      }
+      const double w = quadratureWeight[j];
+      const double wa = w * alpha[q], wb = w * beta[q];
+      const Voigt m = wa * (Dq * rm), k = wb * (Dq * rb);
+      // S1 = [a1^T; 0; a2^T], S2 = [0; a2^T; a1^T]: M_a = phi_a,1 S1 + phi_a,2 S2, B_a = c_a n^T.
+      const Eigen::Vector3d s1m = geo.a1 * m(0) + geo.a2 * m(2);
+      const Eigen::Vector3d s2m = geo.a2 * m(1) + geo.a1 * m(2);
+      // c_ij = phi_,ij - Gamma^k_ij phi_,k (Koiter), Voigt (c11, c22, 2 c12); blocks (a, b) with a <= b
+      // need a up to b1.
+      for (std::size_t a = 0; a < b1; ++a)
+      {
+        const double* ph = cf + 6 * a;
+        c[a] = Eigen::Vector3d(ph[3] - geo.gamma[0](0, 0) * ph[1] - geo.gamma[1](0, 0) * ph[2],
+          ph[5] - geo.gamma[0](1, 1) * ph[1] - geo.gamma[1](1, 1) * ph[2],
+          2.0 * (ph[4] - geo.gamma[0](0, 1) * ph[1] - geo.gamma[1](0, 1) * ph[2]));
+      }
+      for (std::size_t a = b0; a < b1; ++a)
+      {
+        const double* ph = cf + 6 * a;
+        f.segment<3>(Eigen::Index(3 * nodes[a])) += ph[1] * s1m + ph[2] * s2m + geo.normal * c[a].dot(k);
+      }
+      if (!matrix)
+      {
+        continue;
+      }
+      Eigen::Matrix3d S1, S2;
+      S1.row(0) = geo.a1.transpose();
+      S1.row(1).setZero();
+      S1.row(2) = geo.a2.transpose();
+      S2.row(0).setZero();
+      S2.row(1) = geo.a2.transpose();
+      S2.row(2) = geo.a1.transpose();
+      // Block (a, b) = sum_kl phi_a,k phi_b,l G_kl + (c_a^T D c_b) wb n n^T.
+      // With H_a,l = sum_k phi_a,k G_kl precomputed per neighbour, a block is two scaled 3x3 sums
+      // and a rank-one term (about 60 flops).
+      const Eigen::Matrix3d G11 = wa * S1.transpose() * Dq * S1;
+      const Eigen::Matrix3d G12 = wa * S1.transpose() * Dq * S2;
+      const Eigen::Matrix3d G21 = G12.transpose();
+      const Eigen::Matrix3d G22 = wa * S2.transpose() * Dq * S2;
+      const Eigen::Matrix3d nn = wb * geo.normal * geo.normal.transpose();
+      for (std::size_t a = 0; a < b1; ++a)
+      {
+        const double p1a = cf[6 * a + 1], p2a = cf[6 * a + 2];
+        H1[a] = p1a * G11 + p2a * G21;
+        H2[a] = p1a * G12 + p2a * G22;
+      }
+      const std::uint32_t* offsets = blockOffsets.data() + blockOffsetStart[j];
+      for (std::size_t b = b0; b < b1; ++b)
+      {
+        const double p1b = cf[6 * b + 1], p2b = cf[6 * b + 2];
+        Dc[b] = Dq * c[b];
+        const std::size_t J = nodes[b];
+        const std::uint32_t* pairOffsets = offsets + b * (b + 1) / 2; // pairs (a, b), a = 0..b
+        for (std::size_t a = 0; a <= b; ++a)
         {
-          continue;
-        }
-        ok[slot] = 1;
-        const double* cf = coeffs(q);
-        const Eigen::Matrix3d& Dq = D[q];
-        // Residual against the interpolated target forms.
-        Voigt rm, rb;
-        if (naive)
-        {
-          rm = toVoigt(0.5 * (t - tPrevious) * (gT[q] - s.g0));
-          rb = toVoigt((t - tPrevious) * (bT[q] - s.b0));
-        }
-        else
-        {
-          rm = toVoigt(0.5 * (t * (gT[q] - s.g0) - (geo.g - s.g0)));
-          rb = toVoigt(t * (bT[q] - s.b0) - (geo.b - s.b0));
-        }
-        const double w = quadratureWeight[std::size_t(jj)];
-        const double wa = w * alpha[q], wb = w * beta[q];
-        const Voigt m = wa * (Dq * rm), k = wb * (Dq * rb);
-        // S1 = [a1^T; 0; a2^T], S2 = [0; a2^T; a1^T]: M_a = phi_a,1 S1 + phi_a,2 S2, B_a = c_a n^T.
-        const Eigen::Vector3d s1m = geo.a1 * m(0) + geo.a2 * m(2);
-        const Eigen::Vector3d s2m = geo.a2 * m(1) + geo.a1 * m(2);
-        Eigen::Vector3d c[MaxNeighbors];
-        auto& lf = localF[slot];
-        lf.resize(K);
-        for (std::size_t a = 0; a < K; ++a)
-        {
-          // c_ij = phi_,ij - Gamma^k_ij phi_,k (Koiter), Voigt (c11, c22, 2 c12).
-          const double* ph = cf + 6 * a;
-          c[a] = Eigen::Vector3d(ph[3] - geo.gamma[0](0, 0) * ph[1] - geo.gamma[1](0, 0) * ph[2],
-            ph[5] - geo.gamma[0](1, 1) * ph[1] - geo.gamma[1](1, 1) * ph[2],
-            2.0 * (ph[4] - geo.gamma[0](0, 1) * ph[1] - geo.gamma[1](0, 1) * ph[2]));
-          lf[a] = ph[1] * s1m + ph[2] * s2m + geo.normal * c[a].dot(k);
-        }
-        if (!matrix)
-        {
-          continue;
-        }
-        Eigen::Matrix3d S1, S2;
-        S1.row(0) = geo.a1.transpose();
-        S1.row(1).setZero();
-        S1.row(2) = geo.a2.transpose();
-        S2.row(0).setZero();
-        S2.row(1) = geo.a2.transpose();
-        S2.row(2) = geo.a1.transpose();
-        // Block (a, b) = sum_kl phi_a,k phi_b,l G_kl + (c_a^T D c_b) wb n n^T.
-        // With H_a,l = sum_k phi_a,k G_kl precomputed per neighbour, a block is two scaled 3x3 sums
-        // and a rank-one term (about 60 flops).
-        const Eigen::Matrix3d G11 = wa * S1.transpose() * Dq * S1;
-        const Eigen::Matrix3d G12 = wa * S1.transpose() * Dq * S2;
-        const Eigen::Matrix3d G21 = G12.transpose();
-        const Eigen::Matrix3d G22 = wa * S2.transpose() * Dq * S2;
-        const Eigen::Matrix3d nn = wb * geo.normal * geo.normal.transpose();
-        Eigen::Vector3d Dc[MaxNeighbors];
-        Eigen::Matrix3d H1[MaxNeighbors], H2[MaxNeighbors];
-        for (std::size_t a = 0; a < K; ++a)
-        {
-          Dc[a] = Dq * c[a];
-          const double p1a = cf[6 * a + 1], p2a = cf[6 * a + 2];
-          H1[a] = p1a * G11 + p2a * G21;
-          H2[a] = p1a * G12 + p2a * G22;
-        }
-        auto& lk = localK[slot];
-        lk.resize(K * (K + 1) / 2 * 9);
-        std::size_t p = 0;
-        for (std::size_t b = 0; b < K; ++b)
-        {
-          const double p1b = cf[6 * b + 1], p2b = cf[6 * b + 2];
-          for (std::size_t a = 0; a <= b; ++a, p += 9)
-          {
-            Eigen::Map<Eigen::Matrix3d> blk(lk.data() + p);
-            blk = p1b * H1[a] + p2b * H2[a] + c[a].dot(Dc[b]) * nn;
-          }
+          const Eigen::Matrix3d blk = p1b * H1[a] + p2b * H2[a] + c[a].dot(Dc[b]) * nn;
+          system.addBlockAt(pairOffsets[a], nodes[a], J, blk);
         }
       }
-    });
-      // Scatter, in parallel by ownership of node columns: every entry is summed in quadrature-point
-      // order, so the result is bit-identical whatever the thread count.
-    parallelWorkers(matrix || parallel ? threadCount() : 1, [&](int id, int threads) {
-      const std::size_t J0 = N * std::size_t(id) / std::size_t(threads);
-      const std::size_t J1 = N * std::size_t(id + 1) / std::size_t(threads);
-      for (std::size_t j = begin; j < end; ++j)
-      {
-        const std::size_t slot = j - begin;
-        if (!ok[slot])
-        {
-          continue;
-        }
-        const std::uint32_t* nodes = nodesOf(quadrature[j]);
-        for (std::size_t a = 0; a < K; ++a)
-        {
-          const std::size_t I = nodes[a];
-          if (I >= J0 && I < J1)
-          {
-            f.segment<3>(Eigen::Index(3 * I)) += localF[slot][a];
-          }
-        }
-        if (!matrix)
-        {
-          continue;
-        }
-        const auto& lk = localK[slot];
-        const std::uint32_t* offsets = blockOffsets.data() + blockOffsetStart[j];
-        std::size_t p = 0, pair = 0;
-        for (std::size_t b = 0; b < K; ++b)
-        {
-          const std::size_t J = nodes[b];
-          if (J < J0 || J >= J1)
-          {
-            p += 9 * (b + 1);
-            pair += b + 1;
-            continue;
-          }
-          for (std::size_t a = 0; a <= b; ++a, p += 9, ++pair)
-          {
-            system.addBlockAt(offsets[pair], nodes[a], J, Eigen::Map<const Eigen::Matrix3d>(lk.data() + p));
-          }
-        }
-      }
-    });
-  }
+    }
+  });
   return Status::success();
 }
 
@@ -846,13 +839,37 @@ Status MorphPlanImpl::computeStates(const ProgressCallback& progress)
   states[0].x = nodes0;
   if (!rigidTarget)
   {
+    double previousUpdate = std::numeric_limits<double>::infinity(), previousMotion = 0.0;
     for (int k = 1; k <= N; ++k)
     {
-      const int iterations = naive ? 1 : solver.iterationsPerStep + (k == N ? solver.finalIterations : 0);
+      const double t = double(k) / N, tPrev = double(k - 1) / N, dt = 1.0 / N;
+      // Without the predictor (the default), the first iteration from x_{k-1} is the tangent step
+      // x_{k-1} + dt v_{k-1} plus a correction of x_{k-1}'s own residual; its factor, assembled exactly at
+      // x_{k-1}, also gives v_{k-1}, and iterationsPerStep - 1 corrections follow.
+      // With the predictor, step k >= 2 starts from the second-order (Adams-Bashforth) extrapolation
+      // x_{k-1} + dt (3 v_{k-1} - v_{k-2}) / 2 of the cached path, which costs no factorisation, every one
+      // of the iterationsPerStep iterations corrects it and the last one's factor gives v_k. Step 1 has
+      // only v_0: its first iteration is the tangent step from the source. Measured on the bar 4000/512
+      // at 12 factorisations: worst distance to the exact arcs 4.9e-6 instead of 3.5e-5. But a tangent
+      // from a factor assembled off the path is wrong in the soft (bending) modes: on cat-05 the states
+      // are not converged after two iterations (last update 1e-2 of the diagonal) and the extrapolation
+      // diverged. So a step is predicted only when the previous one converged (last update below
+      // PredictorTrust of its motion); otherwise it starts from x_{k-1} as without the predictor.
+      const bool predict = solver.tangentPredictor && !naive && solver.iterationsPerStep >= 2;
+      const bool predicted = predict && k >= 2 && previousUpdate < PredictorTrust * previousMotion;
+      const int iterations = naive ? 1
+                                   : solver.iterationsPerStep + (predict && k == 1 ? 1 : 0) +
+          (k == N ? solver.finalIterations : 0);
       std::vector<Eigen::Vector3d> x = states[std::size_t(k) - 1].x;
-      const double t = double(k) / N, tPrev = double(k - 1) / N;
-      // The first iteration from x_{k-1} is the tangent predictor x_{k-1} + dt v_{k-1} plus a correction
-      // of x_{k-1}'s own residual; its factor, assembled exactly at x_{k-1}, also gives v_{k-1}.
+      if (predicted)
+      {
+        const auto& v1 = states[std::size_t(k) - 1].v;
+        const auto& v2 = states[std::size_t(k) - 2].v;
+        for (std::size_t I = 0; I < x.size(); ++I)
+        {
+          x[I] += dt * (1.5 * v1[I] - 0.5 * v2[I]);
+        }
+      }
       // At t = 1 the target is exactly reachable: iterate on until the update is below
       // FinalTolerance x diagonal (at most MaxExtraFinalIterations more), so that the last frame lands on
       // the target even where a fixed count does not converge (cat-07 at the defaults: 2e-2 otherwise).
@@ -868,26 +885,33 @@ Status MorphPlanImpl::computeStates(const ProgressCallback& progress)
         }
         std::shared_ptr<const Factorization> factor;
         std::vector<Eigen::Vector3d> at;
-        const bool keep = !naive && (it == 0 || finalStep);
+        const bool startTangent = it == 0 && !predicted; // this factor is assembled at x_{k-1}
+        const bool lastIteration = it + 1 >= iterations;
+        const bool stepTangent = finalStep || (predict && lastIteration);
+        const bool keep = !naive && (startTangent || stepTangent);
         if (Status s = gaussNewtonStep(x, t, tPrev, naive, keep ? &factor : nullptr, keep ? &at : nullptr, &step); !s)
         {
           return s;
         }
-        if (keep && it == 0)
+        if (keep && startTangent)
         {
           if (Status s = tangent(at, *factor, states[std::size_t(k) - 1].v); !s)
           {
             return s;
           }
         }
-        if (finalStep)
+        if (keep && stepTangent)
         {
-          // The end tangent from this iteration's factor (assembled within one update of x_N); the
-          // last iteration's wins. A solve is cheap; holding the factor would force a new allocation.
-          if (Status s = tangent(at, *factor, states.back().v); !s)
+          // v_k from this iteration's factor (assembled within one update of x_k) with the load at x_k;
+          // on the last step the last iteration's wins. A solve is cheap; holding the factor would force
+          // a new allocation.
+          if (Status s = tangent(x, *factor, states[std::size_t(k)].v); !s)
           {
             return s;
           }
+        }
+        if (finalStep)
+        {
           stats.iterationsAtEnd = it + 1;
         }
         pollingFraction = (k - 1 + std::min(1.0, (it + 1.0) / iterations)) / N;
@@ -896,6 +920,12 @@ Status MorphPlanImpl::computeStates(const ProgressCallback& progress)
           clearStates();
           return Status::cancelled();
         }
+      }
+      previousUpdate = step;
+      previousMotion = 0.0;
+      for (std::size_t I = 0; I < x.size(); ++I)
+      {
+        previousMotion = std::max(previousMotion, (x[I] - states[std::size_t(k) - 1].x[I]).norm());
       }
       states[std::size_t(k)].x = std::move(x);
     }

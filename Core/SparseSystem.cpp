@@ -201,6 +201,14 @@ void SparseSystem::setZero()
   std::fill(Values.begin(), Values.end(), 0.0);
 }
 
+void SparseSystem::setZeroColumns(std::size_t J0, std::size_t J1)
+{
+  if (J0 < J1)
+  {
+    std::fill(Values.begin() + ColumnStart[3 * J0], Values.begin() + ColumnStart[3 * J1], 0.0);
+  }
+}
+
 std::size_t SparseSystem::blockOffset(std::size_t I, std::size_t J) const
 {
   const int base = ColumnStart[3 * J];

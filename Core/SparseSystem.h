@@ -40,6 +40,8 @@ public:
   Status setPattern(std::size_t nodes, const std::vector<std::vector<std::size_t>>& lists, LinearSolver solver);
 
   void setZero();
+  /// Zero the values of node columns [J0, J1) only (a worker of a column-parallel assembly).
+  void setZeroColumns(std::size_t J0, std::size_t J1);
   /// Add a 3x3 block at node pair (I, J), I <= J; for I == J only the upper part is used.
   void addBlock(std::size_t I, std::size_t J, const Eigen::Matrix3d& block);
   /// Locate a block once, add many times (for tight loops): offset of (I, J) in the value array.
