@@ -160,6 +160,7 @@ struct Args
     return it == kv.end() ? d : it->second;
   }
   long long num(const std::string& k, long long d) const { return std::atoll(get(k, std::to_string(d)).c_str()); }
+  double real(const std::string& k, double d) const { return std::atof(get(k, std::to_string(d)).c_str()); }
 };
 
 std::string jsonEscape(const std::string& s)
@@ -236,11 +237,6 @@ int main(int argc, char** argv)
     args.kv[a.substr(0, eq)] = a.substr(eq + 1);
   }
   const std::string name = args.get("case", "bar");
-  // Start as a ParaView session does when a filter runs: long after the libraries were loaded. OpenBLAS
-  // starts its server threads when it loads and they spin (sched_yield) for about 2^28 cycles before they
-  // sleep; timed right after process start, that spin took a core from the set-up (bar 4000/512: build
-  // 0.108 s against 0.089 s once they sleep, medians of 5). settle_s=0 times from process start.
-  std::this_thread::sleep_for(std::chrono::duration<double>(args.num("settle_s", 0.3)));
   Json js;
   js.add("case", name);
   js.add("label", args.get("label", ""));

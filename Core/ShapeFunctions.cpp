@@ -9,17 +9,15 @@ namespace pointmorph
 
 namespace
 {
-constexpr int MaxBasis = 6;
-using Vec = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, MaxBasis, 1>;
-using Mat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, MaxBasis, MaxBasis>;
-
-// Basis p(xi) and its derivatives. Index 0: value; 1, 2: d/dxi1, d/dxi2; 3, 4, 5: d11, d12, d22.
-void basisAt(const Eigen::Vector2d& xi, Basis basis, Vec p[6])
+// Basis p(xi) and its derivatives for M = 3 (linear) or 6 (quadratic) terms. Index 0: value; 1, 2:
+// d/dxi1, d/dxi2; 3, 4, 5: d11, d12, d22. Fixed sizes: the moment matrices are 3x3 or 6x6 and Eigen
+// unrolls them (the dynamic-size version took 70% of the bar's plan set-up).
+template <int M>
+void basisAt(const Eigen::Vector2d& xi, Eigen::Matrix<double, M, 1> p[6])
 {
-  const int m = basis == Basis::Quadratic ? 6 : 3;
   for (int i = 0; i < 6; ++i)
   {
-    p[i].setZero(m);
+    p[i].setZero();
   }
   const double x = xi(0), y = xi(1);
   p[0](0) = 1.0;
@@ -27,7 +25,7 @@ void basisAt(const Eigen::Vector2d& xi, Basis basis, Vec p[6])
   p[0](2) = y;
   p[1](1) = 1.0;
   p[2](2) = 1.0;
-  if (m == 6)
+  if constexpr (M == 6)
   {
     p[0](3) = x * x;
     p[0](4) = x * y;
@@ -40,6 +38,23 @@ void basisAt(const Eigen::Vector2d& xi, Basis basis, Vec p[6])
     p[4](4) = 1.0;
     p[5](5) = 2.0;
   }
+}
+
+template <int M>
+Eigen::Matrix<double, M, 1> basisValue(const Eigen::Vector2d& xi)
+{
+  Eigen::Matrix<double, M, 1> p;
+  const double x = xi(0), y = xi(1);
+  p(0) = 1.0;
+  p(1) = x;
+  p(2) = y;
+  if constexpr (M == 6)
+  {
+    p(3) = x * x;
+    p(4) = x * y;
+    p(5) = y * y;
+  }
+  return p;
 }
 
 // Weight of a node at scaled offset delta = xi - xi_I and its derivatives with respect to xi.
@@ -76,25 +91,28 @@ double quarticSpline(double d)
   return 1.0 - 6.0 * d2 + 8.0 * d2 * d - 3.0 * d2 * d2;
 }
 
-void evaluateShapeFunctions(const std::vector<Eigen::Vector2d>& nodes, double radius,
-  const Eigen::Vector2d& x, Basis basis, double conditionLimit, ShapeFunctions& out)
+namespace
 {
+template <int M>
+void evaluateShapeFunctionsOf(const std::vector<Eigen::Vector2d>& nodes, double radius,
+  const Eigen::Vector2d& x, double conditionLimit, ShapeFunctions& out)
+{
+  using Vec = Eigen::Matrix<double, M, 1>;
+  using Mat = Eigen::Matrix<double, M, M>;
+  constexpr int m = M;
   const std::size_t n = nodes.size();
-  const int m = basis == Basis::Quadratic ? 6 : 3;
   const Eigen::Vector2d xi = x / radius;
 
   std::vector<Vec> pI(n);
   std::vector<double> w(n);
   std::vector<Eigen::Vector2d> dw(n);
   std::vector<Eigen::Matrix2d> ddw(n);
-  Mat A = Mat::Zero(m, m), A1 = Mat::Zero(m, m), A2 = Mat::Zero(m, m);
-  Mat A11 = Mat::Zero(m, m), A12 = Mat::Zero(m, m), A22 = Mat::Zero(m, m);
+  Mat A = Mat::Zero(), A1 = Mat::Zero(), A2 = Mat::Zero();
+  Mat A11 = Mat::Zero(), A12 = Mat::Zero(), A22 = Mat::Zero();
   for (std::size_t I = 0; I < n; ++I)
   {
-    Vec tmp[6];
     const Eigen::Vector2d xiI = nodes[I] / radius;
-    basisAt(xiI, basis, tmp);
-    pI[I] = tmp[0];
+    pI[I] = basisValue<M>(xiI);
     weightAt(xi - xiI, w[I], dw[I], ddw[I]);
     const Mat pp = pI[I] * pI[I].transpose();
     A += w[I] * pp;
@@ -113,7 +131,7 @@ void evaluateShapeFunctions(const std::vector<Eigen::Vector2d>& nodes, double ra
   const double lmin = std::max(lambda(0), 0.0);
   out.condition = lmin > 0.0 ? lmax / lmin : INFINITY;
   out.pseudoInverse = !(out.condition < conditionLimit);
-  Vec inv(m);
+  Vec inv;
   for (int i = 0; i < m; ++i)
   {
     const bool keep = lambda(i) > 0.0 && (!out.pseudoInverse || lambda(i) * conditionLimit > lmax);
@@ -122,7 +140,7 @@ void evaluateShapeFunctions(const std::vector<Eigen::Vector2d>& nodes, double ra
   const Mat Ainv = eig.eigenvectors() * inv.asDiagonal() * eig.eigenvectors().transpose();
 
   Vec p[6];
-  basisAt(xi, basis, p);
+  basisAt<M>(xi, p);
   const Vec g = Ainv * p[0];
   const Vec g1 = Ainv * (p[1] - A1 * g);
   const Vec g2 = Ainv * (p[2] - A2 * g);
@@ -148,6 +166,20 @@ void evaluateShapeFunctions(const std::vector<Eigen::Vector2d>& nodes, double ra
     out.d11[I] = s2 * (ddw[I](0, 0) * gp + 2.0 * dw[I](0) * g1p + w[I] * g11.dot(pI[I]));
     out.d12[I] = s2 * (ddw[I](0, 1) * gp + dw[I](0) * g2p + dw[I](1) * g1p + w[I] * g12.dot(pI[I]));
     out.d22[I] = s2 * (ddw[I](1, 1) * gp + 2.0 * dw[I](1) * g2p + w[I] * g22.dot(pI[I]));
+  }
+}
+} // namespace
+
+void evaluateShapeFunctions(const std::vector<Eigen::Vector2d>& nodes, double radius,
+  const Eigen::Vector2d& x, Basis basis, double conditionLimit, ShapeFunctions& out)
+{
+  if (basis == Basis::Quadratic)
+  {
+    evaluateShapeFunctionsOf<6>(nodes, radius, x, conditionLimit, out);
+  }
+  else
+  {
+    evaluateShapeFunctionsOf<3>(nodes, radius, x, conditionLimit, out);
   }
 }
 
