@@ -512,6 +512,7 @@ int main(int argc, char** argv)
   }
   js.add("factor_nnz", double(ps.factorNonZeros));
   js.add("factorizations", double(plan->statistics().factorizations));
+  js.add("factor_flops", plan->statistics().factorFlops);
   js.add("iterations_at_end", double(plan->statistics().iterationsAtEnd));
   js.add("rss_peak_mb", peakRssMb());
 

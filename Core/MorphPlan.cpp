@@ -744,6 +744,7 @@ Status MorphPlanImpl::gaussNewtonStep(std::vector<Eigen::Vector3d>& x, double t,
     return s;
   }
   stats.factorNonZeros = system.factorNonZeros(*fresh);
+  stats.factorFlops = system.factorFlops();
   ++stats.factorizations;
   if (cancelRequested())
   {

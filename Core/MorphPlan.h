@@ -55,6 +55,7 @@ struct PlanStatistics
   double diagonal = 0;           ///< bounding-box diagonal of the source
   double alphaOverBeta = 0;      ///< membrane to bending stiffness ratio (12 / h^2 for a uniform shell)
   std::size_t factorNonZeros = 0;
+  double factorFlops = 0;        ///< flops of one numeric factorisation
   int iterationsAtEnd = 0;       ///< Gauss-Newton iterations the last step needed to converge
   int factorizations = 0;        ///< numeric factorisations of the continuation
   std::size_t frameCacheBytes = 0; ///< memory of the frame cache (jets of the cached states), 0 if over budget

@@ -109,8 +109,10 @@ struct LibraryThreads
   LibraryThreads& operator=(const LibraryThreads&) = delete;
 };
 
-// Below this many flops a factorisation runs BLAS on one thread.
-constexpr double SingleThreadBlasFlops = 5e8;
+// Below this many flops a factorisation runs BLAS on one thread. Measured on 2 cores (medians of 5, one
+// BLAS thread against two): torus 12000/1024 (1.5e9 flops) continuation 1.01 s against 1.16 s, cat
+// (6.6e8) 1.19 s against 1.38 s; sphere 10088/2048 (5.1e9) 2.81 s against 2.15 s.
+constexpr double SingleThreadBlasFlops = 3e9;
 
 // A CHOLMOD view (no copy) of an upper-triangular CSC matrix.
 cholmod_sparse upperView(std::size_t dim, std::vector<int>& colStart, std::vector<int>& rows, std::vector<double>& values)
@@ -207,6 +209,11 @@ Status SparseSystem::setPattern(
     return Status::numerical("CHOLMOD symbolic analysis failed (out of memory?): reduce NumberOfNodes");
   }
   return Status::success();
+}
+
+double SparseSystem::factorFlops() const
+{
+  return Context ? Context->flops : 0.0;
 }
 
 void SparseSystem::setZero()

@@ -57,6 +57,8 @@ public:
 
   std::size_t dimension() const { return Dim; }
   std::size_t matrixNonZeros() const { return Values.size(); }
+  /// Flops of one numeric factorisation (from the symbolic analysis; 0 for CG).
+  double factorFlops() const;
   std::size_t factorNonZeros(const Factorization& f) const;
 
   /// Dense copy of the current (unfactored) matrix, symmetric; tests only.
