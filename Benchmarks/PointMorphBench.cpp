@@ -605,6 +605,24 @@ int main(int argc, char** argv)
         js.add("lb_solve_with_refinement_s", median(ts));
       }
     }
+    if (so.frameCache)
+    {
+      // The same in-between frame without the frame cache: the Hermite-interpolated node positions, then
+      // the K-neighbour sums of every surfel (one more continuation to get there, untimed).
+      SolverOptions direct = so;
+      direct.frameCache = false;
+      if (plan->setSolverOptions(direct) && plan->frame(tc, f))
+      {
+        std::vector<double> ts;
+        for (int r = 0; r < reps; ++r)
+        {
+          const auto a = Clock::now();
+          plan->frame(tb, f);
+          ts.push_back(seconds(a, Clock::now()));
+        }
+        js.add("direct_between_frame_s", median(ts));
+      }
+    }
   }
   std::printf("%s\n", js.str().c_str());
   return 0;

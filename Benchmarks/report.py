@@ -240,35 +240,36 @@ if real:
 
 # ------------------------------------------------------------------ per-frame lower bound
 w("## A new frame: where the time goes, and the lower bound\n")
-w("Measured on the Table 1 rows (ours), medians of 7 repetitions: a frame at a cached step t = k/N costs only "
-  "the surfel evaluation and placement; a frame between steps (frameIterations = 0, the default) is a cubic "
-  "Hermite interpolation of the cached node states and tangents, then the same surfel evaluation: **no "
-  "solve**, and the factor is freed after the continuation. So the lower bound for a new frame is one surfel "
-  "evaluation, i.e. the cached frame. For comparison with a frame that would do one Gauss-Newton solve "
-  "(frameIterations > 0, or the old design), one solve pair is timed directly on a CHOLMOD factor of the same "
-  "pattern (K nearest nodes of every surfel, a superset of the plan's quadrature lists; `SparseSystem::solve` "
-  "= two triangular-solve pairs and one multiply, halved for one pair).\n")
-fi = [r.get("opt_frameIters") for r in tab if r["label"] == "ours" and ok(r)]
-if fi and fi[0] == 0:
-    w("frameIterations = 0 in this run: *in-between / cached* near 1 means an in-between frame is at the "
-      "lower bound (one surfel evaluation; under ~20k surfels it runs on one thread); *in-between / (cached + "
-      "solve pair)* below 1 is what skipping the solve saves.\n")
-w("| case | nodes | cached frame s (lower bound) | in-between frame s | in-between / cached | solve pair s | in-between / (cached + solve pair) | factor nnz (plan / pattern) | linear blend s |")
-w("|---|---|---|---|---|---|---|---|---|")
+w("Measured on the Table 1 rows (ours), medians of 7 repetitions. A frame needs **no solve** (frameIterations "
+  "= 0, the default; the factor is freed after the continuation): the path between the cached states x_k is the "
+  "cubic Hermite interpolant of the states and their tangents. With the frame cache (default) the per-surfel "
+  "jets (approximant and first and second derivatives, 18 numbers) of every cached state and tangent are kept, "
+  "and because the jet is linear in the node values a frame between steps combines four jets per surfel "
+  "(72 multiply-adds) instead of summing K = 24 neighbours (432); a frame at a cached step t = k/N copies one. "
+  "Then forms, detail frame, energy densities and the rigid placement. So the lower bound for a new frame is "
+  "the cached-step frame; *in-between / cached* near 1 means a new frame is at it. *direct* is the same "
+  "in-between frame without the cache (frameCache = false: Hermite node positions, then the K-neighbour sums). "
+  "For comparison with a frame that would do one Gauss-Newton solve (frameIterations > 0, or the old design), "
+  "one solve pair is timed directly on a CHOLMOD factor of the same pattern (K nearest nodes of every surfel, a "
+  "superset of the plan's quadrature lists; `SparseSystem::solve` = two triangular-solve pairs and one "
+  "multiply, halved for one pair).\n")
+w("| case | nodes | cached frame s (lower bound) | in-between frame s | in-between / cached | direct (no cache) s | solve pair s | in-between / (cached + solve pair) | factor nnz (plan / pattern) | linear blend s |")
+w("|---|---|---|---|---|---|---|---|---|---|")
 for r in tab:
     if r["label"] == "ours" and ok(r) and "cached_frame_s" in r:
         pair = r.get("lb_solve_with_refinement_s", float("nan")) / 2
-        w("| %s | %d | %s | %s | %s | %s | %s | %s / %s | %s |" % (
+        w("| %s | %d | %s | %s | %s | %s | %s | %s | %s / %s | %s |" % (
             r["case"], r["nodes"], s(r["cached_frame_s"]), s(r["between_frame_s"]),
-            s(r["between_frame_s"] / r["cached_frame_s"]), s(pair),
-            s(r["between_frame_s"] / (r["cached_frame_s"] + pair)), fmt(r.get("factor_nnz"), 2),
+            s(r["between_frame_s"] / r["cached_frame_s"]), s(r.get("direct_between_frame_s", float("nan"))),
+            s(pair), s(r["between_frame_s"] / (r["cached_frame_s"] + pair)), fmt(r.get("factor_nnz"), 2),
             fmt(r.get("lb_factor_nnz"), 2), fmt(r.get("blend_frame_s"), 2)))
 w("")
 th = [r for r in g(rows, "threads") if ok(r)]
 if th:
     w("Threads (same rows, in the same run, 20 frames each, one thread count right after the other): "
       "POINTMORPH_THREADS=1 against the default (nproc = %s). Core's heavy loops fork and join std::threads; "
-      "BLAS runs on one thread for factorisations under 5e8 flops and for all triangular solves. The first "
+      "BLAS runs on one thread for factorisations under 3e9 flops and for all triangular solves; CHOLMOD's own "
+      "OpenMP regions are made inactive. The first "
       "row per case is the 100-frame Table 1 run (default threads).\n" % nthreads)
     w("| case | threads | setup s | first s | cached frame s | in-between frame s | solve pair s | in-between / (cached + solve pair) | ~100 fr. s |")
     w("|---|---|---|---|---|---|---|---|---|")
@@ -494,9 +495,11 @@ if share:
                                     for p, _, sym in prof_rows[:6]) + ".")
     w("   The kernel share (`pvm_irq_enable`, the paravirtualised interrupt enable where a guest's descheduling "
       "and wake-ups land) and `__sched_yield` are threads giving up the CPU: Core's own loops do not yield "
-      "(fork-join), so these are most likely the BLAS and CHOLMOD workers during the factorisations above the 5e8-flop "
-      "threshold, plus the other engineers' load. libgomp is still in the process: CHOLMOD (SuiteSparse) "
-      "links it, not Core (`ldd` of the bench). Core's own symbols (`evaluateGeometry`, `addBlockAt`, "
+      "(fork-join), so these are most likely OpenBLAS's server threads (they yield while they wait; two-thread "
+      "BLAS only above 3e9 flops per factorisation), page faults on first touch of new memory (expensive on this "
+      "paravirtualised VM), plus the other engineers' load. libgomp is in the process because CHOLMOD links it; "
+      "Core runs every CHOLMOD call with OpenMP regions inactive (max-active-levels 0), since its compile-time "
+      "num_threads(4) oversubscribed the 2 cores. Core's own symbols (`evaluateJet`, `addBlockAt`, "
       "`assemble`) are the next items.")
     for r in thr:
         d0 = [x for x in thr if x["case"] == r["case"] and x["label"] == "ours default threads"]
@@ -517,12 +520,14 @@ if rows_t:
       "), because K = 24 nearest nodes per quadrature point couple nodes far apart when nodes are few.")
     lbs = [r for r in rows_t if "between_frame_s" in r and "lb_solve_with_refinement_s" in r]
     if lbs:
-        w("3. **A new frame is at the lower bound of one surfel evaluation** (Hermite interpolation, no solve, "
-          "at frameIterations = 0). In-between frame / cached frame / one solve pair (Table 1 runs): " + "; ".join(
-              "%s %s / %s / %s s" % (r["case"], s(r["between_frame_s"]), s(r["cached_frame_s"]),
-                                     s(r["lb_solve_with_refinement_s"] / 2)) for r in lbs) +
-          ". What is left is the surfel evaluation itself (serial under ~20k surfels); a solve per frame "
-          "would add the third number.")
+        w("3. **A new frame is at its lower bound** (the cached-step frame: no solve, no neighbour sums; frame "
+          "cache on, frameIterations = 0). In-between frame / cached frame / without the cache / one solve pair "
+          "(Table 1 runs): " + "; ".join(
+              "%s %s / %s / %s / %s s" % (r["case"], s(r["between_frame_s"]), s(r["cached_frame_s"]),
+                                          s(r.get("direct_between_frame_s", float("nan"))),
+                                          s(r["lb_solve_with_refinement_s"] / 2)) for r in lbs) +
+          ". What is left is the per-surfel forms, energies and placement (serial under ~4000 surfels); a "
+          "solve per frame would add the last number.")
 sc_full = [r for r in g(rows, "scale") if ok(r) and "rss_peak_mb" in r]
 mem = [r for r in tab + sc_full if ok(r) and "rss_peak_mb" in r and r.get("rss_setup_mb")]
 if mem:
