@@ -394,7 +394,6 @@ int main(int argc, char** argv)
   so.iterationsPerStep = int(args.num("iters", so.iterationsPerStep));
   so.finalIterations = int(args.num("final", so.finalIterations));
   so.frameIterations = int(args.num("frameIters", so.frameIterations));
-  so.tangentPredictor = args.num("predictor", so.tangentPredictor ? 1 : 0) != 0;
   so.frameCache = args.num("frameCache", so.frameCache ? 1 : 0) != 0;
   so.update = args.get("update", "residual") == "naive" ? UpdateRule::NaiveIncrement : UpdateRule::Residual;
   const std::string solver = args.get("solver", "supernodal");
@@ -410,7 +409,6 @@ int main(int argc, char** argv)
   }
   js.add("opt_basis", args.get("basis", "quadratic"));
   js.add("opt_update", args.get("update", "residual"));
-  js.add("opt_predictor", double(so.tangentPredictor ? 1 : 0));
   js.add("opt_frameCache", double(so.frameCache ? 1 : 0));
   js.add("opt_solver", solver);
   js.add("opt_steps", double(so.incrementalSteps));

@@ -105,17 +105,17 @@ for case in (["human"] if quick else ["horse", "cat", "human"]):
 sweeps = {
     "bar": dict(base=dict(nodes=512), nodes=[256, 512, 1024, 2048, 4000], steps=[1, 2, 5, 10, 20],
                 iters=[1, 2, 3], final=[0, 1, 2], K=[12, 16, 24, 32, 40],
-                solver=["supernodal", "simplicial", "cg"], predictor=[1]),
+                solver=["supernodal", "simplicial", "cg"]),
     "torus": dict(base=dict(nodes=1024), nodes=[256, 512, 1024, 2048], steps=[1, 2, 5, 10, 20],
                   iters=[1, 2, 3], final=[0, 1, 2], K=[12, 16, 24, 32, 40],
-                  solver=["supernodal", "simplicial", "cg"], predictor=[1]),
+                  solver=["supernodal", "simplicial", "cg"]),
 }
 if quick:
     sweeps = {"bar": dict(base=dict(nodes=512), nodes=[256, 1024], steps=[1, 5, 10], iters=[1], final=[0], K=[16],
-                          solver=["simplicial"], predictor=[1])}
+                          solver=["simplicial"])}
 # Core defaults (MorphOptions.h): 5 steps x 2 iterations, no extra final iteration (the last step iterates
-# to convergence anyway), K 24, supernodal, no tangent predictor
-defaults = dict(nodes=None, steps=5, iters=2, final=0, K=24, solver="supernodal", predictor=0)
+# to convergence anyway), K 24, supernodal
+defaults = dict(nodes=None, steps=5, iters=2, final=0, K=24, solver="supernodal")
 for case, sw in sweeps.items():
     base = sw["base"]
     run("sweep", "default", case=case, frames=10 if quick else 20, **base)
@@ -123,7 +123,7 @@ for case, sw in sweeps.items():
         # the torus has no closed-form in-betweens: a finer, more converged run is the reference
         run("sweep", "reference", timeout=400, case=case, frames=3, nodes=2048, steps=10, iters=3, final=2,
             K=24)
-    for param in ["nodes", "steps", "iters", "final", "K", "solver", "predictor"]:
+    for param in ["nodes", "steps", "iters", "final", "K", "solver"]:
         for v in sw[param]:
             if v == base.get(param, defaults[param]):
                 continue
@@ -136,8 +136,7 @@ for case, sw in sweeps.items():
     if not quick:
         # a few combined points toward the fast corner (candidates for the Pareto front)
         for kw in [dict(nodes=256, steps=2, iters=1), dict(nodes=512, steps=5, iters=1),
-                   dict(nodes=256, steps=1, iters=1, K=16), dict(predictor=1, steps=3),
-                   dict(predictor=1, steps=4)]:
+                   dict(nodes=256, steps=1, iters=1, K=16)]:
             label = " ".join("%s=%s" % i for i in kw.items())
             run("sweep", label, case=case, frames=10, **dict(base, **kw))
 

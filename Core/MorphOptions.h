@@ -65,11 +65,6 @@ struct SolverOptions
   Material material;
   int incrementalSteps = 5;    ///< continuation steps N, t_k = k / N (5: the knee of speed vs error)
   int iterationsPerStep = 2;   ///< Gauss-Newton iterations per step
-  /// Start each step from the second-order extrapolation of the cached path (positions and tangents)
-  /// instead of the previous state, where the previous step converged: every iteration then corrects.
-  /// More accurate at the same cost on smooth paths (bar: 7x closer to the exact arcs), no help where
-  /// the steps do not converge (then it falls back); off by default.
-  bool tangentPredictor = false;
   /// Extra iterations at t = 1 beyond those the convergence test asks for (the last step iterates until
   /// its update is below 1e-6 of the diagonal, at most 20 more).
   int finalIterations = 0;

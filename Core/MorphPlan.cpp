@@ -33,10 +33,6 @@ constexpr std::size_t MaxNeighbors = 256;
 constexpr std::size_t QuadraturePerNode = 2;
 constexpr double FinalTolerance = 1e-6;
 constexpr int MaxExtraFinalIterations = 20;
-// The tangent predictor extrapolates from a step only if its last update was below this fraction of
-// its motion (bar 4000/512: 1.9e-3 after step 1, 1.3e-4 after predicted steps; cat-05: 0.07 after
-// step 1, where extrapolating diverged).
-constexpr double PredictorTrust = 1e-2;
 // Light loops (a frame's surfel evaluation, a right-hand side) go parallel only above this much work
 // (surfels x neighbours, ~4000 surfels at K = 24): below it, starting and joining threads costs more than
 // the loop saves (torus 12000 surfels: 1.35 ms per frame on two threads against 1.6 ms on one).
@@ -840,37 +836,20 @@ Status MorphPlanImpl::computeStates(const ProgressCallback& progress)
   states[0].x = nodes0;
   if (!rigidTarget)
   {
-    double previousUpdate = std::numeric_limits<double>::infinity(), previousMotion = 0.0;
     for (int k = 1; k <= N; ++k)
     {
-      const double t = double(k) / N, tPrev = double(k - 1) / N, dt = 1.0 / N;
-      // Without the predictor (the default), the first iteration from x_{k-1} is the tangent step
-      // x_{k-1} + dt v_{k-1} plus a correction of x_{k-1}'s own residual; its factor, assembled exactly at
-      // x_{k-1}, also gives v_{k-1}, and iterationsPerStep - 1 corrections follow.
-      // With the predictor, step k >= 2 starts from the second-order (Adams-Bashforth) extrapolation
-      // x_{k-1} + dt (3 v_{k-1} - v_{k-2}) / 2 of the cached path, which costs no factorisation, every one
-      // of the iterationsPerStep iterations corrects it and the last one's factor gives v_k. Step 1 has
-      // only v_0: its first iteration is the tangent step from the source. Measured on the bar 4000/512
-      // at 12 factorisations: worst distance to the exact arcs 4.9e-6 instead of 3.5e-5. But a tangent
-      // from a factor assembled off the path is wrong in the soft (bending) modes: on cat-05 the states
-      // are not converged after two iterations (last update 1e-2 of the diagonal) and the extrapolation
-      // diverged. So a step is predicted only when the previous one converged (last update below
-      // PredictorTrust of its motion); otherwise it starts from x_{k-1} as without the predictor.
-      const bool predict = solver.tangentPredictor && !naive && solver.iterationsPerStep >= 2;
-      const bool predicted = predict && k >= 2 && previousUpdate < PredictorTrust * previousMotion;
-      const int iterations = naive ? 1
-                                   : solver.iterationsPerStep + (predict && k == 1 ? 1 : 0) +
-          (k == N ? solver.finalIterations : 0);
+      const double t = double(k) / N, tPrev = double(k - 1) / N;
+      // The first iteration from x_{k-1} is the tangent step x_{k-1} + dt v_{k-1} plus a correction of
+      // x_{k-1}'s own residual; its factor, assembled exactly at x_{k-1}, also gives v_{k-1}, and
+      // iterationsPerStep - 1 corrections follow.
+      // Tried and dropped: starting step k from the second-order extrapolation x_{k-1} + dt (3 v_{k-1} -
+      // v_{k-2}) / 2 with v_k from the step's last factor. On the bar 4000/512 it was 7x closer to the exact
+      // arcs at the same 12 factorisations (4 steps: 10 factorisations, 2.5x closer), but a tangent from a
+      // factor assembled off the path is wrong in the soft (bending) modes, and with a guard (predict only
+      // after a converged step) it still failed the hard cases: 5% target noise mid-frame 0.09 against
+      // 0.0017, alpha/beta 1e-2 and 1 did not land (endpoint 0.24 of the diagonal).
+      const int iterations = naive ? 1 : solver.iterationsPerStep + (k == N ? solver.finalIterations : 0);
       std::vector<Eigen::Vector3d> x = states[std::size_t(k) - 1].x;
-      if (predicted)
-      {
-        const auto& v1 = states[std::size_t(k) - 1].v;
-        const auto& v2 = states[std::size_t(k) - 2].v;
-        for (std::size_t I = 0; I < x.size(); ++I)
-        {
-          x[I] += dt * (1.5 * v1[I] - 0.5 * v2[I]);
-        }
-      }
       // At t = 1 the target is exactly reachable: iterate on until the update is below
       // FinalTolerance x diagonal (at most MaxExtraFinalIterations more), so that the last frame lands on
       // the target even where a fixed count does not converge (cat-07 at the defaults: 2e-2 otherwise).
@@ -886,10 +865,8 @@ Status MorphPlanImpl::computeStates(const ProgressCallback& progress)
         }
         std::shared_ptr<const Factorization> factor;
         std::vector<Eigen::Vector3d> at;
-        const bool startTangent = it == 0 && !predicted; // this factor is assembled at x_{k-1}
-        const bool lastIteration = it + 1 >= iterations;
-        const bool stepTangent = finalStep || (predict && lastIteration);
-        const bool keep = !naive && (startTangent || stepTangent);
+        const bool startTangent = it == 0; // this factor is assembled at x_{k-1}
+        const bool keep = !naive && (startTangent || finalStep);
         if (Status s = gaussNewtonStep(x, t, tPrev, naive, keep ? &factor : nullptr, keep ? &at : nullptr, &step); !s)
         {
           return s;
@@ -901,12 +878,11 @@ Status MorphPlanImpl::computeStates(const ProgressCallback& progress)
             return s;
           }
         }
-        if (keep && stepTangent)
+        if (keep && finalStep)
         {
-          // v_k from this iteration's factor (assembled within one update of x_k) with the load at x_k;
-          // on the last step the last iteration's wins. A solve is cheap; holding the factor would force
-          // a new allocation.
-          if (Status s = tangent(x, *factor, states[std::size_t(k)].v); !s)
+          // The end tangent from this iteration's factor (assembled within one update of x_N); the
+          // last iteration's wins. A solve is cheap; holding the factor would force a new allocation.
+          if (Status s = tangent(at, *factor, states.back().v); !s)
           {
             return s;
           }
@@ -921,12 +897,6 @@ Status MorphPlanImpl::computeStates(const ProgressCallback& progress)
           clearStates();
           return Status::cancelled();
         }
-      }
-      previousUpdate = step;
-      previousMotion = 0.0;
-      for (std::size_t I = 0; I < x.size(); ++I)
-      {
-        previousMotion = std::max(previousMotion, (x[I] - states[std::size_t(k) - 1].x[I]).norm());
       }
       states[std::size_t(k)].x = std::move(x);
     }

@@ -188,37 +188,3 @@ TEST(MorphOptions, FrameCacheGivesTheDirectFrames)
   EXPECT_GT(a->statistics().frameCacheBytes, 0u);
   EXPECT_EQ(b->statistics().frameCacheBytes, 0u);
 }
-
-TEST(MorphOptions, TangentPredictorIsCloserToTheConvergedPath)
-{
-  // The converged path (40 steps of 4 iterations) is the reference. At the same 5 x 2 iterations the
-  // predictor (extrapolate, then correct twice) lands closer to it than starting each step from the
-  // previous state; both land on the target.
-  const auto bar = shapes::barGrid(60, 12, 1.0, 0.2);
-  const auto bent = shapes::bendBar(bar.points, Pi);
-  const double diag = shapes::diagonal(bar.points);
-  SolverOptions reference, plain, predicted;
-  reference.incrementalSteps = 40;
-  reference.iterationsPerStep = 4;
-  predicted.tangentPredictor = true;
-  auto r = plan(bar.points, bent, reference);
-  auto a = plan(bar.points, bent, plain);
-  auto b = plan(bar.points, bent, predicted);
-  ASSERT_TRUE(r && a && b);
-  double worstPlain = 0, worstPredicted = 0;
-  for (double t : { 0.13, 0.3, 0.5, 0.77, 0.9 })
-  {
-    Frame fr, fa, fb;
-    ASSERT_TRUE(r->frame(t, fr).ok() && a->frame(t, fa).ok() && b->frame(t, fb).ok());
-    worstPlain = std::max(worstPlain, maxDiff(fa.positions, fr.positions) / diag);
-    worstPredicted = std::max(worstPredicted, maxDiff(fb.positions, fr.positions) / diag);
-  }
-  Frame ea, eb;
-  ASSERT_TRUE(a->frame(1.0, ea).ok() && b->frame(1.0, eb).ok());
-  std::printf("worst distance to the converged path: %.3g plain, %.3g predicted (%d and %d factorisations)\n",
-    worstPlain, worstPredicted, a->statistics().factorizations, b->statistics().factorizations);
-  // Measured: 1.0e-4 plain, 5.9e-6 predicted, 12 factorisations each.
-  EXPECT_LT(worstPredicted, worstPlain / 3);
-  EXPECT_LT(maxDiff(ea.positions, bent) / diag, 1e-8);
-  EXPECT_LT(maxDiff(eb.positions, bent) / diag, 1e-8);
-}
