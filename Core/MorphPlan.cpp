@@ -25,7 +25,8 @@ namespace pointmorph
 namespace
 {
 constexpr std::size_t AutomaticNodeLimit = 2048;
-constexpr std::size_t AssemblyChunk = 1024;
+// Surfels per chunk of the plan's shape-function loop (progress and abort are polled between chunks).
+constexpr std::size_t PlanChunk = 1024;
 constexpr std::size_t MaxNeighbors = 256;
 // Quadrature points per node when the nodes are a subset: 2 is the knee (measured: bar 4000/512 same arc
 // error 3.5e-5 as with 4 in 0.25 s instead of 0.46 s; torus 12000/1024 same edge error, 24% faster;
@@ -211,9 +212,9 @@ Status MorphPlanImpl::buildPlan(const ProgressCallback& progress)
 
   surfels.assign(n, Surfel());
   std::vector<double> growth(n, 1.0);
-  for (std::size_t begin = 0; begin < n; begin += AssemblyChunk)
+  for (std::size_t begin = 0; begin < n; begin += PlanChunk)
   {
-    const std::size_t end = std::min(n, begin + AssemblyChunk);
+    const std::size_t end = std::min(n, begin + PlanChunk);
     parallelFor(end - begin, 8, [&](std::size_t chunkBegin, std::size_t chunkEnd) {
     for (long long qq = (long long)(begin + chunkBegin); qq < (long long)(begin + chunkEnd); ++qq)
     {
