@@ -73,9 +73,9 @@ struct SolverOptions
   /// Gauss-Newton iterations (each assembles and factorises) for frames that must be converged at t.
   int frameIterations = 0;
   /// Keep, for every cached state, the per-surfel jets (approximant and derivatives) of its positions
-  /// and tangent, so that a frame combines four jets instead of summing K neighbours (frames 1.7-3x
-  /// cheaper; 1.7 kB per surfel at 5 steps, skipped above 256 MB). Off: less memory, the same frames
-  /// to rounding.
+  /// and tangent, so that a frame combines four jets instead of summing K neighbours (bar, torus,
+  /// sphere of the benchmark: frames 1.7-1.9x cheaper; 1.7 kB per surfel at 5 steps, skipped above
+  /// 256 MB). Off: less memory, the same frames to rounding.
   bool frameCache = true;
   UpdateRule update = UpdateRule::Residual;
   LinearSolver solver = LinearSolver::CholmodSupernodal;

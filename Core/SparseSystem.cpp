@@ -61,8 +61,8 @@ namespace
 // CHOLMOD 5.12's supernodal factorisation scatters each descendant's update with
 // `#pragma omp parallel for num_threads(4)` (CHOLMOD_OMP_NUM_THREADS is a compile-time 4, no run-time
 // setting): four OpenMP threads per supernode update on this 2-core machine, each region a futex
-// wake-up. Measured (medians of 5 and 3 runs, one run each, 2 cores): with OpenMP limited to one
-// thread the continuation took 0.168 s instead of 0.254 s on the bar 4000/512, 0.90 instead of
+// wake-up. Measured on 2 cores (medians of 5 runs for the bar, 3 for torus and sphere, alternating): with
+// OpenMP limited to one thread the continuation took 0.168 s instead of 0.254 s on the bar 4000/512, 0.90 instead of
 // 1.03 s on the torus 12000/1024 and 2.36 instead of 2.62 s on the sphere 10088/2048; limiting it to two
 // threads was 5x slower. So every CHOLMOD call runs with max-active-levels 0 (OpenMP 5: regions become
 // inactive, one thread) and the previous value is restored afterwards; it is a per-task ICV, so only
