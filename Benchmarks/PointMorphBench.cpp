@@ -87,11 +87,10 @@ shapes::Mesh cubeSphere(int m)
 {
   shapes::Mesh mesh;
   std::map<std::array<long long, 3>, int> ids;
-  const double axes[6][3][3] = {
-    { { 1, 0, 0 }, { 0, 1, 0 }, { 0, 0, 1 } }, { { -1, 0, 0 }, { 0, 0, 1 }, { 0, 1, 0 } },
-    { { 0, 1, 0 }, { 0, 0, 1 }, { 1, 0, 0 } }, { { 0, -1, 0 }, { 1, 0, 0 }, { 0, 0, 1 } },
-    { { 0, 0, 1 }, { 1, 0, 0 }, { 0, 1, 0 } }, { { 0, 0, -1 }, { 0, 1, 0 }, { 1, 0, 0 } }
-  };
+  const double axes[6][3][3] = { { { 1, 0, 0 }, { 0, 1, 0 }, { 0, 0, 1 } },
+    { { -1, 0, 0 }, { 0, 0, 1 }, { 0, 1, 0 } }, { { 0, 1, 0 }, { 0, 0, 1 }, { 1, 0, 0 } },
+    { { 0, -1, 0 }, { 1, 0, 0 }, { 0, 0, 1 } }, { { 0, 0, 1 }, { 1, 0, 0 }, { 0, 1, 0 } },
+    { { 0, 0, -1 }, { 0, 1, 0 }, { 1, 0, 0 } } };
   for (const auto& f : axes)
   {
     std::vector<int> grid((m + 1) * (m + 1));
@@ -159,7 +158,10 @@ struct Args
     auto it = kv.find(k);
     return it == kv.end() ? d : it->second;
   }
-  long long num(const std::string& k, long long d) const { return std::atoll(get(k, std::to_string(d)).c_str()); }
+  long long num(const std::string& k, long long d) const
+  {
+    return std::atoll(get(k, std::to_string(d)).c_str());
+  }
   double real(const std::string& k, double d) const { return std::atof(get(k, std::to_string(d)).c_str()); }
 };
 
@@ -194,7 +196,10 @@ public:
     }
     items.push_back("\"" + k + "\": " + o.str());
   }
-  void add(const std::string& k, const std::string& v) { items.push_back("\"" + k + "\": \"" + jsonEscape(v) + "\""); }
+  void add(const std::string& k, const std::string& v)
+  {
+    items.push_back("\"" + k + "\": \"" + jsonEscape(v) + "\"");
+  }
   void addList(const std::string& k, const std::vector<double>& v)
   {
     std::ostringstream o;
@@ -316,8 +321,7 @@ int main(int argc, char** argv)
   {
     std::vector<double> arc, edge, vol, resid, time;
   };
-  auto measure = [&](const shapes::Points& p, double t, Measures& m)
-  {
+  auto measure = [&](const shapes::Points& p, double t, Measures& m) {
     if (!metrics && t != 1.0 && t != 0.5)
     {
       return;
@@ -336,11 +340,11 @@ int main(int argc, char** argv)
       m.vol.push_back(std::abs(signedVolume(p, src.triangles) / want - 1.0));
     }
   };
-  auto summarize = [&](const std::string& prefix, const Measures& m)
-  {
-    auto mx = [](const std::vector<double>& v) { return v.empty() ? NAN : *std::max_element(v.begin(), v.end()); };
-    auto mean = [](const std::vector<double>& v)
-    {
+  auto summarize = [&](const std::string& prefix, const Measures& m) {
+    auto mx = [](const std::vector<double>& v) {
+      return v.empty() ? NAN : *std::max_element(v.begin(), v.end());
+    };
+    auto mean = [](const std::vector<double>& v) {
       double s = 0;
       for (double x : v)
       {
@@ -548,7 +552,8 @@ int main(int argc, char** argv)
     std::vector<Eigen::Vector3d> nodes(nodeIdx.size());
     for (std::size_t i = 0; i < nodes.size(); ++i)
     {
-      nodes[i] = Eigen::Vector3d(src.points[3 * nodeIdx[i]], src.points[3 * nodeIdx[i] + 1], src.points[3 * nodeIdx[i] + 2]);
+      nodes[i] = Eigen::Vector3d(
+        src.points[3 * nodeIdx[i]], src.points[3 * nodeIdx[i] + 1], src.points[3 * nodeIdx[i] + 2]);
     }
     PointIndex index(nodes);
     std::vector<std::vector<std::size_t>> lists(n);

@@ -38,7 +38,7 @@ struct GeometryOptions
   /// 2 per node chosen by clustering, weighted by the area they stand for).
   std::size_t numberOfQuadraturePoints = 0;
   Basis basis = Basis::Quadratic;
-  double conditionLimit = 1e6;   ///< grow the support until cond(A) is below this, then pseudo-invert
+  double conditionLimit = 1e6; ///< grow the support until cond(A) is below this, then pseudo-invert
   /// Optional per-point area weights (n values, e.g. one third of the incident triangle areas).
   /// Empty: estimated from the K-nearest-neighbour radius.
   std::vector<double> areas;
@@ -63,8 +63,8 @@ struct Material
 struct SolverOptions
 {
   Material material;
-  int incrementalSteps = 5;    ///< continuation steps N, t_k = k / N (5: the knee of speed vs error)
-  int iterationsPerStep = 2;   ///< Gauss-Newton iterations per step
+  int incrementalSteps = 5;  ///< continuation steps N, t_k = k / N (5: the knee of speed vs error)
+  int iterationsPerStep = 2; ///< Gauss-Newton iterations per step
   /// Extra iterations at t = 1 beyond those the convergence test asks for (the last step iterates until
   /// its update is below 1e-6 of the diagonal, at most 20 more).
   int finalIterations = 0;

@@ -73,9 +73,9 @@ struct Surfel
   std::vector<std::size_t> nodes; // sorted node indices
   ShapeFunctions sf;
   double area = 0.0;
-  bool valid = true;                       // source geometry well defined
-  Eigen::Matrix2d g0, b0;                  // source forms
-  Eigen::Vector3d position0;               // approximant at the source
+  bool valid = true;                                 // source geometry well defined
+  Eigen::Matrix2d g0, b0;                            // source forms
+  Eigen::Vector3d position0;                         // approximant at the source
   Eigen::Vector3d detail0 = Eigen::Vector3d::Zero(); // p_q - position0 in the source detail frame
 };
 
@@ -117,21 +117,21 @@ public:
   std::vector<std::vector<ApproximantJet>> stateJets;
   RigidMotion endAlignment; // y(1) -> target
   std::vector<double> areaWeights;
-  std::vector<double> nodeMass;                  // lumped: sum_q w_q phi_I(q)
-  std::size_t K = 0;                             // neighbours per surfel (the same for all)
-  std::vector<double> packed;                    // per surfel, per neighbour: phi, d1, d2, d11, d12, d22
-  std::vector<std::uint32_t> packedNodes;        // per surfel: its K node indices (ascending)
+  std::vector<double> nodeMass;           // lumped: sum_q w_q phi_I(q)
+  std::size_t K = 0;                      // neighbours per surfel (the same for all)
+  std::vector<double> packed;             // per surfel, per neighbour: phi, d1, d2, d11, d12, d22
+  std::vector<std::uint32_t> packedNodes; // per surfel: its K node indices (ascending)
   const double* coeffs(std::size_t q) const { return packed.data() + 6 * K * q; }
   const std::uint32_t* nodesOf(std::size_t q) const { return packedNodes.data() + K * q; }
   bool geometryAt(std::size_t q, const std::vector<Eigen::Vector3d>& x, SurfaceGeometry& g) const
   {
     return evaluateGeometry(coeffs(q), nodesOf(q), K, x, g);
   }
-  std::vector<std::size_t> quadrature;           // surfels that are quadrature points
-  std::vector<double> quadratureWeight;          // their areas (cluster sums when subsampled)
-  std::vector<std::uint32_t> blockOffsets;       // per quadrature point: value offset of each node pair
+  std::vector<std::size_t> quadrature;     // surfels that are quadrature points
+  std::vector<double> quadratureWeight;    // their areas (cluster sums when subsampled)
+  std::vector<std::uint32_t> blockOffsets; // per quadrature point: value offset of each node pair
   std::vector<std::size_t> blockOffsetStart;
-  std::vector<double> columnWork;                // per node column: stiffness blocks added per assembly
+  std::vector<double> columnWork;                     // per node column: stiffness blocks added per assembly
   std::shared_ptr<const Factorization> scratchFactor; // reused for factors that are not cached
 
   Status chooseQuadrature(const ProgressCallback& progress);
@@ -146,13 +146,13 @@ public:
   const ProgressCallback* polling = nullptr;
   double pollingFraction = 0.0;
   bool cancelRequested() const { return polling && *polling && !(*polling)(pollingFraction, "continuation"); }
-  Status tangent(const std::vector<Eigen::Vector3d>& at, const Factorization& factor,
-    std::vector<Eigen::Vector3d>& v);
+  Status tangent(
+    const std::vector<Eigen::Vector3d>& at, const Factorization& factor, std::vector<Eigen::Vector3d>& v);
   Status gaussNewtonStep(std::vector<Eigen::Vector3d>& x, double t, double tPrevious, bool naive,
     std::shared_ptr<const Factorization>* assembled, std::vector<Eigen::Vector3d>* assembledAt = nullptr,
     double* stepSize = nullptr);
-  Status assemble(const std::vector<Eigen::Vector3d>& x, double t, double tPrevious, bool naive,
-    bool matrix, Eigen::VectorXd& f);
+  Status assemble(const std::vector<Eigen::Vector3d>& x, double t, double tPrevious, bool naive, bool matrix,
+    Eigen::VectorXd& f);
   void projectRigid(const std::vector<Eigen::Vector3d>& x, Eigen::VectorXd& dx) const;
   static void removeRigidLoad(const std::vector<Eigen::Vector3d>& x, Eigen::VectorXd& f);
   void evaluateFrame(const std::vector<Eigen::Vector3d>& x, double t, Frame& out) const;
@@ -216,63 +216,63 @@ Status MorphPlanImpl::buildPlan(const ProgressCallback& progress)
   {
     const std::size_t end = std::min(n, begin + PlanChunk);
     parallelFor(end - begin, 8, [&](std::size_t chunkBegin, std::size_t chunkEnd) {
-    for (long long qq = (long long)(begin + chunkBegin); qq < (long long)(begin + chunkEnd); ++qq)
-    {
-      const std::size_t q = std::size_t(qq);
-      Surfel& s = surfels[q];
-      std::vector<std::size_t> idx;
-      std::vector<double> d2;
-      nodeTree.nearest(source[q], K, idx, d2);
-      std::sort(idx.begin(), idx.end()); // ascending node index: a < b implies I_a < I_b in assembly
-      s.nodes = idx;
-      double rK = 0.0;
-      for (double d : d2)
+      for (long long qq = (long long)(begin + chunkBegin); qq < (long long)(begin + chunkEnd); ++qq)
       {
-        rK = std::max(rK, std::sqrt(d));
-      }
-      if (geometry.areas.empty())
-      {
-        std::vector<std::size_t> sidx;
-        std::vector<double> sd2;
-        double rArea = rK;
-        if (surfelTree)
+        const std::size_t q = std::size_t(qq);
+        Surfel& s = surfels[q];
+        std::vector<std::size_t> idx;
+        std::vector<double> d2;
+        nodeTree.nearest(source[q], K, idx, d2);
+        std::sort(idx.begin(), idx.end()); // ascending node index: a < b implies I_a < I_b in assembly
+        s.nodes = idx;
+        double rK = 0.0;
+        for (double d : d2)
         {
-          surfelTree->nearest(source[q], K + 1, sidx, sd2);
-          rArea = std::sqrt(sd2.back());
+          rK = std::max(rK, std::sqrt(d));
         }
-        // K neighbours within rArea (plus the point itself when it is a node): area per point.
-        s.area = Pi * rArea * rArea / double(K + (surfelTree ? 1 : 0));
+        if (geometry.areas.empty())
+        {
+          std::vector<std::size_t> sidx;
+          std::vector<double> sd2;
+          double rArea = rK;
+          if (surfelTree)
+          {
+            surfelTree->nearest(source[q], K + 1, sidx, sd2);
+            rArea = std::sqrt(sd2.back());
+          }
+          // K neighbours within rArea (plus the point itself when it is a node): area per point.
+          s.area = Pi * rArea * rArea / double(K + (surfelTree ? 1 : 0));
+        }
+        else
+        {
+          s.area = geometry.areas[q];
+        }
+        const Chart chart = computeChart(source[q], nodes0, s.nodes);
+        std::vector<Eigen::Vector2d> local(s.nodes.size());
+        for (std::size_t a = 0; a < s.nodes.size(); ++a)
+        {
+          local[a] = chart.local(nodes0[s.nodes[a]]);
+        }
+        // 5% beyond the K-th neighbour so that it keeps a (small) weight.
+        const double r0 = 1.05 * std::max(rK, 1e-300);
+        shapeFunctionsWithSupportGuard(
+          local, r0, Eigen::Vector2d::Zero(), geometry.basis, geometry.conditionLimit, s.sf);
+        growth[q] = s.sf.radius / r0;
+        SurfaceGeometry geo;
+        s.valid = evaluateGeometry(s.sf, s.nodes, nodes0, geo);
+        s.g0 = geo.g;
+        s.b0 = geo.b;
+        s.position0 = geo.position;
+        if (s.valid)
+        {
+          s.detail0 = detailFrame(geo).transpose() * (source[q] - geo.position);
+        }
+        else
+        {
+          s.g0.setIdentity();
+          s.b0.setZero();
+        }
       }
-      else
-      {
-        s.area = geometry.areas[q];
-      }
-      const Chart chart = computeChart(source[q], nodes0, s.nodes);
-      std::vector<Eigen::Vector2d> local(s.nodes.size());
-      for (std::size_t a = 0; a < s.nodes.size(); ++a)
-      {
-        local[a] = chart.local(nodes0[s.nodes[a]]);
-      }
-      // 5% beyond the K-th neighbour so that it keeps a (small) weight.
-      const double r0 = 1.05 * std::max(rK, 1e-300);
-      shapeFunctionsWithSupportGuard(local, r0, Eigen::Vector2d::Zero(), geometry.basis,
-        geometry.conditionLimit, s.sf);
-      growth[q] = s.sf.radius / r0;
-      SurfaceGeometry geo;
-      s.valid = evaluateGeometry(s.sf, s.nodes, nodes0, geo);
-      s.g0 = geo.g;
-      s.b0 = geo.b;
-      s.position0 = geo.position;
-      if (s.valid)
-      {
-        s.detail0 = detailFrame(geo).transpose() * (source[q] - geo.position);
-      }
-      else
-      {
-        s.g0.setIdentity();
-        s.b0.setZero();
-      }
-    }
     });
     if (!report(progress, 0.05 + 0.8 * double(end) / double(n), "shape functions"))
     {
@@ -308,8 +308,9 @@ Status MorphPlanImpl::buildPlan(const ProgressCallback& progress)
   if (valid < n / 2 + 1)
   {
     return Status::invalid("the surface approximant is degenerate at " + std::to_string(n - valid) + " of " +
-      std::to_string(n) + " points (nearly coincident or collinear neighbourhoods): raise NeighborhoodSize "
-                          "or remove duplicate points");
+      std::to_string(n) +
+      " points (nearly coincident or collinear neighbourhoods): raise NeighborhoodSize "
+      "or remove duplicate points");
   }
   return Status::success();
 }
@@ -430,18 +431,18 @@ Status MorphPlanImpl::setPattern()
     }
   }
   parallelFor(quadrature.size(), 64, [&](std::size_t chunkBegin, std::size_t chunkEnd) {
-  for (long long jj = (long long)chunkBegin; jj < (long long)chunkEnd; ++jj)
-  {
-    const auto& list = lists[std::size_t(jj)];
-    std::size_t p = blockOffsetStart[std::size_t(jj)];
-    for (std::size_t b = 0; b < list.size(); ++b)
+    for (long long jj = (long long)chunkBegin; jj < (long long)chunkEnd; ++jj)
     {
-      for (std::size_t a = 0; a <= b; ++a)
+      const auto& list = lists[std::size_t(jj)];
+      std::size_t p = blockOffsetStart[std::size_t(jj)];
+      for (std::size_t b = 0; b < list.size(); ++b)
       {
-        blockOffsets[p++] = std::uint32_t(system.blockOffset(list[a], list[b]));
+        for (std::size_t a = 0; a <= b; ++a)
+        {
+          blockOffsets[p++] = std::uint32_t(system.blockOffset(list[a], list[b]));
+        }
       }
     }
-  }
   });
   scratchFactor.reset();
   return Status::success();
@@ -473,22 +474,22 @@ Status MorphPlanImpl::prepareTarget(const ProgressCallback& progress)
   detailT.assign(n, Eigen::Vector3d::Zero());
   std::vector<unsigned char> bad(n, 0);
   parallelFor(n, 256, [&](std::size_t chunkBegin, std::size_t chunkEnd) {
-  for (long long qq = (long long)chunkBegin; qq < (long long)chunkEnd; ++qq)
-  {
-    const std::size_t q = std::size_t(qq);
-    const Surfel& s = surfels[q];
-    SurfaceGeometry geo;
-    if (!geometryAt(q, targetNodes, geo))
+    for (long long qq = (long long)chunkBegin; qq < (long long)chunkEnd; ++qq)
     {
-      bad[q] = s.valid ? 1 : 0;
-      gT[q] = s.g0;
-      bT[q] = s.b0;
-      continue;
+      const std::size_t q = std::size_t(qq);
+      const Surfel& s = surfels[q];
+      SurfaceGeometry geo;
+      if (!geometryAt(q, targetNodes, geo))
+      {
+        bad[q] = s.valid ? 1 : 0;
+        gT[q] = s.g0;
+        bT[q] = s.b0;
+        continue;
+      }
+      gT[q] = geo.g;
+      bT[q] = geo.b;
+      detailT[q] = detailFrame(geo).transpose() * (target[q] - geo.position);
     }
-    gT[q] = geo.g;
-    bT[q] = geo.b;
-    detailT[q] = detailFrame(geo).transpose() * (target[q] - geo.position);
-  }
   });
   const std::size_t nbad = std::size_t(std::count(bad.begin(), bad.end(), 1));
   if (nbad > n / 2)
@@ -533,8 +534,8 @@ void MorphPlanImpl::prepareMaterial()
 
 // ---------------------------------------------------------------------------------------------------
 // Assembly of K (optional) and the right-hand side f at configuration x, over the quadrature points.
-Status MorphPlanImpl::assemble(const std::vector<Eigen::Vector3d>& x, double t, double tPrevious,
-  bool naive, bool matrix, Eigen::VectorXd& f)
+Status MorphPlanImpl::assemble(const std::vector<Eigen::Vector3d>& x, double t, double tPrevious, bool naive,
+  bool matrix, Eigen::VectorXd& f)
 {
   const std::size_t nq = quadrature.size(), N = nodes0.size();
   f.setZero(Eigen::Index(3 * N));
@@ -718,8 +719,8 @@ void MorphPlanImpl::removeRigidLoad(const std::vector<Eigen::Vector3d>& x, Eigen
   }
 }
 
-Status MorphPlanImpl::gaussNewtonStep(std::vector<Eigen::Vector3d>& x, double t, double tPrevious,
-  bool naive, std::shared_ptr<const Factorization>* assembled, std::vector<Eigen::Vector3d>* assembledAt,
+Status MorphPlanImpl::gaussNewtonStep(std::vector<Eigen::Vector3d>& x, double t, double tPrevious, bool naive,
+  std::shared_ptr<const Factorization>* assembled, std::vector<Eigen::Vector3d>* assembledAt,
   double* stepSize)
 {
   Eigen::VectorXd f, dx;
@@ -777,8 +778,9 @@ Status MorphPlanImpl::gaussNewtonStep(std::vector<Eigen::Vector3d>& x, double t,
   if (largest > 10.0 * std::max(stats.diagonal, targetDiagonal))
   {
     return Status::numerical("the Gauss-Newton iteration diverged (a step moved a node " +
-      std::to_string(largest / stats.diagonal) + " diagonals): check the correspondence, or raise "
-                                                 "IncrementalSteps or Thickness");
+      std::to_string(largest / stats.diagonal) +
+      " diagonals): check the correspondence, or raise "
+      "IncrementalSteps or Thickness");
   }
   for (std::size_t I = 0; I < x.size(); ++I)
   {
@@ -793,8 +795,8 @@ Status MorphPlanImpl::gaussNewtonStep(std::vector<Eigen::Vector3d>& x, double t,
 
 // Path tangent at `at`: differentiating J^T W (r*(t) - r(x)) = 0 in t gives K dx/dt = J^T W dr*/dt,
 // the naive-increment right-hand side for a unit step. One solve with the factor assembled at `at`.
-Status MorphPlanImpl::tangent(const std::vector<Eigen::Vector3d>& at, const Factorization& factor,
-  std::vector<Eigen::Vector3d>& v)
+Status MorphPlanImpl::tangent(
+  const std::vector<Eigen::Vector3d>& at, const Factorization& factor, std::vector<Eigen::Vector3d>& v)
 {
   Eigen::VectorXd f, dx;
   if (Status s = assemble(at, 1.0, 0.0, true, false, f); !s)
@@ -868,7 +870,9 @@ Status MorphPlanImpl::computeStates(const ProgressCallback& progress)
         std::vector<Eigen::Vector3d> at;
         const bool startTangent = it == 0; // this factor is assembled at x_{k-1}
         const bool keep = !naive && (startTangent || finalStep);
-        if (Status s = gaussNewtonStep(x, t, tPrev, naive, keep ? &factor : nullptr, keep ? &at : nullptr, &step); !s)
+        if (Status s =
+              gaussNewtonStep(x, t, tPrev, naive, keep ? &factor : nullptr, keep ? &at : nullptr, &step);
+            !s)
         {
           return s;
         }
@@ -982,38 +986,39 @@ void MorphPlanImpl::evaluateSurfels(const JetAt& jetAt, double t, Frame& out) co
   out.stretchingEnergy.assign(energies ? n : 0, 0.0);
   out.bendingEnergy.assign(energies ? n : 0, 0.0);
   out.residualEnergy.assign(energies ? n : 0, 0.0);
-  parallelFor(n, ParallelWork / std::max<std::size_t>(K, 1), [&](std::size_t chunkBegin, std::size_t chunkEnd) {
-  for (long long qq = (long long)chunkBegin; qq < (long long)chunkEnd; ++qq)
-  {
-    const std::size_t q = std::size_t(qq);
-    const Surfel& s = surfels[q];
-    ApproximantJet jet;
-    jetAt(q, jet);
-    SurfaceGeometry geo;
-    const bool ok = geometryFromJet(jet, geo, false) && s.valid; // position is set even where degenerate
-    Eigen::Vector3d y;
-    if (solver.detailOffsets && ok)
-    {
-      y = geo.position + detailFrame(geo) * ((1.0 - t) * s.detail0 + t * detailT[q]);
-    }
-    else
-    {
-      y = source[q] + (geo.position - s.position0);
-    }
-    out.positions[3 * q] = y.x();
-    out.positions[3 * q + 1] = y.y();
-    out.positions[3 * q + 2] = y.z();
-    if (energies && ok)
-    {
-      const Voigt eps = membraneStrain(geo.g, s.g0), kap = bendingStrain(geo.b, s.b0);
-      const Voigt rm = toVoigt(0.5 * (t * (gT[q] - s.g0) - (geo.g - s.g0)));
-      const Voigt rb = toVoigt(t * (bT[q] - s.b0) - (geo.b - s.b0));
-      out.stretchingEnergy[q] = 0.5 * alpha[q] * eps.dot(D[q] * eps);
-      out.bendingEnergy[q] = 0.5 * beta[q] * kap.dot(D[q] * kap);
-      out.residualEnergy[q] = 0.5 * alpha[q] * rm.dot(D[q] * rm) + 0.5 * beta[q] * rb.dot(D[q] * rb);
-    }
-  }
-  });
+  parallelFor(
+    n, ParallelWork / std::max<std::size_t>(K, 1), [&](std::size_t chunkBegin, std::size_t chunkEnd) {
+      for (long long qq = (long long)chunkBegin; qq < (long long)chunkEnd; ++qq)
+      {
+        const std::size_t q = std::size_t(qq);
+        const Surfel& s = surfels[q];
+        ApproximantJet jet;
+        jetAt(q, jet);
+        SurfaceGeometry geo;
+        const bool ok = geometryFromJet(jet, geo, false) && s.valid; // position is set even where degenerate
+        Eigen::Vector3d y;
+        if (solver.detailOffsets && ok)
+        {
+          y = geo.position + detailFrame(geo) * ((1.0 - t) * s.detail0 + t * detailT[q]);
+        }
+        else
+        {
+          y = source[q] + (geo.position - s.position0);
+        }
+        out.positions[3 * q] = y.x();
+        out.positions[3 * q + 1] = y.y();
+        out.positions[3 * q + 2] = y.z();
+        if (energies && ok)
+        {
+          const Voigt eps = membraneStrain(geo.g, s.g0), kap = bendingStrain(geo.b, s.b0);
+          const Voigt rm = toVoigt(0.5 * (t * (gT[q] - s.g0) - (geo.g - s.g0)));
+          const Voigt rb = toVoigt(t * (bT[q] - s.b0) - (geo.b - s.b0));
+          out.stretchingEnergy[q] = 0.5 * alpha[q] * eps.dot(D[q] * eps);
+          out.bendingEnergy[q] = 0.5 * beta[q] * kap.dot(D[q] * kap);
+          out.residualEnergy[q] = 0.5 * alpha[q] * rm.dot(D[q] * rm) + 0.5 * beta[q] * rb.dot(D[q] * rb);
+        }
+      }
+    });
 }
 
 Status MorphPlanImpl::frame(double t, Frame& out, const ProgressCallback& progress)
@@ -1201,8 +1206,8 @@ MorphPlan::MorphPlan(std::unique_ptr<MorphPlanImpl> impl)
 
 MorphPlan::~MorphPlan() = default;
 
-std::unique_ptr<MorphPlan> MorphPlan::build(const std::vector<double>& source,
-  const GeometryOptions& options, Status& status, const ProgressCallback& progress)
+std::unique_ptr<MorphPlan> MorphPlan::build(const std::vector<double>& source, const GeometryOptions& options,
+  Status& status, const ProgressCallback& progress)
 {
   auto impl = std::make_unique<MorphPlanImpl>();
   impl->geometry = options;
@@ -1248,9 +1253,10 @@ Status MorphPlan::setTarget(const std::vector<double>& target, const ProgressCal
   }
   if (t.size() != Impl->source.size())
   {
-    return Status::invalid("the source has " + std::to_string(Impl->source.size()) + " points and the target " +
-      std::to_string(t.size()) + ": give both the same number of points corresponding by index, or name a "
-                                 "correspondence id array");
+    return Status::invalid("the source has " + std::to_string(Impl->source.size()) +
+      " points and the target " + std::to_string(t.size()) +
+      ": give both the same number of points corresponding by index, or name a "
+      "correspondence id array");
   }
   Impl->hasTarget = false;
   Impl->clearStates();
@@ -1382,7 +1388,8 @@ Status morphFrame(const std::vector<double>& source, const std::vector<double>& 
   return plan->frame(t, out);
 }
 
-std::vector<double> linearBlend(const std::vector<double>& source, const std::vector<double>& target, double t)
+std::vector<double> linearBlend(
+  const std::vector<double>& source, const std::vector<double>& target, double t)
 {
   std::vector<double> out(source.size());
   for (std::size_t i = 0; i < source.size() && i < target.size(); ++i)

@@ -22,10 +22,10 @@ using ProgressCallback = std::function<bool(double fraction, const char* stage)>
 /// Solver diagnostics of one frame.
 struct FrameDiagnostics
 {
-  int solves = 0;                    ///< linear solves spent on this frame (0 if served from cache)
-  int nearestCachedStep = 0;         ///< index of the cached continuation state it started from
-  double residualNorm = 0.0;         ///< sqrt(residual energy / total area) of the frame
-  bool rigidShortcut = false;        ///< target is a rigid motion of the source: no elastic solve
+  int solves = 0;             ///< linear solves spent on this frame (0 if served from cache)
+  int nearestCachedStep = 0;  ///< index of the cached continuation state it started from
+  double residualNorm = 0.0;  ///< sqrt(residual energy / total area) of the frame
+  bool rigidShortcut = false; ///< target is a rigid motion of the source: no elastic solve
 };
 
 /// One in-between shape. Arrays are per surfel (per input point), 3 components where stated.
@@ -55,10 +55,11 @@ struct PlanStatistics
   double diagonal = 0;           ///< bounding-box diagonal of the source
   double alphaOverBeta = 0;      ///< membrane to bending stiffness ratio (12 / h^2 for a uniform shell)
   std::size_t factorNonZeros = 0;
-  double factorFlops = 0;        ///< flops of one numeric factorisation
-  int iterationsAtEnd = 0;       ///< Gauss-Newton iterations the last step needed to converge
-  int factorizations = 0;        ///< numeric factorisations of the continuation
-  std::size_t frameCacheBytes = 0; ///< memory of the frame cache (jets of the cached states), 0 if over budget
+  double factorFlops = 0;  ///< flops of one numeric factorisation
+  int iterationsAtEnd = 0; ///< Gauss-Newton iterations the last step needed to converge
+  int factorizations = 0;  ///< numeric factorisations of the continuation
+  std::size_t frameCacheBytes =
+    0; ///< memory of the frame cache (jets of the cached states), 0 if over budget
 };
 
 class MorphPlanImpl;
@@ -80,8 +81,8 @@ class MorphPlan
 public:
   /// Build the plan for a source point set (3n doubles, xyz interleaved).
   /// Returns nullptr and an error Status on bad input; the inputs are never modified.
-  static std::unique_ptr<MorphPlan> build(const std::vector<double>& source,
-    const GeometryOptions& options, Status& status, const ProgressCallback& progress = {});
+  static std::unique_ptr<MorphPlan> build(const std::vector<double>& source, const GeometryOptions& options,
+    Status& status, const ProgressCallback& progress = {});
 
   ~MorphPlan();
   MorphPlan(const MorphPlan&) = delete;

@@ -60,9 +60,8 @@ void PointIndex::nearest(const Eigen::Vector3d& q, int k, std::vector<std::size_
   d2.resize(found);
   std::vector<std::size_t> order(found);
   std::iota(order.begin(), order.end(), std::size_t(0));
-  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
-    return d2[a] != d2[b] ? d2[a] < d2[b] : idx[a] < idx[b];
-  });
+  std::sort(order.begin(), order.end(),
+    [&](std::size_t a, std::size_t b) { return d2[a] != d2[b] ? d2[a] < d2[b] : idx[a] < idx[b]; });
   const std::size_t m = std::min(kk, found);
   indices.resize(m);
   squaredDistances.resize(m);

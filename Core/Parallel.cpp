@@ -65,11 +65,12 @@ void parallelWorkers(int workers, const std::function<void(int, int)>& body)
   }
 }
 
-void parallelFor(std::size_t n, std::size_t minimumPerThread,
-  const std::function<void(std::size_t, std::size_t)>& body)
+void parallelFor(
+  std::size_t n, std::size_t minimumPerThread, const std::function<void(std::size_t, std::size_t)>& body)
 {
   const std::size_t per = std::max<std::size_t>(1, minimumPerThread);
-  const int workers = int(std::min<std::size_t>(std::size_t(threadCount()), std::max<std::size_t>(1, n / per)));
+  const int workers =
+    int(std::min<std::size_t>(std::size_t(threadCount()), std::max<std::size_t>(1, n / per)));
   if (workers <= 1)
   {
     if (n > 0)

@@ -20,8 +20,8 @@ Eigen::Vector3d weightedCentroid(const std::vector<Eigen::Vector3d>& points, con
   return total > 0.0 ? Eigen::Vector3d(c / total) : c;
 }
 
-RigidMotion kabsch(const std::vector<Eigen::Vector3d>& a, const std::vector<Eigen::Vector3d>& b,
-  const std::vector<double>& w)
+RigidMotion kabsch(
+  const std::vector<Eigen::Vector3d>& a, const std::vector<Eigen::Vector3d>& b, const std::vector<double>& w)
 {
   Eigen::Vector3d ca = Eigen::Vector3d::Zero(), cb = Eigen::Vector3d::Zero();
   double total = 0.0;

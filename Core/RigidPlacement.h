@@ -19,7 +19,8 @@ struct RigidMotion
 };
 
 /// Weighted centroid (empty weights = uniform).
-Eigen::Vector3d weightedCentroid(const std::vector<Eigen::Vector3d>& points, const std::vector<double>& weights = {});
+Eigen::Vector3d weightedCentroid(
+  const std::vector<Eigen::Vector3d>& points, const std::vector<double>& weights = {});
 
 /// Weighted Kabsch: the proper rotation and translation that best map a onto b (points with zero
 /// weight ignored; empty weights = uniform). Reflections are excluded.

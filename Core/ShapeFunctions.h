@@ -42,7 +42,6 @@ void evaluateShapeFunctions(const std::vector<Eigen::Vector2d>& nodes, double ra
  * (nearly collinear neighbourhoods).
  */
 void shapeFunctionsWithSupportGuard(const std::vector<Eigen::Vector2d>& nodes, double radius,
-  const Eigen::Vector2d& x, Basis basis, double conditionLimit, ShapeFunctions& out,
-  int maxGrowth = 8);
+  const Eigen::Vector2d& x, Basis basis, double conditionLimit, ShapeFunctions& out, int maxGrowth = 8);
 
 } // namespace pointmorph

@@ -32,8 +32,8 @@ Eigen::Vector3d bendingCoefficients(const SurfaceGeometry& geo, const ShapeFunct
   return { c11, c22, 2.0 * c12 };
 }
 
-void strainBlocks(const SurfaceGeometry& geo, const ShapeFunctions& sf, std::size_t a,
-  Eigen::Matrix3d& M, Eigen::Matrix3d& B)
+void strainBlocks(
+  const SurfaceGeometry& geo, const ShapeFunctions& sf, std::size_t a, Eigen::Matrix3d& M, Eigen::Matrix3d& B)
 {
   const double p1 = sf.d1[a], p2 = sf.d2[a];
   M.row(0) = p1 * geo.a1.transpose();

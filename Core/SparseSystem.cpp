@@ -62,9 +62,9 @@ namespace
 // `#pragma omp parallel for num_threads(4)` (CHOLMOD_OMP_NUM_THREADS is a compile-time 4, no run-time
 // setting): four OpenMP threads per supernode update on this 2-core machine, each region a futex
 // wake-up. Measured on 2 cores (medians of 5 runs for the bar, 3 for torus and sphere, alternating): with
-// OpenMP limited to one thread the continuation took 0.168 s instead of 0.254 s on the bar 4000/512, 0.90 instead of
-// 1.03 s on the torus 12000/1024 and 2.36 instead of 2.62 s on the sphere 10088/2048; limiting it to two
-// threads was 5x slower. So every CHOLMOD call runs with max-active-levels 0 (OpenMP 5: regions become
+// OpenMP limited to one thread the continuation took 0.168 s instead of 0.254 s on the bar 4000/512, 0.90
+// instead of 1.03 s on the torus 12000/1024 and 2.36 instead of 2.62 s on the sphere 10088/2048; limiting it
+// to two threads was 5x slower. So every CHOLMOD call runs with max-active-levels 0 (OpenMP 5: regions become
 // inactive, one thread) and the previous value is restored afterwards; it is a per-task ICV, so only
 // this thread's CHOLMOD calls are affected. The BLAS underneath still uses its own threads for
 // large factors.
@@ -115,7 +115,8 @@ struct LibraryThreads
 constexpr double SingleThreadBlasFlops = 3e9;
 
 // A CHOLMOD view (no copy) of an upper-triangular CSC matrix.
-cholmod_sparse upperView(std::size_t dim, std::vector<int>& colStart, std::vector<int>& rows, std::vector<double>& values)
+cholmod_sparse upperView(
+  std::size_t dim, std::vector<int>& colStart, std::vector<int>& rows, std::vector<double>& values)
 {
   cholmod_sparse A;
   A.nrow = A.ncol = dim;
@@ -326,7 +327,8 @@ Status SparseSystem::factorize(std::shared_ptr<const Factorization>& out)
   return Status::success();
 }
 
-void SparseSystem::multiply(const std::vector<double>& values, const Eigen::VectorXd& x, Eigen::VectorXd& y) const
+void SparseSystem::multiply(
+  const std::vector<double>& values, const Eigen::VectorXd& x, Eigen::VectorXd& y) const
 {
   y.setZero(Eigen::Index(Dim));
   for (std::size_t j = 0; j < Dim; ++j)

@@ -37,7 +37,8 @@ public:
   SparseSystem& operator=(const SparseSystem&) = delete;
 
   /// Pattern from the node lists of all quadrature points; runs the symbolic analysis.
-  Status setPattern(std::size_t nodes, const std::vector<std::vector<std::size_t>>& lists, LinearSolver solver);
+  Status setPattern(
+    std::size_t nodes, const std::vector<std::vector<std::size_t>>& lists, LinearSolver solver);
 
   void setZero();
   /// Zero the values of node columns [J0, J1) only (a worker of a column-parallel assembly).
@@ -69,9 +70,9 @@ private:
 
   std::size_t Dim = 0;
   LinearSolver Solver = LinearSolver::CholmodSupernodal;
-  std::vector<int> ColumnStart;               // scalar CSC column pointers (Dim + 1)
-  std::vector<int> RowIndex;                  // scalar CSC row indices
-  std::vector<double> Values;                 // scalar CSC values
+  std::vector<int> ColumnStart;                   // scalar CSC column pointers (Dim + 1)
+  std::vector<int> RowIndex;                      // scalar CSC row indices
+  std::vector<double> Values;                     // scalar CSC values
   std::vector<std::vector<std::size_t>> RowNodes; // per node J: sorted nodes I < J sharing a quadrature point
   std::shared_ptr<CholmodContext> Context;
 };

@@ -45,13 +45,13 @@ Status readPoints(const std::vector<double>& xyz, const char* what, Points& out)
   out.clear();
   if (xyz.empty())
   {
-    return Status::invalid(std::string("the ") + what +
-      " has no points: connect a data set with at least a few dozen points");
+    return Status::invalid(
+      std::string("the ") + what + " has no points: connect a data set with at least a few dozen points");
   }
   if (xyz.size() % 3 != 0)
   {
-    return Status::invalid(std::string("the ") + what +
-      " coordinate array length is not a multiple of 3: pass x, y, z per point");
+    return Status::invalid(
+      std::string("the ") + what + " coordinate array length is not a multiple of 3: pass x, y, z per point");
   }
   const std::size_t n = xyz.size() / 3;
   out.resize(n);
@@ -69,9 +69,10 @@ Status readPoints(const std::vector<double>& xyz, const char* what, Points& out)
       if (std::abs(v) > MaxCoordinate)
       {
         out.clear();
-        return Status::invalid(std::string("the ") + what + " point " + std::to_string(i) + " has a coordinate of " +
-          shortNumber(v) + ", beyond 1e30 in magnitude: rescale the data (areas and stiffnesses grow with the "
-                              "fifth power of the size and overflow double precision)");
+        return Status::invalid(std::string("the ") + what + " point " + std::to_string(i) +
+          " has a coordinate of " + shortNumber(v) +
+          ", beyond 1e30 in magnitude: rescale the data (areas and stiffnesses grow with the "
+          "fifth power of the size and overflow double precision)");
       }
       out[i][c] = v;
     }
@@ -161,8 +162,8 @@ Status checkGeometryOptions(const GeometryOptions& options, std::size_t numberOf
   {
     if (options.areas.size() != numberOfPoints)
     {
-      return Status::invalid("the area array has " + std::to_string(options.areas.size()) +
-        " values for " + std::to_string(numberOfPoints) + " points: give one area per point or none");
+      return Status::invalid("the area array has " + std::to_string(options.areas.size()) + " values for " +
+        std::to_string(numberOfPoints) + " points: give one area per point or none");
     }
     for (double a : options.areas)
     {
@@ -193,8 +194,8 @@ Status checkPerPoint(const std::vector<double>& values, std::size_t n, const cha
   {
     if (!std::isfinite(v) || v <= 0.0 || v > 1e30)
     {
-      return Status::invalid(std::string("a per-point ") + name +
-        " is <= 0, above 1e30 or not finite: values must be positive");
+      return Status::invalid(
+        std::string("a per-point ") + name + " is <= 0, above 1e30 or not finite: values must be positive");
     }
   }
   return Status::success();
@@ -208,16 +209,18 @@ Status checkSolverOptions(const SolverOptions& options, std::size_t numberOfPoin
   {
     if (!inStiffnessRange(m.alpha) || !inStiffnessRange(m.beta))
     {
-      return Status::invalid("alpha and beta must be positive and finite, within 1e-100 .. 1e100 (membrane and "
-                             "bending stiffness)");
+      return Status::invalid(
+        "alpha and beta must be positive and finite, within 1e-100 .. 1e100 (membrane and "
+        "bending stiffness)");
     }
   }
   else
   {
     if (!inStiffnessRange(m.youngsModulus))
     {
-      return Status::invalid("YoungsModulus must be > 0, within 1e-100 .. 1e100 (it only scales the energy; 1 is "
-                             "fine)");
+      return Status::invalid(
+        "YoungsModulus must be > 0, within 1e-100 .. 1e100 (it only scales the energy; 1 is "
+        "fine)");
     }
     if (!(m.poissonRatio > -1.0 && m.poissonRatio < 0.5))
     {
@@ -251,12 +254,13 @@ Status checkSolverOptions(const SolverOptions& options, std::size_t numberOfPoin
   }
   if (options.frameIterations < 0 || options.frameIterations > 50)
   {
-    return Status::invalid("frame iterations must be between 0 and 50 (0, the default, interpolates the cached path)");
+    return Status::invalid(
+      "frame iterations must be between 0 and 50 (0, the default, interpolates the cached path)");
   }
   if (!options.anchors.empty() && options.anchors.size() != numberOfPoints)
   {
-    return Status::invalid("the anchor mask has " + std::to_string(options.anchors.size()) +
-      " values for " + std::to_string(numberOfPoints) + " points: give one per point or none");
+    return Status::invalid("the anchor mask has " + std::to_string(options.anchors.size()) + " values for " +
+      std::to_string(numberOfPoints) + " points: give one per point or none");
   }
   if (!options.anchors.empty())
   {
@@ -267,7 +271,8 @@ Status checkSolverOptions(const SolverOptions& options, std::size_t numberOfPoin
     }
     if (count < 3)
     {
-      return Status::invalid("the anchor region has fewer than 3 points: mark at least 3 non-collinear points or none");
+      return Status::invalid(
+        "the anchor region has fewer than 3 points: mark at least 3 non-collinear points or none");
     }
   }
   return Status::success();

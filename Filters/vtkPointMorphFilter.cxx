@@ -54,8 +54,8 @@ struct InputStamp
 
   bool operator==(const InputStamp& o) const
   {
-    return this->Object == o.Object && this->DataTime == o.DataTime &&
-      this->PointsTime == o.PointsTime && this->Extra == o.Extra;
+    return this->Object == o.Object && this->DataTime == o.DataTime && this->PointsTime == o.PointsTime &&
+      this->Extra == o.Extra;
   }
 };
 
@@ -101,8 +101,7 @@ double TriangleArea(const double* a, const double* b, const double* c)
 {
   const double u[3] = { b[0] - a[0], b[1] - a[1], b[2] - a[2] };
   const double v[3] = { c[0] - a[0], c[1] - a[1], c[2] - a[2] };
-  const double w[3] = { u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2],
-    u[0] * v[1] - u[1] * v[0] };
+  const double w[3] = { u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0] };
   return 0.5 * std::sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2]);
 }
 
@@ -225,8 +224,7 @@ std::vector<double> AreasOf(const OutputTopology& topo, const std::vector<double
   return areas;
 }
 
-vtkSmartPointer<vtkDoubleArray> MakeArray(
-  const char* name, int components, const std::vector<double>& values)
+vtkSmartPointer<vtkDoubleArray> MakeArray(const char* name, int components, const std::vector<double>& values)
 {
   auto array = vtkSmartPointer<vtkDoubleArray>::New();
   array->SetName(name);
@@ -432,8 +430,8 @@ int vtkPointMorphFilter::RequestData(
       if (this->NeighborhoodSize < minK)
       {
         bad << "NeighborhoodSize is " << this->NeighborhoodSize << "; the "
-            << (this->Basis == LINEAR_PAPER ? "linear" : "quadratic") << " basis needs at least "
-            << minK << " (20-30 is typical). ";
+            << (this->Basis == LINEAR_PAPER ? "linear" : "quadratic") << " basis needs at least " << minK
+            << " (20-30 is typical). ";
       }
       if (!(this->YoungsModulus > 0.0) || !std::isfinite(this->YoungsModulus))
       {
@@ -581,9 +579,9 @@ int vtkPointMorphFilter::RequestData(
         if (owner[i] >= 0)
         {
           vtkErrorMacro("Correspondence array '"
-            << idName << "': id " << i << " is repeated (Target points " << owner[i] << " and "
-            << j << "); each Input point must correspond to exactly one Target point. The output "
-                    "is empty.");
+            << idName << "': id " << i << " is repeated (Target points " << owner[i] << " and " << j
+            << "); each Input point must correspond to exactly one Target point. The output "
+               "is empty.");
           return 1;
         }
         owner[i] = j;
@@ -595,8 +593,9 @@ int vtkPointMorphFilter::RequestData(
     if (bad >= 0)
     {
       vtkErrorMacro("Target point corresponding to Input point "
-        << bad << " has a non-finite coordinate (NaN or infinity): repair the target before "
-                  "morphing. The output is empty.");
+        << bad
+        << " has a non-finite coordinate (NaN or infinity): repair the target before "
+           "morphing. The output is empty.");
       internals.TargetPoints.clear();
       return 1;
     }
@@ -625,8 +624,7 @@ int vtkPointMorphFilter::RequestData(
   {
     if (n < this->NeighborhoodSize)
     {
-      vtkErrorMacro("Input has " << n << " points, fewer than NeighborhoodSize ("
-                                 << this->NeighborhoodSize
+      vtkErrorMacro("Input has " << n << " points, fewer than NeighborhoodSize (" << this->NeighborhoodSize
                                  << "): lower NeighborhoodSize or sample the surface more densely. "
                                     "The output is empty.");
       return 1;
@@ -659,8 +657,7 @@ int vtkPointMorphFilter::RequestData(
       pointmorph::GeometryOptions geometry;
       geometry.numberOfNodes = nodes;
       geometry.neighborhoodSize = this->NeighborhoodSize;
-      geometry.basis =
-        this->Basis == LINEAR_PAPER ? pointmorph::Basis::Linear : pointmorph::Basis::Quadratic;
+      geometry.basis = this->Basis == LINEAR_PAPER ? pointmorph::Basis::Linear : pointmorph::Basis::Quadratic;
       geometry.areas = internals.Areas;
       pointmorph::Status status;
       internals.Plan =
@@ -690,8 +687,7 @@ int vtkPointMorphFilter::RequestData(
       old.material.youngsModulus != solver.material.youngsModulus ||
       old.material.poissonRatio != solver.material.poissonRatio ||
       old.material.thickness != solver.material.thickness ||
-      old.incrementalSteps != solver.incrementalSteps ||
-      old.iterationsPerStep != solver.iterationsPerStep ||
+      old.incrementalSteps != solver.incrementalSteps || old.iterationsPerStep != solver.iterationsPerStep ||
       old.detailOffsets != solver.detailOffsets || old.computeEnergies != solver.computeEnergies;
     if (solverChanged)
     {
@@ -817,6 +813,5 @@ void vtkPointMorphFilter::PrintSelf(ostream& os, vtkIndent indent)
      << (this->CorrespondenceArrayName ? this->CorrespondenceArrayName : "(none)") << "\n";
   os << indent << "ComputeEnergies: " << this->ComputeEnergies << "\n";
   os << indent << "DetailOffsets: " << this->DetailOffsets << "\n";
-  os << indent << "Basis: " << (this->Basis == LINEAR_PAPER ? "Linear (paper)" : "Quadratic")
-     << "\n";
+  os << indent << "Basis: " << (this->Basis == LINEAR_PAPER ? "Linear (paper)" : "Quadratic") << "\n";
 }

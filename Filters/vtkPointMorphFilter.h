@@ -64,7 +64,7 @@ public:
   /// Polynomial basis of the moving least squares approximant.
   enum BasisType
   {
-    QUADRATIC = 0, ///< (1, x, y, x^2, xy, y^2): the default, carries bending
+    QUADRATIC = 0,   ///< (1, x, y, x^2, xy, y^2): the default, carries bending
     LINEAR_PAPER = 1 ///< the paper's (1, x, y): cannot carry bending; for comparison only
   };
 
@@ -182,12 +182,12 @@ protected:
   ~vtkPointMorphFilter() override;
 
   int FillInputPortInformation(int port, vtkInformation* info) override;
-  int RequestInformation(vtkInformation* request, vtkInformationVector** inputVector,
-    vtkInformationVector* outputVector) override;
-  int RequestUpdateExtent(vtkInformation* request, vtkInformationVector** inputVector,
-    vtkInformationVector* outputVector) override;
-  int RequestData(vtkInformation* request, vtkInformationVector** inputVector,
-    vtkInformationVector* outputVector) override;
+  int RequestInformation(
+    vtkInformation* request, vtkInformationVector** inputVector, vtkInformationVector* outputVector) override;
+  int RequestUpdateExtent(
+    vtkInformation* request, vtkInformationVector** inputVector, vtkInformationVector* outputVector) override;
+  int RequestData(
+    vtkInformation* request, vtkInformationVector** inputVector, vtkInformationVector* outputVector) override;
 
   int NumberOfFrames = 11;
   vtkIdType NumberOfNodes = 0;

@@ -45,7 +45,8 @@ volatile std::sig_atomic_t currentCase = -1;
 void onAlarm(int)
 {
   char msg[96];
-  const int len = std::snprintf(msg, sizeof msg, "FuzzCore: case %d hangs (> %u s)\n", int(currentCase), HangSeconds);
+  const int len =
+    std::snprintf(msg, sizeof msg, "FuzzCore: case %d hangs (> %u s)\n", int(currentCase), HangSeconds);
   if (len > 0)
   {
     const ssize_t ignored = write(2, msg, std::size_t(len));
@@ -120,7 +121,8 @@ std::vector<double> makeSource(Rng& r)
     {
       const int ny = chance(r, 0.4) ? integer(r, 1, 3) : integer(r, 2, 20);
       const int nx = std::max(1, n / std::max(ny, 1));
-      p = shapes::barGrid(std::max(nx, 2), std::max(ny, 2), uniform(r, 0.1, 3.0), uniform(r, 0.01, 1.0)).points;
+      p =
+        shapes::barGrid(std::max(nx, 2), std::max(ny, 2), uniform(r, 0.1, 3.0), uniform(r, 0.01, 1.0)).points;
       if (ny == 1)
       {
         p.resize(p.size() / 2); // one row only: a line
@@ -225,7 +227,8 @@ std::vector<double> makeSource(Rng& r)
     for (int i = 0; i < d && p.size() < 3 * 420; ++i)
     {
       const std::size_t k = std::size_t(integer(r, 0, int(m) - 1));
-      p.insert(p.end(), { p[3 * k] + eps * uniform(r, -1, 1), p[3 * k + 1] + eps * uniform(r, -1, 1), p[3 * k + 2] });
+      p.insert(p.end(),
+        { p[3 * k] + eps * uniform(r, -1, 1), p[3 * k + 1] + eps * uniform(r, -1, 1), p[3 * k + 2] });
     }
   }
   if (chance(r, 0.3)) // scale (tiny or huge coordinates)
@@ -390,7 +393,8 @@ Case makeCase(Rng& r)
   g.neighborhoodSize = chance(r, 0.1) ? integer(r, -2, 8) : integer(r, 6, chance(r, 0.2) ? 40 : 26);
   if (chance(r, 0.4))
   {
-    g.numberOfNodes = chance(r, 0.2) ? std::size_t(integer(r, 0, 40)) : std::size_t(integer(r, 0, int(n) + 10));
+    g.numberOfNodes =
+      chance(r, 0.2) ? std::size_t(integer(r, 0, 40)) : std::size_t(integer(r, 0, int(n) + 10));
   }
   g.basis = chance(r, 0.2) ? Basis::Linear : Basis::Quadratic;
   if (chance(r, 0.2))
@@ -474,8 +478,11 @@ Case makeCase(Rng& r)
   for (int i = 0; i < frames; ++i)
   {
     const int k = integer(r, 0, 9);
-    c.times.push_back(
-      k == 0 ? 0.0 : k == 1 ? 1.0 : k == 2 ? uniform(r, -1, 2) : k == 3 ? std::nan("") : uniform(r, 0, 1));
+    c.times.push_back(k == 0 ? 0.0
+        : k == 1             ? 1.0
+        : k == 2             ? uniform(r, -1, 2)
+        : k == 3             ? std::nan("")
+                             : uniform(r, 0, 1));
   }
   if (chance(r, 0.2))
   {
@@ -503,7 +510,8 @@ bool allFinite(const std::vector<double>& v)
 
 bool sameBits(const std::vector<double>& a, const std::vector<double>& b)
 {
-  return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0);
+  return a.size() == b.size() &&
+    (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0);
 }
 
 struct Outcome
@@ -643,9 +651,9 @@ void describe(long i, const Case& c)
               "direct %d alpha %.3g beta %.3g E %.3g nu %.3g h %.3g Escale %zu hpp %zu; steps %d its %d "
               "finalIts %d frameIts %d naive %d solver %d detail %d energies %d anchors %zu; times",
     i, c.source.size() / 3, c.source.size(), c.target.size(), g.neighborhoodSize, g.numberOfNodes,
-    g.basis == Basis::Linear ? "linear" : "quadratic", g.conditionLimit, g.areas.size(), int(m.direct), m.alpha,
-    m.beta, m.youngsModulus, m.poissonRatio, m.thickness, m.youngsModulusScale.size(), m.thicknessPerPoint.size(),
-    s.incrementalSteps, s.iterationsPerStep, s.finalIterations, s.frameIterations,
+    g.basis == Basis::Linear ? "linear" : "quadratic", g.conditionLimit, g.areas.size(), int(m.direct),
+    m.alpha, m.beta, m.youngsModulus, m.poissonRatio, m.thickness, m.youngsModulusScale.size(),
+    m.thicknessPerPoint.size(), s.incrementalSteps, s.iterationsPerStep, s.finalIterations, s.frameIterations,
     int(s.update == UpdateRule::NaiveIncrement), int(s.solver), int(s.detailOffsets), int(s.computeEnergies),
     s.anchors.size());
   for (double t : c.times)
@@ -689,8 +697,9 @@ int main(int argc, char** argv)
       slowest = seconds;
       slowestCase = i;
     }
-    if (error.empty() && (!sameBits(c.source, copy.source) || !sameBits(c.target, copy.target) ||
-                           !sameBits(c.geometry.areas, copy.geometry.areas)))
+    if (error.empty() &&
+      (!sameBits(c.source, copy.source) || !sameBits(c.target, copy.target) ||
+        !sameBits(c.geometry.areas, copy.geometry.areas)))
     {
       error = "an input was modified";
     }

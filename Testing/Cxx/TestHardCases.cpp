@@ -103,7 +103,8 @@ struct BendMeasures
   double end = 0, mid = 0, edges = 0, blendEdges = 0;
 };
 
-BendMeasures measureBend(const Morph& m, const shapes::Mesh& flat, const shapes::Points& bent, double curvature)
+BendMeasures measureBend(
+  const Morph& m, const shapes::Mesh& flat, const shapes::Points& bent, double curvature)
 {
   BendMeasures r;
   const double diag = shapes::diagonal(flat.points);
@@ -162,8 +163,8 @@ TEST(HardCases, StripRolledIntoAFullCircle)
   Morph m = runMorph(flat.points, ring);
   ASSERT_TRUE(m.status.ok()) << m.status.message;
   const BendMeasures b = measureBend(m, flat, ring, 2 * Pi);
-  std::printf("full circle: endpoint %.3g, mid-frame %.3g, edge RMS %.3g (blend %.3g)\n", b.end, b.mid, b.edges,
-    b.blendEdges);
+  std::printf("full circle: endpoint %.3g, mid-frame %.3g, edge RMS %.3g (blend %.3g)\n", b.end, b.mid,
+    b.edges, b.blendEdges);
   // Measured: endpoint 2.1e-6, mid-frame 4.5e-4, edge RMS 3.9e-3 (blend 0.347: it shrinks the half
   // circle's chord instead of bending it).
   EXPECT_LT(b.end, 1e-5);
@@ -183,7 +184,8 @@ TEST(HardCases, StripTwisted180Degrees)
   ASSERT_TRUE(m.status.ok()) << m.status.message;
   const double diag = shapes::diagonal(flat.points);
   const double end = shapes::rmsAfterAlignment(m.end.positions, twisted) / diag;
-  const double mid = shapes::rmsAfterAlignment(m.mid.positions, shapes::twistBar(flat.points, 1.0, Pi / 2)) / diag;
+  const double mid =
+    shapes::rmsAfterAlignment(m.mid.positions, shapes::twistBar(flat.points, 1.0, Pi / 2)) / diag;
   const auto blend = linearBlend(flat.points, twisted, 0.5);
   const double blendMid = shapes::rmsAfterAlignment(blend, shapes::twistBar(flat.points, 1.0, Pi / 2)) / diag;
   const double ours = shapes::edgeLengthDeviation(m.mid.positions, flat.points, twisted, 0.5, flat.edges);
@@ -284,7 +286,8 @@ TEST(HardCases, RepeatedRunsAreBitIdenticalAndInputsUntouched)
     }
     Frame again;
     ASSERT_TRUE(plan->frame(times[0], again).ok());
-    ASSERT_EQ(std::memcmp(again.positions.data(), b[0].positions.data(), again.positions.size() * sizeof(double)), 0);
+    ASSERT_EQ(
+      std::memcmp(again.positions.data(), b[0].positions.data(), again.positions.size() * sizeof(double)), 0);
   }
   for (int i = 0; i < 3; ++i)
   {

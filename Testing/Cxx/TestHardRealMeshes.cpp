@@ -88,7 +88,8 @@ struct Pair
     r.pseudoInverse = plan->statistics().pseudoInverseCharts;
     std::printf("-> %s: %zu nodes, %d pseudo-inverse charts, %d final iterations, %.1f s; endpoint RMS %.3g "
                 "(max %.3g) of diag; mean edge deviation at t = 0.5: ours %.4f, blend %.4f\n",
-      name, plan->statistics().nodes, r.pseudoInverse, finalIterations, seconds, r.endRms, r.endMax, r.ours, r.blend);
+      name, plan->statistics().nodes, r.pseudoInverse, finalIterations, seconds, r.endRms, r.endMax, r.ours,
+      r.blend);
     return r;
   }
 };

@@ -56,8 +56,8 @@ TEST(HardSampling, Noise)
   //   1%: endpoint 9.5e-9 .. 9.6e-9; mid-frame 2.28e-4, 2.64e-4, 4.53e-4 (floors 2.2e-4, 2.2e-4, 4.3e-4);
   //   5%: endpoint 9.2e-9 .. 1.0e-8; mid-frame 1.19e-3, 1.22e-3, 2.21e-3 (floors 1.1e-3, 1.1e-3, 2.2e-3).
   // So the morph itself adds at most ~20% over the noise it has to carry. Interior bending density at t = 1:
-  //   1%: +1.8%, +1.4%, +0.2%; 5%: +60%, +47%, +1.8%: noise on one side only is read as curvature (sigma / r^2),
-  //   noise carried on both sides cancels in kappa = b - b0.
+  //   1%: +1.8%, +1.4%, +0.2%; 5%: +60%, +47%, +1.8%: noise on one side only is read as curvature (sigma /
+  //   r^2), noise carried on both sides cancels in kappa = b - b0.
   for (double fraction : { 0.01, 0.05 })
   {
     const double sigma = fraction * h;
@@ -156,12 +156,13 @@ TEST(HardSampling, ExactDuplicates)
     {
       for (int c = 0; c < 3; ++c)
       {
-        split = std::max(split, std::abs(m.mid.positions[3 * (n + d) + std::size_t(c)] -
-                                  m.mid.positions[3 * original[d] + std::size_t(c)]));
+        split = std::max(split,
+          std::abs(m.mid.positions[3 * (n + d) + std::size_t(c)] -
+            m.mid.positions[3 * original[d] + std::size_t(c)]));
       }
     }
-    std::printf("duplicates (every %d): endpoint %.3g, max split of a duplicate pair at t = 0.5 %.3g\n", every,
-      end, split / diag);
+    std::printf("duplicates (every %d): endpoint %.3g, max split of a duplicate pair at t = 0.5 %.3g\n",
+      every, end, split / diag);
     // Measured: ok; endpoint 9.8e-9 (every 5th) and 4.2e-8 (every point); a duplicate and its original end
     // bit-identical (split 0): coincident nodes get identical shape functions and identical loads, and
     // their difference mode, although singular, is never excited.
@@ -182,8 +183,9 @@ TEST(HardSampling, NearDuplicates)
     std::uniform_real_distribution<double> U(-1.0, 1.0);
     for (std::size_t i = 0; i < n; i += 3)
     {
-      src.insert(src.end(), { flat.points[3 * i] + eps * h * U(rng), flat.points[3 * i + 1] + eps * h * U(rng),
-                              flat.points[3 * i + 2] });
+      src.insert(src.end(),
+        { flat.points[3 * i] + eps * h * U(rng), flat.points[3 * i + 1] + eps * h * U(rng),
+          flat.points[3 * i + 2] });
     }
     const auto tgt = shapes::bendBar(src, Pi);
     Morph m = runMorph(src, tgt);
@@ -191,8 +193,8 @@ TEST(HardSampling, NearDuplicates)
     ASSERT_TRUE(finite(m.end.positions) && finite(m.mid.positions));
     const double end = shapes::rmsAfterAlignment(m.end.positions, tgt) / diag;
     const double mid = shapes::rmsAfterAlignment(m.mid.positions, shapes::bendBar(src, Pi / 2)) / diag;
-    std::printf("near duplicates at %.0e h: endpoint %.3g, mid %.3g, pseudo-inverse charts %d\n", eps, end, mid,
-      m.plan->statistics().pseudoInverseCharts);
+    std::printf("near duplicates at %.0e h: endpoint %.3g, mid %.3g, pseudo-inverse charts %d\n", eps, end,
+      mid, m.plan->statistics().pseudoInverseCharts);
     // Measured: endpoint 9.8e-9, 2.1e-6, 1.2e-8, 1.2e-8 for 1e-3, 1e-6, 1e-9, 1e-12 h; mid-frame 8.1e-5
     // throughout. At 1e-6 h the pair's difference mode is nearly singular but not exactly (it is at 1e-9
     // and below, where the weights agree to rounding): the regularised solve picks up a little of it.

@@ -42,11 +42,13 @@ TEST(MorphBar, CorrectedMethodMeetsTheDesignNumbers)
   ASSERT_TRUE(plan->frame(0.5, fmid).ok());
   ASSERT_TRUE(plan->frame(0.0, f0).ok());
   const double end = shapes::rmsAfterAlignment(f1.positions, bar.bent) / bar.diag;
-  const double mid = shapes::rmsAfterAlignment(fmid.positions, shapes::bendBar(bar.flat.points, Pi / 2)) / bar.diag;
+  const double mid =
+    shapes::rmsAfterAlignment(fmid.positions, shapes::bendBar(bar.flat.points, Pi / 2)) / bar.diag;
   const double edges = shapes::edgeLengthRms(fmid.positions, bar.flat.points, bar.flat.edges);
   const auto blend = linearBlend(bar.flat.points, bar.bent, 0.5);
   const double blendEdges = shapes::edgeLengthRms(blend, bar.flat.points, bar.flat.edges);
-  std::printf("bar: endpoint %.3g, mid-frame %.3g, edge RMS %.3g, blend edge RMS %.3g\n", end, mid, edges, blendEdges);
+  std::printf(
+    "bar: endpoint %.3g, mid-frame %.3g, edge RMS %.3g, blend edge RMS %.3g\n", end, mid, edges, blendEdges);
   EXPECT_LT(end, 1e-4);
   EXPECT_LT(mid, 3e-4);
   EXPECT_LT(edges, 2e-3);
@@ -82,7 +84,8 @@ TEST(MorphBar, CorrectedMethodMeetsTheDesignNumbers)
   b1 /= count;
   bm /= count;
   s1 /= count;
-  std::printf("bar interior densities: bending %.4g (exact %.4g), mid %.4g, stretching %.3g\n", b1, exact, bm, s1);
+  std::printf(
+    "bar interior densities: bending %.4g (exact %.4g), mid %.4g, stretching %.3g\n", b1, exact, bm, s1);
   EXPECT_NEAR(b1, exact, 0.02 * exact);
   EXPECT_NEAR(bm, 0.25 * exact, 0.02 * 0.25 * exact);
   EXPECT_LT(s1, 0.05 * b1);

@@ -71,8 +71,9 @@ TEST(MorphOptions, AnchorRegionFollowsItsRigidPath)
   cf /= double(ids.size());
   const double diag = shapes::diagonal(bar.points);
   const double err = (cf - 0.5 * (c0 + c1)).norm() / diag;
-  std::printf("anchored: centroid of the anchor region off its interpolated path by %.3g of diag; endpoint %.3g\n",
-    err, maxDiff(end.positions, bent) / diag);
+  std::printf(
+    "anchored: centroid of the anchor region off its interpolated path by %.3g of diag; endpoint %.3g\n", err,
+    maxDiff(end.positions, bent) / diag);
   EXPECT_LT(err, 2e-3);
   EXPECT_LT(maxDiff(end.positions, bent) / diag, 1e-3);
   // Without anchors the left end is not held there: the free placement moves it more.
@@ -140,8 +141,8 @@ TEST(MorphOptions, DetailOffsetsLandExactlyOnTheTarget)
     Frame f0, f1;
     ASSERT_TRUE(p->frame(0.0, f0).ok());
     ASSERT_TRUE(p->frame(1.0, f1).ok());
-    std::printf("200 nodes, detail offsets %s: t=0 off by %.3g, t=1 off by %.3g of diag\n", detail ? "on" : "off",
-      maxDiff(f0.positions, bar.points) / diag, maxDiff(f1.positions, bent) / diag);
+    std::printf("200 nodes, detail offsets %s: t=0 off by %.3g, t=1 off by %.3g of diag\n",
+      detail ? "on" : "off", maxDiff(f0.positions, bar.points) / diag, maxDiff(f1.positions, bent) / diag);
     EXPECT_LT(maxDiff(f0.positions, bar.points) / diag, 1e-12);
     // Measured: 4.8e-6 with detail offsets, 2.3e-4 without (the approximant's own error).
     EXPECT_LT(maxDiff(f1.positions, bent) / diag, detail ? 2e-5 : 1e-3);
@@ -180,10 +181,11 @@ TEST(MorphOptions, FrameCacheGivesTheDirectFrames)
     EXPECT_LT(maxDiff(fa.positions, fb.positions) / diag, 1e-13) << "t = " << t;
     EXPECT_LT(maxDiff(fa.bendingEnergy, fb.bendingEnergy), 1e-9 * maxBending + 1e-300) << "t = " << t;
     EXPECT_NEAR(fa.totalBendingEnergy, fb.totalBendingEnergy, 1e-9 * std::abs(fb.totalBendingEnergy));
-    EXPECT_NEAR(fa.totalStretchingEnergy, fb.totalStretchingEnergy,
-      1e-9 * std::abs(fb.totalBendingEnergy) + 1e-300);
+    EXPECT_NEAR(
+      fa.totalStretchingEnergy, fb.totalStretchingEnergy, 1e-9 * std::abs(fb.totalBendingEnergy) + 1e-300);
     std::printf("t = %.2f: positions differ by %.2g of the diagonal, bending density by %.2g relative\n", t,
-      maxDiff(fa.positions, fb.positions) / diag, maxDiff(fa.bendingEnergy, fb.bendingEnergy) / std::max(maxBending, 1e-300));
+      maxDiff(fa.positions, fb.positions) / diag,
+      maxDiff(fa.bendingEnergy, fb.bendingEnergy) / std::max(maxBending, 1e-300));
   }
   EXPECT_GT(a->statistics().frameCacheBytes, 0u);
   EXPECT_EQ(b->statistics().frameCacheBytes, 0u);

@@ -169,7 +169,8 @@ TEST(ShapeFunctions, CollinearNeighbourhoodFallsBackToPseudoInverse)
   }
   // The honest bound: the dropped eigen-direction mixes 1 with y^2, so reproduction degrades from 1e-10
   // to about 3e-5 (measured 2.6e-5 for the constant), still far below any geometric error.
-  std::printf("collinear fallback: sum-1 = %.3g, d/dx x - 1 = %.3g, d2/dx2 x^2 - 2 = %.3g\n", sum - 1, fx - 1, fxx - 2);
+  std::printf(
+    "collinear fallback: sum-1 = %.3g, d/dx x - 1 = %.3g, d2/dx2 x^2 - 2 = %.3g\n", sum - 1, fx - 1, fxx - 2);
   EXPECT_NEAR(sum, 1.0, 1e-4);
   EXPECT_NEAR(fx, 1.0, 1e-8);
   EXPECT_NEAR(fxx, 2.0, 1e-8);

@@ -37,7 +37,8 @@ std::vector<SurfaceGeometry> measure(const shapes::Points& xyz, int K, Basis bas
       local.push_back(chart.local(p[i]));
     }
     ShapeFunctions sf;
-    shapeFunctionsWithSupportGuard(local, 1.05 * std::sqrt(d2.back()), Eigen::Vector2d::Zero(), basis, 1e6, sf);
+    shapeFunctionsWithSupportGuard(
+      local, 1.05 * std::sqrt(d2.back()), Eigen::Vector2d::Zero(), basis, 1e6, sf);
     EXPECT_TRUE(evaluateGeometry(sf, nb, p, out[q]));
   }
   return out;
@@ -67,7 +68,8 @@ TEST(SurfaceGeometry, UnitSphereCurvatureAndNormals)
       const double c = std::min(1.0, std::abs(g.normal.dot(radial)));
       maxAngle = std::max(maxAngle, std::acos(c) * 180.0 / 3.14159265358979323846);
     }
-    std::printf("sphere K=%d: max |H-1| %.3g, max |Kg-1| %.3g, max normal error %.3g deg\n", K, maxH, maxKg, maxAngle);
+    std::printf(
+      "sphere K=%d: max |H-1| %.3g, max |Kg-1| %.3g, max normal error %.3g deg\n", K, maxH, maxKg, maxAngle);
     EXPECT_LT(maxH, 0.01);
     EXPECT_LT(maxKg, 0.03);
     EXPECT_LT(maxAngle, 0.1);
@@ -83,8 +85,9 @@ TEST(SurfaceGeometry, CylinderInteriorAndBoundary)
   for (std::size_t q = 0; q < geometry.size(); ++q)
   {
     const double z = xyz[3 * q + 2];
-    const double eH = std::abs(std::abs(meanCurvature(geometry[q])) - 1.0 / (2.0 * R)) * 2.0 * R; // rel. to 1/(2R)
-    const double eK = std::abs(gaussCurvature(geometry[q])) * R * R;                            // rel. to 1/R^2
+    const double eH =
+      std::abs(std::abs(meanCurvature(geometry[q])) - 1.0 / (2.0 * R)) * 2.0 * R; // rel. to 1/(2R)
+    const double eK = std::abs(gaussCurvature(geometry[q])) * R * R;              // rel. to 1/R^2
     if (std::abs(z) < 0.5 * height - 3 * h)
     {
       interiorH = std::max(interiorH, eH);

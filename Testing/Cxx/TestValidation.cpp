@@ -117,7 +117,8 @@ TEST(Validation, CancelReturnsCancelledAndLeavesThePlanUsable)
 {
   const auto bar = shapes::barGrid(40, 8, 1.0, 0.2);
   Status st;
-  auto cancelled = MorphPlan::build(bar.points, GeometryOptions(), st, [](double, const char*) { return false; });
+  auto cancelled =
+    MorphPlan::build(bar.points, GeometryOptions(), st, [](double, const char*) { return false; });
   EXPECT_EQ(cancelled, nullptr);
   EXPECT_EQ(st.code, Status::Code::Cancelled);
   auto plan = MorphPlan::build(bar.points, GeometryOptions(), st);
@@ -349,8 +350,8 @@ TEST(Validation, CancelIsHonouredWithinHalfASecond)
         continue; // finished before the flag was raised
       }
       EXPECT_EQ(st.code, Status::Code::Cancelled) << st.message;
-      const double latency =
-        std::chrono::duration<double>(returned - start).count() - double(raisedAt) * Clock::period::num / Clock::period::den;
+      const double latency = std::chrono::duration<double>(returned - start).count() -
+        double(raisedAt) * Clock::period::num / Clock::period::den;
       std::printf("abort %.2f s into the %s: returned %.3f s after the flag\n", delay,
         duringBuild ? "set-up" : "continuation", latency);
       EXPECT_LT(latency, 0.5);
