@@ -10,6 +10,12 @@ add_library(PointMorphCore STATIC
   SparseSystem.cpp
   RigidPlacement.cpp
   Parallel.cpp
+  ShellEnergy.cpp
+  PlanSetup.cpp
+  TargetForms.cpp
+  Assembly.cpp
+  Continuation.cpp
+  FrameEvaluation.cpp
   MorphPlan.cpp)
 target_include_directories(PointMorphCore
   PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}

@@ -23,12 +23,9 @@ Chart computeChart(const Eigen::Vector3d& origin, const std::vector<Eigen::Vecto
     cov += d * d.transpose();
   }
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov);
-  const Eigen::Vector3d ev = eig.eigenvalues().cwiseMax(0.0);
   chart.normal = eig.eigenvectors().col(0).normalized();
   chart.e1 = eig.eigenvectors().col(2).normalized();
   chart.e2 = chart.normal.cross(chart.e1).normalized();
-  chart.flatness = ev(1) > 0 ? ev(0) / ev(1) : 1.0;
-  chart.spread = ev(2) > 0 ? ev(1) / ev(2) : 0.0;
   return chart;
 }
 

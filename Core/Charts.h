@@ -16,10 +16,6 @@ struct Chart
   Eigen::Vector3d e1 = Eigen::Vector3d::UnitX();
   Eigen::Vector3d e2 = Eigen::Vector3d::UnitY();
   Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();
-  /// lambda_min / lambda_mid of the neighbourhood covariance (0 = flat; near 1 = not a surface patch)
-  double flatness = 0.0;
-  /// lambda_mid / lambda_max (near 0 = the neighbourhood is nearly collinear)
-  double spread = 1.0;
 
   Eigen::Vector2d local(const Eigen::Vector3d& x) const
   {

@@ -85,4 +85,38 @@ struct SolverOptions
   std::vector<unsigned char> anchors;
 };
 
+/// Equality of every field (NaN never equals: such options go on to validation, which rejects them).
+inline bool operator==(const GeometryOptions& a, const GeometryOptions& b)
+{
+  return a.numberOfNodes == b.numberOfNodes && a.neighborhoodSize == b.neighborhoodSize &&
+    a.numberOfQuadraturePoints == b.numberOfQuadraturePoints && a.basis == b.basis &&
+    a.conditionLimit == b.conditionLimit && a.areas == b.areas;
+}
+inline bool operator==(const Material& a, const Material& b)
+{
+  return a.youngsModulus == b.youngsModulus && a.poissonRatio == b.poissonRatio &&
+    a.thickness == b.thickness && a.direct == b.direct && a.alpha == b.alpha && a.beta == b.beta &&
+    a.youngsModulusScale == b.youngsModulusScale && a.thicknessPerPoint == b.thicknessPerPoint;
+}
+inline bool operator==(const SolverOptions& a, const SolverOptions& b)
+{
+  return a.material == b.material && a.incrementalSteps == b.incrementalSteps &&
+    a.iterationsPerStep == b.iterationsPerStep && a.finalIterations == b.finalIterations &&
+    a.frameIterations == b.frameIterations && a.frameCache == b.frameCache && a.update == b.update &&
+    a.solver == b.solver && a.detailOffsets == b.detailOffsets && a.computeEnergies == b.computeEnergies &&
+    a.anchors == b.anchors;
+}
+inline bool operator!=(const GeometryOptions& a, const GeometryOptions& b)
+{
+  return !(a == b);
+}
+inline bool operator!=(const Material& a, const Material& b)
+{
+  return !(a == b);
+}
+inline bool operator!=(const SolverOptions& a, const SolverOptions& b)
+{
+  return !(a == b);
+}
+
 } // namespace pointmorph

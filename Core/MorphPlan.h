@@ -68,7 +68,7 @@ class MorphPlanImpl;
  * @class MorphPlan
  * @brief Everything of the morph that does not depend on t, plus the cached continuation states.
  *
- * Invalidation follows what each part depends on (DESIGN.md section 2):
+ * Invalidation follows what each part depends on (docs/Design.md, "Time and caching"):
  * - build(): the source and the GeometryOptions: nodes, neighbourhoods, charts, MLS shape functions,
  *   sparsity pattern and CHOLMOD symbolic analysis;
  * - setTarget(): the target: its forms in the source charts;
@@ -80,7 +80,8 @@ class MorphPlan
 {
 public:
   /// Build the plan for a source point set (3n doubles, xyz interleaved).
-  /// Returns nullptr and an error Status on bad input; the inputs are never modified.
+  /// Returns nullptr and an error Status on bad input; the inputs are never modified. No call of this
+  /// class throws: running out of memory, here or in a worker thread, comes back as an error Status.
   static std::unique_ptr<MorphPlan> build(const std::vector<double>& source, const GeometryOptions& options,
     Status& status, const ProgressCallback& progress = {});
 
@@ -91,7 +92,8 @@ public:
   /// Target positions, same count as the source, corresponding by index. Clears the cached states.
   Status setTarget(const std::vector<double>& target, const ProgressCallback& progress = {});
 
-  /// Material, continuation and placement. Clears the cached states if anything changed.
+  /// Material, continuation and placement. Clears the cached states if anything changed; a no-op (the
+  /// cached path stays) when the options equal the current ones.
   Status setSolverOptions(const SolverOptions& options);
 
   /// Compute (or fetch from the cache) the frame at t in [0,1].
@@ -111,6 +113,12 @@ public:
   /// Assembled stiffness K (dense, 3N x 3N) and rigid modes (3N x 6) at the source; for tests only
   /// (small N).
   void denseStiffnessAtSource(std::vector<double>& K, std::vector<double>& rigidModes) const;
+
+  /// The energy E(x) at node positions x (3N doubles) and time t, the load f = -dE/dx, and (if stiffness
+  /// is given) the dense Gauss-Newton stiffness (3N x 3N, column-major), exactly as the continuation
+  /// assembles them (residual update rule); for the finite-difference tests (small N). Needs a target.
+  Status systemAt(const std::vector<double>& nodePositions, double t, double& energy,
+    std::vector<double>& load, std::vector<double>* stiffness = nullptr) const;
 
 private:
   explicit MorphPlan(std::unique_ptr<MorphPlanImpl> impl);

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <atomic>
 #include <cstdlib>
+#include <exception>
+#include <mutex>
 #include <thread>
 #include <vector>
 
@@ -52,16 +54,55 @@ int threadCount()
 void parallelWorkers(int workers, const std::function<void(int, int)>& body)
 {
   workers = std::max(1, workers);
+  // An exception in a worker (std::bad_alloc on a large input) would call std::terminate and take the
+  // host application with it: the first one is kept, every thread is joined, and it is rethrown on the
+  // calling thread, where MorphPlan's API turns it into a Status.
+  std::exception_ptr failure;
+  std::mutex failureMutex;
+  const auto run = [&](int w) {
+    try
+    {
+      body(w, workers);
+    }
+    catch (...)
+    {
+      const std::lock_guard<std::mutex> lock(failureMutex);
+      if (!failure)
+      {
+        failure = std::current_exception();
+      }
+    }
+  };
   std::vector<std::thread> pool;
-  pool.reserve(std::size_t(workers - 1));
-  for (int w = 1; w < workers; ++w)
+  try
   {
-    pool.emplace_back(body, w, workers);
+    pool.reserve(std::size_t(workers - 1));
+    for (int w = 1; w < workers; ++w)
+    {
+      pool.emplace_back(run, w);
+    }
   }
-  body(0, workers);
+  catch (...)
+  {
+    // No thread to be had (std::system_error) or no memory for one: the threads started so far run
+    // their share; the rest of the work is not done, so report the failure.
+    const std::lock_guard<std::mutex> lock(failureMutex);
+    if (!failure)
+    {
+      failure = std::current_exception();
+    }
+  }
+  if (pool.size() == std::size_t(workers - 1))
+  {
+    run(0);
+  }
   for (auto& t : pool)
   {
     t.join();
+  }
+  if (failure)
+  {
+    std::rethrow_exception(failure);
   }
 }
 

@@ -25,6 +25,7 @@ void parallelFor(std::size_t n, std::size_t minimumPerThread,
   const std::function<void(std::size_t begin, std::size_t end)>& body);
 
 /// Run body(worker, workers) once on each of `workers` threads (worker 0 on the calling thread).
+/// An exception thrown by any worker is rethrown on the calling thread once all threads have joined.
 void parallelWorkers(int workers, const std::function<void(int worker, int workers)>& body);
 
 } // namespace pointmorph

@@ -1,0 +1,252 @@
+// PointMorph Core, stage 5: a frame at any t. Cubic Hermite interpolation of the cached path (from the
+// frame cache's jets when it is kept), every surfel evaluated from the nodes with its detail offset and
+// its energy densities (ShellEnergy, the kernel the assembly uses), and the rigid placement (Kabsch +
+// slerp, or an anchor region).
+#include "MorphPlanImpl.h"
+
+#include "Parallel.h"
+#include "ShellEnergy.h"
+
+#include <Eigen/Dense>
+
+#include <cmath>
+
+namespace pointmorph
+{
+
+// Unplaced surfel positions and energies of node configuration x (positions written to out.positions).
+void MorphPlanImpl::evaluateFrame(const std::vector<Eigen::Vector3d>& x, double t, Frame& out) const
+{
+  evaluateSurfels(
+    [&](std::size_t q, ApproximantJet& jet) { evaluateJet(plan.coeffs(q), plan.nodesOf(q), plan.K, x, jet); },
+    t, out);
+}
+
+// The same from any source of per-surfel jets: jetAt(q, jet) fills surfel q's jet.
+template <class JetAt>
+void MorphPlanImpl::evaluateSurfels(const JetAt& jetAt, double t, Frame& out) const
+{
+  const std::size_t n = plan.surfels.size();
+  out.positions.assign(3 * n, 0.0);
+  const bool energies = solver.computeEnergies;
+  out.stretchingEnergy.assign(energies ? n : 0, 0.0);
+  out.bendingEnergy.assign(energies ? n : 0, 0.0);
+  out.residualEnergy.assign(energies ? n : 0, 0.0);
+  parallelFor(
+    n, ParallelWork / std::max<std::size_t>(plan.K, 1), [&](std::size_t chunkBegin, std::size_t chunkEnd) {
+      for (long long qq = (long long)chunkBegin; qq < (long long)chunkEnd; ++qq)
+      {
+        const std::size_t q = std::size_t(qq);
+        const Surfel& s = plan.surfels[q];
+        ApproximantJet jet;
+        jetAt(q, jet);
+        SurfaceGeometry geo;
+        const bool ok = geometryFromJet(jet, geo, false) && s.valid; // position is set even where degenerate
+        Eigen::Vector3d y;
+        if (solver.detailOffsets && ok)
+        {
+          y = geo.position + detailFrame(geo) * ((1.0 - t) * s.detail0 + t * target.detailT[q]);
+        }
+        else
+        {
+          y = plan.source[q] + (geo.position - s.position0);
+        }
+        out.positions[3 * q] = y.x();
+        out.positions[3 * q + 1] = y.y();
+        out.positions[3 * q + 2] = y.z();
+        if (energies && ok)
+        {
+          // Densities per unit area (weight 1): against the source forms, and against the target forms
+          // interpolated to t (the energy the continuation minimised).
+          const ShellEnergies strain = shellEnergies(
+            strainsFromRest(geo.g, geo.b, s.g0, s.b0), material.D[q], material.alpha[q], material.beta[q]);
+          const ShellEnergies residual =
+            shellEnergies(residualStrains(geo.g, geo.b, s.g0, s.b0, target.gT[q], target.bT[q], t),
+              material.D[q], material.alpha[q], material.beta[q]);
+          out.stretchingEnergy[q] = strain.membrane;
+          out.bendingEnergy[q] = strain.bending;
+          out.residualEnergy[q] = residual.total();
+        }
+      }
+    });
+}
+
+Status MorphPlanImpl::frame(double t, Frame& out, const ProgressCallback& progress)
+{
+  if (!target.set)
+  {
+    return Status::invalid(
+      "no target.points set: connect a target.points point set with the same number of points");
+  }
+  if (!std::isfinite(t))
+  {
+    return Status::invalid("the requested time is not finite");
+  }
+  t = std::min(1.0, std::max(0.0, t));
+  const std::size_t n = plan.source.size();
+  out = Frame();
+  out.t = t;
+  if (target.rigid)
+  {
+    // A rigid motion of the source: no elastic solve at all.
+    const RigidMotion m = interpolate(target.rigidMotion, t);
+    out.positions.resize(3 * n);
+    for (std::size_t q = 0; q < n; ++q)
+    {
+      const Eigen::Vector3d y = m.apply(plan.source[q]);
+      for (int c = 0; c < 3; ++c)
+      {
+        out.positions[3 * q + c] = y[c];
+      }
+    }
+    const bool energies = solver.computeEnergies;
+    out.stretchingEnergy.assign(energies ? n : 0, 0.0);
+    out.bendingEnergy.assign(energies ? n : 0, 0.0);
+    out.residualEnergy.assign(energies ? n : 0, 0.0);
+    out.diagnostics.rigidShortcut = true;
+  }
+  else
+  {
+    if (Status s = computeStates(progress); !s)
+    {
+      return s;
+    }
+    const int N = solver.incrementalSteps;
+    const bool naive = solver.update == UpdateRule::NaiveIncrement;
+    const double kt = t * N;
+    int k = int(std::floor(kt + 1e-12));
+    k = std::min(std::max(k, 0), N);
+    out.diagnostics.nearestCachedStep = int(std::lround(kt));
+    // Between t_k and t_k+1: cubic Hermite interpolation of the path from the cached states and their
+    // tangents (third order in the step; linear for the paper's naive increments, which have none).
+    const bool between = k < N && kt - k > 1e-12;
+    const StepState& A = path.states[std::size_t(k)];
+    const StepState& B = path.states[std::size_t(std::min(k + 1, N))];
+    const bool hermite = between && !A.v.empty() && !B.v.empty();
+    const double s = between ? kt - k : 0.0, dt = 1.0 / N;
+    const double h00 = hermite ? (2 * s - 3) * s * s + 1 : 1 - s, h01 = 1 - h00;
+    const double h10 = hermite ? ((s - 2) * s + 1) * s * dt : 0.0, h11 = hermite ? (s - 1) * s * s * dt : 0.0;
+    const int frameIterations = between && !naive ? solver.frameIterations : 0;
+    if (!path.stateJets.empty() && frameIterations == 0)
+    {
+      const std::vector<ApproximantJet>& JA = path.stateJets[std::size_t(k)];
+      const std::vector<ApproximantJet>& JB = path.stateJets[std::size_t(std::min(k + 1, N))];
+      if (between)
+      {
+        evaluateSurfels(
+          [&](std::size_t q, ApproximantJet& jet) {
+            jet.columns = h00 * JA[2 * q].columns + h01 * JB[2 * q].columns + h10 * JA[2 * q + 1].columns +
+              h11 * JB[2 * q + 1].columns;
+          },
+          t, out);
+      }
+      else
+      {
+        evaluateSurfels([&](std::size_t q, ApproximantJet& jet) { jet = JA[2 * q]; }, t, out);
+      }
+    }
+    else
+    {
+      std::vector<Eigen::Vector3d> x = A.x;
+      if (between)
+      {
+        for (std::size_t I = 0; I < x.size(); ++I)
+        {
+          x[I] = h00 * A.x[I] + h01 * B.x[I];
+          if (hermite)
+          {
+            x[I] += h10 * A.v[I] + h11 * B.v[I];
+          }
+        }
+      }
+      for (int it = 0; it < frameIterations; ++it)
+      {
+        if (Status st = gaussNewtonStep(x, t, t, false, nullptr); !st)
+        {
+          return st;
+        }
+        ++out.diagnostics.solves;
+        if (!report(progress, (it + 1.0) / frameIterations, "frame"))
+        {
+          return Status::cancelled();
+        }
+      }
+      evaluateFrame(x, t, out);
+    }
+    // Rigid placement.
+    Points y(n);
+    for (std::size_t q = 0; q < n; ++q)
+    {
+      y[q] = Eigen::Vector3d(out.positions[3 * q], out.positions[3 * q + 1], out.positions[3 * q + 2]);
+    }
+    RigidMotion place;
+    if (solver.anchors.empty())
+    {
+      // R(t) = slerp(I, R1, t) about the frame's centroid; centroid moved linearly source -> target.
+      const Eigen::Vector3d cy = weightedCentroid(y, plan.areaWeights);
+      const RigidMotion r = interpolate(path.endAlignment, t);
+      place.rotation = r.rotation;
+      place.from = cy;
+      const Eigen::Vector3d c0 = target.rigidMotion.from, cT = target.rigidMotion.to;
+      place.to = (1.0 - t) * c0 + t * cT;
+    }
+    else
+    {
+      // The anchor region follows the interpolated rigid motion of source anchors -> target anchors.
+      Points a0, aT, ay;
+      for (std::size_t q = 0; q < n; ++q)
+      {
+        if (solver.anchors[q])
+        {
+          a0.push_back(plan.source[q]);
+          aT.push_back(target.points[q]);
+          ay.push_back(y[q]);
+        }
+      }
+      const RigidMotion pt = interpolate(kabsch(a0, aT), t);
+      for (auto& p : a0)
+      {
+        p = pt.apply(p);
+      }
+      place = kabsch(ay, a0);
+    }
+    for (std::size_t q = 0; q < n; ++q)
+    {
+      const Eigen::Vector3d p = place.apply(y[q]);
+      for (int c = 0; c < 3; ++c)
+      {
+        out.positions[3 * q + c] = p[c];
+      }
+    }
+  }
+  out.displacement.resize(3 * n);
+  for (std::size_t q = 0; q < n; ++q)
+  {
+    for (int c = 0; c < 3; ++c)
+    {
+      out.displacement[3 * q + c] = out.positions[3 * q + c] - plan.source[q][c];
+    }
+  }
+  double area = 0.0;
+  for (std::size_t q = 0; q < out.stretchingEnergy.size(); ++q)
+  {
+    out.totalStretchingEnergy += plan.areaWeights[q] * out.stretchingEnergy[q];
+    out.totalBendingEnergy += plan.areaWeights[q] * out.bendingEnergy[q];
+    out.totalResidualEnergy += plan.areaWeights[q] * out.residualEnergy[q];
+    area += plan.areaWeights[q];
+  }
+  out.diagnostics.residualNorm = area > 0 ? std::sqrt(out.totalResidualEnergy / area) : 0.0;
+  const auto finite = [](const std::vector<double>& v) {
+    return std::all_of(v.begin(), v.end(), [](double d) { return std::isfinite(d); });
+  };
+  if (!finite(out.positions) || !finite(out.stretchingEnergy) || !finite(out.bendingEnergy) ||
+    !std::isfinite(out.totalResidualEnergy))
+  {
+    out = Frame();
+    return Status::numerical("the frame is not finite (the solve broke down): raise IncrementalSteps or "
+                             "Thickness, or check the correspondence");
+  }
+  return Status::success();
+}
+
+} // namespace pointmorph

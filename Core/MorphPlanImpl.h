@@ -1,0 +1,194 @@
+// PointMorph Core, private: the state of a MorphPlan, grouped by what invalidates it, and the stages
+// of its data flow. Not installed, not included outside Core's MorphPlan*.cpp and stage files.
+//
+// Data flow, one file per stage:
+//   PlanSetup.cpp       source + GeometryOptions -> PlanData (nodes, shape functions, quadrature, pattern)
+//   TargetForms.cpp     target -> TargetData (its forms in the source charts); material -> MaterialData
+//   ShellEnergy.cpp     the energy of one quadrature point, its force and stiffness (the kernel)
+//   Assembly.cpp        PlanData + TargetData + MaterialData at node positions x -> K(x), f(x)
+//   Continuation.cpp    Gauss-Newton steps t_k = k/N, path tangents, frame cache -> PathData
+//   FrameEvaluation.cpp PathData at any t -> Frame (Hermite interpolation, surfels, rigid placement)
+//   MorphPlan.cpp       the public API: validation, invalidation, exceptions
+#pragma once
+
+#include "MorphPlan.h"
+#include "RigidPlacement.h"
+#include "ShapeFunctions.h"
+#include "SparseSystem.h"
+#include "SurfaceGeometry.h"
+#include "Validation.h"
+
+#include <Eigen/Core>
+
+#include <algorithm>
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+namespace pointmorph
+{
+
+// Light loops (a frame's surfel evaluation, a right-hand side) go parallel only above this much work
+// (surfels x neighbours, ~4000 surfels at K = 24): below it, starting and joining threads costs more than
+// the loop saves (torus 12000 surfels: 1.35 ms per frame on two threads against 1.6 ms on one).
+constexpr std::size_t ParallelWork = 100000;
+
+inline bool report(const ProgressCallback& cb, double fraction, const char* stage)
+{
+  return !cb || cb(std::min(1.0, std::max(0.0, fraction)), stage);
+}
+
+/// The cross-product matrix [v]x.
+inline Eigen::Matrix3d cross(const Eigen::Vector3d& v)
+{
+  Eigen::Matrix3d m;
+  m << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
+  return m;
+}
+
+/// Orthonormal frame (e1, n x e1, n) of a geometry: carries each surfel's detail offset.
+inline Eigen::Matrix3d detailFrame(const SurfaceGeometry& g)
+{
+  Eigen::Matrix3d F;
+  const Eigen::Vector3d e1 = g.a1.normalized();
+  F.col(0) = e1;
+  F.col(1) = g.normal.cross(e1);
+  F.col(2) = g.normal;
+  return F;
+}
+
+/// Per surfel (one per input point).
+struct Surfel
+{
+  std::vector<std::size_t> nodes; // sorted node indices
+  ShapeFunctions sf;              // emptied once packed into PlanData::packed (radius, condition stay)
+  double area = 0.0;
+  bool valid = true;                                 // source geometry well defined
+  Eigen::Matrix2d g0, b0;                            // source forms
+  Eigen::Vector3d position0;                         // approximant at the source
+  Eigen::Vector3d detail0 = Eigen::Vector3d::Zero(); // p_q - position0 in the source detail frame
+};
+
+/// What build() makes from the source and the GeometryOptions. Rebuilt only when those change (the
+/// sparsity pattern's symbolic analysis also when SolverOptions::solver changes).
+struct PlanData
+{
+  GeometryOptions geometry;
+  Points source;
+  std::vector<std::size_t> nodeIndex; // simulation nodes, indices into source
+  Points nodes0;                      // their positions
+  std::vector<Surfel> surfels;
+  std::vector<double> areaWeights;        // per surfel
+  std::size_t K = 0;                      // neighbours per surfel (the same for all)
+  std::vector<double> packed;             // per surfel, per neighbour: phi, d1, d2, d11, d12, d22
+  std::vector<std::uint32_t> packedNodes; // per surfel: its K node indices (ascending)
+  std::vector<std::size_t> quadrature;    // surfels that are quadrature points
+  std::vector<double> quadratureWeight;   // their areas (cluster sums when subsampled)
+  std::vector<double> nodeMass;           // lumped: sum_q w_q phi_I(q), for the rigid-mode constraint
+  SparseSystem system;
+  std::vector<std::uint32_t> blockOffsets; // per quadrature point: value offset of each node pair
+  std::vector<std::size_t> blockOffsetStart;
+  std::vector<double> columnWork; // per node column: stiffness blocks added per assembly
+
+  const double* coeffs(std::size_t q) const { return packed.data() + 6 * K * q; }
+  const std::uint32_t* nodesOf(std::size_t q) const { return packedNodes.data() + K * q; }
+  bool geometryAt(std::size_t q, const std::vector<Eigen::Vector3d>& x, SurfaceGeometry& g) const
+  {
+    return evaluateGeometry(coeffs(q), nodesOf(q), K, x, g);
+  }
+};
+
+/// The target and its forms in the source charts. Set by setTarget().
+struct TargetData
+{
+  bool set = false;
+  Points points;
+  std::vector<Eigen::Matrix2d> gT, bT; // per surfel: target metric and curvature in the source chart
+  std::vector<Eigen::Vector3d> detailT;
+  bool rigid = false; // a rigid motion of the source: no elastic solve
+  double diagonal = 0.0;
+  RigidMotion rigidMotion; // best rigid fit source -> target
+};
+
+/// Stiffnesses per surfel. Set from SolverOptions::material.
+struct MaterialData
+{
+  std::vector<double> alpha, beta;
+  std::vector<Eigen::Matrix3d> D;
+};
+
+struct StepState
+{
+  std::vector<Eigen::Vector3d> x; // node positions x(t_k)
+  std::vector<Eigen::Vector3d> v; // path tangent dx/dt at t_k (K(x_k) v = d f / d t)
+};
+
+/// The continuation's cached path. Cleared whenever the target or the solver options change.
+struct PathData
+{
+  bool ready = false;
+  std::vector<StepState> states;
+  // Frame cache: per cached state k, per surfel, the jets of x_k and of v_k (2 x 18 doubles). A frame
+  // between t_k and t_k+1 combines four jets with the Hermite weights instead of summing K neighbours.
+  std::vector<std::vector<ApproximantJet>> stateJets;
+  RigidMotion endAlignment;                           // y(1) -> target
+  std::shared_ptr<const Factorization> scratchFactor; // reused for factors that are not cached
+};
+
+class MorphPlanImpl
+{
+public:
+  PlanData plan;
+  TargetData target;
+  SolverOptions solver;
+  MaterialData material;
+  PathData path;
+  PlanStatistics stats;
+
+  // PlanSetup.cpp
+  Status buildPlan(const ProgressCallback& progress);
+  Status chooseQuadrature(const ProgressCallback& progress);
+  Status setPattern();
+
+  // TargetForms.cpp
+  Status prepareTarget(const ProgressCallback& progress);
+  void prepareMaterial();
+
+  // Assembly.cpp
+  Status assemble(const std::vector<Eigen::Vector3d>& x, double t, double tPrevious, bool naive, bool matrix,
+    Eigen::VectorXd& f);
+  /// Total energy sum_q E_q(x) at t (the function whose minus gradient assemble() returns as f).
+  double energy(const std::vector<Eigen::Vector3d>& x, double t) const;
+  void projectRigid(const std::vector<Eigen::Vector3d>& x, Eigen::VectorXd& dx) const;
+  static void removeRigidLoad(const std::vector<Eigen::Vector3d>& x, Eigen::VectorXd& f);
+
+  // Continuation.cpp
+  Status computeStates(const ProgressCallback& progress);
+  Status gaussNewtonStep(std::vector<Eigen::Vector3d>& x, double t, double tPrevious, bool naive,
+    std::shared_ptr<const Factorization>* assembled, std::vector<Eigen::Vector3d>* assembledAt = nullptr,
+    double* stepSize = nullptr);
+  Status tangent(
+    const std::vector<Eigen::Vector3d>& at, const Factorization& factor, std::vector<Eigen::Vector3d>& v);
+  void cacheStateJets();
+  void clearStates()
+  {
+    path.ready = false;
+    path.states.clear();
+    path.stateJets.clear();
+    stats.frameCacheBytes = 0;
+  }
+  // The continuation's progress callback, polled inside each Gauss-Newton iteration (between assembly,
+  // factorisation and solve) so that an abort is honoured within one of those pieces.
+  const ProgressCallback* polling = nullptr;
+  double pollingFraction = 0.0;
+  bool cancelRequested() const { return polling && *polling && !(*polling)(pollingFraction, "continuation"); }
+
+  // FrameEvaluation.cpp
+  Status frame(double t, Frame& out, const ProgressCallback& progress);
+  void evaluateFrame(const std::vector<Eigen::Vector3d>& x, double t, Frame& out) const;
+  template <class JetAt>
+  void evaluateSurfels(const JetAt& jetAt, double t, Frame& out) const;
+};
+
+} // namespace pointmorph

@@ -1,0 +1,101 @@
+// PointMorph Core, stage 2: what the shell is asked to become and what it is made of. The target's
+// metric, curvature and detail offsets measured in the SOURCE charts (same shape functions, target node
+// positions), the rigid-target test, and the per-surfel stiffnesses and constitutive matrices.
+#include "MorphPlanImpl.h"
+
+#include "Parallel.h"
+#include "ShellStrain.h"
+
+#include <Eigen/Dense>
+
+#include <string>
+
+namespace pointmorph
+{
+
+// Target forms in the SOURCE charts: same shape functions, target node positions.
+Status MorphPlanImpl::prepareTarget(const ProgressCallback& progress)
+{
+  const std::size_t n = plan.source.size();
+  Points targetNodes(plan.nodes0.size());
+  for (std::size_t i = 0; i < plan.nodeIndex.size(); ++i)
+  {
+    targetNodes[i] = target.points[plan.nodeIndex[i]];
+  }
+  {
+    Eigen::Vector3d lo = target.points[0], hi = target.points[0];
+    for (const auto& p : target.points)
+    {
+      lo = lo.cwiseMin(p);
+      hi = hi.cwiseMax(p);
+    }
+    target.diagonal = (hi - lo).norm();
+  }
+  target.rigidMotion = kabsch(plan.source, target.points, plan.areaWeights);
+  target.rigid =
+    rmsAfter(target.rigidMotion, plan.source, target.points, plan.areaWeights) <= 1e-9 * stats.diagonal;
+  target.gT.assign(n, Eigen::Matrix2d::Identity());
+  target.bT.assign(n, Eigen::Matrix2d::Zero());
+  target.detailT.assign(n, Eigen::Vector3d::Zero());
+  std::vector<unsigned char> bad(n, 0);
+  parallelFor(n, 256, [&](std::size_t chunkBegin, std::size_t chunkEnd) {
+    for (long long qq = (long long)chunkBegin; qq < (long long)chunkEnd; ++qq)
+    {
+      const std::size_t q = std::size_t(qq);
+      const Surfel& s = plan.surfels[q];
+      SurfaceGeometry geo;
+      if (!plan.geometryAt(q, targetNodes, geo))
+      {
+        bad[q] = s.valid ? 1 : 0;
+        target.gT[q] = s.g0;
+        target.bT[q] = s.b0;
+        continue;
+      }
+      target.gT[q] = geo.g;
+      target.bT[q] = geo.b;
+      target.detailT[q] = detailFrame(geo).transpose() * (target.points[q] - geo.position);
+    }
+  });
+  const std::size_t nbad = std::size_t(std::count(bad.begin(), bad.end(), 1));
+  if (nbad > n / 2)
+  {
+    return Status::invalid("the target.points collapses the surface at " + std::to_string(nbad) +
+      " points (the correspondence may be wrong): check that target.points point i matches plan.source point "
+      "i");
+  }
+  if (!report(progress, 1.0, "target.points forms"))
+  {
+    return Status::cancelled();
+  }
+  return Status::success();
+}
+
+void MorphPlanImpl::prepareMaterial()
+{
+  const std::size_t n = plan.source.size();
+  const Material& m = solver.material;
+  const double nu = m.direct ? 0.0 : m.poissonRatio;
+  const double hAuto = m.thickness > 0.0 ? m.thickness : 0.01 * stats.diagonal;
+  material.alpha.resize(n);
+  material.beta.resize(n);
+  material.D.resize(n);
+  for (std::size_t q = 0; q < n; ++q)
+  {
+    if (m.direct)
+    {
+      material.alpha[q] = m.alpha;
+      material.beta[q] = m.beta;
+    }
+    else
+    {
+      const double E = m.youngsModulus * (m.youngsModulusScale.empty() ? 1.0 : m.youngsModulusScale[q]);
+      const double h = m.thicknessPerPoint.empty() ? hAuto : m.thicknessPerPoint[q];
+      material.alpha[q] = E * h / (1.0 - nu * nu);
+      material.beta[q] = E * h * h * h / (12.0 * (1.0 - nu * nu));
+    }
+    material.D[q] = constitutiveMatrix(plan.surfels[q].g0, nu);
+  }
+  stats.alphaOverBeta = material.alpha[0] / material.beta[0];
+}
+
+} // namespace pointmorph
