@@ -23,23 +23,4 @@ Eigen::Matrix3d constitutiveMatrix(const Eigen::Matrix2d& g0, double nu)
   return Q.transpose() * D0 * Q;
 }
 
-Eigen::Vector3d bendingCoefficients(const SurfaceGeometry& geo, const ShapeFunctions& sf, std::size_t a)
-{
-  const double p1 = sf.d1[a], p2 = sf.d2[a];
-  const double c11 = sf.d11[a] - geo.gamma[0](0, 0) * p1 - geo.gamma[1](0, 0) * p2;
-  const double c22 = sf.d22[a] - geo.gamma[0](1, 1) * p1 - geo.gamma[1](1, 1) * p2;
-  const double c12 = sf.d12[a] - geo.gamma[0](0, 1) * p1 - geo.gamma[1](0, 1) * p2;
-  return { c11, c22, 2.0 * c12 };
-}
-
-void strainBlocks(
-  const SurfaceGeometry& geo, const ShapeFunctions& sf, std::size_t a, Eigen::Matrix3d& M, Eigen::Matrix3d& B)
-{
-  const double p1 = sf.d1[a], p2 = sf.d2[a];
-  M.row(0) = p1 * geo.a1.transpose();
-  M.row(1) = p2 * geo.a2.transpose();
-  M.row(2) = p2 * geo.a1.transpose() + p1 * geo.a2.transpose();
-  B = bendingCoefficients(geo, sf, a) * geo.normal.transpose();
-}
-
 } // namespace pointmorph

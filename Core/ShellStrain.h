@@ -1,14 +1,11 @@
 // PointMorph Core: Kirchhoff-Love shell strains, their linearisation and the constitutive matrix.
 //
-// Corrected forms (DESIGN.md section 3): eps_ij = (g_ij - g0_ij)/2, kappa_ij = b_ij - b0_ij, and
+// Corrected forms (docs/Design.md, "Corrected mechanics"): eps_ij = (g_ij - g0_ij)/2, kappa_ij = b_ij - b0_ij, and
 //   d eps_ij   = (a_i . u_,j + a_j . u_,i) / 2,
 //   d kappa_ij = n . (u_,ij - Gamma^k_ij u_,k)          (Koiter form; the paper's sign is wrong).
-// Voigt order [11, 22, 2*12] throughout.
+// Voigt order [11, 22, 2*12] throughout. The energy built from them, its force and stiffness are in
+// ShellEnergy.h (the kernel the solver calls).
 #pragma once
-
-#include "ShapeFunctions.h"
-#include "SurfaceGeometry.h"
-
 #include <Eigen/Core>
 
 namespace pointmorph
@@ -41,14 +38,5 @@ inline Voigt bendingStrain(const Eigen::Matrix2d& b, const Eigen::Matrix2d& b0)
  * independent of the chart's parameterisation.
  */
 Eigen::Matrix3d constitutiveMatrix(const Eigen::Matrix2d& g0, double poissonRatio);
-
-/// Strain blocks of node a: M (membrane) and B (bending), each 3x3, so that
-/// d eps = sum_a M_a u_a and d kappa = sum_a B_a u_a.
-void strainBlocks(const SurfaceGeometry& geometry, const ShapeFunctions& sf, std::size_t a,
-  Eigen::Matrix3d& M, Eigen::Matrix3d& B);
-
-/// Bending coefficients c = (c11, c22, 2 c12) of node a, c_ij = phi_,ij - Gamma^k_ij phi_,k,
-/// so that B_a = c n^T.
-Eigen::Vector3d bendingCoefficients(const SurfaceGeometry& geometry, const ShapeFunctions& sf, std::size_t a);
 
 } // namespace pointmorph

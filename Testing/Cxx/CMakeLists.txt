@@ -7,7 +7,7 @@ target_compile_definitions(PointMorphTestShapes PUBLIC
 set(core_tests
   TestShapeFunctions
   TestSurfaceGeometry
-  TestShellStrain
+  TestShellEnergy
   TestNodeSampling
   TestRigidModes
   TestMorphBar
