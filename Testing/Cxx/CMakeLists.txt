@@ -8,6 +8,8 @@ set(core_tests
   TestShapeFunctions
   TestSurfaceGeometry
   TestShellEnergy
+  TestExceptions
+  TestInvalidation
   TestNodeSampling
   TestRigidModes
   TestMorphBar

@@ -1,0 +1,77 @@
+// Core never aborts: an exception in a worker thread reaches the calling thread (Parallel.cpp), and
+// MorphPlan's API turns any exception into an error Status (MorphPlan.cpp), so that ParaView lives.
+#include "MorphPlan.h"
+#include "Parallel.h"
+#include "Shapes.h"
+
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <new>
+#include <stdexcept>
+
+using namespace pointmorph;
+
+TEST(Exceptions, WorkerExceptionReachesTheCaller)
+{
+  setThreadCount(2);
+  std::atomic<int> finished{ 0 };
+  bool caught = false;
+  try
+  {
+    parallelWorkers(2, [&](int worker, int) {
+      if (worker == 1)
+      {
+        throw std::bad_alloc();
+      }
+      ++finished;
+    });
+  }
+  catch (const std::bad_alloc&)
+  {
+    caught = true;
+  }
+  EXPECT_TRUE(caught);
+  EXPECT_EQ(finished.load(), 1); // worker 0 ran to its end and was joined before the rethrow
+  // parallelFor: the same through its ranges; the first exception wins, the others are dropped.
+  caught = false;
+  try
+  {
+    parallelFor(1000, 10, [&](std::size_t begin, std::size_t) {
+      throw std::runtime_error(begin == 0 ? "first range" : "second range");
+    });
+  }
+  catch (const std::runtime_error&)
+  {
+    caught = true;
+  }
+  EXPECT_TRUE(caught);
+  setThreadCount(0);
+}
+
+TEST(Exceptions, ApiTurnsExceptionsIntoStatus)
+{
+  const shapes::Mesh bar = shapes::barGrid(20, 6, 1.0, 0.25);
+  Status status;
+  // The progress callback is the caller's code and runs inside every stage: make it throw.
+  auto plan = MorphPlan::build(
+    bar.points, GeometryOptions(), status, [](double, const char*) -> bool { throw std::bad_alloc(); });
+  EXPECT_FALSE(plan);
+  EXPECT_EQ(status.code, Status::Code::NumericalFailure);
+  EXPECT_NE(status.message.find("out of memory while building the plan"), std::string::npos)
+    << status.message;
+
+  plan = MorphPlan::build(bar.points, GeometryOptions(), status);
+  ASSERT_TRUE(plan) << status.message;
+  ASSERT_TRUE(plan->setTarget(shapes::bendBar(bar.points, 2.0)));
+  Frame f;
+  status = plan->frame(0.5, f, [](double, const char*) -> bool { throw std::logic_error("boom"); });
+  EXPECT_EQ(status.code, Status::Code::NumericalFailure);
+  EXPECT_NE(status.message.find("internal error while computing the frame: boom"), std::string::npos)
+    << status.message;
+  EXPECT_TRUE(f.positions.empty());
+  // The plan is still usable afterwards.
+  ASSERT_TRUE(plan->frame(1.0, f));
+  const shapes::Points arc = shapes::bendBar(bar.points, 2.0);
+  EXPECT_LT(shapes::rmsAfterAlignment(f.positions, arc) / shapes::diagonal(arc), 1e-12);
+}
