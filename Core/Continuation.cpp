@@ -69,7 +69,7 @@ Status MorphPlanImpl::gaussNewtonStep(std::vector<Eigen::Vector3d>& x, double t,
   projectRigid(x, dx);
   if (!dx.allFinite())
   {
-    return Status::numerical("the Gauss-Newton update is not finite: the plan.system is singular; raise "
+    return Status::numerical("the Gauss-Newton update is not finite: the system is singular; raise "
                              "NeighborhoodSize or Thickness");
   }
   double largest = 0.0;

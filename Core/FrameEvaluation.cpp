@@ -75,35 +75,18 @@ Status MorphPlanImpl::frame(double t, Frame& out, const ProgressCallback& progre
 {
   if (!target.set)
   {
-    return Status::invalid(
-      "no target.points set: connect a target.points point set with the same number of points");
+    return Status::invalid("no target set: connect a target point set with the same number of points");
   }
   if (!std::isfinite(t))
   {
     return Status::invalid("the requested time is not finite");
   }
   t = std::min(1.0, std::max(0.0, t));
-  const std::size_t n = plan.source.size();
   out = Frame();
   out.t = t;
   if (target.rigid)
   {
-    // A rigid motion of the source: no elastic solve at all.
-    const RigidMotion m = interpolate(target.rigidMotion, t);
-    out.positions.resize(3 * n);
-    for (std::size_t q = 0; q < n; ++q)
-    {
-      const Eigen::Vector3d y = m.apply(plan.source[q]);
-      for (int c = 0; c < 3; ++c)
-      {
-        out.positions[3 * q + c] = y[c];
-      }
-    }
-    const bool energies = solver.computeEnergies;
-    out.stretchingEnergy.assign(energies ? n : 0, 0.0);
-    out.bendingEnergy.assign(energies ? n : 0, 0.0);
-    out.residualEnergy.assign(energies ? n : 0, 0.0);
-    out.diagnostics.rigidShortcut = true;
+    rigidFrame(t, out);
   }
   else
   {
@@ -111,114 +94,160 @@ Status MorphPlanImpl::frame(double t, Frame& out, const ProgressCallback& progre
     {
       return s;
     }
-    const int N = solver.incrementalSteps;
-    const bool naive = solver.update == UpdateRule::NaiveIncrement;
-    const double kt = t * N;
-    int k = int(std::floor(kt + 1e-12));
-    k = std::min(std::max(k, 0), N);
-    out.diagnostics.nearestCachedStep = int(std::lround(kt));
-    // Between t_k and t_k+1: cubic Hermite interpolation of the path from the cached states and their
-    // tangents (third order in the step; linear for the paper's naive increments, which have none).
-    const bool between = k < N && kt - k > 1e-12;
-    const StepState& A = path.states[std::size_t(k)];
-    const StepState& B = path.states[std::size_t(std::min(k + 1, N))];
-    const bool hermite = between && !A.v.empty() && !B.v.empty();
-    const double s = between ? kt - k : 0.0, dt = 1.0 / N;
-    const double h00 = hermite ? (2 * s - 3) * s * s + 1 : 1 - s, h01 = 1 - h00;
-    const double h10 = hermite ? ((s - 2) * s + 1) * s * dt : 0.0, h11 = hermite ? (s - 1) * s * s * dt : 0.0;
-    const int frameIterations = between && !naive ? solver.frameIterations : 0;
-    if (!path.stateJets.empty() && frameIterations == 0)
+    if (Status s = interpolatedFrame(t, out, progress); !s)
     {
-      const std::vector<ApproximantJet>& JA = path.stateJets[std::size_t(k)];
-      const std::vector<ApproximantJet>& JB = path.stateJets[std::size_t(std::min(k + 1, N))];
-      if (between)
-      {
-        evaluateSurfels(
-          [&](std::size_t q, ApproximantJet& jet) {
-            jet.columns = h00 * JA[2 * q].columns + h01 * JB[2 * q].columns + h10 * JA[2 * q + 1].columns +
-              h11 * JB[2 * q + 1].columns;
-          },
-          t, out);
-      }
-      else
-      {
-        evaluateSurfels([&](std::size_t q, ApproximantJet& jet) { jet = JA[2 * q]; }, t, out);
-      }
+      return s;
     }
-    else
+    placeRigidly(t, out);
+  }
+  return finishFrame(out);
+}
+
+// A rigid motion of the source: no elastic solve at all, zero energies.
+void MorphPlanImpl::rigidFrame(double t, Frame& out) const
+{
+  const std::size_t n = plan.source.size();
+  const RigidMotion m = interpolate(target.rigidMotion, t);
+  out.positions.resize(3 * n);
+  for (std::size_t q = 0; q < n; ++q)
+  {
+    const Eigen::Vector3d y = m.apply(plan.source[q]);
+    for (int c = 0; c < 3; ++c)
     {
-      std::vector<Eigen::Vector3d> x = A.x;
-      if (between)
-      {
-        for (std::size_t I = 0; I < x.size(); ++I)
-        {
-          x[I] = h00 * A.x[I] + h01 * B.x[I];
-          if (hermite)
-          {
-            x[I] += h10 * A.v[I] + h11 * B.v[I];
-          }
-        }
-      }
-      for (int it = 0; it < frameIterations; ++it)
-      {
-        if (Status st = gaussNewtonStep(x, t, t, false, nullptr); !st)
-        {
-          return st;
-        }
-        ++out.diagnostics.solves;
-        if (!report(progress, (it + 1.0) / frameIterations, "frame"))
-        {
-          return Status::cancelled();
-        }
-      }
-      evaluateFrame(x, t, out);
-    }
-    // Rigid placement.
-    Points y(n);
-    for (std::size_t q = 0; q < n; ++q)
-    {
-      y[q] = Eigen::Vector3d(out.positions[3 * q], out.positions[3 * q + 1], out.positions[3 * q + 2]);
-    }
-    RigidMotion place;
-    if (solver.anchors.empty())
-    {
-      // R(t) = slerp(I, R1, t) about the frame's centroid; centroid moved linearly source -> target.
-      const Eigen::Vector3d cy = weightedCentroid(y, plan.areaWeights);
-      const RigidMotion r = interpolate(path.endAlignment, t);
-      place.rotation = r.rotation;
-      place.from = cy;
-      const Eigen::Vector3d c0 = target.rigidMotion.from, cT = target.rigidMotion.to;
-      place.to = (1.0 - t) * c0 + t * cT;
-    }
-    else
-    {
-      // The anchor region follows the interpolated rigid motion of source anchors -> target anchors.
-      Points a0, aT, ay;
-      for (std::size_t q = 0; q < n; ++q)
-      {
-        if (solver.anchors[q])
-        {
-          a0.push_back(plan.source[q]);
-          aT.push_back(target.points[q]);
-          ay.push_back(y[q]);
-        }
-      }
-      const RigidMotion pt = interpolate(kabsch(a0, aT), t);
-      for (auto& p : a0)
-      {
-        p = pt.apply(p);
-      }
-      place = kabsch(ay, a0);
-    }
-    for (std::size_t q = 0; q < n; ++q)
-    {
-      const Eigen::Vector3d p = place.apply(y[q]);
-      for (int c = 0; c < 3; ++c)
-      {
-        out.positions[3 * q + c] = p[c];
-      }
+      out.positions[3 * q + c] = y[c];
     }
   }
+  const bool energies = solver.computeEnergies;
+  out.stretchingEnergy.assign(energies ? n : 0, 0.0);
+  out.bendingEnergy.assign(energies ? n : 0, 0.0);
+  out.residualEnergy.assign(energies ? n : 0, 0.0);
+  out.diagnostics.rigidShortcut = true;
+}
+
+// The unplaced surfels at t: at a cached step its state, between steps the cubic Hermite interpolation
+// of the path (third order in the step; linear for the paper's naive increments, which have no tangents),
+// from the frame cache's jets when it is kept, else from interpolated node positions (and, with
+// frameIterations, Gauss-Newton iterations at t from there).
+Status MorphPlanImpl::interpolatedFrame(double t, Frame& out, const ProgressCallback& progress)
+{
+  const int N = solver.incrementalSteps;
+  const bool naive = solver.update == UpdateRule::NaiveIncrement;
+  const double kt = t * N;
+  int k = int(std::floor(kt + 1e-12));
+  k = std::min(std::max(k, 0), N);
+  out.diagnostics.nearestCachedStep = int(std::lround(kt));
+  const bool between = k < N && kt - k > 1e-12;
+  const StepState& A = path.states[std::size_t(k)];
+  const StepState& B = path.states[std::size_t(std::min(k + 1, N))];
+  const bool hermite = between && !A.v.empty() && !B.v.empty();
+  const double s = between ? kt - k : 0.0, dt = 1.0 / N;
+  const double h00 = hermite ? (2 * s - 3) * s * s + 1 : 1 - s, h01 = 1 - h00;
+  const double h10 = hermite ? ((s - 2) * s + 1) * s * dt : 0.0, h11 = hermite ? (s - 1) * s * s * dt : 0.0;
+  const int frameIterations = between && !naive ? solver.frameIterations : 0;
+  if (!path.stateJets.empty() && frameIterations == 0)
+  {
+    const std::vector<ApproximantJet>& JA = path.stateJets[std::size_t(k)];
+    const std::vector<ApproximantJet>& JB = path.stateJets[std::size_t(std::min(k + 1, N))];
+    if (between)
+    {
+      evaluateSurfels(
+        [&](std::size_t q, ApproximantJet& jet) {
+          jet.columns = h00 * JA[2 * q].columns + h01 * JB[2 * q].columns + h10 * JA[2 * q + 1].columns +
+            h11 * JB[2 * q + 1].columns;
+        },
+        t, out);
+    }
+    else
+    {
+      evaluateSurfels([&](std::size_t q, ApproximantJet& jet) { jet = JA[2 * q]; }, t, out);
+    }
+  }
+  else
+  {
+    std::vector<Eigen::Vector3d> x = A.x;
+    if (between)
+    {
+      for (std::size_t I = 0; I < x.size(); ++I)
+      {
+        x[I] = h00 * A.x[I] + h01 * B.x[I];
+        if (hermite)
+        {
+          x[I] += h10 * A.v[I] + h11 * B.v[I];
+        }
+      }
+    }
+    for (int it = 0; it < frameIterations; ++it)
+    {
+      if (Status st = gaussNewtonStep(x, t, t, false, nullptr); !st)
+      {
+        return st;
+      }
+      ++out.diagnostics.solves;
+      if (!report(progress, (it + 1.0) / frameIterations, "frame"))
+      {
+        return Status::cancelled();
+      }
+    }
+    evaluateFrame(x, t, out);
+  }
+  return Status::success();
+}
+
+// Place the frame rigidly: R(t) = slerp(I, R1, t) about its centroid, or the anchor region following the
+// interpolated rigid motion of its source and target positions.
+void MorphPlanImpl::placeRigidly(double t, Frame& out) const
+{
+  const std::size_t n = plan.source.size();
+  Points y(n);
+  for (std::size_t q = 0; q < n; ++q)
+  {
+    y[q] = Eigen::Vector3d(out.positions[3 * q], out.positions[3 * q + 1], out.positions[3 * q + 2]);
+  }
+  RigidMotion place;
+  if (solver.anchors.empty())
+  {
+    // R(t) = slerp(I, R1, t) about the frame's centroid; centroid moved linearly source -> target.
+    const Eigen::Vector3d cy = weightedCentroid(y, plan.areaWeights);
+    const RigidMotion r = interpolate(path.endAlignment, t);
+    place.rotation = r.rotation;
+    place.from = cy;
+    const Eigen::Vector3d c0 = target.rigidMotion.from, cT = target.rigidMotion.to;
+    place.to = (1.0 - t) * c0 + t * cT;
+  }
+  else
+  {
+    // The anchor region follows the interpolated rigid motion of source anchors -> target anchors.
+    Points a0, aT, ay;
+    for (std::size_t q = 0; q < n; ++q)
+    {
+      if (solver.anchors[q])
+      {
+        a0.push_back(plan.source[q]);
+        aT.push_back(target.points[q]);
+        ay.push_back(y[q]);
+      }
+    }
+    const RigidMotion pt = interpolate(kabsch(a0, aT), t);
+    for (auto& p : a0)
+    {
+      p = pt.apply(p);
+    }
+    place = kabsch(ay, a0);
+  }
+  for (std::size_t q = 0; q < n; ++q)
+  {
+    const Eigen::Vector3d p = place.apply(y[q]);
+    for (int c = 0; c < 3; ++c)
+    {
+      out.positions[3 * q + c] = p[c];
+    }
+  }
+}
+
+// Displacement, area-weighted totals and the finiteness check of a frame.
+Status MorphPlanImpl::finishFrame(Frame& out) const
+{
+  const std::size_t n = plan.source.size();
   out.displacement.resize(3 * n);
   for (std::size_t q = 0; q < n; ++q)
   {

@@ -186,6 +186,10 @@ public:
 
   // FrameEvaluation.cpp
   Status frame(double t, Frame& out, const ProgressCallback& progress);
+  void rigidFrame(double t, Frame& out) const;
+  Status interpolatedFrame(double t, Frame& out, const ProgressCallback& progress);
+  void placeRigidly(double t, Frame& out) const;
+  Status finishFrame(Frame& out) const;
   void evaluateFrame(const std::vector<Eigen::Vector3d>& x, double t, Frame& out) const;
   template <class JetAt>
   void evaluateSurfels(const JetAt& jetAt, double t, Frame& out) const;

@@ -228,7 +228,7 @@ Status MorphPlanImpl::chooseQuadrature(const ProgressCallback& progress)
       plan.quadratureWeight[idx[0]] += plan.surfels[q].area;
     }
   }
-  if (!report(progress, 0.9, "plan.quadrature"))
+  if (!report(progress, 0.9, "quadrature"))
   {
     return Status::cancelled();
   }

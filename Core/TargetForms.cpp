@@ -59,11 +59,10 @@ Status MorphPlanImpl::prepareTarget(const ProgressCallback& progress)
   const std::size_t nbad = std::size_t(std::count(bad.begin(), bad.end(), 1));
   if (nbad > n / 2)
   {
-    return Status::invalid("the target.points collapses the surface at " + std::to_string(nbad) +
-      " points (the correspondence may be wrong): check that target.points point i matches plan.source point "
-      "i");
+    return Status::invalid("the target collapses the surface at " + std::to_string(nbad) +
+      " points (the correspondence may be wrong): check that target point i matches source point i");
   }
-  if (!report(progress, 1.0, "target.points forms"))
+  if (!report(progress, 1.0, "target forms"))
   {
     return Status::cancelled();
   }
