@@ -35,18 +35,33 @@ if (POINTMORPH_BUILD_PLUGIN)
   find_package(ParaView REQUIRED COMPONENTS RemotingCore RemotingServerManager)
   include(GNUInstallDirs)
   set(BUILD_SHARED_LIBS ON)
-  # Plugin/paraview.plugin is a link to the top-level paraview.plugin: ParaView builds a plugin from the
-  # directory holding its paraview.plugin, and that cannot be the top-level directory itself.
+  # As ParaView's Examples/Plugins/ElevationFilter: the descriptor lives in Plugin/, where the build reads
+  # it (ParaView builds a plugin from the folder holding its paraview.plugin, which cannot be the top-level
+  # folder itself); the top-level paraview.plugin is a link to it.
   paraview_plugin_scan(
     PLUGIN_FILES "${CMAKE_CURRENT_SOURCE_DIR}/Plugin/paraview.plugin"
     PROVIDES_PLUGINS plugins
+    REQUIRES_MODULES required_modules
     ENABLE_BY_DEFAULT ON)
+  # The scan only lists the descriptor's REQUIRES_MODULES: check them here so that a ParaView built
+  # without one fails at configure time with its name, not at link time.
+  foreach (module IN LISTS required_modules)
+    if (NOT TARGET "${module}")
+      message(FATAL_ERROR "PointMorph: this ParaView lacks the module ${module} that Plugin/paraview.plugin "
+        "requires; use a ParaView built with it, or configure with -DPOINTMORPH_BUILD_PLUGIN=OFF for Core only")
+    endif ()
+  endforeach ()
+  # PARAVIEW_PLUGIN_SUBDIR (paraview-config.cmake) is the folder this ParaView looks for plugins in under
+  # its library folder: paraview-<major>.<minor>/plugins.
   paraview_plugin_build(
     RUNTIME_DESTINATION "${CMAKE_INSTALL_BINDIR}"
     LIBRARY_DESTINATION "${CMAKE_INSTALL_LIBDIR}"
-    LIBRARY_SUBDIRECTORY "paraview-${ParaView_VERSION_MAJOR}.${ParaView_VERSION_MINOR}/plugins"
+    LIBRARY_SUBDIRECTORY "${PARAVIEW_PLUGIN_SUBDIR}"
     PLUGINS ${plugins}
     DISABLE_XML_DOCUMENTATION ON)
+  # Where the plugin lands, for the scripts (.ci/setup.sh, Benchmarks/run.sh, render_morph.py): they read
+  # this file instead of spelling the ParaView version in a path.
+  file(GENERATE OUTPUT "${CMAKE_BINARY_DIR}/PointMorphPlugin.path" CONTENT "$<TARGET_FILE:PointMorph>\n")
 endif ()
 
 if (BUILD_TESTING)
