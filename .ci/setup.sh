@@ -25,4 +25,7 @@ cmake -S "$here" -B "$build" -DCMAKE_BUILD_TYPE=Release -DPOINTMORPH_BUILD_PLUGI
 echo "== build"
 cmake --build "$build" -j"$(nproc)"
 export POINTMORPH_BUILD_DIR="$build"
-export POINTMORPH_PLUGIN_DIR="$build/lib/paraview-5.11/plugins/PointMorph"
+# The plugin's path as CMake wrote it (top-level CMakeLists.txt): no ParaView version spelled here.
+export POINTMORPH_PLUGIN="$(cat "$build/PointMorphPlugin.path")"
+export POINTMORPH_PLUGIN_DIR="$(dirname "$POINTMORPH_PLUGIN")"
+[ -f "$POINTMORPH_PLUGIN" ] || { echo "plugin not built: $POINTMORPH_PLUGIN" >&2; exit 1; }

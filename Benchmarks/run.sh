@@ -32,22 +32,23 @@ exe="$build/Benchmarks/PointMorphBench"
 [ -x "$exe" ] || { echo "PointMorphBench not built: configure with -DBUILD_TESTING=ON" >&2; exit 1; }
 
 # The plugin, for the pvpython comparison: from this build if it builds plugins, else a side build
-# inside it (build/bench-plugin) so that the main configuration is left as it is.
-plugin="$build/lib/paraview-5.11/plugins/PointMorph/PointMorph.so"
+# inside it (build/bench-plugin) so that the main configuration is left as it is. Its path is the one
+# CMake wrote into PointMorphPlugin.path (top-level CMakeLists.txt).
+pb="$build"
 if grep -q '^POINTMORPH_BUILD_PLUGIN:BOOL=ON' "$build/CMakeCache.txt"; then
   cmake --build "$build" --target PointMorph -j"$(nproc)" || true
 elif command -v pvpython >/dev/null; then
   pb="$build/bench-plugin"
   [ -f "$pb/CMakeCache.txt" ] || cmake -S "$root" -B "$pb" -DPOINTMORPH_BUILD_PLUGIN=ON -DBUILD_TESTING=OFF >/dev/null || true
   cmake --build "$pb" --target PointMorph -j"$(nproc)" >/dev/null || true
-  plugin="$pb/lib/paraview-5.11/plugins/PointMorph/PointMorph.so"
 fi
+plugin="$(cat "$pb/PointMorphPlugin.path" 2>/dev/null || true)"
 
 start=$(date +%s)
 echo "load at start: $(uptime)"
 $py "$here/bench.py" "$exe" "$out" $quick "${extra[@]}"
 
-if [ -f "$plugin" ] && command -v pvpython >/dev/null; then
+if [ -n "$plugin" ] && [ -f "$plugin" ] && command -v pvpython >/dev/null; then
   echo "pvpython: PointMorph vs TemporalInterpolator"
   pvpython "$here/pv_temporal.py" "$plugin" "$out" $quick 2>&1 | grep -v '^$' | tail -n 4 || true
 else

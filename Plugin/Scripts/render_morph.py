@@ -15,8 +15,8 @@ Data/ATTRIBUTION.md). --source/--target morph any two files with corresponding p
 
 Only paraview.simple is used (no window-system calls), so the script runs unchanged on GLX (under
 xvfb-run ... pvbatch --force-offscreen-rendering), OSMesa and EGL builds of ParaView. The plugin is
-taken from --plugin, else $POINTMORPH_PLUGIN, else a build next to the sources, else it must already
-be loaded (PV_PLUGIN_PATH).
+taken from --plugin, else $POINTMORPH_PLUGIN, else a build next to the sources (the path CMake wrote
+into build*/PointMorphPlugin.path), else it must already be loaded (PV_PLUGIN_PATH).
 """
 import argparse
 import builtins
@@ -78,8 +78,10 @@ def parse_arguments(argv):
 
 def load_plugin(path):
     candidates = [path, os.environ.get("POINTMORPH_PLUGIN")]
-    candidates += sorted(glob.glob(os.path.join(
-        SOURCE_DIR, "build*", "lib*", "paraview-*", "plugins", "PointMorph", "PointMorph.so")))
+    # A build next to the sources: CMake writes the plugin's path into PointMorphPlugin.path there.
+    for found in sorted(glob.glob(os.path.join(SOURCE_DIR, "build*", "PointMorphPlugin.path"))):
+        with open(found) as f:
+            candidates.append(f.read().strip())
     for candidate in candidates:
         if candidate and os.path.exists(candidate):
             simple.LoadPlugin(candidate, ns=vars(simple))
