@@ -20,8 +20,9 @@ if [ "${#missing[@]}" -gt 0 ]; then
 fi
 data_dir="${POINTMORPH_DATA_DIR:-$here/../shared/data}"
 echo "== configure ($build)"
-cmake -S "$here" -B "$build" -DCMAKE_BUILD_TYPE=Release -DPOINTMORPH_BUILD_PLUGIN=ON -DBUILD_TESTING=ON -DPOINTMORPH_DATA_DIR="$data_dir" >"$build.configure.log" 2>&1 \
-  || { cat "$build.configure.log"; exit 1; }
+mkdir -p "$build"
+cmake -S "$here" -B "$build" -DCMAKE_BUILD_TYPE=Release -DPOINTMORPH_BUILD_PLUGIN=ON -DBUILD_TESTING=ON -DPOINTMORPH_DATA_DIR="$data_dir" >"$build/configure.log" 2>&1 \
+  || { cat "$build/configure.log"; exit 1; }
 echo "== build"
 cmake --build "$build" -j"$(nproc)"
 export POINTMORPH_BUILD_DIR="$build"
