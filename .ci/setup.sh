@@ -20,9 +20,13 @@ if [ "${#missing[@]}" -gt 0 ]; then
 fi
 data_dir="${POINTMORPH_DATA_DIR:-$here/../shared/data}"
 echo "== configure ($build)"
-cmake -S "$here" -B "$build" -DCMAKE_BUILD_TYPE=Release -DPOINTMORPH_BUILD_PLUGIN=ON -DBUILD_TESTING=ON -DPOINTMORPH_DATA_DIR="$data_dir" >"$build.configure.log" 2>&1 \
-  || { cat "$build.configure.log"; exit 1; }
+mkdir -p "$build"
+cmake -S "$here" -B "$build" -DCMAKE_BUILD_TYPE=Release -DPOINTMORPH_BUILD_PLUGIN=ON -DBUILD_TESTING=ON -DPOINTMORPH_DATA_DIR="$data_dir" >"$build/configure.log" 2>&1 \
+  || { cat "$build/configure.log"; exit 1; }
 echo "== build"
 cmake --build "$build" -j"$(nproc)"
 export POINTMORPH_BUILD_DIR="$build"
-export POINTMORPH_PLUGIN_DIR="$build/lib/paraview-5.11/plugins/PointMorph"
+# The plugin's path as CMake wrote it (top-level CMakeLists.txt): no ParaView version spelled here.
+export POINTMORPH_PLUGIN="$(cat "$build/PointMorphPlugin.path")"
+export POINTMORPH_PLUGIN_DIR="$(dirname "$POINTMORPH_PLUGIN")"
+[ -f "$POINTMORPH_PLUGIN" ] || { echo "plugin not built: $POINTMORPH_PLUGIN" >&2; exit 1; }
