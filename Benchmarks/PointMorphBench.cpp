@@ -33,8 +33,6 @@ using Clock = std::chrono::steady_clock;
 
 namespace
 {
-constexpr double Pi = 3.14159265358979323846;
-
 double seconds(Clock::time_point a, Clock::time_point b)
 {
   return std::chrono::duration<double>(b - a).count();
@@ -56,98 +54,6 @@ double median(std::vector<double> v)
   std::sort(v.begin(), v.end());
   const std::size_t m = v.size() / 2;
   return v.size() % 2 ? v[m] : 0.5 * (v[m - 1] + v[m]);
-}
-
-double signedVolume(const shapes::Points& p, const std::vector<std::array<int, 3>>& tris)
-{
-  double v = 0.0;
-  for (const auto& t : tris)
-  {
-    const double* a = &p[3 * std::size_t(t[0])];
-    const double* b = &p[3 * std::size_t(t[1])];
-    const double* c = &p[3 * std::size_t(t[2])];
-    v += a[0] * (b[1] * c[2] - b[2] * c[1]) - a[1] * (b[0] * c[2] - b[2] * c[0]) +
-      a[2] * (b[0] * c[1] - b[1] * c[0]);
-  }
-  return v / 6.0;
-}
-
-double inPlaceRms(const shapes::Points& a, const shapes::Points& b)
-{
-  double s = 0.0;
-  for (std::size_t i = 0; i < a.size(); ++i)
-  {
-    s += (a[i] - b[i]) * (a[i] - b[i]);
-  }
-  return std::sqrt(s / double(a.size() / 3));
-}
-
-// Sphere as a spherified cube (equal-angle), triangulated and outward oriented: m x m cells per face.
-shapes::Mesh cubeSphere(int m)
-{
-  shapes::Mesh mesh;
-  std::map<std::array<long long, 3>, int> ids;
-  const double axes[6][3][3] = { { { 1, 0, 0 }, { 0, 1, 0 }, { 0, 0, 1 } },
-    { { -1, 0, 0 }, { 0, 0, 1 }, { 0, 1, 0 } }, { { 0, 1, 0 }, { 0, 0, 1 }, { 1, 0, 0 } },
-    { { 0, -1, 0 }, { 1, 0, 0 }, { 0, 0, 1 } }, { { 0, 0, 1 }, { 1, 0, 0 }, { 0, 1, 0 } },
-    { { 0, 0, -1 }, { 0, 1, 0 }, { 1, 0, 0 } } };
-  for (const auto& f : axes)
-  {
-    std::vector<int> grid((m + 1) * (m + 1));
-    for (int j = 0; j <= m; ++j)
-    {
-      for (int i = 0; i <= m; ++i)
-      {
-        const double a = std::tan(0.25 * Pi * (-1.0 + 2.0 * i / m));
-        const double b = std::tan(0.25 * Pi * (-1.0 + 2.0 * j / m));
-        double p[3];
-        for (int c = 0; c < 3; ++c)
-        {
-          p[c] = f[0][c] + a * f[1][c] + b * f[2][c];
-        }
-        const double r = std::sqrt(p[0] * p[0] + p[1] * p[1] + p[2] * p[2]);
-        std::array<long long, 3> key;
-        for (int c = 0; c < 3; ++c)
-        {
-          p[c] /= r;
-          key[std::size_t(c)] = std::llround(p[c] * 1e9);
-        }
-        auto it = ids.find(key);
-        if (it == ids.end())
-        {
-          it = ids.emplace(key, int(mesh.points.size() / 3)).first;
-          mesh.points.insert(mesh.points.end(), p, p + 3);
-        }
-        grid[std::size_t(j * (m + 1) + i)] = it->second;
-      }
-    }
-    auto id = [&](int i, int j) { return grid[std::size_t(j * (m + 1) + i)]; };
-    for (int j = 0; j < m; ++j)
-    {
-      for (int i = 0; i < m; ++i)
-      {
-        mesh.triangles.push_back({ id(i, j), id(i + 1, j), id(i + 1, j + 1) });
-        mesh.triangles.push_back({ id(i, j), id(i + 1, j + 1), id(i, j + 1) });
-      }
-    }
-  }
-  mesh.edges = shapes::edgesOf(mesh.triangles);
-  return mesh;
-}
-
-// The sphere's target: elongated 1.6x along z with six bumps around it.
-shapes::Points bumpyEllipsoid(const shapes::Points& s)
-{
-  shapes::Points out(s.size());
-  for (std::size_t i = 0; i < s.size() / 3; ++i)
-  {
-    const double x = s[3 * i], y = s[3 * i + 1], z = s[3 * i + 2];
-    const double bump = 1.0 + 0.12 * std::cos(6.0 * std::atan2(y, x)) * (1.0 - z * z);
-    out[3 * i] = bump * x;
-    out[3 * i + 1] = bump * y;
-    out[3 * i + 2] = 1.6 * z;
-  }
-  return out;
 }
 
 struct Args
@@ -252,37 +158,19 @@ int main(int argc, char** argv)
   shapes::Points tgt, flat;
   double barCurvature = 0.0;
   const auto tShape = Clock::now();
-  if (name == "bar")
+  // The synthetic cases are the shared test shapes (Testing/Cxx/Shapes.h), the real pairs OBJ files.
+  if (name == "bar" || name == "torus" || name == "scale" || name == "sphere")
   {
-    const int nx = int(args.num("nx", 200)), ny = int(args.num("ny", 20));
-    src = shapes::barGrid(nx, ny, 1.0, 0.1);
-    flat = src.points;
-    barCurvature = Pi / 1.0;
-    tgt = shapes::bendBar(flat, barCurvature);
-  }
-  else if (name == "torus" || name == "scale")
-  {
-    const long long n = args.num("n", name == "torus" ? 12000 : 100000);
-    // nu : nv = 5 : 2 (R / r = 2.5 keeps the samples about square)
-    int nv = std::max(8, int(std::lround(std::sqrt(double(n) / 2.5))));
-    for (int d = 0; d < nv / 4; ++d) // prefer an exact count (12000 = 150 x 80)
+    shapes::MorphCase c = name == "bar" ? shapes::barCase(int(args.num("nx", 200)), int(args.num("ny", 20)))
+      : name == "sphere"                ? shapes::sphereCase(int(args.num("m", 41)))
+                                        : shapes::torusCase(args.num("n", name == "torus" ? 12000 : 100000));
+    src = std::move(c.source);
+    tgt = std::move(c.target);
+    barCurvature = c.barCurvature;
+    if (barCurvature != 0.0)
     {
-      if (n % (nv + d) == 0)
-      {
-        nv += d;
-        break;
-      }
+      flat = src.points;
     }
-    int nu = int(std::lround(double(n) / nv));
-    src = shapes::torus(1.0, 0.4, nu, nv, 1.0);
-    tgt = shapes::torus(1.0, 0.4, nu, nv, 0.5).points; // Figure 7: squeezed in z
-  }
-  else if (name == "sphere")
-  {
-    // 6 m^2 + 2 points: m = 41 gives 10088 (the paper's 10000)
-    const int m = int(args.num("m", 41));
-    src = cubeSphere(m);
-    tgt = bumpyEllipsoid(src.points);
   }
   else
   {
@@ -314,8 +202,8 @@ int main(int argc, char** argv)
   const int frames = int(std::max<long long>(2, args.num("frames", 100)));
   const bool metrics = args.num("metrics", 1) != 0;
   const bool hasVolume = !src.triangles.empty();
-  const double v0 = hasVolume ? signedVolume(src.points, src.triangles) : 0.0;
-  const double v1 = hasVolume ? signedVolume(tgt, src.triangles) : 0.0;
+  const double v0 = hasVolume ? shapes::signedVolume(src.points, src.triangles) : 0.0;
+  const double v1 = hasVolume ? shapes::signedVolume(tgt, src.triangles) : 0.0;
 
   struct Measures
   {
@@ -337,7 +225,7 @@ int main(int argc, char** argv)
     if (hasVolume)
     {
       const double want = (1.0 - t) * v0 + t * v1;
-      m.vol.push_back(std::abs(signedVolume(p, src.triangles) / want - 1.0));
+      m.vol.push_back(std::abs(shapes::signedVolume(p, src.triangles) / want - 1.0));
     }
   };
   auto summarize = [&](const std::string& prefix, const Measures& m) {
@@ -497,7 +385,7 @@ int main(int argc, char** argv)
   js.add("total_s", seconds(t0, t3) + frameTimes[0] + further);
   js.add("frame_solves", double(solves));
   js.add("endpoint_aligned", shapes::rmsAfterAlignment(f.positions, tgt) / diag);
-  js.add("endpoint_inplace", inPlaceRms(f.positions, tgt) / diag);
+  js.add("endpoint_inplace", shapes::inPlaceRms(f.positions, tgt) / diag);
   js.add("endpoint_residual_energy", f.totalResidualEnergy);
   js.add("endpoint_residual_norm", f.diagnostics.residualNorm);
   summarize("", m);

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <map>
 #include <random>
 #include <set>
 #include <sstream>
@@ -160,6 +161,109 @@ Mesh torus(double R, double r, int nu, int nv, double squeezeZ)
   return m;
 }
 
+Mesh cubeSphere(int m)
+{
+  Mesh mesh;
+  std::map<std::array<long long, 3>, int> ids;
+  const double axes[6][3][3] = { { { 1, 0, 0 }, { 0, 1, 0 }, { 0, 0, 1 } },
+    { { -1, 0, 0 }, { 0, 0, 1 }, { 0, 1, 0 } }, { { 0, 1, 0 }, { 0, 0, 1 }, { 1, 0, 0 } },
+    { { 0, -1, 0 }, { 1, 0, 0 }, { 0, 0, 1 } }, { { 0, 0, 1 }, { 1, 0, 0 }, { 0, 1, 0 } },
+    { { 0, 0, -1 }, { 0, 1, 0 }, { 1, 0, 0 } } };
+  for (const auto& f : axes)
+  {
+    std::vector<int> grid((m + 1) * (m + 1));
+    for (int j = 0; j <= m; ++j)
+    {
+      for (int i = 0; i <= m; ++i)
+      {
+        const double a = std::tan(0.25 * Pi * (-1.0 + 2.0 * i / m));
+        const double b = std::tan(0.25 * Pi * (-1.0 + 2.0 * j / m));
+        double p[3];
+        for (int c = 0; c < 3; ++c)
+        {
+          p[c] = f[0][c] + a * f[1][c] + b * f[2][c];
+        }
+        const double r = std::sqrt(p[0] * p[0] + p[1] * p[1] + p[2] * p[2]);
+        // The cube's edges are shared by two faces: merge their points by position (to 1e-9).
+        std::array<long long, 3> key;
+        for (int c = 0; c < 3; ++c)
+        {
+          p[c] /= r;
+          key[std::size_t(c)] = std::llround(p[c] * 1e9);
+        }
+        auto it = ids.find(key);
+        if (it == ids.end())
+        {
+          it = ids.emplace(key, int(mesh.points.size() / 3)).first;
+          mesh.points.insert(mesh.points.end(), p, p + 3);
+        }
+        grid[std::size_t(j * (m + 1) + i)] = it->second;
+      }
+    }
+    auto id = [&](int i, int j) { return grid[std::size_t(j * (m + 1) + i)]; };
+    for (int j = 0; j < m; ++j)
+    {
+      for (int i = 0; i < m; ++i)
+      {
+        mesh.triangles.push_back({ id(i, j), id(i + 1, j), id(i + 1, j + 1) });
+        mesh.triangles.push_back({ id(i, j), id(i + 1, j + 1), id(i, j + 1) });
+      }
+    }
+  }
+  mesh.edges = edgesOf(mesh.triangles);
+  return mesh;
+}
+
+Points bumpyEllipsoid(const Points& s)
+{
+  Points out(s.size());
+  for (std::size_t i = 0; i < s.size() / 3; ++i)
+  {
+    const double x = s[3 * i], y = s[3 * i + 1], z = s[3 * i + 2];
+    const double bump = 1.0 + 0.12 * std::cos(6.0 * std::atan2(y, x)) * (1.0 - z * z);
+    out[3 * i] = bump * x;
+    out[3 * i + 1] = bump * y;
+    out[3 * i + 2] = 1.6 * z;
+  }
+  return out;
+}
+
+MorphCase barCase(int nx, int ny)
+{
+  MorphCase c;
+  c.source = barGrid(nx, ny, 1.0, 0.1);
+  c.barCurvature = Pi / 1.0;
+  c.target = bendBar(c.source.points, c.barCurvature);
+  return c;
+}
+
+MorphCase torusCase(long long n)
+{
+  // nu : nv = 5 : 2 (R / r = 2.5 keeps the samples about square)
+  int nv = std::max(8, int(std::lround(std::sqrt(double(n) / 2.5))));
+  for (int d = 0; d < nv / 4; ++d) // prefer an exact count (12000 = 150 x 80)
+  {
+    if (n % (nv + d) == 0)
+    {
+      nv += d;
+      break;
+    }
+  }
+  const int nu = int(std::lround(double(n) / nv));
+  MorphCase c;
+  c.source = torus(1.0, 0.4, nu, nv, 1.0);
+  c.target = torus(1.0, 0.4, nu, nv, 0.5).points;
+  return c;
+}
+
+MorphCase sphereCase(int m)
+{
+  MorphCase c;
+  c.source = cubeSphere(m);
+  c.target = bumpyEllipsoid(c.source.points);
+  return c;
+}
+
 bool readObj(const std::string& path, Mesh& mesh)
 {
   std::ifstream in(path);
@@ -275,6 +379,30 @@ double edgeLengthDeviation(const Points& a, const Points& p0, const Points& p1, 
     sum += std::abs(l - want) / want;
   }
   return sum / double(edges.size());
+}
+
+double signedVolume(const Points& p, const std::vector<std::array<int, 3>>& triangles)
+{
+  double v = 0.0;
+  for (const auto& t : triangles)
+  {
+    const double* a = &p[3 * std::size_t(t[0])];
+    const double* b = &p[3 * std::size_t(t[1])];
+    const double* c = &p[3 * std::size_t(t[2])];
+    v += a[0] * (b[1] * c[2] - b[2] * c[1]) - a[1] * (b[0] * c[2] - b[2] * c[0]) +
+      a[2] * (b[0] * c[1] - b[1] * c[0]);
+  }
+  return v / 6.0;
+}
+
+double inPlaceRms(const Points& a, const Points& b)
+{
+  double s = 0.0;
+  for (std::size_t i = 0; i < a.size(); ++i)
+  {
+    s += (a[i] - b[i]) * (a[i] - b[i]);
+  }
+  return std::sqrt(s / double(a.size() / 3));
 }
 
 Points addNoise(const Points& p, double sigma, unsigned seed)

@@ -1,5 +1,6 @@
-// Synthetic shapes with known answers, a minimal OBJ reader for ../shared/data, and error measures.
-// Used by the Core tests and the benchmarks.
+// Synthetic shapes with known answers, the benchmark's morph cases, a minimal OBJ reader for
+// ../shared/data, and error measures. Used by the Core tests and the benchmark (one copy of each shape,
+// so that a test and a benchmark row of the same name morph the same points).
 #pragma once
 
 #include <Eigen/Core>
@@ -44,6 +45,31 @@ Points cylinder(double radius, double height, double spacing);
 /// Torus (major R, minor r), nu x nv samples, triangulated; squeeze scales z (paper's Figure 7).
 Mesh torus(double R, double r, int nu, int nv, double squeezeZ = 1.0);
 
+/// Sphere as a spherified cube (equal-angle), triangulated and outward oriented: m x m cells per face,
+/// 6 m^2 + 2 points (m = 41 gives 10088, the paper's 10000).
+Mesh cubeSphere(int m);
+
+/// The cube sphere's target: elongated 1.6x along z with six bumps around the z axis.
+Points bumpyEllipsoid(const Points& sphere);
+
+/// A source and its target (same point count and order), with the exact answer where there is one.
+struct MorphCase
+{
+  Mesh source; ///< with edges (and triangles where the shape is closed)
+  Points target;
+  double barCurvature = 0.0; ///< the bar's: the exact frame at t is bendBar(source, t * curvature)
+};
+
+/// The benchmark's bar: an nx x ny grid on 1.0 x 0.1 bent into a half cylinder (curvature pi).
+MorphCase barCase(int nx = 200, int ny = 20);
+
+/// The benchmark's torus (R = 1, r = 0.4) of about n samples (exactly n where a grid allows, 12000 =
+/// 150 x 80) squeezed to half its height in z (the paper's Figure 7).
+MorphCase torusCase(long long n = 12000);
+
+/// The benchmark's sphere: cubeSphere(m) to bumpyEllipsoid.
+MorphCase sphereCase(int m = 41);
+
 /// Minimal Wavefront OBJ reader: v lines and the first index of each f token (triangles).
 bool readObj(const std::string& path, Mesh& mesh);
 
@@ -61,6 +87,12 @@ double edgeLengthRms(const Points& a, const Points& ref, const Edges& edges);
 
 /// Mean over edges of | |e|_a - |e|_want | / |e|_want, with |e|_want interpolated (1-t) l0 + t l1.
 double edgeLengthDeviation(const Points& a, const Points& p0, const Points& p1, double t, const Edges& edges);
+
+/// Signed volume enclosed by a closed, consistently oriented triangle list.
+double signedVolume(const Points& p, const std::vector<std::array<int, 3>>& triangles);
+
+/// RMS distance between a and b point by point, without alignment.
+double inPlaceRms(const Points& a, const Points& b);
 
 /// Add Gaussian noise of standard deviation sigma (fixed seed).
 Points addNoise(const Points& p, double sigma, unsigned seed);
