@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <fstream>
 #include <map>
 #include <random>
@@ -417,9 +418,15 @@ Points addNoise(const Points& p, double sigma, unsigned seed)
   return out;
 }
 
+std::string dataDirectory()
+{
+  const char* env = std::getenv("POINTMORPH_DATA_DIR");
+  return env && *env ? std::string(env) : std::string(POINTMORPH_DATA_DIR);
+}
+
 std::string dataPath(const std::string& relative)
 {
-  return std::string(POINTMORPH_DATA_DIR) + "/" + relative;
+  return dataDirectory() + "/" + relative;
 }
 
 } // namespace shapes

@@ -97,6 +97,11 @@ double inPlaceRms(const Points& a, const Points& b);
 /// Add Gaussian noise of standard deviation sigma (fixed seed).
 Points addNoise(const Points& p, double sigma, unsigned seed);
 
+/// The folder of the third-party meshes: $POINTMORPH_DATA_DIR when set, else the configured one
+/// (../shared/data by default).
+std::string dataDirectory();
+
+/// dataDirectory() + "/" + relative.
 std::string dataPath(const std::string& relative);
 
 } // namespace shapes

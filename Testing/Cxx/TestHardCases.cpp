@@ -79,9 +79,10 @@ TEST(HardCases, FarFromTheOrigin)
     }
     const double err = shapes::rmsAfterAlignment(m.end.positions, bent) / diag;
     std::printf("offset %.0e: endpoint %.3g\n", offset, err);
-    // Measured 9.5e-9 (1e6) and 1.3e-6 (1e10; 3.3, i.e. garbage, before the approximant was summed
-    // relative to a local reference). The input itself is only resolved to 1e10 * 1.1e-16 = 1.1e-6 there.
-    EXPECT_LT(err, 1e-5);
+    // Measured 1.0e-10 (1e6) and 1.5e-6 (1e10; 3.3, i.e. garbage, before the approximant was summed
+    // relative to a local reference). The input itself is only resolved to offset * 1.1e-16 of the unit
+    // diagonal: 1.1e-10 at 1e6, 1.1e-6 at 1e10, so the endpoint is at the input's resolution.
+    EXPECT_LT(err, offset * 1e-15);
   }
   // Beyond 1e12 times its size from the origin the set is rejected with a clear message.
   auto far = bar.points;
@@ -136,7 +137,7 @@ TEST(HardCases, NarrowStripsTwoAndThreePointsWide)
       rows, st.pseudoInverseCharts, st.surfels, st.maxMomentCondition, st.meanSupportGrowth, b.end, b.mid,
       b.edges, b.blendEdges);
     // Measured (2 rows / 3 rows): pseudo-inverse charts 120 of 120 (cond inf: y^2 is invisible) / 0 of 180
-    // (max cond 1.7e4, no growth needed); endpoint 9.4e-9 / 9.2e-9; mid-frame 5.1e-5 / 3.0e-5; edge RMS
+    // (max cond 1.7e4, no growth needed); endpoint 1.5e-15 / 1.5e-15; mid-frame 5.1e-5 / 3.0e-5; edge RMS
     // 3.9e-4 / 3.1e-4 against 0.108 / 0.103 for the blend. The bend runs along the strip, where the
     // pseudo-inverse keeps the full quadratic; a bend across a two-point strip cannot be represented.
     if (rows == 2)
@@ -148,7 +149,7 @@ TEST(HardCases, NarrowStripsTwoAndThreePointsWide)
       EXPECT_EQ(st.pseudoInverseCharts, 0);
       EXPECT_LT(st.maxMomentCondition, 1e5);
     }
-    EXPECT_LT(b.end, 1e-6);
+    EXPECT_LT(b.end, morphtesting::ConvergedEndpoint);
     EXPECT_LT(b.mid, 2e-4);
     EXPECT_LT(b.edges, 1.5e-3);
     EXPECT_GT(b.blendEdges, 50 * b.edges);
@@ -165,9 +166,9 @@ TEST(HardCases, StripRolledIntoAFullCircle)
   const BendMeasures b = measureBend(m, flat, ring, 2 * Pi);
   std::printf("full circle: endpoint %.3g, mid-frame %.3g, edge RMS %.3g (blend %.3g)\n", b.end, b.mid,
     b.edges, b.blendEdges);
-  // Measured: endpoint 2.1e-6, mid-frame 4.5e-4, edge RMS 3.9e-3 (blend 0.347: it shrinks the half
+  // Measured: endpoint 2.0e-16, mid-frame 4.5e-4, edge RMS 3.9e-3 (blend 0.347: it shrinks the half
   // circle's chord instead of bending it).
-  EXPECT_LT(b.end, 1e-5);
+  EXPECT_LT(b.end, morphtesting::ConvergedEndpoint);
   EXPECT_LT(b.mid, 1.5e-3);
   EXPECT_LT(b.edges, 1e-2);
   EXPECT_GT(b.blendEdges, 20 * b.edges);
@@ -193,10 +194,10 @@ TEST(HardCases, StripTwisted180Degrees)
   std::printf("twist 180: endpoint %.3g, mid-frame vs half twist %.3g (blend %.3g), edge deviation %.3g "
               "(blend %.3g)\n",
     end, mid, blendMid, ours, theirs);
-  // Measured: endpoint 5.8e-10; mid-frame against the half twist 1.0e-2 (the path is not the half twist:
+  // Measured: endpoint 6.3e-17; mid-frame against the half twist 1.0e-2 (the path is not the half twist:
   // the membrane target is interpolated linearly in g, the half twist's is not); mean edge deviation
   // from the interpolated lengths 6.1e-4 against 5.2e-2 for the blend.
-  EXPECT_LT(end, 1e-7);
+  EXPECT_LT(end, morphtesting::ConvergedEndpoint);
   EXPECT_LT(mid, 2e-2);
   EXPECT_LT(ours, 2e-3);
   EXPECT_GT(theirs, 20 * ours);
@@ -212,10 +213,11 @@ TEST(HardCases, VeryThinAndVeryThickShells)
   const auto bent = shapes::bendBar(flat.points, Pi);
   // Measured cond(K) on the complement of the rigid modes: 4.0e9, 4.0e7, 4.0e5, 5.6e4, 5.6e6, 5.6e8 for the
   // ratios below: membrane-limited (1/ratio) when thick, bending-limited (ratio) when thin, best near the
-  // automatic thickness (12 / h^2 = 1.2e5). Endpoint 6.5e-9 .. 1.4e-8 throughout. Mid-frame 4.1e-5 ..
-  // 9.9e-5 up to 1e6, 1.7e-3 at 1e8. Not a convergence problem (4 iterations per step, or 2 frame
-  // iterations, give the same 1.8e-3): membrane locking. The discrete membrane strain of the exact arcs is
-  // not exactly zero, and at 1e8 it outweighs the bending target that carries the shape.
+  // automatic thickness (12 / h^2 = 1.2e5). Endpoint 1.6e-15 .. 1.8e-15 from 1 to 1e6, 1.1e-13 at 1e-2
+  // and 1.4e-13 at 1e8 (the worst-conditioned systems). Mid-frame 4.1e-5 .. 9.9e-5 up to 1e6, 1.7e-3 at 1e8.
+  // Not a convergence problem (4 iterations per step, or 2 frame iterations, give the same 1.8e-3): membrane
+  // locking. The discrete membrane strain of the exact arcs is not exactly zero, and at 1e8 it outweighs the
+  // bending target that carries the shape.
   const double measured[] = { 4.03e9, 4.03e7, 4.03e5, 5.56e4, 5.55e6, 5.55e8 };
   int index = 0;
   for (double ratio : { 1e-2, 1e0, 1e2, 1e4, 1e6, 1e8 })
@@ -242,28 +244,25 @@ TEST(HardCases, VeryThinAndVeryThickShells)
       ratio, condition, ev(6) / ev(n - 1), b.end, b.mid, b.edges);
     EXPECT_LT(condition, 3 * measured[index]);
     EXPECT_GT(condition, measured[index] / 3);
-    EXPECT_LT(b.end, 1e-6);
+    EXPECT_LT(b.end, morphtesting::ConvergedEndpoint);
     EXPECT_LT(b.mid, ratio < 1e7 ? 3e-4 : 5e-3);
     EXPECT_LT(b.edges, 3e-3);
     ++index;
   }
 }
 
-TEST(HardCases, RepeatedRunsAreBitIdenticalAndInputsUntouched)
+TEST(HardCases, RepeatedRunsAreBitIdentical)
 {
   const auto flat = shapes::barGrid(30, 6, 1.0, 0.2);
   const auto twisted = shapes::twistBar(flat.points, 1.0, 2.0);
-  const auto srcCopy = flat.points, tgtCopy = twisted;
   GeometryOptions g;
   g.areas.assign(flat.points.size() / 3, 1.0 / 180.0);
-  const auto areasCopy = g.areas;
   SolverOptions s;
   s.anchors.assign(flat.points.size() / 3, 0);
   for (int i = 0; i < 12; ++i)
   {
     s.anchors[std::size_t(i)] = 1;
   }
-  const auto anchorsCopy = s.anchors;
   std::vector<Frame> a(3), b(3);
   const double times[3] = { 0.37, 1.0, 0.5 };
   {
@@ -299,8 +298,5 @@ TEST(HardCases, RepeatedRunsAreBitIdenticalAndInputsUntouched)
                 pa.size() / 3 * sizeof(double)),
       0);
   }
-  EXPECT_EQ(flat.points, srcCopy);
-  EXPECT_EQ(twisted, tgtCopy);
-  EXPECT_EQ(g.areas, areasCopy);
-  EXPECT_EQ(s.anchors, anchorsCopy);
+  // (The inputs are passed by const reference: that they stay untouched is the compiler's check.)
 }

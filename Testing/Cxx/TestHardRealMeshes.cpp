@@ -1,8 +1,9 @@
 // Hard real pairs (issue "Numerical stability"): large rotations (the cat's poses, its tail twisted) and
-// thin features (the horse's legs). Skipped when ../shared/data is absent. The meshes have 7207 (cat) and
-// 8431 (horse) points; 1000 (cat) and 1500 (horse) nodes instead of the automatic 2048 kept the whole
-// executable near 25 s on 2 shared cores before the fork-join threading (6 s since).
+// thin features (the horse's legs). Skipped when ../shared/data is absent (failed under CI=true). The meshes
+// have 7207 (cat) and 8431 (horse) points; 1000 (cat) and 1500 (horse) nodes instead of the automatic 2048
+// kept the whole executable near 25 s on 2 shared cores before the fork-join threading (6 s since).
 #include "MorphPlan.h"
+#include "MorphTesting.h"
 #include "Shapes.h"
 
 #include <gtest/gtest.h>
@@ -28,7 +29,7 @@ struct Pair
   std::unique_ptr<MorphPlan> plan;
   const char* name = "";
 
-  // false: data absent (the caller skips).
+  // false: data absent (the caller skips, or fails under CI).
   bool load(const char* from, const char* to, std::size_t nodes)
   {
     name = to;
@@ -98,15 +99,14 @@ struct Pair
 TEST(HardRealMeshes, CatReferenceToPose05)
 {
   Pair p;
-  if (!p.load("cat/cat-reference.obj", "cat/cat-05.obj", 1000))
-  {
-    GTEST_SKIP() << "../shared/data/cat not found";
-  }
+  POINTMORPH_REQUIRE_DATA(
+    p.load("cat/cat-reference.obj", "cat/cat-05.obj", 1000), "cat/cat-reference.obj, cat/cat-05.obj");
   const PairResult r = p.run(SolverOptions().finalIterations);
-  // Measured: 58 pseudo-inverse charts (thin ear and tail tips); endpoint RMS 1.8e-6 of the diagonal (max
-  // 1.2e-5); mean edge deviation at t = 0.5 0.0157 against 0.158 for the blend.
-  EXPECT_LT(r.endRms, 1e-4);
-  EXPECT_LT(r.endMax, 3e-4);
+  // Measured: 58 pseudo-inverse charts (thin ear and tail tips); endpoint RMS 1.4e-13 of the diagonal (max
+  // 9.4e-13: the thin tips are the worst conditioned); mean edge deviation at t = 0.5 0.0167 against 0.158
+  // for the blend.
+  EXPECT_LT(r.endRms, morphtesting::ConvergedEndpoint);
+  EXPECT_LT(r.endMax, 1e-11);
   EXPECT_LT(r.ours, 0.03);
   EXPECT_GT(r.blend, 5 * r.ours);
 }
@@ -114,19 +114,18 @@ TEST(HardRealMeshes, CatReferenceToPose05)
 TEST(HardRealMeshes, CatReferenceToPose07)
 {
   Pair p;
-  if (!p.load("cat/cat-reference.obj", "cat/cat-07.obj", 1000))
-  {
-    GTEST_SKIP() << "../shared/data/cat not found";
-  }
+  POINTMORPH_REQUIRE_DATA(
+    p.load("cat/cat-reference.obj", "cat/cat-07.obj", 1000), "cat/cat-reference.obj, cat/cat-07.obj");
   // The tail turns by about 180 degrees. With a fixed count (5 steps, 2 iterations, 1 final) t = 1 used
   // to miss the target: endpoint RMS 2.0e-2 of the diagonal (max 4.3e-2), Gauss-Newton still in its slow
-  // phase. The last step now iterates until its update is below 1e-8 of the diagonal: measured 6.2e-16
-  // at the defaults, the same as with ten final iterations.
+  // phase. The last step now iterates until its update is below 1e-8 of the diagonal: measured 2.0e-12 at
+  // the defaults (max 2.6e-11: the loop stops on the update, one iteration short of round-off here), 2.2e-15
+  // (max 2.4e-14) with ten final iterations.
   const PairResult defaults = p.run(SolverOptions().finalIterations);
   const PairResult converged = p.run(10);
-  EXPECT_LT(defaults.endRms, 1e-9);
-  EXPECT_LT(converged.endRms, 1e-9);
-  // Mean edge deviation at t = 0.5: 0.025 against 0.334 for the blend.
+  EXPECT_LT(defaults.endRms, 2e-11);
+  EXPECT_LT(converged.endRms, morphtesting::ConvergedEndpoint);
+  // Mean edge deviation at t = 0.5: 0.026 against 0.334 for the blend.
   EXPECT_LT(converged.ours, 0.04);
   EXPECT_GT(converged.blend, 5 * converged.ours);
 }
@@ -134,15 +133,13 @@ TEST(HardRealMeshes, CatReferenceToPose07)
 TEST(HardRealMeshes, HorseReferenceToPose08)
 {
   Pair p;
-  if (!p.load("horse/horse_ref.obj", "horse/horse-08.obj", 1500))
-  {
-    GTEST_SKIP() << "../shared/data/horse not found";
-  }
+  POINTMORPH_REQUIRE_DATA(
+    p.load("horse/horse_ref.obj", "horse/horse-08.obj", 1500), "horse/horse_ref.obj, horse/horse-08.obj");
   const PairResult r = p.run(SolverOptions().finalIterations);
-  // Measured: no pseudo-inverse chart; endpoint RMS 2.6e-8 of the diagonal (max 7.9e-8); mean edge deviation
-  // at t = 0.5 0.0039 against 0.0395 for the blend (the legs fold without shrinking).
-  EXPECT_LT(r.endRms, 1e-6);
-  EXPECT_LT(r.endMax, 1e-5);
+  // Measured: no pseudo-inverse chart; endpoint RMS 2.1e-14 of the diagonal (max 9.6e-14); mean edge
+  // deviation at t = 0.5 0.0042 against 0.0395 for the blend (the legs fold without shrinking).
+  EXPECT_LT(r.endRms, morphtesting::ConvergedEndpoint);
+  EXPECT_LT(r.endMax, morphtesting::ConvergedEndpoint);
   EXPECT_LT(r.ours, 0.01);
   EXPECT_GT(r.blend, 5 * r.ours);
 }

@@ -53,8 +53,8 @@ TEST(HardSampling, Noise)
   const double thickness = 0.01 * diag, nu = 0.3;
   const double exactDensity = 0.5 * std::pow(thickness, 3) / (12 * (1 - nu * nu)) * Pi * Pi;
   // Measured, per noise level and variant (source only, target only, carried as detail):
-  //   1%: endpoint 9.5e-9 .. 9.6e-9; mid-frame 2.28e-4, 2.64e-4, 4.53e-4 (floors 2.2e-4, 2.2e-4, 4.3e-4);
-  //   5%: endpoint 9.2e-9 .. 1.0e-8; mid-frame 1.19e-3, 1.22e-3, 2.21e-3 (floors 1.1e-3, 1.1e-3, 2.2e-3).
+  //   1%: endpoint 1.6e-15 .. 1.6e-15; mid-frame 2.28e-4, 2.64e-4, 4.53e-4 (floors 2.2e-4, 2.2e-4, 4.3e-4);
+  //   5%: endpoint 1.6e-15 .. 2.3e-15; mid-frame 1.19e-3, 1.22e-3, 2.21e-3 (floors 1.1e-3, 1.1e-3, 2.2e-3).
   // So the morph itself adds at most ~20% over the noise it has to carry. Interior bending density at t = 1:
   //   1%: +1.8%, +1.4%, +0.2%; 5%: +60%, +47%, +1.8%: noise on one side only is read as curvature (sigma /
   //   r^2), noise carried on both sides cancels in kappa = b - b0.
@@ -92,7 +92,7 @@ TEST(HardSampling, Noise)
       std::printf("noise %.0f%% of h, %s: endpoint %.3g, mid-frame vs the arc %.3g (floor %.3g), interior "
                   "bending density at t = 1 %+.1f%% off\n",
         100 * fraction, v.name, end, mid, v.floor, 100 * (density / exactDensity - 1));
-      EXPECT_LT(end, 1e-6);
+      EXPECT_LT(end, morphtesting::ConvergedEndpoint);
       EXPECT_LT(mid, 1.5 * v.floor + 2e-5); // 2e-5: the clean bar's own mid-frame error is 4e-5 / 2
       const bool oneSided = v.floor < 0.9 * std::sqrt(3.0) * sigma / diag;
       EXPECT_LT(std::abs(density / exactDensity - 1), fraction < 0.02 || !oneSided ? 0.05 : 1.0);
@@ -123,10 +123,10 @@ TEST(HardSampling, DensityVaryingTenToOne)
   const auto& st = m.plan->statistics();
   std::printf("density 1:10: pseudo-inverse charts %d, max cond %.3g, growth %.3g; endpoint %.3g, mid %.3g\n",
     st.pseudoInverseCharts, st.maxMomentCondition, st.meanSupportGrowth, end, mid);
-  // Measured: no pseudo-inverse chart, max cond(A) 3.5e3, no support growth; endpoint 8.0e-9, mid-frame
+  // Measured: no pseudo-inverse chart, max cond(A) 3.5e3, no support growth; endpoint 1.1e-15, mid-frame
   // 4.1e-5 (the uniform 40 x 8 bar: 1.0e-4).
   EXPECT_EQ(st.pseudoInverseCharts, 0);
-  EXPECT_LT(end, 1e-6);
+  EXPECT_LT(end, morphtesting::ConvergedEndpoint);
   EXPECT_LT(mid, 2e-4);
 }
 
@@ -163,10 +163,11 @@ TEST(HardSampling, ExactDuplicates)
     }
     std::printf("duplicates (every %d): endpoint %.3g, max split of a duplicate pair at t = 0.5 %.3g\n",
       every, end, split / diag);
-    // Measured: ok; endpoint 9.8e-9 (every 5th) and 4.2e-8 (every point); a duplicate and its original end
-    // bit-identical (split 0): coincident nodes get identical shape functions and identical loads, and
-    // their difference mode, although singular, is never excited.
-    EXPECT_LT(end, 1e-6);
+    // Measured: ok; endpoint 1.7e-15 (every 5th) and 3.4e-8 (every point: every node has a twin, the
+    // last step stops on its update below 1e-8 of the diagonal before round-off); a duplicate and its
+    // original end bit-identical (split 0): coincident nodes get identical shape functions and identical
+    // loads, and their difference mode, although singular, is never excited.
+    EXPECT_LT(end, every == 1 ? 3e-7 : morphtesting::ConvergedEndpoint);
     EXPECT_EQ(split, 0.0);
   }
 }
@@ -195,10 +196,11 @@ TEST(HardSampling, NearDuplicates)
     const double mid = shapes::rmsAfterAlignment(m.mid.positions, shapes::bendBar(src, Pi / 2)) / diag;
     std::printf("near duplicates at %.0e h: endpoint %.3g, mid %.3g, pseudo-inverse charts %d\n", eps, end,
       mid, m.plan->statistics().pseudoInverseCharts);
-    // Measured: endpoint 9.8e-9, 2.1e-6, 1.2e-8, 1.2e-8 for 1e-3, 1e-6, 1e-9, 1e-12 h; mid-frame 8.1e-5
+    // Measured: endpoint 1.7e-15, 2.3e-6, 6.0e-9, 5.6e-9 for 1e-3, 1e-6, 1e-9, 1e-12 h; mid-frame 8.1e-5
     // throughout. At 1e-6 h the pair's difference mode is nearly singular but not exactly (it is at 1e-9
-    // and below, where the weights agree to rounding): the regularised solve picks up a little of it.
-    EXPECT_LT(end, 1e-5);
+    // and below, where the weights agree to rounding): the regularised solve picks up a little of it, and
+    // the nearly singular pairs stop the last step on its update (1e-8) before round-off.
+    EXPECT_LT(end, eps > 1e-4 ? morphtesting::ConvergedEndpoint : eps > 1e-7 ? 2e-5 : 6e-8);
     EXPECT_LT(mid, 3e-4);
   }
 }

@@ -1,11 +1,12 @@
 // The bar of DESIGN.md section 5: a 40 x 8 grid on 1.0 x 0.2 bent into a half cylinder.
 #include "MorphPlan.h"
+#include "MorphTesting.h"
+#include "Parallel.h"
 #include "Shapes.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include "Parallel.h"
 
 using namespace pointmorph;
 
@@ -49,7 +50,8 @@ TEST(MorphBar, CorrectedMethodMeetsTheDesignNumbers)
   const double blendEdges = shapes::edgeLengthRms(blend, bar.flat.points, bar.flat.edges);
   std::printf(
     "bar: endpoint %.3g, mid-frame %.3g, edge RMS %.3g, blend edge RMS %.3g\n", end, mid, edges, blendEdges);
-  EXPECT_LT(end, 1e-4);
+  // Measured: endpoint 1.6e-15 (round-off), mid-frame 1.0e-4, edge RMS 2.7e-4 against 0.097 for the blend.
+  EXPECT_LT(end, morphtesting::ConvergedEndpoint);
   EXPECT_LT(mid, 3e-4);
   EXPECT_LT(edges, 2e-3);
   EXPECT_GT(blendEdges, 100.0 * edges);
@@ -58,12 +60,15 @@ TEST(MorphBar, CorrectedMethodMeetsTheDesignNumbers)
   {
     EXPECT_NEAR(f0.positions[i], bar.flat.points[i], 1e-12);
   }
-  double maxEnd = 0.0;
+  double maxStart = 0.0, maxEnd = 0.0;
   for (std::size_t i = 0; i < f1.positions.size(); ++i)
   {
+    maxStart = std::max(maxStart, std::abs(f0.positions[i] - bar.flat.points[i]));
     maxEnd = std::max(maxEnd, std::abs(f1.positions[i] - bar.bent[i]));
   }
-  EXPECT_LT(maxEnd / bar.diag, 1e-3);
+  std::printf("bar: t = 0 off the source by %.3g, t = 1 off the target in place by %.3g of diag (max)\n",
+    maxStart / bar.diag, maxEnd / bar.diag);
+  EXPECT_LT(maxEnd / bar.diag, morphtesting::ConvergedEndpoint);
   // Energy densities in the interior (away from the boundary's one-sided supports): an isometric bend
   // has bending density beta/2 k^2 (kappa = [k, 0, 0], D11 = 1 for a unit metric) at t = 1 and a
   // quarter of it at t = 0.5; the stretching density is a small fraction of it.
@@ -84,12 +89,15 @@ TEST(MorphBar, CorrectedMethodMeetsTheDesignNumbers)
   b1 /= count;
   bm /= count;
   s1 /= count;
-  std::printf(
-    "bar interior densities: bending %.4g (exact %.4g), mid %.4g, stretching %.3g\n", b1, exact, bm, s1);
+  std::printf("bar interior densities: bending %.4g (exact %.4g), mid %.4g, stretching %.3g; total bending "
+              "at t = 0.5 over t = 1: %.5f\n",
+    b1, exact, bm, s1, fmid.totalBendingEnergy / f1.totalBendingEnergy);
   EXPECT_NEAR(b1, exact, 0.02 * exact);
   EXPECT_NEAR(bm, 0.25 * exact, 0.02 * 0.25 * exact);
   EXPECT_LT(s1, 0.05 * b1);
-  EXPECT_GT(f1.totalBendingEnergy, 0.0);
+  // The totals too (boundary included): half the curvature, a quarter of the bending energy. Measured
+  // 0.2503.
+  EXPECT_NEAR(fmid.totalBendingEnergy / f1.totalBendingEnergy, 0.25, 0.003);
 }
 
 TEST(MorphBar, ArbitraryTimeBetweenStepsIsOnTheArc)
@@ -131,7 +139,10 @@ TEST(MorphBar, PaperReadingIsWorse)
   const double ea = shapes::rmsAfterAlignment(fa.positions, bar.bent) / bar.diag;
   const double eb = shapes::rmsAfterAlignment(fb.positions, bar.bent) / bar.diag;
   std::printf("bar endpoint: corrected %.3g, naive increments %.3g\n", ea, eb);
-  EXPECT_GT(eb, 10.0 * ea);
+  // Measured: corrected 1.6e-15 (round-off), naive increments 1.5e-2. The naive miss must stay a real
+  // miss: 15x the corrected method's own mid-frame error (1e-4), not only above the round-off of ea.
+  EXPECT_LT(ea, morphtesting::ConvergedEndpoint);
+  EXPECT_GT(eb, 1.5e-3);
 }
 
 TEST(MorphBar, ResultsDoNotDependOnTheThreadCount)

@@ -1,6 +1,7 @@
 // Options that change the path but not the end: anchors, heterogeneous materials, detail offsets,
 // interpolation between cached steps.
 #include "MorphPlan.h"
+#include "MorphTesting.h"
 #include "Shapes.h"
 
 #include <Eigen/Dense>
@@ -74,8 +75,9 @@ TEST(MorphOptions, AnchorRegionFollowsItsRigidPath)
   std::printf(
     "anchored: centroid of the anchor region off its interpolated path by %.3g of diag; endpoint %.3g\n", err,
     maxDiff(end.positions, bent) / diag);
-  EXPECT_LT(err, 2e-3);
-  EXPECT_LT(maxDiff(end.positions, bent) / diag, 1e-3);
+  // Measured: 2.8e-17 and 7.1e-15 (max): the anchors are held on their path to round-off.
+  EXPECT_LT(err, 1e-12);
+  EXPECT_LT(maxDiff(end.positions, bent) / diag, morphtesting::ConvergedEndpoint);
   // Without anchors the left end is not held there: the free placement moves it more.
   auto q = plan(bar.points, bent, SolverOptions());
   Frame g;
@@ -86,7 +88,10 @@ TEST(MorphOptions, AnchorRegionFollowsItsRigidPath)
     cg += Eigen::Vector3d(g.positions[3 * i], g.positions[3 * i + 1], g.positions[3 * i + 2]);
   }
   cg /= double(ids.size());
-  EXPECT_GT((cg - 0.5 * (c0 + c1)).norm() / diag, 10 * err);
+  const double free = (cg - 0.5 * (c0 + c1)).norm() / diag;
+  std::printf("without anchors: the same centroid off the anchors' path by %.3g of diag\n", free);
+  // Measured 3.8e-2: without anchors the free rigid placement moves the left end by 4% of the diagonal.
+  EXPECT_GT(free, 4e-3);
 }
 
 TEST(MorphOptions, HeterogeneousMaterial)
@@ -115,10 +120,13 @@ TEST(MorphOptions, HeterogeneousMaterial)
   std::printf("material: uniform x7 vs uniform %.3g, stiff-left vs uniform %.3g, endpoint %.3g\n",
     maxDiff(fs.positions, fu.positions) / diag, maxDiff(fm.positions, fu.positions) / diag,
     maxDiff(em.positions, target) / diag);
-  EXPECT_LT(maxDiff(fs.positions, fu.positions) / diag, 1e-9);
-  // Measured 5.8e-5: the stiff half keeps its interpolated strains, the soft half takes the misfit.
+  // Measured 2.8e-14: the scale changes the arithmetic only, and the mid-frame (two iterations a step)
+  // carries that rounding through the solves.
+  EXPECT_LT(maxDiff(fs.positions, fu.positions) / diag, 3e-13);
+  // Measured 5.9e-5: the stiff half keeps its interpolated strains, the soft half takes the misfit.
   EXPECT_GT(maxDiff(fm.positions, fu.positions) / diag, 2e-5);
-  EXPECT_LT(maxDiff(em.positions, target) / diag, 1e-3);
+  // Measured 1.3e-15 (max).
+  EXPECT_LT(maxDiff(em.positions, target) / diag, morphtesting::ConvergedEndpoint);
 }
 
 TEST(MorphOptions, DetailOffsetsLandExactlyOnTheTarget)
@@ -144,8 +152,8 @@ TEST(MorphOptions, DetailOffsetsLandExactlyOnTheTarget)
     std::printf("200 nodes, detail offsets %s: t=0 off by %.3g, t=1 off by %.3g of diag\n",
       detail ? "on" : "off", maxDiff(f0.positions, bar.points) / diag, maxDiff(f1.positions, bent) / diag);
     EXPECT_LT(maxDiff(f0.positions, bar.points) / diag, 1e-12);
-    // Measured: 4.8e-6 with detail offsets, 2.3e-4 without (the approximant's own error).
-    EXPECT_LT(maxDiff(f1.positions, bent) / diag, detail ? 2e-5 : 1e-3);
+    // Measured: 4.7e-15 with detail offsets (round-off), 2.3e-4 without (the approximant's own error).
+    EXPECT_LT(maxDiff(f1.positions, bent) / diag, detail ? morphtesting::ConvergedEndpoint : 1e-3);
     if (!detail)
     {
       EXPECT_GT(maxDiff(f1.positions, bent) / diag, 5e-5);
@@ -177,15 +185,23 @@ TEST(MorphOptions, FrameCacheGivesTheDirectFrames)
     {
       maxBending = std::max(maxBending, e);
     }
-    // Measured: positions 0 .. 1.1e-16 of the diagonal, bending densities 0 .. 4.4e-13 relative.
+    std::printf(
+      "t = %.2f: positions differ by %.2g of the diagonal, bending density by %.2g relative, totals "
+      "by %.2g and %.2g of the total bending\n",
+      t, maxDiff(fa.positions, fb.positions) / diag,
+      maxDiff(fa.bendingEnergy, fb.bendingEnergy) / std::max(maxBending, 1e-300),
+      std::abs(fa.totalBendingEnergy - fb.totalBendingEnergy) / std::max(fb.totalBendingEnergy, 1e-300),
+      std::abs(fa.totalStretchingEnergy - fb.totalStretchingEnergy) /
+        std::max(fb.totalBendingEnergy, 1e-300));
+    // Measured: positions 0 .. 1.6e-16 of the diagonal; bending densities 0 .. 4.0e-13 relative to the
+    // largest (a density squares a curvature difference b - b0, whose cancellation amplifies the rounding
+    // of the positions); totals 0 .. 2.6e-15 (bending) and 0 .. 2.4e-14 (stretching) of the total bending.
+    // Bounds at the round-off floor: the two paths sum in a different order.
     EXPECT_LT(maxDiff(fa.positions, fb.positions) / diag, 1e-13) << "t = " << t;
-    EXPECT_LT(maxDiff(fa.bendingEnergy, fb.bendingEnergy), 1e-9 * maxBending + 1e-300) << "t = " << t;
-    EXPECT_NEAR(fa.totalBendingEnergy, fb.totalBendingEnergy, 1e-9 * std::abs(fb.totalBendingEnergy));
+    EXPECT_LT(maxDiff(fa.bendingEnergy, fb.bendingEnergy), 1e-11 * maxBending + 1e-300) << "t = " << t;
+    EXPECT_NEAR(fa.totalBendingEnergy, fb.totalBendingEnergy, 1e-12 * std::abs(fb.totalBendingEnergy));
     EXPECT_NEAR(
-      fa.totalStretchingEnergy, fb.totalStretchingEnergy, 1e-9 * std::abs(fb.totalBendingEnergy) + 1e-300);
-    std::printf("t = %.2f: positions differ by %.2g of the diagonal, bending density by %.2g relative\n", t,
-      maxDiff(fa.positions, fb.positions) / diag,
-      maxDiff(fa.bendingEnergy, fb.bendingEnergy) / std::max(maxBending, 1e-300));
+      fa.totalStretchingEnergy, fb.totalStretchingEnergy, 1e-12 * std::abs(fb.totalBendingEnergy) + 1e-300);
   }
   EXPECT_GT(a->statistics().frameCacheBytes, 0u);
   EXPECT_EQ(b->statistics().frameCacheBytes, 0u);

@@ -1,5 +1,6 @@
 // A real pair with index correspondence: horse_ref -> horse-01 (../shared/data/horse).
 #include "MorphPlan.h"
+#include "MorphTesting.h"
 #include "Shapes.h"
 
 #include <gtest/gtest.h>
@@ -11,11 +12,9 @@ using namespace pointmorph;
 TEST(MorphRealPair, HorseReferenceToPose01)
 {
   shapes::Mesh src, tgt;
-  if (!shapes::readObj(shapes::dataPath("horse/horse_ref.obj"), src) ||
-    !shapes::readObj(shapes::dataPath("horse/horse-01.obj"), tgt))
-  {
-    GTEST_SKIP() << "../shared/data/horse not found";
-  }
+  POINTMORPH_REQUIRE_DATA(shapes::readObj(shapes::dataPath("horse/horse_ref.obj"), src) &&
+      shapes::readObj(shapes::dataPath("horse/horse-01.obj"), tgt),
+    "horse/horse_ref.obj and horse/horse-01.obj");
   ASSERT_EQ(src.points.size(), tgt.points.size());
   Status st;
   auto plan = MorphPlan::build(src.points, GeometryOptions(), st);
@@ -46,6 +45,10 @@ TEST(MorphRealPair, HorseReferenceToPose01)
   std::printf("horse: nodes %zu, endpoint RMS %.3g (max %.3g) of diag; mean edge deviation at t=0.5: "
               "ours %.4f, blend %.4f\n",
     plan->statistics().nodes, rms, worst / diag, ours, theirs);
-  EXPECT_LT(rms, 1e-3);
-  EXPECT_LT(ours, theirs);
+  // Measured: 2048 nodes; endpoint RMS 1.1e-15 of the diagonal (max 1.5e-15), at the round-off floor;
+  // mean edge deviation at t = 0.5 0.0065 against 0.080 for the blend.
+  EXPECT_LT(rms, morphtesting::ConvergedEndpoint);
+  EXPECT_LT(worst / diag, morphtesting::ConvergedEndpoint);
+  EXPECT_LT(ours, 0.02);
+  EXPECT_GT(theirs, 5 * ours);
 }

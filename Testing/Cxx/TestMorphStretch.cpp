@@ -40,16 +40,20 @@ TEST(MorphStretch, StripStretchedByOnePointTwo)
     ASSERT_TRUE(plan->frame(0.5, mid).ok());
     const double s1 = stretch(end.positions, strip.points, nx, ny / 2);
     const double sm = stretch(mid.positions, strip.points, nx, ny / 2);
-    std::printf("%s: stretch at t=1 %.7f, at t=0.5 %.7f (sqrt(1.22) = %.7f)\n",
-      rule == UpdateRule::Residual ? "residual" : "naive increments", s1, sm, std::sqrt(1.22));
+    std::printf("%s: stretch at t=1 %.7f (off by %.2g), at t=0.5 %.7f (sqrt(1.22) = %.7f, off by %.2g)\n",
+      rule == UpdateRule::Residual ? "residual" : "naive increments", s1, s1 - 1.2, sm, std::sqrt(1.22),
+      sm - std::sqrt(1.22));
     if (rule == UpdateRule::Residual)
     {
-      EXPECT_NEAR(s1, 1.2, 1e-6);
-      EXPECT_NEAR(sm, std::sqrt(1.22), 1e-4);
+      // Measured: off by 9.1e-15 at t = 1 (the converged endpoint: round-off) and by 3.5e-7 at t = 0.5
+      // (the mid-frame's discretisation and its two iterations per step).
+      EXPECT_NEAR(s1, 1.2, 1e-12);
+      EXPECT_NEAR(sm, std::sqrt(1.22), 4e-6);
     }
     else
     {
-      // The paper's increments overshoot: the strain increments are applied to a stretched shape.
+      // The paper's increments overshoot: the strain increments are applied to a stretched shape
+      // (measured 3.5e-3 too long).
       EXPECT_GT(std::abs(s1 - 1.2), 1e-3);
     }
   }
