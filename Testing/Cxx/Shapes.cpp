@@ -325,7 +325,16 @@ double diagonal(const Points& p)
   return (hi - lo).norm();
 }
 
-double rmsAfterAlignment(const Points& a, const Points& b)
+namespace
+{
+struct Alignment
+{
+  Eigen::Matrix3d rotation;
+  Eigen::Vector3d ca, cb;
+};
+
+// Kabsch: the proper rotation R and the centroids with R (a - ca) + cb closest to b.
+Alignment alignment(const Points& a, const Points& b)
 {
   const std::size_t n = a.size() / 3;
   Eigen::Vector3d ca = Eigen::Vector3d::Zero(), cb = Eigen::Vector3d::Zero();
@@ -347,7 +356,21 @@ double rmsAfterAlignment(const Points& a, const Points& b)
   {
     V.col(2) *= -1;
   }
-  const Eigen::Matrix3d R = V * svd.matrixU().transpose();
+  return { V * svd.matrixU().transpose(), ca, cb };
+}
+} // namespace
+
+Eigen::Matrix3d bestRotation(const Points& a, const Points& b)
+{
+  return alignment(a, b).rotation;
+}
+
+double rmsAfterAlignment(const Points& a, const Points& b)
+{
+  const std::size_t n = a.size() / 3;
+  const Alignment m = alignment(a, b);
+  const Eigen::Matrix3d& R = m.rotation;
+  const Eigen::Vector3d &ca = m.ca, &cb = m.cb;
   double sum = 0.0;
   for (std::size_t i = 0; i < n; ++i)
   {

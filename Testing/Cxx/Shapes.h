@@ -79,6 +79,9 @@ Edges edgesOf(const std::vector<std::array<int, 3>>& triangles);
 /// Bounding-box diagonal.
 double diagonal(const Points& p);
 
+/// The proper rotation of the best rigid alignment of a onto b (Kabsch).
+Eigen::Matrix3d bestRotation(const Points& a, const Points& b);
+
 /// RMS distance between a and b after the best rigid alignment of a onto b (Kabsch).
 double rmsAfterAlignment(const Points& a, const Points& b);
 

@@ -36,14 +36,16 @@ TEST(RigidModes, ExactNullSpaceOfTheStiffness)
   {
     EXPECT_LT(std::abs(ev(i)) / lmax, 1e-12);
   }
-  EXPECT_GT(ev(6) / lmax, 1e-10);
+  // Measured: rigid eigenvalues below 3.3e-17 of the largest (round-off), the seventh 3.5e-6.
+  EXPECT_GT(ev(6) / lmax, 3e-7);
 }
 
 TEST(RigidModes, RigidTargetGivesARigidPathAndNoEnergy)
 {
   const auto flat = shapes::barGrid(30, 8, 1.0, 0.2);
   const auto src = shapes::bendBar(flat.points, 1.5);
-  const Eigen::Matrix3d R = Eigen::AngleAxisd(2.5, Eigen::Vector3d(1, -1, 2).normalized()).toRotationMatrix();
+  const Eigen::Vector3d axis = Eigen::Vector3d(1, -1, 2).normalized();
+  const Eigen::Matrix3d R = Eigen::AngleAxisd(2.5, axis).toRotationMatrix();
   const Eigen::Vector3d c(0.3, -2.0, 1.0);
   shapes::Points tgt(src.size());
   for (std::size_t i = 0; i < src.size() / 3; ++i)
@@ -64,15 +66,25 @@ TEST(RigidModes, RigidTargetGivesARigidPathAndNoEnergy)
     ASSERT_TRUE(plan->frame(t, f).ok());
     EXPECT_TRUE(f.diagnostics.rigidShortcut);
     EXPECT_EQ(f.diagnostics.solves, 0);
-    EXPECT_LT(shapes::rmsAfterAlignment(f.positions, src) / diag, 1e-9) << t;
-    EXPECT_EQ(f.totalStretchingEnergy + f.totalBendingEnergy, 0.0);
+    // Rigid, and on the geodesic: the rotation at t turns by 2.5 t about the target's axis (the shortcut's
+    // zero energies are its own assignment, not a check).
+    const double rigid = shapes::rmsAfterAlignment(f.positions, src) / diag;
+    const double rotation =
+      (shapes::bestRotation(src, f.positions) - Eigen::AngleAxisd(2.5 * t, axis).toRotationMatrix()).norm();
+    std::printf("rigid shortcut t = %.2f: off rigid by %.3g of diag, rotation off the geodesic by %.3g\n", t,
+      rigid, rotation);
+    EXPECT_LT(rigid, 1e-12) << t;
+    EXPECT_LT(rotation, 1e-12) << t;
   }
   Frame end;
   ASSERT_TRUE(plan->frame(1.0, end).ok());
+  double worst = 0;
   for (std::size_t i = 0; i < tgt.size(); ++i)
   {
-    EXPECT_NEAR(end.positions[i], tgt[i], 1e-9 * diag);
+    worst = std::max(worst, std::abs(end.positions[i] - tgt[i]) / diag);
   }
+  std::printf("rigid shortcut t = 1: off the target by %.3g of diag (max)\n", worst);
+  EXPECT_LT(worst, 1e-12);
 }
 
 TEST(RigidModes, NearlyRigidTargetThroughTheElasticSolveStaysRigid)
