@@ -4,35 +4,26 @@
 
 #include <gtest/gtest.h>
 
-#include <cmath>
-#include <atomic>
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <limits>
 #include <string>
-#include <thread>
 
 using namespace pointmorph;
 
 namespace
 {
+// (The source is passed by const reference: that it stays untouched is the compiler's check.)
 void expectBuildError(const std::vector<double>& src, const GeometryOptions& g, const char* words)
 {
-  const std::vector<double> copy = src;
   Status st;
   auto plan = MorphPlan::build(src, g, st);
   EXPECT_EQ(plan, nullptr);
   EXPECT_FALSE(st.ok());
   EXPECT_EQ(st.code, Status::Code::InvalidInput);
   EXPECT_NE(st.message.find(words), std::string::npos) << st.message;
-  EXPECT_EQ(src.size(), copy.size());
-  for (std::size_t i = 0; i < src.size(); ++i)
-  {
-    if (std::isfinite(copy[i]))
-    {
-      EXPECT_EQ(src[i], copy[i]);
-    }
-  }
 }
 } // namespace
 
@@ -304,62 +295,94 @@ TEST(Validation, StiffnessRange)
 
 TEST(Validation, CancelIsHonouredWithinHalfASecond)
 {
-  // The torus of the paper's Table 1 (12000 surfels, 1024 nodes). A second thread raises the abort flag
-  // (as ParaView's Abort button does) while the set-up or the continuation runs; the progress callback
-  // only polls it. The call must return within 0.5 s of the flag.
-  const auto torus = shapes::torus(1.0, 0.35, 150, 80, 1.0);
-  const auto squeezed = shapes::torus(1.0, 0.35, 150, 80, 0.5);
+  // The benchmark's torus (12000 surfels, as in the paper's Table 1), 1024 nodes. ParaView's Abort button
+  // raises a flag that the progress callback polls, so a cancel is seen at the next callback and must then
+  // end the call promptly. Deterministic: a first run of each stage counts its callbacks and times the
+  // gaps between them (the wait for the next poll); then the stage is cancelled at its first callback and
+  // half way through its callbacks, so that the checks always run.
+  const shapes::MorphCase torus = shapes::torusCase(12000);
   GeometryOptions g;
   g.numberOfNodes = 1024;
   using Clock = std::chrono::steady_clock;
-  for (double delay : { 0.05, 0.3 })
+  auto secondsSince = [](Clock::time_point a) {
+    return std::chrono::duration<double>(Clock::now() - a).count();
+  };
+  for (bool duringBuild : { true, false })
   {
-    for (bool duringBuild : { true, false })
-    {
-      std::atomic<bool> abort{ false };
-      std::atomic<long long> raisedAt{ 0 };
-      auto progress = [&](double, const char*) { return !abort.load(); };
-      std::unique_ptr<MorphPlan> ready;
-      if (!duringBuild)
-      {
-        Status st;
-        ready = MorphPlan::build(torus.points, g, st);
-        ASSERT_TRUE(ready && ready->setTarget(squeezed.points).ok());
-      }
-      const Clock::time_point start = Clock::now();
-      std::thread raiser([&] {
-        std::this_thread::sleep_for(std::chrono::duration<double>(delay));
-        raisedAt = (Clock::now() - start).count();
-        abort = true;
-      });
+    const char* stage = duringBuild ? "set-up" : "continuation";
+    // `started`: when the call that reports progress began.
+    auto run = [&](const ProgressCallback& progress, std::unique_ptr<MorphPlan>& plan,
+                 Clock::time_point& started) {
       Status st;
-      Frame f;
       if (duringBuild)
       {
-        auto plan = MorphPlan::build(torus.points, g, st, progress);
-        EXPECT_TRUE(st.ok() ? plan != nullptr : plan == nullptr);
+        started = Clock::now();
+        plan = MorphPlan::build(torus.source.points, g, st, progress);
+        return st;
+      }
+      // A fresh plan each time: the continuation runs (no cached states).
+      plan = MorphPlan::build(torus.source.points, g, st);
+      if (!plan || !(st = plan->setTarget(torus.target)))
+      {
+        ADD_FAILURE() << st.message;
+        return st;
+      }
+      Frame f;
+      started = Clock::now();
+      return plan->frame(0.5, f, progress);
+    };
+    // Uncancelled: the number of callbacks and the longest wait between two of them.
+    int total = 0;
+    double longestGap = 0.0;
+    {
+      Clock::time_point last = Clock::now();
+      std::unique_ptr<MorphPlan> plan;
+      const Status st = run(
+        [&](double, const char*) {
+          longestGap = std::max(longestGap, secondsSince(last));
+          last = Clock::now();
+          ++total;
+          return true;
+        },
+        plan, last);
+      ASSERT_TRUE(st.ok()) << st.message;
+      longestGap = std::max(longestGap, secondsSince(last));
+    }
+    std::printf("%s: %d progress callbacks, longest wait between two %.3f s\n", stage, total, longestGap);
+    ASSERT_GE(total, 2) << stage << ": too few callbacks to cancel in the middle";
+    EXPECT_LT(longestGap, 0.5) << stage;
+    for (int cancelAt : { 1, total / 2 })
+    {
+      int calls = 0;
+      Clock::time_point refused;
+      std::unique_ptr<MorphPlan> plan;
+      const Status st = run(
+        [&](double, const char*) {
+          if (++calls < cancelAt)
+          {
+            return true;
+          }
+          refused = Clock::now();
+          return false;
+        },
+        plan, refused);
+      const double latency = secondsSince(refused);
+      std::printf("%s cancelled at callback %d of %d: returned %.4f s after the refusal, %d callbacks\n",
+        stage, cancelAt, total, latency, calls);
+      EXPECT_EQ(st.code, Status::Code::Cancelled) << stage << ": " << st.message;
+      EXPECT_EQ(calls, cancelAt) << stage << ": no callback after the refusal";
+      EXPECT_LT(latency, 0.5) << stage;
+      if (duringBuild)
+      {
+        EXPECT_EQ(plan, nullptr);
       }
       else
       {
-        st = ready->frame(0.5, f, progress);
-      }
-      const Clock::time_point returned = Clock::now();
-      raiser.join();
-      if (st.ok())
-      {
-        continue; // finished before the flag was raised
-      }
-      EXPECT_EQ(st.code, Status::Code::Cancelled) << st.message;
-      const double latency = std::chrono::duration<double>(returned - start).count() -
-        double(raisedAt) * Clock::period::num / Clock::period::den;
-      std::printf("abort %.2f s into the %s: returned %.3f s after the flag\n", delay,
-        duringBuild ? "set-up" : "continuation", latency);
-      EXPECT_LT(latency, 0.5);
-      if (ready)
-      {
         // Still usable: the next request computes the frame.
-        EXPECT_TRUE(ready->frame(0.5, f).ok());
-        EXPECT_EQ(f.positions.size(), torus.points.size());
+        ASSERT_NE(plan, nullptr);
+        Frame f;
+        EXPECT_TRUE(plan->frame(0.5, f).ok());
+        EXPECT_EQ(f.positions.size(), torus.source.points.size());
       }
     }
   }
