@@ -52,6 +52,7 @@ function (pointmorph_python_test name script)
   set_tests_properties("${name}" PROPERTIES
     ENVIRONMENT "${_pm_env}"
     TIMEOUT "${arg_TIMEOUT}"
+    SKIP_RETURN_CODE 77
     LABELS "PointMorph;Python;${arg_LABELS}")
   if (arg_WILL_FAIL)
     set_tests_properties("${name}" PROPERTIES WILL_FAIL ON)

@@ -1,6 +1,7 @@
 """Bar 40 x 8 on 1.0 x 0.2 bent into a half cylinder (DESIGN.md section 5): t = 0 is the source and
-t = 1 the target within 1e-4 of the bounding-box diagonal; an arbitrary t (0.37) gives finite arrays
-and non-negative energies; a repeated t is served from the cache; energy totals are in field data."""
+t = 1 the target to round-off (1e-12 of the bounding-box diagonal); an arbitrary t (0.37) gives finite
+arrays and non-negative energies; after the first request has paid for the continuation, a repeated t
+is served from the cached states without a solve; energy totals are in field data."""
 import builtins
 import tempfile
 
@@ -11,13 +12,16 @@ import pointmorph_testing as pmt
 
 pmt.load_plugin(globals())
 ok = pmt.Checker()
-TOL = 1e-4
+# Round-off floor: measured 2.7e-17 (t = 0, max) and 1.6e-15 RMS / 5.8e-15 max (t = 1, converged) of the
+# diagonal; 1e-12 leaves room for another summation order.
+TOL = 1e-12
 
 workdir = tempfile.mkdtemp(prefix="pointmorph-bar-")
 src_file, tgt_file = pmt.bar_pair_files(workdir)
 src = XMLPolyDataReader(FileName=[src_file])
 tgt = XMLPolyDataReader(FileName=[tgt_file])
 morph = PointMorph(Input=src, Target=tgt)
+progress = pmt.ProgressRecorder(morph.GetClientSideObject())
 
 source = pmt.points_of(servermanager.Fetch(src))
 target = pmt.points_of(servermanager.Fetch(tgt))
@@ -29,6 +33,9 @@ d0 = pmt.fetch(morph, 0.0)
 p0 = pmt.points_of(d0)
 err0 = np.abs(p0 - source).max() / diag
 ok.check(err0 < TOL, "t = 0 equals the source: max error %.2e of the diagonal" % err0)
+first = progress.inside(0.6, 1.0)
+ok.check(len(first) > 0, "the first request runs the continuation (%d progress values in (0.6, 1))"
+         % len(first))
 ok.check(d0.GetNumberOfPolys() == 2 * 39 * 7, "triangles passed through (%d)" % d0.GetNumberOfPolys())
 
 d1 = pmt.fetch(morph, 1.0)
@@ -37,7 +44,7 @@ rms1 = pmt.rms(p1, target) / diag
 max1 = np.linalg.norm(p1 - target, axis=1).max() / diag
 print("t = 1: RMS %.3e, max %.3e of the diagonal" % (rms1, max1))
 ok.check(rms1 < TOL, "t = 1 equals the target: RMS error %.2e of the diagonal" % rms1)
-ok.check(max1 < 10 * TOL, "t = 1 max error %.2e of the diagonal below 1e-3" % max1)
+ok.check(max1 < TOL, "t = 1 equals the target: max error %.2e of the diagonal" % max1)
 
 d = pmt.fetch(morph, 0.37)
 p = pmt.points_of(d)
@@ -70,13 +77,21 @@ print("centre line length at t = 0.5: physical %.4f, linear blend %.4f (rest 1.0
       % (length_physical, length_blend))
 ok.check(abs(length_physical - 1.0) < 0.01, "physical morph keeps the length within 1%")
 
-# caching: the same t again costs no solve
+# caching: the same t again (after t = 0.5 in between, so the filter executes again) is served from the
+# cached states: no plan, no target forms, no continuation (progress only at 0 and 1), no solve
+progress.clear()
 again = pmt.fetch(morph, 0.37)
+solves = pmt.field_value(again, "Solves")
+print("repeating t = 0.37: progress values %s, %s solve(s)" % (progress.values, solves))
+ok.check(progress.values and not progress.inside(), "repeating t = 0.37 runs no stage (progress %s)"
+         % progress.values)
+ok.check(solves == 0, "repeating t = 0.37 costs no solve (%s)" % solves)
 ok.check(np.array_equal(pmt.points_of(again), p), "repeating t = 0.37 gives the same frame")
 morph.ComputeEnergies = 0
 d = pmt.fetch(morph, 0.37)
 ok.check(d.GetPointData().GetArray("BendingEnergy") is None, "ComputeEnergies off: no energy arrays")
 ok.check(d.GetPointData().GetArray("Displacement") is not None, "ComputeEnergies off: Displacement")
 
+progress.remove()
 Delete(morph)
 ok.exit()

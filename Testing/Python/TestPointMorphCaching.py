@@ -16,12 +16,17 @@ diag = pmt.diagonal(source)
 morph = PointMorph(Input=src, Target=tgt)
 vtk_filter = morph.GetClientSideObject()
 
+# Endpoints: a converged t = 1 lands at 1e-15 of the diagonal (measured 6.9e-16 .. 1.8e-15 below);
+# 1e-12 is the round-off floor with room for another summation order.
+CONVERGED = 1e-12
 d = pmt.fetch(morph, 1.0)
-ok.check(pmt.rms(pmt.points_of(d), target) / diag < 1e-4, "t = 1 reaches the target")
+err = pmt.rms(pmt.points_of(d), target) / diag
+ok.check(err < CONVERGED, "t = 1 reaches the target (RMS %.1e)" % err)
 for t in (0.5, 0.37):
     d = pmt.fetch(morph, t)
-    print("t = %.2f: %s solve(s)" % (t, pmt.field_value(d, "Solves")))
-ok.check(pmt.field_value(d, "Solves") <= 3, "a new time costs at most a few solves")
+    solves = pmt.field_value(d, "Solves")
+    # Measured 0: the frame is interpolated from the cached states (the default FrameIterations is 0).
+    ok.check(solves == 0, "a new time t = %.2f re-uses the plan and the states: no solve (%s)" % (t, solves))
 
 # a new target: rotate the half cylinder's tips inwards (a different bend)
 tgt2 = Transform(Input=tgt)
@@ -29,18 +34,22 @@ tgt2.Transform.Scale = [1.0, 1.0, 0.5]
 morph.Target = tgt2
 target2 = pmt.points_of(pmt.fetch(tgt2, 0.0))
 p = pmt.points_of(pmt.fetch(morph, 1.0))
-ok.check(pmt.rms(p, target2) / diag < 1e-3, "a new target is reached at t = 1 (RMS %.1e)"
+# Measured 2.1e-12: not isometric, the last step stops on its update (1e-8 of the diagonal) a little
+# before round-off.
+ok.check(pmt.rms(p, target2) / diag < 2e-11, "a new target is reached at t = 1 (RMS %.1e)"
          % (pmt.rms(p, target2) / diag))
 morph.Target = tgt
 
-# material and geometry options: the frame is recomputed and still lands on the target
-for prop, value in (("Thickness", 0.02), ("PoissonRatio", 0.0), ("IncrementalSteps", 7),
-                    ("NeighborhoodSize", 20), ("NumberOfNodes", 160), ("DetailOffsets", 0)):
+# material and geometry options: the frame is recomputed and still lands on the target (without
+# detail offsets the node approximant alone carries the surfels: measured 8.4e-6 RMS)
+for prop, value, bound in (("Thickness", 0.02, CONVERGED), ("PoissonRatio", 0.0, CONVERGED),
+                           ("IncrementalSteps", 7, CONVERGED), ("NeighborhoodSize", 20, CONVERGED),
+                           ("NumberOfNodes", 160, CONVERGED), ("DetailOffsets", 0, 8e-5)):
     old = morph.GetPropertyValue(prop)
     morph.SetPropertyWithName(prop, value)
     d = pmt.fetch(morph, 1.0)
     err = pmt.rms(pmt.points_of(d), target) / diag if d.GetNumberOfPoints() else float("inf")
-    ok.check(err < 1e-3, "%s = %s: t = 1 reaches the target (RMS %.1e)" % (prop, value, err))
+    ok.check(err < bound, "%s = %s: t = 1 reaches the target (RMS %.1e < %.0e)" % (prop, value, err, bound))
     morph.SetPropertyWithName(prop, old)
 
 # the source edited in place (same object, points modified) is noticed
@@ -87,8 +96,9 @@ vtk_filter.RemoveObserver(tag)
 vtk_filter.SetAbortExecute(0)
 ok.check(state["progress"] > 0, "progress is reported (%d events)" % state["progress"])
 ok.check(d.GetNumberOfPoints() == 0, "an aborted request gives an empty output")
-ok.check(any("cancel" in w.lower() for w in catcher.warnings) or not catcher.errors,
-         "the abort is reported as a cancellation, not an error (%s)" % catcher.warnings)
+ok.check(any("cancel" in w.lower() for w in catcher.warnings),
+         "the abort is reported as a cancellation (%s)" % catcher.warnings)
+ok.check(not catcher.errors, "the abort is not reported as an error (%s)" % catcher.errors)
 morph.Thickness = 0.0
 d = pmt.fetch(morph, 0.6)
 ok.check(d.GetNumberOfPoints() == 320, "the next request after an abort works")

@@ -1,6 +1,6 @@
 """SMPL man -> SMPL woman (Data/, 6890 points, 13776 triangles, loaded with the OBJ reader):
-t = 0 equals the man and t = 1 the woman within 1e-4 of the bounding-box diagonal; the triangles
-come through; a second time is served from the cached plan quickly."""
+t = 0 equals the man and t = 1 the woman to round-off (1e-12 of the bounding-box diagonal); the
+triangles come through; a second time is served from the cached plan without a solve."""
 import os
 import time
 
@@ -11,11 +11,17 @@ import pointmorph_testing as pmt
 
 pmt.load_plugin(globals())
 ok = pmt.Checker()
-TOL = 1e-4
+# Round-off floor: measured 1.1e-15 (t = 1, max, converged) and 2.4e-17 (t = 0) of the diagonal; 1e-12
+# leaves room for another summation order.
+TOL = 1e-12
 
-man = OpenDataFile(os.path.join(pmt.DATA_DIR, "human_man.obj"))
-woman = OpenDataFile(os.path.join(pmt.DATA_DIR, "human_woman.obj"))
+man_file = os.path.join(pmt.DATA_DIR, "human_man.obj")
+woman_file = os.path.join(pmt.DATA_DIR, "human_woman.obj")
+pmt.require_data(man_file, woman_file)
+man = OpenDataFile(man_file)
+woman = OpenDataFile(woman_file)
 morph = PointMorph(Input=man, Target=woman)
+progress = pmt.ProgressRecorder(morph.GetClientSideObject())
 source = pmt.points_of(servermanager.Fetch(man))
 target = pmt.points_of(servermanager.Fetch(woman))
 diag = pmt.diagonal(source)
@@ -29,21 +35,28 @@ ok.check(d1.GetNumberOfPoints() == 6890 and d1.GetNumberOfPolys() == 13776,
 rms1 = pmt.rms(p1, target) / diag
 max1 = np.linalg.norm(p1 - target, axis=1).max() / diag
 print("t = 1 after %.2f s: RMS %.2e, max %.2e of the diagonal" % (first, rms1, max1))
-ok.check(max1 < TOL, "t = 1 equals the woman within 1e-4 of the diagonal (max %.2e)" % max1)
+ok.check(max1 < TOL, "t = 1 equals the woman within 1e-12 of the diagonal (max %.2e)" % max1)
+ok.check(len(progress.inside(0.6, 1.0)) > 0, "the first request runs the continuation")
 
 start = time.time()
 d0 = pmt.fetch(morph, 0.0)
 err0 = np.linalg.norm(pmt.points_of(d0) - source, axis=1).max() / diag
 print("t = 0 after %.3f s" % (time.time() - start))
-ok.check(err0 < TOL, "t = 0 equals the man within 1e-4 of the diagonal (max %.2e)" % err0)
+ok.check(err0 < TOL, "t = 0 equals the man within 1e-12 of the diagonal (max %.2e)" % err0)
 
+progress.clear()
 start = time.time()
 d = pmt.fetch(morph, 0.37)
 elapsed = time.time() - start
 p = pmt.points_of(d)
 print("t = 0.37 after %.3f s, %s solve(s)" % (elapsed, pmt.field_value(d, "Solves")))
 ok.check(np.isfinite(p).all(), "t = 0.37 is finite")
-ok.check(elapsed < max(1.0, 0.5 * first), "a new time reuses the plan (%.3f s vs %.2f s)" % (elapsed, first))
+# (How fast is the benchmark's business: here, that the cached states serve the new time.)
+solves = pmt.field_value(d, "Solves")
+ok.check(progress.values and not progress.inside(),
+         "a new time reuses the plan and the cached states: no stage runs (progress %s)" % progress.values)
+ok.check(solves == 0, "a new time costs no solve (%s)" % solves)
+progress.remove()
 for name in ("StretchingEnergy", "BendingEnergy", "ResidualEnergy"):
     a = pmt.point_array(d, name)
     ok.check(a is not None and np.isfinite(a).all() and a.min() >= 0, "%s finite, >= 0" % name)

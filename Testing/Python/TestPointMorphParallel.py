@@ -58,5 +58,6 @@ if args.compare:
         same_shape = ok.check(ref.shape == value.shape, "%s: shape %s" % (key, value.shape))
         if same_shape:
             err = np.abs(ref - value).max() / max(1e-300, np.abs(ref).max())
-            ok.check(err <= 1e-10, "%s equals serial (relative max difference %.1e)" % (key, err))
+            # Measured 0 (bit-identical); 1e-12 is the round-off floor should a rank sum in another order.
+            ok.check(err <= 1e-12, "%s equals serial (relative max difference %.1e)" % (key, err))
 ok.exit(clean=True)

@@ -30,6 +30,30 @@ def plugin_path():
     return path
 
 
+# Exit code of a skipped test (ctest's SKIP_RETURN_CODE in Testing/Python/CMakeLists.txt).
+SKIP_CODE = 77
+
+
+def in_ci():
+    """True when the environment says this is a CI run (CI set, and not "0" or "false")."""
+    return os.environ.get("CI", "").strip().lower() not in ("", "0", "false")
+
+
+def require_data(*paths):
+    """Return when every path exists. Otherwise skip the test (exit SKIP_CODE) or, under CI=true, fail
+    it: a CI run must not pass green by skipping the tests that need data."""
+    missing = [p for p in paths if not os.path.exists(p)]
+    if not missing:
+        return
+    if in_ci():
+        print("FAIL  data not found (CI is set, a data test must run): %s" % ", ".join(missing))
+        sys.stdout.flush()
+        sys.exit(1)
+    print("SKIP  data not found: %s" % ", ".join(missing))
+    sys.stdout.flush()
+    sys.exit(SKIP_CODE)
+
+
 def load_plugin(ns):
     """Load the plugin into the caller's namespace (ns=globals()) and return its path."""
     from paraview.simple import LoadPlugin
@@ -166,6 +190,28 @@ class ErrorCatcher:
     def clear(self):
         self.errors.clear()
         self.warnings.clear()
+
+
+class ProgressRecorder:
+    """Records the ProgressEvent values of a VTK algorithm. The filter maps the plan to progress
+    0 - 0.5, the target forms to 0.5 - 0.6 and the frame (with the continuation, when it runs) to
+    0.6 - 1: a frame served from the cached states reports nothing strictly inside (0, 1)."""
+
+    def __init__(self, vtk_object):
+        self.values = []
+        self._tag = vtk_object.AddObserver(vtkCommand.ProgressEvent,
+                                           lambda o, e: self.values.append(o.GetProgress()))
+        self._object = vtk_object
+
+    def inside(self, low=0.0, high=1.0):
+        """The recorded values strictly between low and high."""
+        return [v for v in self.values if low < v < high]
+
+    def clear(self):
+        self.values.clear()
+
+    def remove(self):
+        self._object.RemoveObserver(self._tag)
 
 
 class Checker:
