@@ -73,9 +73,11 @@ pm = pmt.points_of(mid).reshape(8, 40, 3)[4]
 blend = (0.5 * (source + target)).reshape(8, 40, 3)[4]
 length_physical = np.linalg.norm(np.diff(pm, axis=0), axis=1).sum()
 length_blend = np.linalg.norm(np.diff(blend, axis=0), axis=1).sum()
-print("centre line length at t = 0.5: physical %.4f, linear blend %.4f (rest 1.0)"
+print("centre line length at t = 0.5: physical %.7f, linear blend %.4f (rest 1.0)"
       % (length_physical, length_blend))
-ok.check(abs(length_physical - 1.0) < 0.01, "physical morph keeps the length within 1%")
+# Measured 3.7e-6 too long (the blend: 10% short).
+ok.check(abs(length_physical - 1.0) < 4e-5, "physical morph keeps the length within 4e-5 (%.1e)"
+         % (length_physical - 1.0))
 
 # caching: the same t again (after t = 0.5 in between, so the filter executes again) is served from the
 # cached states: no plan, no target forms, no continuation (progress only at 0 and 1), no solve
