@@ -21,6 +21,13 @@ Eigen::Vector3d at(const Points& p, std::size_t i)
 {
   return { p[3 * i], p[3 * i + 1], p[3 * i + 2] };
 }
+
+// The quad a b c d (counter-clockwise) as the triangles a b c and a c d.
+void addQuad(std::vector<std::array<int, 3>>& triangles, int a, int b, int c, int d)
+{
+  triangles.push_back({ a, b, c });
+  triangles.push_back({ a, c, d });
+}
 } // namespace
 
 Mesh barGrid(int nx, int ny, double length, double width)
@@ -50,8 +57,7 @@ Mesh barGrid(int nx, int ny, double length, double width)
       }
       if (i + 1 < nx && j + 1 < ny)
       {
-        m.triangles.push_back({ id(i, j), id(i + 1, j), id(i + 1, j + 1) });
-        m.triangles.push_back({ id(i, j), id(i + 1, j + 1), id(i, j + 1) });
+        addQuad(m.triangles, id(i, j), id(i + 1, j), id(i + 1, j + 1), id(i, j + 1));
       }
     }
   }
@@ -154,8 +160,7 @@ Mesh torus(double R, double r, int nu, int nv, double squeezeZ)
   {
     for (int i = 0; i < nu; ++i)
     {
-      m.triangles.push_back({ id(i, j), id(i + 1, j), id(i + 1, j + 1) });
-      m.triangles.push_back({ id(i, j), id(i + 1, j + 1), id(i, j + 1) });
+      addQuad(m.triangles, id(i, j), id(i + 1, j), id(i + 1, j + 1), id(i, j + 1));
     }
   }
   m.edges = edgesOf(m.triangles);
@@ -206,8 +211,7 @@ Mesh cubeSphere(int m)
     {
       for (int i = 0; i < m; ++i)
       {
-        mesh.triangles.push_back({ id(i, j), id(i + 1, j), id(i + 1, j + 1) });
-        mesh.triangles.push_back({ id(i, j), id(i + 1, j + 1), id(i, j + 1) });
+        addQuad(mesh.triangles, id(i, j), id(i + 1, j), id(i + 1, j + 1), id(i, j + 1));
       }
     }
   }
