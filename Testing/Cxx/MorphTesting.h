@@ -18,10 +18,10 @@ namespace morphtesting
 {
 
 /// Bound on a converged endpoint (t = 1 against the target, RMS or max, as a fraction of the bounding-box
-/// diagonal). The last step iterates until its update is below 1e-8 of the diagonal, and Gauss-Newton
-/// converges quadratically there: t = 1 lands at 1e-17 .. 1e-13 (measured on every test pair). 1e-12 is
-/// the round-off floor with room for another summation order (BLAS, compiler, CHOLMOD version), and still
-/// fails an endpoint that is 1e-9 of the diagonal off.
+/// diagonal). The last step iterates until its update is below 1e-6 of the diagonal (FinalTolerance), and
+/// Gauss-Newton converges quadratically there: t = 1 lands at 1e-17 .. 1e-13 (measured on every test pair).
+/// 1e-12 is the round-off floor with room for another summation order (BLAS, compiler, CHOLMOD version), and
+/// still fails an endpoint that is 1e-9 of the diagonal off.
 constexpr double ConvergedEndpoint = 1e-12;
 
 /// True when the environment says this is a CI run (CI set, and not "0" or "false").

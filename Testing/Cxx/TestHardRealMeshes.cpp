@@ -118,9 +118,9 @@ TEST(HardRealMeshes, CatReferenceToPose07)
     p.load("cat/cat-reference.obj", "cat/cat-07.obj", 1000), "cat/cat-reference.obj, cat/cat-07.obj");
   // The tail turns by about 180 degrees. With a fixed count (5 steps, 2 iterations, 1 final) t = 1 used
   // to miss the target: endpoint RMS 2.0e-2 of the diagonal (max 4.3e-2), Gauss-Newton still in its slow
-  // phase. The last step now iterates until its update is below 1e-8 of the diagonal: measured 2.0e-12 at
-  // the defaults (max 2.6e-11: the loop stops on the update, one iteration short of round-off here), 2.2e-15
-  // (max 2.4e-14) with ten final iterations.
+  // phase. The last step now iterates until its update is below 1e-6 of the diagonal (FinalTolerance):
+  // measured 2.0e-12 at the defaults (max 2.6e-11: the loop stops on the update, one iteration short of
+  // round-off here), 2.2e-15 (max 2.4e-14) with ten final iterations.
   const PairResult defaults = p.run(SolverOptions().finalIterations);
   const PairResult converged = p.run(10);
   EXPECT_LT(defaults.endRms, 2e-11);

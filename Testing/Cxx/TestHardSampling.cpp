@@ -164,7 +164,7 @@ TEST(HardSampling, ExactDuplicates)
     std::printf("duplicates (every %d): endpoint %.3g, max split of a duplicate pair at t = 0.5 %.3g\n",
       every, end, split / diag);
     // Measured: ok; endpoint 1.7e-15 (every 5th) and 3.4e-8 (every point: every node has a twin, the
-    // last step stops on its update below 1e-8 of the diagonal before round-off); a duplicate and its
+    // last step stops on its update below 1e-6 of the diagonal before round-off); a duplicate and its
     // original end bit-identical (split 0): coincident nodes get identical shape functions and identical
     // loads, and their difference mode, although singular, is never excited.
     EXPECT_LT(end, every == 1 ? 3e-7 : morphtesting::ConvergedEndpoint);
@@ -199,7 +199,8 @@ TEST(HardSampling, NearDuplicates)
     // Measured: endpoint 1.7e-15, 2.3e-6, 6.0e-9, 5.6e-9 for 1e-3, 1e-6, 1e-9, 1e-12 h; mid-frame 8.1e-5
     // throughout. At 1e-6 h the pair's difference mode is nearly singular but not exactly (it is at 1e-9
     // and below, where the weights agree to rounding): the regularised solve picks up a little of it, and
-    // the nearly singular pairs stop the last step on its update (1e-8) before round-off.
+    // the nearly singular pairs stop the last step on its update (below 1e-6 of the diagonal) before
+    // round-off.
     EXPECT_LT(end, eps > 1e-4 ? morphtesting::ConvergedEndpoint : eps > 1e-7 ? 2e-5 : 6e-8);
     EXPECT_LT(mid, 3e-4);
   }

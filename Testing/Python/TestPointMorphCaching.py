@@ -34,7 +34,7 @@ tgt2.Transform.Scale = [1.0, 1.0, 0.5]
 morph.Target = tgt2
 target2 = pmt.points_of(pmt.fetch(tgt2, 0.0))
 p = pmt.points_of(pmt.fetch(morph, 1.0))
-# Measured 2.1e-12: not isometric, the last step stops on its update (1e-8 of the diagonal) a little
+# Measured 2.1e-12: not isometric, the last step stops on its update (below 1e-6 of the diagonal) a little
 # before round-off.
 ok.check(pmt.rms(p, target2) / diag < 2e-11, "a new target is reached at t = 1 (RMS %.1e)"
          % (pmt.rms(p, target2) / diag))
