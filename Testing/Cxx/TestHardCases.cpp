@@ -42,7 +42,7 @@ TEST(HardCases, ScaleInvariance)
       worst = std::max(worst, std::abs(f.positions[i] / scale - ref.positions[i]));
     }
     std::printf("scale %.0e: max deviation from the unit-scale frame %.3g\n", scale, worst);
-    // Measured 1.4e-6 (1e-6 scale) and 2.0e-6 (1e6 scale) of the unit diagonal: a regular grid has many
+    // Measured 1.4e-6 (1e-6 scale) and 2.1e-6 (1e6 scale) of the unit diagonal: a regular grid has many
     // ties at the K-th neighbour distance, and rounding after scaling breaks some differently, so a few
     // neighbourhoods differ. That is 50x below the method's own mid-frame error (1e-4).
     EXPECT_LT(worst, 1e-5);
