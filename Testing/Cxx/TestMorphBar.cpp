@@ -1,4 +1,4 @@
-// The bar of DESIGN.md section 5: a 40 x 8 grid on 1.0 x 0.2 bent into a half cylinder.
+// The bar of docs/Design.md section 5: a 40 x 8 grid on 1.0 x 0.2 bent into a half cylinder.
 #include "MorphPlan.h"
 #include "MorphTesting.h"
 #include "Parallel.h"

@@ -109,7 +109,7 @@ TEST(ShapeFunctions, PartitionOfUnityAndQuadraticReproduction)
 
 TEST(ShapeFunctions, LinearBasisCannotReproduceCurvature)
 {
-  // The paper's linear basis: second derivatives of a quadratic come out wrong (DESIGN.md section 4).
+  // The paper's linear basis: second derivatives of a quadratic come out wrong (docs/Design.md section 4).
   const auto nodes = randomCloud(24, 7);
   ShapeFunctions sf;
   evaluateShapeFunctions(nodes, 0.12, Eigen::Vector2d::Zero(), Basis::Linear, 1e12, sf);

@@ -1,4 +1,4 @@
-"""Bar 40 x 8 on 1.0 x 0.2 bent into a half cylinder (DESIGN.md section 5): t = 0 is the source and
+"""Bar 40 x 8 on 1.0 x 0.2 bent into a half cylinder (docs/Design.md section 5): t = 0 is the source and
 t = 1 the target to round-off (1e-12 of the bounding-box diagonal); an arbitrary t (0.37) gives finite
 arrays and non-negative energies; after the first request has paid for the continuation, a repeated t
 is served from the cached states without a solve; energy totals are in field data."""

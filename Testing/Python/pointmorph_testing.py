@@ -82,7 +82,7 @@ def grid_polydata(points, nu, nv):
 
 
 def bar_points(nu=40, nv=8, length=1.0, width=0.2):
-    """The flat bar of DESIGN.md section 5: nu x nv points on length x width in the z = 0 plane."""
+    """The flat bar of docs/Design.md section 5: nu x nv points on length x width in the z = 0 plane."""
     u = np.linspace(0.0, length, nu)
     v = np.linspace(0.0, width, nv)
     uu, vv = np.meshgrid(u, v)  # rows: v, columns: u
