@@ -1,6 +1,7 @@
 # VTK-free morph library. Never include a VTK header here.
 add_library(PointMorphCore STATIC
   Validation.cpp
+  Correspondence.cpp
   NodeSampling.cpp
   Neighborhoods.cpp
   Charts.cpp

@@ -4,6 +4,8 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstring>
+#include <limits>
 #include <string>
 
 namespace pointmorph
@@ -38,6 +40,116 @@ std::string shortNumber(double v)
 int basisSize(Basis basis)
 {
   return basis == Basis::Quadratic ? 6 : 3;
+}
+
+namespace
+{
+constexpr double Infinity = std::numeric_limits<double>::infinity();
+
+/// %.6g without the exponent's sign and leading zeros ("1e100", "1e-6"), as the XML writes numbers.
+std::string numberText(double v)
+{
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.6g", v);
+  std::string text = buffer;
+  const std::size_t e = text.find('e');
+  if (e != std::string::npos)
+  {
+    std::string mantissa = text.substr(0, e), exponent = text.substr(e + 1);
+    const bool negative = exponent[0] == '-';
+    exponent.erase(0, exponent.find_first_not_of("+-0"));
+    text = mantissa + "e" + (negative ? "-" : "") + exponent;
+  }
+  return text;
+}
+} // namespace
+
+// Why each rule is what it is:
+// - NumberOfFrames (filter only) [2, 1001]: the two ends at least; beyond 1001 reported steps the list
+//   only grows (any t in [0, 1] can be requested anyway).
+// - Method, Basis: the enumerations' values.
+// - NumberOfNodes [0, inf): 0 = automatic; more nodes than points means all points. The rule against
+//   NeighborhoodSize (>= K + 1) depends on K and stays in checkGeometryOptions.
+// - NeighborhoodSize [3, 256]: 3 is the smallest basis (linear); the basis-dependent minimum (6 for the
+//   quadratic basis) is checked in checkGeometryOptions. Above 256 the K^2 stiffness blocks per surfel
+//   cost more memory than any gain in smoothness.
+// - YoungsModulus [1e-100, 1e100]: it only scales the energies; beyond these the energy densities
+//   overflow (fuzz: E = 1e300 gave inf on an ok status).
+// - PoissonRatio (-1, 0.5): the range of an isotropic material with positive bulk and shear moduli;
+//   at -1 the stiffness E h / (1 - nu^2) is infinite. Negative values (auxetic materials) are allowed.
+// - Thickness [0, 1e30]: 0 = automatic; 1e30 is the largest coordinate readPoints accepts.
+// - IncrementalSteps [1, 1000], IterationsPerStep [1, 50], final and frame iterations [0, 50]: beyond
+//   these the run time grows with no measured gain (5 steps of 2 iterations land at round-off).
+const std::vector<ParameterRule>& parameterRules()
+{
+  static const std::vector<ParameterRule> rules = {
+    { "NumberOfFrames", 2, 1001, false, false, true, "11 is the default; any t in [0, 1] can be shown" },
+    { "Method", 0, 1, false, false, true, "use 0 (Physical) or 1 (Linear)" },
+    { "Basis", 0, 1, false, false, true, "use 0 (Quadratic) or 1 (Linear, paper)" },
+    { "NumberOfNodes", 0, Infinity, false, false, true, "use 0 (automatic) or a positive count" },
+    { "NeighborhoodSize", 3, 256, false, false, true, "use 20-30 (24 is the default)" },
+    { "YoungsModulus", 1e-100, 1e100, false, false, false, "it only scales the energy; 1 is fine" },
+    { "PoissonRatio", -1, 0.5, true, true, false, "0.3 is typical, 0 gives the paper's norm" },
+    { "Thickness", 0, 1e30, false, false, false, "0 = automatic: 1% of the bounding-box diagonal" },
+    { "IncrementalSteps", 1, 1000, false, false, true, "5 is the default" },
+    { "IterationsPerStep", 1, 50, false, false, true, "2 is the default" },
+    { "final iterations", 0, 50, false, false, true, "0 is the default" },
+    { "frame iterations", 0, 50, false, false, true, "0 is the default: it interpolates the cached path" },
+    { "condition limit", 1, Infinity, true, false, false, "1e6 is the default" },
+  };
+  return rules;
+}
+
+const ParameterRule* findParameterRule(const char* name)
+{
+  for (const ParameterRule& rule : parameterRules())
+  {
+    if (name && std::strcmp(rule.name, name) == 0)
+    {
+      return &rule;
+    }
+  }
+  return nullptr;
+}
+
+std::string rangeText(const ParameterRule& rule)
+{
+  return std::string(rule.minimumExcluded ? "(" : "[") + numberText(rule.minimum) + ", " +
+    (rule.maximum == Infinity ? std::string("inf)")
+                              : numberText(rule.maximum) + (rule.maximumExcluded ? ")" : "]"));
+}
+
+Status checkParameter(const char* name, double value)
+{
+  const ParameterRule* rule = findParameterRule(name);
+  if (!rule)
+  {
+    return Status::invalid(
+      std::string("unknown parameter '") + (name ? name : "(null)") + "' (internal error)");
+  }
+  // Written so that NaN fails: every comparison with NaN is false.
+  const bool aboveMinimum = rule->minimumExcluded ? value > rule->minimum : value >= rule->minimum;
+  const bool belowMaximum = rule->maximumExcluded ? value < rule->maximum : value <= rule->maximum;
+  const bool integral = !rule->integer || value == std::floor(value);
+  if (aboveMinimum && belowMaximum && integral)
+  {
+    return Status::success();
+  }
+  return Status::invalid(std::string(rule->name) + " is " + numberText(value) + "; it must be " +
+    (rule->integer ? "an integer " : "") + "in " + rangeText(*rule) + ": " + rule->advice);
+}
+
+Status checkParameters(const std::vector<std::pair<const char*, double>>& values)
+{
+  std::string message;
+  for (const auto& [name, value] : values)
+  {
+    if (Status s = checkParameter(name, value); !s)
+    {
+      message += (message.empty() ? "" : "; ") + s.message;
+    }
+  }
+  return message.empty() ? Status::success() : Status::invalid(message);
 }
 
 Status readPoints(const std::vector<double>& xyz, const char* what, Points& out)
@@ -130,6 +242,7 @@ Status checkSpansSurface(const Points& points, const char* what)
 
 Status checkGeometryOptions(const GeometryOptions& options, std::size_t numberOfPoints)
 {
+  // The basis-dependent minimum first: its message says why (the table's minimum is the smallest basis).
   const int minimum = basisSize(options.basis);
   if (options.neighborhoodSize < minimum)
   {
@@ -137,11 +250,11 @@ Status checkGeometryOptions(const GeometryOptions& options, std::size_t numberOf
       " is smaller than the " + std::to_string(minimum) +
       " points the MLS basis needs: use 20-30 (24 is the default)");
   }
-  if (options.neighborhoodSize > 256)
+  if (Status s = checkParameter("NeighborhoodSize", options.neighborhoodSize); !s)
   {
-    return Status::invalid("NeighborhoodSize " + std::to_string(options.neighborhoodSize) +
-      " is above the supported 256: use 20-30 (24 is the default)");
+    return s;
   }
+  // The area estimate asks for the K + 1 nearest points (the point itself and K neighbours).
   if (numberOfPoints < std::size_t(options.neighborhoodSize) + 1)
   {
     return Status::invalid("the source has " + std::to_string(numberOfPoints) +
@@ -154,9 +267,9 @@ Status checkGeometryOptions(const GeometryOptions& options, std::size_t numberOf
       " is smaller than NeighborhoodSize + 1: use 0 (automatic) or at least " +
       std::to_string(options.neighborhoodSize + 1));
   }
-  if (!(options.conditionLimit > 1.0))
+  if (Status s = checkParameter("condition limit", options.conditionLimit); !s)
   {
-    return Status::invalid("the condition limit must be larger than 1 (1e6 is the default)");
+    return s;
   }
   if (!options.areas.empty())
   {
@@ -216,20 +329,13 @@ Status checkSolverOptions(const SolverOptions& options, std::size_t numberOfPoin
   }
   else
   {
-    if (!inStiffnessRange(m.youngsModulus))
+    for (const auto& [name, value] : { std::pair<const char*, double>{ "YoungsModulus", m.youngsModulus },
+           { "PoissonRatio", m.poissonRatio }, { "Thickness", m.thickness } })
     {
-      return Status::invalid(
-        "YoungsModulus must be > 0, within 1e-100 .. 1e100 (it only scales the energy; 1 is "
-        "fine)");
-    }
-    if (!(m.poissonRatio > -1.0 && m.poissonRatio < 0.5))
-    {
-      return Status::invalid("PoissonRatio must lie in (-1, 0.5): 0.3 is typical, 0 gives the paper's norm");
-    }
-    if (!(m.thickness >= 0.0) || !(m.thickness <= 1e30))
-    {
-      return Status::invalid(
-        "Thickness must be >= 0 and at most 1e30 (0 = automatic: 1% of the bounding-box diagonal)");
+      if (Status s = checkParameter(name, value); !s)
+      {
+        return s;
+      }
     }
   }
   if (Status s = checkPerPoint(m.youngsModulusScale, numberOfPoints, "Young's modulus scale"); !s)
@@ -240,22 +346,15 @@ Status checkSolverOptions(const SolverOptions& options, std::size_t numberOfPoin
   {
     return s;
   }
-  if (options.incrementalSteps < 1 || options.incrementalSteps > 1000)
+  for (const auto& [name, value] :
+    { std::pair<const char*, double>{ "IncrementalSteps", options.incrementalSteps },
+      { "IterationsPerStep", options.iterationsPerStep }, { "final iterations", options.finalIterations },
+      { "frame iterations", options.frameIterations } })
   {
-    return Status::invalid("IncrementalSteps must be between 1 and 1000 (10 is the default)");
-  }
-  if (options.iterationsPerStep < 1 || options.iterationsPerStep > 50)
-  {
-    return Status::invalid("IterationsPerStep must be between 1 and 50 (2 is the default)");
-  }
-  if (options.finalIterations < 0 || options.finalIterations > 50)
-  {
-    return Status::invalid("final iterations must be between 0 and 50 (1 is the default)");
-  }
-  if (options.frameIterations < 0 || options.frameIterations > 50)
-  {
-    return Status::invalid(
-      "frame iterations must be between 0 and 50 (0, the default, interpolates the cached path)");
+    if (Status s = checkParameter(name, value); !s)
+    {
+      return s;
+    }
   }
   if (!options.anchors.empty() && options.anchors.size() != numberOfPoints)
   {

@@ -19,14 +19,18 @@
 #include "vtkSmartPointer.h"
 #include "vtkStreamingDemandDrivenPipeline.h"
 
+#include "Correspondence.h"
 #include "MorphPlan.h"
+#include "Validation.h"
 
 #include <algorithm>
 #include <cmath>
-#include <cstring>
 #include <memory>
+#include <mutex>
 #include <sstream>
 #include <string>
+#include <unordered_map>
+#include <utility>
 #include <vector>
 
 namespace
@@ -82,19 +86,6 @@ std::vector<double> PointsOf(vtkPointSet* input)
     input->GetPoint(i, &xyz[static_cast<std::size_t>(3 * i)]);
   }
   return xyz;
-}
-
-/// Index of the first non-finite coordinate's point, or -1.
-vtkIdType FirstNonFinite(const std::vector<double>& xyz)
-{
-  for (std::size_t i = 0; i < xyz.size(); ++i)
-  {
-    if (!std::isfinite(xyz[i]))
-    {
-      return static_cast<vtkIdType>(i / 3);
-    }
-  }
-  return -1;
 }
 
 double TriangleArea(const double* a, const double* b, const double* c)
@@ -224,13 +215,55 @@ std::vector<double> AreasOf(const OutputTopology& topo, const std::vector<double
   return areas;
 }
 
-vtkSmartPointer<vtkDoubleArray> MakeArray(const char* name, int components, const std::vector<double>& values)
+/// The Core buffers VTK arrays hold without a copy, keyed by their data pointer. A VTK free function
+/// receives only that pointer, so the vector it belongs to is found here. Never destroyed: arrays may be
+/// released after static destruction began (at exit).
+struct HandedBuffers
+{
+  std::mutex Mutex;
+  std::unordered_map<void*, std::vector<double>> Buffers;
+};
+
+HandedBuffers& Handed()
+{
+  static HandedBuffers* handed = new HandedBuffers;
+  return *handed;
+}
+
+void ReleaseHandedBuffer(void* data)
+{
+  HandedBuffers& handed = Handed();
+  std::vector<double> released; // freed outside the lock
+  {
+    std::lock_guard<std::mutex> lock(handed.Mutex);
+    auto it = handed.Buffers.find(data);
+    if (it != handed.Buffers.end())
+    {
+      released = std::move(it->second);
+      handed.Buffers.erase(it);
+    }
+  }
+}
+
+/// A double array that takes over values without copying them (a frame's arrays are each used once).
+vtkSmartPointer<vtkDoubleArray> MoveToArray(const char* name, int components, std::vector<double>&& values)
 {
   auto array = vtkSmartPointer<vtkDoubleArray>::New();
   array->SetName(name);
   array->SetNumberOfComponents(components);
-  array->SetNumberOfTuples(static_cast<vtkIdType>(values.size() / components));
-  std::copy(values.begin(), values.end(), array->GetPointer(0));
+  if (values.empty())
+  {
+    return array;
+  }
+  double* data = values.data();
+  const auto size = static_cast<vtkIdType>(values.size());
+  {
+    HandedBuffers& handed = Handed();
+    std::lock_guard<std::mutex> lock(handed.Mutex);
+    handed.Buffers.emplace(data, std::move(values)); // a moved vector keeps its buffer
+  }
+  array->SetArray(data, size, 0, vtkAbstractArray::VTK_DATA_ARRAY_USER_DEFINED);
+  array->SetArrayFreeFunction(&ReleaseHandedBuffer);
   return array;
 }
 
@@ -242,38 +275,40 @@ void AddFieldValue(vtkFieldData* fd, const char* name, double value)
   array->SetValue(0, value);
   fd->AddArray(array);
 }
+
+/// Core's progress mapped into [lo, hi] of the filter's (build 0-0.5, target 0.5-0.6, frame 0.6-1); an
+/// abort request cancels Core at its next check.
+pointmorph::ProgressCallback ProgressIn(vtkAlgorithm* self, double lo, double hi)
+{
+  return [self, lo, hi](double fraction, const char* stage) -> bool {
+    self->SetProgressText(stage);
+    self->UpdateProgress(lo + (hi - lo) * std::min(1.0, std::max(0.0, fraction)));
+    return !self->GetAbortExecute();
+  };
+}
+
+/// Until MorphPlan::setSolverOptions is a no-op on unchanged options: the fields the filter sets (the
+/// others keep their defaults on both sides). Remove with the operator== of Core/MorphOptions.h.
+bool SameSolverOptions(const pointmorph::SolverOptions& a, const pointmorph::SolverOptions& b)
+{
+  return a.material.youngsModulus == b.material.youngsModulus &&
+    a.material.poissonRatio == b.material.poissonRatio && a.material.thickness == b.material.thickness &&
+    a.incrementalSteps == b.incrementalSteps && a.iterationsPerStep == b.iterationsPerStep &&
+    a.detailOffsets == b.detailOffsets && a.computeEnergies == b.computeEnergies;
+}
 } // namespace
 
 //------------------------------------------------------------------------------
 class vtkPointMorphFilter::vtkInternals
 {
 public:
-  // source
-  InputStamp SourceStamp;
-  std::vector<double> SourcePoints;
+  // the output cells, derived from the source
+  InputStamp TopologyStamp;
   OutputTopology Topology;
-  std::vector<double> Areas;
-  // target (already reordered into source order)
-  InputStamp TargetStamp;
-  std::vector<double> TargetPoints;
-  // the Core plan and what it was built with
+  // the Core plan holds the only copy of the source and target points; the stamps say which inputs
   std::unique_ptr<pointmorph::MorphPlan> Plan;
-  std::vector<double> PlanSource;
-  std::vector<double> PlanAreas;
-  std::size_t PlanNodes = 0;
-  int PlanNeighbors = 0;
-  int PlanBasis = -1;
-  std::vector<double> PlanTarget;
-  bool PlanHasTarget = false;
-  bool PlanHasSolver = false;
-  pointmorph::SolverOptions PlanSolver;
-
-  void ResetPlan()
-  {
-    this->Plan.reset();
-    this->PlanHasTarget = false;
-    this->PlanHasSolver = false;
-  }
+  InputStamp PlanSourceStamp;
+  InputStamp PlanTargetStamp;
 };
 
 vtkStandardNewMacro(vtkPointMorphFilter);
@@ -366,385 +401,296 @@ int vtkPointMorphFilter::RequestData(
   // so that the executive does not add a second, less helpful "returned failure" error.
   vtkInformation* outInfo = outputVector->GetInformationObject(0);
   vtkPolyData* output = vtkPolyData::GetData(outInfo);
-  vtkPointSet* source = vtkPointSet::GetData(inputVector[0], 0);
-  vtkPointSet* target = vtkPointSet::GetData(inputVector[1], 0);
   if (!output)
   {
     vtkErrorMacro("The output is not a vtkPolyData.");
     return 1;
   }
   output->Initialize();
+  const double t = this->MorphTime(outInfo, output);
 
-  // ---- time
+  // Every process holds the whole inputs; piece 0 carries the whole frame, the others stay empty.
+  const int piece = outInfo->Has(vtkStreamingDemandDrivenPipeline::UPDATE_PIECE_NUMBER())
+    ? outInfo->Get(vtkStreamingDemandDrivenPipeline::UPDATE_PIECE_NUMBER())
+    : 0;
+  vtkPointSet* source = vtkPointSet::GetData(inputVector[0], 0);
+  vtkPointSet* target = vtkPointSet::GetData(inputVector[1], 0);
+  if (piece > 0 || !this->CheckParameters() || !this->CheckInputs(source, target))
+  {
+    return 1;
+  }
+
+  pointmorph::Frame frame;
+  const bool computed = this->Method == LINEAR ? this->LinearFrame(source, target, t, frame)
+                                               : this->PhysicalFrame(source, target, t, frame);
+  if (computed)
+  {
+    this->FillOutput(source, t, frame, output);
+  }
+  return 1;
+}
+
+//------------------------------------------------------------------------------
+double vtkPointMorphFilter::MorphTime(vtkInformation* outInfo, vtkDataObject* output)
+{
   double requested = 0.0;
   if (outInfo->Has(vtkStreamingDemandDrivenPipeline::UPDATE_TIME_STEP()))
   {
     requested = outInfo->Get(vtkStreamingDemandDrivenPipeline::UPDATE_TIME_STEP());
     output->GetInformation()->Set(vtkDataObject::DATA_TIME_STEP(), requested);
   }
-  double t = requested;
-  if (!std::isfinite(t))
+  if (!std::isfinite(requested))
   {
-    vtkWarningMacro("Requested time " << t << " is not finite; using t = 0.");
-    t = 0.0;
+    vtkWarningMacro("Requested time " << requested << " is not finite; using t = 0.");
+    return 0.0;
   }
-  else if (t < 0.0 || t > 1.0)
+  const double t = std::min(1.0, std::max(0.0, requested));
+  if (t != requested)
   {
-    t = std::min(1.0, std::max(0.0, t));
     vtkWarningMacro("Requested time " << requested << " is outside the morph range [0, 1]; "
                                       << "clamped to " << t << ".");
   }
+  return t;
+}
 
-  // ---- parallel: every process holds the whole inputs; piece 0 carries the whole frame.
-  const int piece = outInfo->Has(vtkStreamingDemandDrivenPipeline::UPDATE_PIECE_NUMBER())
-    ? outInfo->Get(vtkStreamingDemandDrivenPipeline::UPDATE_PIECE_NUMBER())
-    : 0;
-  if (piece > 0)
+//------------------------------------------------------------------------------
+bool vtkPointMorphFilter::Succeeded(const pointmorph::Status& status, const char* stage)
+{
+  if (status.ok())
   {
-    return 1;
+    return true;
   }
-
-  // ---- parameters
+  if (status.code == pointmorph::Status::Code::Cancelled)
   {
-    std::ostringstream bad;
-    if (this->NumberOfFrames < 2)
-    {
-      bad << "NumberOfFrames is " << this->NumberOfFrames << "; it must be at least 2. ";
-    }
-    if (this->Method != PHYSICAL && this->Method != LINEAR)
-    {
-      bad << "Method is " << this->Method << "; use 0 (Physical) or 1 (Linear). ";
-    }
-    if (this->Method == PHYSICAL)
-    {
-      if (this->NumberOfNodes < 0)
-      {
-        bad << "NumberOfNodes is " << this->NumberOfNodes << "; use 0 (automatic) or a positive "
-            << "count. ";
-      }
-      if (this->Basis != QUADRATIC && this->Basis != LINEAR_PAPER)
-      {
-        bad << "Basis is " << this->Basis << "; use 0 (Quadratic) or 1 (Linear, paper). ";
-      }
-      const int minK = this->Basis == LINEAR_PAPER ? 3 : 6;
-      if (this->NeighborhoodSize < minK)
-      {
-        bad << "NeighborhoodSize is " << this->NeighborhoodSize << "; the "
-            << (this->Basis == LINEAR_PAPER ? "linear" : "quadratic") << " basis needs at least " << minK
-            << " (20-30 is typical). ";
-      }
-      if (!(this->YoungsModulus > 0.0) || !std::isfinite(this->YoungsModulus))
-      {
-        bad << "YoungsModulus is " << this->YoungsModulus << "; it must be positive. ";
-      }
-      if (!(this->PoissonRatio >= 0.0 && this->PoissonRatio < 0.5))
-      {
-        bad << "PoissonRatio is " << this->PoissonRatio << "; it must be in [0, 0.5). ";
-      }
-      if (!(this->Thickness >= 0.0) || !std::isfinite(this->Thickness))
-      {
-        bad << "Thickness is " << this->Thickness << "; use 0 (automatic) or a positive value. ";
-      }
-      if (this->IncrementalSteps < 1)
-      {
-        bad << "IncrementalSteps is " << this->IncrementalSteps << "; it must be at least 1. ";
-      }
-      if (this->IterationsPerStep < 1)
-      {
-        bad << "IterationsPerStep is " << this->IterationsPerStep << "; it must be at least 1. ";
-      }
-    }
-    if (!bad.str().empty())
-    {
-      vtkErrorMacro("Invalid parameters: " << bad.str() << "The output is empty.");
-      return 1;
-    }
+    vtkWarningMacro(<< stage << " cancelled; the output is empty.");
+    return false;
   }
+  const std::string& m = status.message;
+  const bool sentence = !m.empty() && m.back() == '.';
+  vtkErrorMacro(<< stage << " failed: " << m << (sentence ? "" : ".") << " The output is empty.");
+  return false;
+}
 
-  // ---- inputs
+//------------------------------------------------------------------------------
+bool vtkPointMorphFilter::CheckParameters()
+{
+  // The rules live in Core (parameterRules); checked here in one go so that a bad value is reported
+  // before an expensive plan is built, with every bad value named at once.
+  std::vector<std::pair<const char*, double>> values = { { "NumberOfFrames", this->NumberOfFrames },
+    { "Method", this->Method } };
+  if (this->Method == PHYSICAL)
+  {
+    values.insert(values.end(),
+      { { "NumberOfNodes", static_cast<double>(this->NumberOfNodes) }, { "Basis", this->Basis },
+        { "NeighborhoodSize", this->NeighborhoodSize }, { "YoungsModulus", this->YoungsModulus },
+        { "PoissonRatio", this->PoissonRatio }, { "Thickness", this->Thickness },
+        { "IncrementalSteps", this->IncrementalSteps }, { "IterationsPerStep", this->IterationsPerStep } });
+  }
+  return this->Succeeded(pointmorph::checkParameters(values), "Checking the parameters");
+}
+
+//------------------------------------------------------------------------------
+bool vtkPointMorphFilter::CheckInputs(vtkPointSet* source, vtkPointSet* target)
+{
   if (!source || !target)
   {
     vtkErrorMacro("Both inputs must be point sets (vtkPolyData, vtkUnstructuredGrid, ...): "
       << (!source ? "Input" : "Target")
       << " is missing or not a point set. For a multiblock data set apply Merge Blocks and "
          "Extract Surface first. The output is empty.");
-    return 1;
-  }
-  const vtkIdType n = source->GetNumberOfPoints();
-  const vtkIdType nT = target->GetNumberOfPoints();
-  if (n == 0)
-  {
-    vtkErrorMacro("Input has no points: connect a non-empty source surface. The output is empty.");
-    return 1;
+    return false;
   }
   vtkInternals& internals = *this->Internals;
-
-  // source points and cells (reused while the source is unchanged)
-  const InputStamp sourceStamp = StampOf(source, std::string());
-  if (!(sourceStamp == internals.SourceStamp) ||
-    internals.SourcePoints.size() != static_cast<std::size_t>(3 * n))
+  const InputStamp stamp = StampOf(source, std::string());
+  if (!(stamp == internals.TopologyStamp))
   {
-    internals.SourceStamp = InputStamp();
-    internals.SourcePoints = PointsOf(source);
     internals.Topology = TopologyOf(source);
-    internals.Areas.clear();
-    const vtkIdType bad = FirstNonFinite(internals.SourcePoints);
-    if (bad >= 0)
-    {
-      vtkErrorMacro("Input point " << bad << " has a non-finite coordinate (NaN or infinity): "
-                                   << "remove or repair such points (e.g. Clean, Threshold) "
-                                      "before morphing. The output is empty.");
-      internals.SourcePoints.clear();
-      return 1;
-    }
-    internals.Areas = AreasOf(internals.Topology, internals.SourcePoints);
-    internals.SourceStamp = sourceStamp;
+    internals.TopologyStamp = stamp;
   }
+  return true;
+}
 
-  // target points, reordered into the source's order
-  std::string idName =
-    this->CorrespondenceArrayName ? std::string(this->CorrespondenceArrayName) : std::string();
-  if (idName == ByIndexName)
-  {
-    idName.clear();
-  }
-  const InputStamp targetStamp = StampOf(target, idName);
-  if (!(targetStamp == internals.TargetStamp) ||
-    internals.TargetPoints.size() != static_cast<std::size_t>(3 * n))
-  {
-    internals.TargetStamp = InputStamp();
-    internals.TargetPoints.clear();
-    if (idName.empty())
-    {
-      if (nT != n)
-      {
-        vtkErrorMacro("Input has " << n << " points but Target has " << nT
-                                   << ": without a correspondence array, point i of the Target "
-                                      "must correspond to point i of the Input. Give both the "
-                                      "same sampling, or set CorrespondenceArrayName to a Target "
-                                      "point array holding the Input index of each Target point. "
-                                      "The output is empty.");
-        return 1;
-      }
-      internals.TargetPoints = PointsOf(target);
-    }
-    else
-    {
-      vtkDataArray* ids = target->GetPointData()->GetArray(idName.c_str());
-      if (!ids)
-      {
-        std::ostringstream names;
-        for (int a = 0; a < target->GetPointData()->GetNumberOfArrays(); ++a)
-        {
-          const char* name = target->GetPointData()->GetArrayName(a);
-          names << (a ? ", " : "") << (name ? name : "(unnamed)");
-        }
-        vtkErrorMacro("CorrespondenceArrayName is '"
-          << idName << "' but the Target has no numeric point array of that name (point arrays: "
-          << (names.str().empty() ? std::string("none") : names.str())
-          << "). Pick an existing id array or clear the name to correspond by index. The output "
-             "is empty.");
-        return 1;
-      }
-      if (ids->GetNumberOfComponents() != 1)
-      {
-        vtkErrorMacro("Correspondence array '" << idName << "' has " << ids->GetNumberOfComponents()
-                                               << " components; it must have one (the Input "
-                                                  "point index of each Target point). The output "
-                                                  "is empty.");
-        return 1;
-      }
-      if (nT != n)
-      {
-        vtkErrorMacro("Input has " << n << " points but Target has " << nT
-                                   << ": with a correspondence array every Input point needs "
-                                      "exactly one Target point. Resample so the counts agree. "
-                                      "The output is empty.");
-        return 1;
-      }
-      std::vector<double> xyz(static_cast<std::size_t>(3 * n));
-      std::vector<vtkIdType> owner(static_cast<std::size_t>(n), -1);
-      for (vtkIdType j = 0; j < nT; ++j)
-      {
-        const double v = ids->GetComponent(j, 0);
-        if (!std::isfinite(v) || v != std::floor(v) || v < 0 || v >= static_cast<double>(n))
-        {
-          vtkErrorMacro("Correspondence array '"
-            << idName << "': Target point " << j << " has id " << v
-            << ", which is not an Input point index in [0, " << n - 1
-            << "]. Ids must be a permutation of 0 .. n-1. The output is empty.");
-          return 1;
-        }
-        const auto i = static_cast<vtkIdType>(v);
-        if (owner[i] >= 0)
-        {
-          vtkErrorMacro("Correspondence array '"
-            << idName << "': id " << i << " is repeated (Target points " << owner[i] << " and " << j
-            << "); each Input point must correspond to exactly one Target point. The output "
-               "is empty.");
-          return 1;
-        }
-        owner[i] = j;
-        target->GetPoint(j, &xyz[static_cast<std::size_t>(3 * i)]);
-      }
-      internals.TargetPoints = std::move(xyz);
-    }
-    const vtkIdType bad = FirstNonFinite(internals.TargetPoints);
-    if (bad >= 0)
-    {
-      vtkErrorMacro("Target point corresponding to Input point "
-        << bad
-        << " has a non-finite coordinate (NaN or infinity): repair the target before "
-           "morphing. The output is empty.");
-      internals.TargetPoints.clear();
-      return 1;
-    }
-    internals.TargetStamp = targetStamp;
-  }
+//------------------------------------------------------------------------------
+std::string vtkPointMorphFilter::IdArrayName() const
+{
+  std::string name = this->CorrespondenceArrayName ? this->CorrespondenceArrayName : "";
+  return name == ByIndexName ? std::string() : name;
+}
 
-  // ---- the frame
-  std::vector<double> positions;
-  std::vector<double> displacement;
-  pointmorph::Frame frame;
+//------------------------------------------------------------------------------
+bool vtkPointMorphFilter::TargetInSourceOrder(vtkPointSet* target, vtkIdType n, std::vector<double>& xyz)
+{
+  const char* stage = "Matching the Target to the Input";
+  const std::string idName = this->IdArrayName();
+  const auto un = static_cast<std::size_t>(n);
+  if (idName.empty())
+  {
+    if (!this->Succeeded(pointmorph::correspondenceByIndex(un, target->GetNumberOfPoints()), stage))
+    {
+      return false;
+    }
+    xyz = PointsOf(target);
+    return true;
+  }
+  vtkDataArray* ids = target->GetPointData()->GetArray(idName.c_str());
+  if (!ids)
+  {
+    std::ostringstream names;
+    for (int a = 0; a < target->GetPointData()->GetNumberOfArrays(); ++a)
+    {
+      const char* name = target->GetPointData()->GetArrayName(a);
+      names << (a ? ", " : "") << (name ? name : "(unnamed)");
+    }
+    vtkErrorMacro("CorrespondenceArrayName is '"
+      << idName << "' but the Target has no numeric point array of that name (point arrays: "
+      << (names.str().empty() ? std::string("none") : names.str())
+      << "). Pick an existing id array or clear the name to correspond by index. The output is empty.");
+    return false;
+  }
+  if (ids->GetNumberOfComponents() != 1)
+  {
+    vtkErrorMacro("Correspondence array '" << idName << "' has " << ids->GetNumberOfComponents()
+                                           << " components; it must have one (the Input point index of "
+                                              "each Target point). The output is empty.");
+    return false;
+  }
+  std::vector<double> values(static_cast<std::size_t>(ids->GetNumberOfTuples()));
+  for (std::size_t j = 0; j < values.size(); ++j)
+  {
+    values[j] = ids->GetComponent(static_cast<vtkIdType>(j), 0);
+  }
+  std::vector<std::size_t> order;
+  if (!this->Succeeded(pointmorph::correspondenceByIds(idName, values, un, order), stage))
+  {
+    return false;
+  }
+  xyz.resize(3 * un);
+  for (std::size_t i = 0; i < un; ++i)
+  {
+    target->GetPoint(static_cast<vtkIdType>(order[i]), &xyz[3 * i]);
+  }
+  return true;
+}
+
+//------------------------------------------------------------------------------
+bool vtkPointMorphFilter::LinearFrame(
+  vtkPointSet* source, vtkPointSet* target, double t, pointmorph::Frame& frame)
+{
+  // The baseline: no cache, the points are read afresh (validated by Core like the physical ones).
+  const std::vector<double> s = PointsOf(source);
+  std::vector<double> g;
+  pointmorph::Points checked;
+  if (!this->Succeeded(pointmorph::readPoints(s, "source", checked), "Reading the Input") ||
+    !this->TargetInSourceOrder(target, source->GetNumberOfPoints(), g) ||
+    !this->Succeeded(pointmorph::readPoints(g, "target", checked), "Reading the Target"))
+  {
+    return false;
+  }
+  frame.positions = pointmorph::linearBlend(s, g, t);
+  frame.displacement.resize(s.size());
+  for (std::size_t i = 0; i < s.size(); ++i)
+  {
+    frame.displacement[i] = frame.positions[i] - s[i];
+  }
+  this->UpdateProgress(1.0);
+  return true;
+}
+
+//------------------------------------------------------------------------------
+bool vtkPointMorphFilter::PhysicalFrame(
+  vtkPointSet* source, vtkPointSet* target, double t, pointmorph::Frame& frame)
+{
+  // Each step re-uses what is still valid: the plan (source and geometry options), the solver options,
+  // the target forms; a change of time only evaluates the frame from the cached states.
+  const bool computed = this->UpdatePlan(source) && this->UpdateSolverOptions() &&
+    this->UpdateTarget(target, source->GetNumberOfPoints()) &&
+    this->Succeeded(
+      this->Internals->Plan->frame(t, frame, ProgressIn(this, 0.6, 1.0)), "Computing the frame");
+  this->SetProgressText(nullptr);
+  return computed;
+}
+
+//------------------------------------------------------------------------------
+bool vtkPointMorphFilter::UpdatePlan(vtkPointSet* source)
+{
+  vtkInternals& internals = *this->Internals;
+  pointmorph::GeometryOptions geometry;
+  geometry.numberOfNodes = static_cast<std::size_t>(this->NumberOfNodes);
+  geometry.neighborhoodSize = this->NeighborhoodSize;
+  geometry.basis = this->Basis == LINEAR_PAPER ? pointmorph::Basis::Linear : pointmorph::Basis::Quadratic;
+  const InputStamp stamp = StampOf(source, std::string());
+  if (internals.Plan && stamp == internals.PlanSourceStamp)
+  {
+    // the areas follow the source, so the stamp covers them
+    const pointmorph::GeometryOptions& built = internals.Plan->geometryOptions();
+    if (built.numberOfNodes == geometry.numberOfNodes &&
+      built.neighborhoodSize == geometry.neighborhoodSize && built.basis == geometry.basis)
+    {
+      return true;
+    }
+  }
+  internals.Plan.reset();
+  internals.PlanSourceStamp = InputStamp();
+  internals.PlanTargetStamp = InputStamp();
+  const std::vector<double> xyz = PointsOf(source); // Core keeps its own copy; this one is dropped
+  geometry.areas = AreasOf(internals.Topology, xyz);
+  pointmorph::Status status;
+  internals.Plan = pointmorph::MorphPlan::build(xyz, geometry, status, ProgressIn(this, 0.0, 0.5));
+  if (!internals.Plan || !status.ok())
+  {
+    internals.Plan.reset();
+    return this->Succeeded(status, "Building the morph plan");
+  }
+  internals.PlanSourceStamp = stamp;
+  return true;
+}
+
+//------------------------------------------------------------------------------
+bool vtkPointMorphFilter::UpdateSolverOptions()
+{
+  pointmorph::SolverOptions solver;
+  solver.material.youngsModulus = this->YoungsModulus;
+  solver.material.poissonRatio = this->PoissonRatio;
+  solver.material.thickness = this->Thickness;
+  solver.incrementalSteps = this->IncrementalSteps;
+  solver.iterationsPerStep = this->IterationsPerStep;
+  solver.detailOffsets = this->DetailOffsets;
+  solver.computeEnergies = this->ComputeEnergies;
+  pointmorph::MorphPlan& plan = *this->Internals->Plan;
+  return SameSolverOptions(plan.solverOptions(), solver) ||
+    this->Succeeded(plan.setSolverOptions(solver), "Setting the solver options");
+}
+
+//------------------------------------------------------------------------------
+bool vtkPointMorphFilter::UpdateTarget(vtkPointSet* target, vtkIdType n)
+{
+  vtkInternals& internals = *this->Internals;
+  const InputStamp stamp = StampOf(target, this->IdArrayName());
+  if (internals.Plan->hasTarget() && stamp == internals.PlanTargetStamp)
+  {
+    return true;
+  }
+  internals.PlanTargetStamp = InputStamp();
+  std::vector<double> xyz; // Core keeps its own copy; this one is dropped
+  if (!this->TargetInSourceOrder(target, n, xyz) ||
+    !this->Succeeded(internals.Plan->setTarget(xyz, ProgressIn(this, 0.5, 0.6)), "Setting the target"))
+  {
+    return false;
+  }
+  internals.PlanTargetStamp = stamp;
+  return true;
+}
+
+//------------------------------------------------------------------------------
+void vtkPointMorphFilter::FillOutput(
+  vtkPointSet* source, double t, pointmorph::Frame& frame, vtkPolyData* output)
+{
+  const auto n = static_cast<std::size_t>(source->GetNumberOfPoints());
   const bool physical = this->Method == PHYSICAL;
-  if (!physical)
-  {
-    const std::vector<double>& s = internals.SourcePoints;
-    const std::vector<double>& g = internals.TargetPoints;
-    positions.resize(s.size());
-    displacement.resize(s.size());
-    for (std::size_t i = 0; i < s.size(); ++i)
-    {
-      positions[i] = (1.0 - t) * s[i] + t * g[i];
-      displacement[i] = positions[i] - s[i];
-    }
-    this->UpdateProgress(1.0);
-  }
-  else
-  {
-    if (n < this->NeighborhoodSize)
-    {
-      vtkErrorMacro("Input has " << n << " points, fewer than NeighborhoodSize (" << this->NeighborhoodSize
-                                 << "): lower NeighborhoodSize or sample the surface more densely. "
-                                    "The output is empty.");
-      return 1;
-    }
-    // Progress: build 0-0.5, target 0.5-0.6, frame 0.6-1.
-    auto progressIn = [this](double lo, double hi) {
-      return [this, lo, hi](double fraction, const char* stage) -> bool {
-        this->SetProgressText(stage);
-        this->UpdateProgress(lo + (hi - lo) * std::min(1.0, std::max(0.0, fraction)));
-        return !this->GetAbortExecute();
-      };
-    };
-    auto fail = [this](const pointmorph::Status& status, const char* what) {
-      if (status.code == pointmorph::Status::Code::Cancelled)
-      {
-        vtkWarningMacro(<< what << " cancelled; the output is empty.");
-        return 1;
-      }
-      vtkErrorMacro(<< what << " failed: " << status.message << " The output is empty.");
-      return 1;
-    };
-
-    const std::size_t nodes = static_cast<std::size_t>(this->NumberOfNodes);
-    const bool rebuild = !internals.Plan || internals.PlanSource != internals.SourcePoints ||
-      internals.PlanAreas != internals.Areas || internals.PlanNodes != nodes ||
-      internals.PlanNeighbors != this->NeighborhoodSize || internals.PlanBasis != this->Basis;
-    if (rebuild)
-    {
-      internals.ResetPlan();
-      pointmorph::GeometryOptions geometry;
-      geometry.numberOfNodes = nodes;
-      geometry.neighborhoodSize = this->NeighborhoodSize;
-      geometry.basis = this->Basis == LINEAR_PAPER ? pointmorph::Basis::Linear : pointmorph::Basis::Quadratic;
-      geometry.areas = internals.Areas;
-      pointmorph::Status status;
-      internals.Plan =
-        pointmorph::MorphPlan::build(internals.SourcePoints, geometry, status, progressIn(0, 0.5));
-      if (!internals.Plan || !status.ok())
-      {
-        internals.ResetPlan();
-        return fail(status, "Building the morph plan");
-      }
-      internals.PlanSource = internals.SourcePoints;
-      internals.PlanAreas = internals.Areas;
-      internals.PlanNodes = nodes;
-      internals.PlanNeighbors = this->NeighborhoodSize;
-      internals.PlanBasis = this->Basis;
-    }
-
-    pointmorph::SolverOptions solver;
-    solver.material.youngsModulus = this->YoungsModulus;
-    solver.material.poissonRatio = this->PoissonRatio;
-    solver.material.thickness = this->Thickness;
-    solver.incrementalSteps = this->IncrementalSteps;
-    solver.iterationsPerStep = this->IterationsPerStep;
-    solver.detailOffsets = this->DetailOffsets;
-    solver.computeEnergies = this->ComputeEnergies;
-    const pointmorph::SolverOptions& old = internals.PlanSolver;
-    const bool solverChanged = !internals.PlanHasSolver ||
-      old.material.youngsModulus != solver.material.youngsModulus ||
-      old.material.poissonRatio != solver.material.poissonRatio ||
-      old.material.thickness != solver.material.thickness ||
-      old.incrementalSteps != solver.incrementalSteps || old.iterationsPerStep != solver.iterationsPerStep ||
-      old.detailOffsets != solver.detailOffsets || old.computeEnergies != solver.computeEnergies;
-    if (solverChanged)
-    {
-      internals.PlanHasSolver = false;
-      const pointmorph::Status status = internals.Plan->setSolverOptions(solver);
-      if (!status.ok())
-      {
-        return fail(status, "Setting the solver options");
-      }
-      internals.PlanSolver = solver;
-      internals.PlanHasSolver = true;
-    }
-
-    if (!internals.PlanHasTarget || internals.PlanTarget != internals.TargetPoints)
-    {
-      internals.PlanHasTarget = false;
-      const pointmorph::Status status =
-        internals.Plan->setTarget(internals.TargetPoints, progressIn(0.5, 0.6));
-      if (!status.ok())
-      {
-        return fail(status, "Setting the target");
-      }
-      internals.PlanTarget = internals.TargetPoints;
-      internals.PlanHasTarget = true;
-    }
-
-    const pointmorph::Status status = internals.Plan->frame(t, frame, progressIn(0.6, 1.0));
-    if (!status.ok())
-    {
-      return fail(status, "Computing the frame");
-    }
-    if (frame.positions.size() != static_cast<std::size_t>(3 * n))
-    {
-      vtkErrorMacro("The morph returned " << frame.positions.size() / 3 << " positions for " << n
-                                          << " input points (internal error). The output is "
-                                             "empty.");
-      return 1;
-    }
-    positions = std::move(frame.positions);
-    displacement = std::move(frame.displacement);
-    if (displacement.size() != positions.size())
-    {
-      displacement.resize(positions.size());
-      for (std::size_t i = 0; i < positions.size(); ++i)
-      {
-        displacement[i] = positions[i] - internals.SourcePoints[i];
-      }
-    }
-    this->SetProgressText(nullptr);
-  }
-
-  // ---- output
   auto points = vtkSmartPointer<vtkPoints>::New();
-  points->SetDataTypeToDouble();
-  points->SetData(MakeArray("Points", 3, positions));
+  points->SetData(MoveToArray("Points", 3, std::move(frame.positions)));
   output->SetPoints(points);
-  const OutputTopology& topo = internals.Topology;
+  const OutputTopology& topo = this->Internals->Topology;
   output->SetVerts(topo.Verts);
   output->SetLines(topo.Lines);
   output->SetPolys(topo.Polys);
@@ -758,21 +704,15 @@ int vtkPointMorphFilter::RequestData(
     output->GetCellData()->CopyNormalsOff();
     output->GetCellData()->PassData(source->GetCellData());
   }
-  outPD->AddArray(MakeArray("Displacement", 3, displacement));
-  if (physical && this->ComputeEnergies)
+  outPD->AddArray(MoveToArray("Displacement", 3, std::move(frame.displacement)));
+  const std::pair<const char*, std::vector<double>*> energies[] = { { "StretchingEnergy",
+                                                                      &frame.stretchingEnergy },
+    { "BendingEnergy", &frame.bendingEnergy }, { "ResidualEnergy", &frame.residualEnergy } };
+  for (const auto& [name, values] : energies)
   {
-    const std::size_t un = static_cast<std::size_t>(n);
-    if (frame.stretchingEnergy.size() == un)
+    if (physical && this->ComputeEnergies && values->size() == n)
     {
-      outPD->AddArray(MakeArray("StretchingEnergy", 1, frame.stretchingEnergy));
-    }
-    if (frame.bendingEnergy.size() == un)
-    {
-      outPD->AddArray(MakeArray("BendingEnergy", 1, frame.bendingEnergy));
-    }
-    if (frame.residualEnergy.size() == un)
-    {
-      outPD->AddArray(MakeArray("ResidualEnergy", 1, frame.residualEnergy));
+      outPD->AddArray(MoveToArray(name, 1, std::move(*values)));
     }
   }
 
@@ -793,7 +733,6 @@ int vtkPointMorphFilter::RequestData(
     solves->SetValue(0, frame.diagnostics.solves);
     fd->AddArray(solves);
   }
-  return 1;
 }
 
 //------------------------------------------------------------------------------

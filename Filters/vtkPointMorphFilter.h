@@ -22,21 +22,27 @@
  * same frames as a serial one.
  *
  * Caching: the expensive parts are rebuilt only when what they depend on changes: the plan (nodes,
- * neighbourhoods, charts, shape functions, factorisation) on the source points and cells and the
- * geometry options; the target forms on the target; the continuation states on the material and
- * the step options. A change of time only evaluates a frame from the cached states.
+ * neighbourhoods, charts, shape functions, factorisation) on the source and the geometry options;
+ * the target forms on the target and the correspondence array name; the continuation states on the
+ * material and the step options. What changed is told by the inputs' stamps (the data object and
+ * the modification times of it and of its points), so the filter keeps no copy of the points: the
+ * Core plan holds the only one. A change of time only evaluates a frame from the cached states.
  *
- * Output: a vtkPolyData with the morphed points, the source's vertices, lines, polygons and strips
- * (for a vtkPolyData source; 0-, 1- and 2-D cells for other point sets; vertex cells for a point
- * cloud), the source's point data (except normals, which no longer apply) and the point arrays
- * Displacement (3 components), StretchingEnergy, BendingEnergy and ResidualEnergy (energy per unit
- * area; only with ComputeEnergies and Method Physical). Field data: TotalStretchingEnergy,
+ * Output: a vtkPolyData with the morphed points (the arrays Core computed, handed over without a copy), the
+ * source's vertices, lines, polygons and strips (for a vtkPolyData source; 0-, 1- and 2-D cells for other
+ * point sets; vertex cells for a point cloud), the source's point data (except normals, which no longer
+ * apply) and the point arrays Displacement (3 components), StretchingEnergy, BendingEnergy and ResidualEnergy
+ * (energy per unit area; only with ComputeEnergies and Method Physical). Field data: TotalStretchingEnergy,
  * TotalBendingEnergy, TotalResidualEnergy, MorphTime (the t used) and Solves (linear solves spent
  * on the frame). The output's DATA_TIME_STEP is the requested time.
  *
+ * Parameters: the ranges are Core's (pointmorph::parameterRules in Core/Validation.h, the same as
+ * the domains of the server-manager XML); the filter checks its values against them before any work.
+ *
  * Bad input (different counts without a correspondence array, bad ids, non-finite coordinates,
- * too few points, parameters out of range) gives an error message naming the problem and the fix,
- * and an empty output. The inputs are never modified.
+ * too few points, parameters out of range) gives an error message naming the stage, the problem
+ * and the fix, and an empty output. Both methods validate the points through Core. The inputs are
+ * never modified.
  *
  * @sa vtkPolyDataAlgorithm, vtkWarpVector
  */
@@ -46,6 +52,16 @@
 
 #include "PointMorphFiltersModule.h" // for export macro
 #include "vtkPolyDataAlgorithm.h"
+
+#include <string> // for IdArrayName
+#include <vector> // for TargetInSourceOrder
+
+class vtkPointSet;
+namespace pointmorph
+{
+struct Frame;
+struct Status;
+}
 
 class POINTMORPHFILTERS_EXPORT vtkPointMorphFilter : public vtkPolyDataAlgorithm
 {
@@ -79,7 +95,7 @@ public:
 
   ///@{
   /**
-   * Number of time steps reported to the pipeline, evenly spanning [0, 1] (default 11, at least 2).
+   * Number of time steps reported to the pipeline, evenly spanning [0, 1] (default 11, in [2, 1001]).
    * Any time in [0, 1] can be requested, not only these.
    */
   vtkSetMacro(NumberOfFrames, int);
@@ -89,7 +105,7 @@ public:
   ///@{
   /**
    * Number of simulation nodes; 0 (default) chooses automatically (all points up to 2048, otherwise
-   * 2048 nodes by hierarchical clustering).
+   * 2048 nodes by hierarchical clustering). Otherwise at least NeighborhoodSize + 1.
    */
   vtkSetMacro(NumberOfNodes, vtkIdType);
   vtkGetMacro(NumberOfNodes, vtkIdType);
@@ -97,28 +113,29 @@ public:
 
   ///@{
   /**
-   * Number of nearest nodes in each point's neighbourhood (default 24; at least 6 for the quadratic
-   * basis, 3 for the linear one).
+   * Number of nearest nodes in each point's neighbourhood (default 24, in [3, 256]; at least 6 for the
+   * quadratic basis; the Input needs at least NeighborhoodSize + 1 points).
    */
   vtkSetMacro(NeighborhoodSize, int);
   vtkGetMacro(NeighborhoodSize, int);
   ///@}
 
   ///@{
-  /** Young's modulus E of the shell (default 1, must be > 0). */
+  /** Young's modulus E of the shell (default 1, in [1e-100, 1e100]; it only scales the energies). */
   vtkSetMacro(YoungsModulus, double);
   vtkGetMacro(YoungsModulus, double);
   ///@}
 
   ///@{
-  /** Poisson ratio nu of the shell (default 0.3, in [0, 0.5)). */
+  /** Poisson ratio nu of the shell (default 0.3, in (-1, 0.5): an isotropic material). */
   vtkSetMacro(PoissonRatio, double);
   vtkGetMacro(PoissonRatio, double);
   ///@}
 
   ///@{
   /**
-   * Shell thickness h in data units; 0 (default) uses 1% of the source's bounding-box diagonal.
+   * Shell thickness h in data units, in [0, 1e30]; 0 (default) uses 1% of the source's bounding-box
+   * diagonal.
    * Thinner shells bend more easily than they stretch (alpha / beta = 12 / h^2).
    */
   vtkSetMacro(Thickness, double);
@@ -126,13 +143,13 @@ public:
   ///@}
 
   ///@{
-  /** Number of continuation steps N between t = 0 and t = 1 (default 5, at least 1). */
+  /** Number of continuation steps N between t = 0 and t = 1 (default 5, in [1, 1000]). */
   vtkSetMacro(IncrementalSteps, int);
   vtkGetMacro(IncrementalSteps, int);
   ///@}
 
   ///@{
-  /** Gauss-Newton iterations per continuation step (default 2, at least 1). */
+  /** Gauss-Newton iterations per continuation step (default 2, in [1, 50]). */
   vtkSetMacro(IterationsPerStep, int);
   vtkGetMacro(IterationsPerStep, int);
   ///@}
@@ -206,6 +223,24 @@ protected:
 private:
   vtkPointMorphFilter(const vtkPointMorphFilter&) = delete;
   void operator=(const vtkPointMorphFilter&) = delete;
+
+  ///@{
+  /// The steps of RequestData: time, checks, inputs, the Core calls, the output.
+  double MorphTime(vtkInformation* outInfo, vtkDataObject* output);
+  bool CheckParameters();
+  bool CheckInputs(vtkPointSet* source, vtkPointSet* target);
+  bool LinearFrame(vtkPointSet* source, vtkPointSet* target, double t, pointmorph::Frame& frame);
+  bool PhysicalFrame(vtkPointSet* source, vtkPointSet* target, double t, pointmorph::Frame& frame);
+  bool UpdatePlan(vtkPointSet* source);
+  bool UpdateSolverOptions();
+  bool UpdateTarget(vtkPointSet* target, vtkIdType n);
+  bool TargetInSourceOrder(vtkPointSet* target, vtkIdType n, std::vector<double>& xyz);
+  void FillOutput(vtkPointSet* source, double t, pointmorph::Frame& frame, vtkPolyData* output);
+  ///@}
+  /// The correspondence array's name, empty for correspondence by index.
+  std::string IdArrayName() const;
+  /// True if status is ok; otherwise reports it (an error naming the stage, or a cancellation warning).
+  bool Succeeded(const pointmorph::Status& status, const char* stage);
 
   class vtkInternals;
   vtkInternals* Internals;

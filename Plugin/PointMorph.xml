@@ -89,76 +89,78 @@
         <Documentation
           short_help="Number of time steps reported, evenly spanning [0, 1]."
           long_help="Number of time steps the filter reports for the animation, evenly spanning t in [0, 1].">
-          Number of time steps the filter reports, evenly spanning t in [0, 1] (at least 2). Any
+          Number of time steps the filter reports, evenly spanning t in [0, 1] (in [2, 1001]). Any
           time in [0, 1] can still be requested, for example with the animation in Sequence mode.
         </Documentation>
       </IntVectorProperty>
 
       <DoubleVectorProperty name="YoungsModulus" command="SetYoungsModulus"
         label="Young's Modulus" number_of_elements="1" default_values="1.0">
-        <DoubleRangeDomain name="range" min="1e-6" max="1e6"/>
+        <DoubleRangeDomain name="range" min="1e-100" max="1e100"/>
         <Documentation
           short_help="Young's modulus E of the shell (positive)."
           long_help="Young's modulus E of the shell. It scales both stiffnesses, so with a uniform material it changes the energies, not the shapes.">
-          Young's modulus E (positive). It scales the stretching and the bending stiffness alike,
-          so with a uniform material it changes the energy values, not the shapes.
+          Young's modulus E, in [1e-100, 1e100]. It scales the stretching and the bending stiffness
+          alike, so with a uniform material it changes the energy values, not the shapes.
         </Documentation>
       </DoubleVectorProperty>
 
       <DoubleVectorProperty name="PoissonRatio" command="SetPoissonRatio" label="Poisson Ratio"
         number_of_elements="1" default_values="0.3">
-        <DoubleRangeDomain name="range" min="0.0" max="0.49"/>
+        <DoubleRangeDomain name="range" min="-1" max="0.5"/>
         <Documentation
-          short_help="Poisson ratio nu of the shell, in [0, 0.5)."
-          long_help="Poisson ratio nu of the shell, in [0, 0.5): how much the shell resists changes of area compared with shear.">
-          Poisson ratio nu in [0, 0.5). With nu = 0 the energy is the Frobenius norm of the strain
-          change, as in the paper.
+          short_help="Poisson ratio nu of the shell, in (-1, 0.5)."
+          long_help="Poisson ratio nu of the shell, in (-1, 0.5), both ends excluded: how much the shell resists changes of area compared with shear.">
+          Poisson ratio nu in (-1, 0.5), both ends excluded (the range of an isotropic material;
+          negative values describe auxetic materials). With nu = 0 the energy is the Frobenius norm
+          of the strain change, as in the paper.
         </Documentation>
       </DoubleVectorProperty>
 
       <DoubleVectorProperty name="Thickness" command="SetThickness" number_of_elements="1"
         default_values="0.0">
-        <DoubleRangeDomain name="range" min="0.0"/>
+        <DoubleRangeDomain name="range" min="0" max="1e30"/>
         <Documentation
           short_help="Shell thickness h; 0 = 1% of the bounding-box diagonal."
           long_help="Shell thickness h in data units; 0 uses 1% of the Input's bounding-box diagonal. Thinner shells bend more easily than they stretch.">
-          Shell thickness h in data units; 0 (default) uses 1% of the Input's bounding-box
-          diagonal. The ratio of stretching to bending stiffness is 12 / h^2: thinner shells bend
-          rather than stretch.
+          Shell thickness h in data units, in [0, 1e30]; 0 (default) uses 1% of the Input's
+          bounding-box diagonal. The ratio of stretching to bending stiffness is 12 / h^2: thinner
+          shells bend rather than stretch.
         </Documentation>
       </DoubleVectorProperty>
 
       <IntVectorProperty name="NumberOfNodes" command="SetNumberOfNodes" number_of_elements="1"
         default_values="0" panel_visibility="advanced">
-        <IntRangeDomain name="range" min="0" max="100000"/>
+        <IntRangeDomain name="range" min="0"/>
         <Documentation
           short_help="Number of simulation nodes; 0 = automatic."
           long_help="Number of simulation nodes; 0 chooses automatically (every point up to 2048, else 2048 nodes by hierarchical clustering).">
           Number of simulation nodes. 0 (default) uses every point up to 2048 points and 2048
           nodes chosen by hierarchical clustering above that. Fewer nodes are faster; every point
-          is still evaluated from the nodes.
+          is still evaluated from the nodes. Other than 0, at least NeighborhoodSize + 1.
         </Documentation>
       </IntVectorProperty>
 
       <IntVectorProperty name="NeighborhoodSize" command="SetNeighborhoodSize"
         number_of_elements="1" default_values="24" panel_visibility="advanced">
-        <IntRangeDomain name="range" min="6" max="100"/>
+        <IntRangeDomain name="range" min="3" max="256"/>
         <Documentation
           short_help="Nearest nodes per point for the meshless approximation (20-30)."
           long_help="Number K of nearest nodes in each point's neighbourhood for the moving least squares approximation; 20 to 30 is typical, at least 6.">
           Number K of nearest nodes in each point's moving least squares neighbourhood (default
-          24). Smaller is faster but noisier; the quadratic basis needs at least 6.
+          24, in [3, 256]). Smaller is faster but noisier; the quadratic basis needs at least 6,
+          the linear one 3, and the Input at least K + 1 points.
         </Documentation>
       </IntVectorProperty>
 
       <IntVectorProperty name="IncrementalSteps" command="SetIncrementalSteps"
         number_of_elements="1" default_values="5" panel_visibility="advanced">
-        <IntRangeDomain name="range" min="1" max="200"/>
+        <IntRangeDomain name="range" min="1" max="1000"/>
         <Documentation
           short_help="Continuation steps between t = 0 and t = 1."
           long_help="Number N of continuation steps from t = 0 to t = 1; each step is solved and cached with its path tangent, other times are interpolated from the two cached steps around them.">
           Number N of continuation steps t_k = k / N (default 5, the knee of the speed-against-error
-          curve). Each step is solved once and cached with the tangent of the path; a time between
+          curve; in [1, 1000]). Each step is solved once and cached with the tangent of the path; a time between
           steps is a cubic Hermite interpolation of the cached path (no solve). More steps follow
           large rotations more reliably.
         </Documentation>
@@ -166,12 +168,12 @@
 
       <IntVectorProperty name="IterationsPerStep" command="SetIterationsPerStep"
         number_of_elements="1" default_values="2" panel_visibility="advanced">
-        <IntRangeDomain name="range" min="1" max="20"/>
+        <IntRangeDomain name="range" min="1" max="50"/>
         <Documentation
           short_help="Gauss-Newton iterations per continuation step."
           long_help="Number of Gauss-Newton iterations per continuation step (default 2).">
-          Gauss-Newton iterations per continuation step (default 2). One is faster and less
-          accurate; more than three rarely helps.
+          Gauss-Newton iterations per continuation step (default 2, in [1, 50]). One is faster and
+          less accurate; more than three rarely helps.
         </Documentation>
       </IntVectorProperty>
 

@@ -17,13 +17,18 @@ set(core_tests
   TestValidation
   TestHardCases
   TestHardSampling
-  TestHardRealMeshes)
+  TestHardRealMeshes
+  TestCorrespondence
+  TestParameterDomains)
 foreach (t IN LISTS core_tests)
   add_executable(${t} ${t}.cpp)
   target_link_libraries(${t} PRIVATE PointMorphCore PointMorphTestShapes GTest::gtest_main)
   add_test(NAME Core.${t} COMMAND ${t})
   set_tests_properties(Core.${t} PROPERTIES TIMEOUT 600 ENVIRONMENT "OMP_NUM_THREADS=2")
 endforeach ()
+# The parameter rules of Core against the domains of the server-manager XML.
+target_compile_definitions(TestParameterDomains PRIVATE
+  POINTMORPH_XML="${PROJECT_SOURCE_DIR}/Plugin/PointMorph.xml")
 
 # Seeded random fuzz driver (a plain executable): a short run in every build; the long run under
 # -DPOINTMORPH_SANITIZE=ON is described at the top of FuzzCore.cpp.

@@ -1,0 +1,94 @@
+// Correspondence by index and by an id array: the permutation, and the exact messages for a wrong
+// count, an id that is not a source index and a repeated id (the filter prints them as they are).
+#include "Correspondence.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numeric>
+#include <random>
+#include <string>
+#include <vector>
+
+using namespace pointmorph;
+
+TEST(Correspondence, ByIndexNeedsEqualCounts)
+{
+  EXPECT_TRUE(correspondenceByIndex(320, 320).ok());
+  const Status s = correspondenceByIndex(320, 300);
+  EXPECT_EQ(s.code, Status::Code::InvalidInput);
+  EXPECT_EQ(s.message,
+    "Input has 320 points but Target has 300: without a correspondence array, point i of the Target must "
+    "correspond to point i of the Input. Give both the same sampling, or set CorrespondenceArrayName to a "
+    "Target point array holding the Input index of each Target point.");
+}
+
+TEST(Correspondence, PermutationIsInverted)
+{
+  // ids[j] is the source index of target point j; order[i] is the target point of source point i.
+  std::vector<std::size_t> order;
+  ASSERT_TRUE(correspondenceByIds("SourceId", { 2, 0, 1 }, 3, order).ok());
+  EXPECT_EQ(order, (std::vector<std::size_t>{ 1, 2, 0 }));
+
+  std::vector<std::size_t> perm(1000);
+  std::iota(perm.begin(), perm.end(), 0);
+  std::shuffle(perm.begin(), perm.end(), std::mt19937(7));
+  const std::vector<double> ids(perm.begin(), perm.end());
+  ASSERT_TRUE(correspondenceByIds("SourceId", ids, perm.size(), order).ok());
+  for (std::size_t j = 0; j < perm.size(); ++j)
+  {
+    ASSERT_EQ(order[perm[j]], j) << "target point " << j;
+  }
+  // The empty case is a (trivial) permutation.
+  EXPECT_TRUE(correspondenceByIds("SourceId", {}, 0, order).ok());
+  EXPECT_TRUE(order.empty());
+}
+
+TEST(Correspondence, WrongCount)
+{
+  std::vector<std::size_t> order{ 9 };
+  const Status s = correspondenceByIds("SourceId", { 0, 1, 2 }, 4, order);
+  EXPECT_EQ(s.code, Status::Code::InvalidInput);
+  EXPECT_EQ(s.message,
+    "Input has 4 points but Target has 3: with a correspondence array every Input point needs exactly one "
+    "Target point. Resample so the counts agree.");
+  EXPECT_TRUE(order.empty());
+}
+
+TEST(Correspondence, IdNotASourceIndex)
+{
+  std::vector<double> ids(320);
+  for (std::size_t j = 0; j < ids.size(); ++j)
+  {
+    ids[j] = double(319 - j);
+  }
+  ids[7] = 320;
+  std::vector<std::size_t> order;
+  Status s = correspondenceByIds("SourceId", ids, 320, order);
+  EXPECT_EQ(s.message,
+    "Correspondence array 'SourceId': Target point 7 has id 320, which is not an Input point index in "
+    "[0, 319]. Ids must be a permutation of 0 .. n-1.");
+  EXPECT_TRUE(order.empty());
+  // Negative, fractional and non-finite ids are named the same way.
+  for (double bad :
+    { -1.0, 2.5, std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity() })
+  {
+    s = correspondenceByIds("ids", { 0, bad, 2 }, 3, order);
+    EXPECT_EQ(s.code, Status::Code::InvalidInput) << bad;
+    EXPECT_NE(s.message.find("Target point 1 has id"), std::string::npos) << s.message;
+    EXPECT_NE(s.message.find("[0, 2]"), std::string::npos) << s.message;
+  }
+}
+
+TEST(Correspondence, RepeatedId)
+{
+  std::vector<std::size_t> order;
+  const Status s = correspondenceByIds("SourceId", { 0, 1, 3, 1 }, 4, order);
+  EXPECT_EQ(s.code, Status::Code::InvalidInput);
+  EXPECT_EQ(s.message,
+    "Correspondence array 'SourceId': id 1 is repeated (Target points 1 and 3); each Input point must "
+    "correspond to exactly one Target point.");
+  EXPECT_TRUE(order.empty());
+}
