@@ -305,6 +305,18 @@ public:
   // the output cells, derived from the source
   InputStamp TopologyStamp;
   OutputTopology Topology;
+
+  const OutputTopology& TopologyFor(vtkPointSet* source)
+  {
+    const InputStamp stamp = StampOf(source, std::string());
+    if (!(stamp == this->TopologyStamp))
+    {
+      this->Topology = TopologyOf(source);
+      this->TopologyStamp = stamp;
+    }
+    return this->Topology;
+  }
+
   // the Core plan holds the only copy of the source and target points; the stamps say which inputs
   std::unique_ptr<pointmorph::MorphPlan> Plan;
   InputStamp PlanSourceStamp;
@@ -500,13 +512,6 @@ bool vtkPointMorphFilter::CheckInputs(vtkPointSet* source, vtkPointSet* target)
          "Extract Surface first. The output is empty.");
     return false;
   }
-  vtkInternals& internals = *this->Internals;
-  const InputStamp stamp = StampOf(source, std::string());
-  if (!(stamp == internals.TopologyStamp))
-  {
-    internals.Topology = TopologyOf(source);
-    internals.TopologyStamp = stamp;
-  }
   return true;
 }
 
@@ -633,7 +638,7 @@ bool vtkPointMorphFilter::UpdatePlan(vtkPointSet* source)
   internals.PlanSourceStamp = InputStamp();
   internals.PlanTargetStamp = InputStamp();
   const std::vector<double> xyz = PointsOf(source); // Core keeps its own copy; this one is dropped
-  geometry.areas = AreasOf(internals.Topology, xyz);
+  geometry.areas = AreasOf(internals.TopologyFor(source), xyz);
   pointmorph::Status status;
   internals.Plan = pointmorph::MorphPlan::build(xyz, geometry, status, ProgressIn(this, 0.0, 0.5));
   if (!internals.Plan || !status.ok())
@@ -690,7 +695,7 @@ void vtkPointMorphFilter::FillOutput(
   auto points = vtkSmartPointer<vtkPoints>::New();
   points->SetData(MoveToArray("Points", 3, std::move(frame.positions)));
   output->SetPoints(points);
-  const OutputTopology& topo = this->Internals->Topology;
+  const OutputTopology& topo = this->Internals->TopologyFor(source);
   output->SetVerts(topo.Verts);
   output->SetLines(topo.Lines);
   output->SetPolys(topo.Polys);

@@ -225,7 +225,15 @@ private:
   void operator=(const vtkPointMorphFilter&) = delete;
 
   ///@{
-  /// The steps of RequestData: time, checks, inputs, the Core calls, the output.
+  /**
+   * The steps of RequestData, each reporting its own errors (false: the output stays empty).
+   * MorphTime: the requested time, clamped to [0, 1] with a warning. CheckParameters: every value
+   * against Core's rules. CheckInputs: both inputs are point sets. LinearFrame / PhysicalFrame: the
+   * frame from Core; PhysicalFrame runs UpdatePlan (rebuilt when the source stamp or the geometry
+   * options change), UpdateSolverOptions, UpdateTarget (set when the target stamp or the
+   * correspondence array changes) and MorphPlan::frame. TargetInSourceOrder: the target points
+   * reordered by the correspondence. FillOutput: Core's arrays moved into the output.
+   */
   double MorphTime(vtkInformation* outInfo, vtkDataObject* output);
   bool CheckParameters();
   bool CheckInputs(vtkPointSet* source, vtkPointSet* target);

@@ -176,6 +176,7 @@ int TestPointMorphFilter()
     return double(
       std::count_if(progress.begin(), progress.end(), [](double v) { return v > 0.0 && v < 0.6; }));
   };
+  Check(Field(d37, "Solves") == 0.0, "Solves in field data: 0 for a frame interpolated from the cache");
   Check(!progress.empty() && inPlanOrTarget() == 0,
     Format("a new time builds nothing (%g progress events in 0 - 0.6)", inPlanOrTarget()));
   // The control: a new neighbourhood size does rebuild, and the observer sees it.
