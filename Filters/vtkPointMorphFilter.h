@@ -27,14 +27,17 @@
  * material and the step options. What changed is told by the inputs' stamps (the data object and
  * the modification times of it and of its points), so the filter keeps no copy of the points: the
  * Core plan holds the only one. A change of time only evaluates a frame from the cached states.
+ * Method Linear keeps nothing: it reads both inputs on every request.
  *
- * Output: a vtkPolyData with the morphed points (the arrays Core computed, handed over without a copy), the
- * source's vertices, lines, polygons and strips (for a vtkPolyData source; 0-, 1- and 2-D cells for other
- * point sets; vertex cells for a point cloud), the source's point data (except normals, which no longer
- * apply) and the point arrays Displacement (3 components), StretchingEnergy, BendingEnergy and ResidualEnergy
- * (energy per unit area; only with ComputeEnergies and Method Physical). Field data: TotalStretchingEnergy,
- * TotalBendingEnergy, TotalResidualEnergy, MorphTime (the t used) and Solves (linear solves spent
- * on the frame). The output's DATA_TIME_STEP is the requested time.
+ * Output: a vtkPolyData with the morphed points, the source's vertices, lines, polygons and strips
+ * (for a vtkPolyData source; 0-, 1- and 2-D cells for other point sets; vertex cells for a point
+ * cloud), the source's point data (except normals, which no longer apply) and the point arrays
+ * Displacement (3 components), StretchingEnergy, BendingEnergy and ResidualEnergy (energy per unit
+ * area; only with ComputeEnergies and Method Physical). The points and these arrays are Core's own
+ * buffers, handed to VTK without a copy. Field data: MorphTime (the t used); with Method Physical
+ * also Solves (linear solves spent on this frame; 0 when it is interpolated from the cached path)
+ * and, with ComputeEnergies, TotalStretchingEnergy, TotalBendingEnergy and TotalResidualEnergy.
+ * The output's DATA_TIME_STEP is the requested time.
  *
  * Parameters: the ranges are Core's (pointmorph::parameterRules in Core/Validation.h, the same as
  * the domains of the server-manager XML); the filter checks its values against them before any work.
