@@ -218,24 +218,11 @@ std::vector<double> AreasOf(const OutputTopology& topo, const std::vector<double
 /// The Core buffers VTK arrays hold without a copy, keyed by their data pointer. A VTK free function
 /// receives only that pointer, so the vector it belongs to is found here. Never destroyed: arrays may be
 /// released after static destruction began (at exit).
-///
-/// A released buffer is kept as a spare (its memory resident) and handed to Core for the next frame,
-/// whose assign() then reuses it. Without that, the previous frame (still held downstream while the
-/// next one is computed) and the new one alternate at the top of the heap: glibc returns the freed
-/// top to the system and the next frame faults every page in again (measured on 12000 points: 0.5 -
-/// 1.6 ms per frame for allocate + hand over, against 0.035 ms with spares and 0.06 - 0.16 ms for the
-/// copies the filter made before).
 struct HandedBuffers
 {
   std::mutex Mutex;
   std::unordered_map<void*, std::vector<double>> Buffers;
-  std::vector<std::vector<double>> Spares; ///< empty vectors with their capacity kept
-  std::size_t SpareBytes = 0;
 };
-
-// About two frames' arrays; the byte cap keeps a huge input from holding a second frame's memory.
-constexpr std::size_t MaxSpares = 12;
-constexpr std::size_t MaxSpareBytes = std::size_t(256) << 20;
 
 HandedBuffers& Handed()
 {
@@ -246,60 +233,16 @@ HandedBuffers& Handed()
 void ReleaseHandedBuffer(void* data)
 {
   HandedBuffers& handed = Handed();
-  std::vector<double> released; // freed outside the lock unless kept as a spare
-  std::lock_guard<std::mutex> lock(handed.Mutex);
-  auto it = handed.Buffers.find(data);
-  if (it == handed.Buffers.end())
+  std::vector<double> released; // freed outside the lock
   {
-    return;
-  }
-  released = std::move(it->second);
-  handed.Buffers.erase(it);
-  const std::size_t bytes = released.capacity() * sizeof(double);
-  if (handed.Spares.size() < MaxSpares && handed.SpareBytes + bytes <= MaxSpareBytes)
-  {
-    released.clear();
-    handed.SpareBytes += bytes;
-    handed.Spares.push_back(std::move(released));
-  }
-}
-
-/// The smallest spare buffer holding at least size values (empty, capacity kept), or an empty vector.
-std::vector<double> SpareBuffer(std::size_t size)
-{
-  HandedBuffers& handed = Handed();
-  std::lock_guard<std::mutex> lock(handed.Mutex);
-  auto best = handed.Spares.end();
-  for (auto it = handed.Spares.begin(); it != handed.Spares.end(); ++it)
-  {
-    if (it->capacity() >= size && (best == handed.Spares.end() || it->capacity() < best->capacity()))
+    std::lock_guard<std::mutex> lock(handed.Mutex);
+    auto it = handed.Buffers.find(data);
+    if (it != handed.Buffers.end())
     {
-      best = it;
+      released = std::move(it->second);
+      handed.Buffers.erase(it);
     }
   }
-  if (best == handed.Spares.end())
-  {
-    return {};
-  }
-  std::vector<double> buffer = std::move(*best);
-  handed.Spares.erase(best);
-  handed.SpareBytes -= buffer.capacity() * sizeof(double);
-  return buffer;
-}
-
-/// A frame whose arrays are spare buffers of the right sizes (Core fills them as if they were new).
-pointmorph::Frame FrameOfSpares(std::size_t n, bool energies)
-{
-  pointmorph::Frame frame;
-  frame.positions = SpareBuffer(3 * n);
-  frame.displacement = SpareBuffer(3 * n);
-  if (energies)
-  {
-    frame.stretchingEnergy = SpareBuffer(n);
-    frame.bendingEnergy = SpareBuffer(n);
-    frame.residualEnergy = SpareBuffer(n);
-  }
-  return frame;
 }
 
 /// A double array that takes over values without copying them (a frame's arrays are each used once).
@@ -489,8 +432,7 @@ int vtkPointMorphFilter::RequestData(
     return 1;
   }
 
-  pointmorph::Frame frame = FrameOfSpares(
-    static_cast<std::size_t>(source->GetNumberOfPoints()), this->Method == PHYSICAL && this->ComputeEnergies);
+  pointmorph::Frame frame;
   const bool computed = this->Method == LINEAR ? this->LinearFrame(source, target, t, frame)
                                                : this->PhysicalFrame(source, target, t, frame);
   if (computed)
