@@ -286,16 +286,6 @@ pointmorph::ProgressCallback ProgressIn(vtkAlgorithm* self, double lo, double hi
     return !self->GetAbortExecute();
   };
 }
-
-/// Until MorphPlan::setSolverOptions is a no-op on unchanged options: the fields the filter sets (the
-/// others keep their defaults on both sides). Remove with the operator== of Core/MorphOptions.h.
-bool SameSolverOptions(const pointmorph::SolverOptions& a, const pointmorph::SolverOptions& b)
-{
-  return a.material.youngsModulus == b.material.youngsModulus &&
-    a.material.poissonRatio == b.material.poissonRatio && a.material.thickness == b.material.thickness &&
-    a.incrementalSteps == b.incrementalSteps && a.iterationsPerStep == b.iterationsPerStep &&
-    a.detailOffsets == b.detailOffsets && a.computeEnergies == b.computeEnergies;
-}
 } // namespace
 
 //------------------------------------------------------------------------------
@@ -662,8 +652,8 @@ bool vtkPointMorphFilter::UpdateSolverOptions()
   solver.detailOffsets = this->DetailOffsets;
   solver.computeEnergies = this->ComputeEnergies;
   pointmorph::MorphPlan& plan = *this->Internals->Plan;
-  return SameSolverOptions(plan.solverOptions(), solver) ||
-    this->Succeeded(plan.setSolverOptions(solver), "Setting the solver options");
+  // Core keeps the cached path when the options equal the current ones.
+  return this->Succeeded(plan.setSolverOptions(solver), "Setting the solver options");
 }
 
 //------------------------------------------------------------------------------
