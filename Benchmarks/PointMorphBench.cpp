@@ -283,6 +283,7 @@ int main(int argc, char** argv)
   geo.basis = args.get("basis", "quadratic") == "linear" ? Basis::Linear : Basis::Quadratic;
   SolverOptions so;
   so.incrementalSteps = int(args.num("steps", so.incrementalSteps));
+  so.tolerance = std::stod(args.get("tol", "0"));
   so.iterationsPerStep = int(args.num("iters", so.iterationsPerStep));
   so.finalIterations = int(args.num("final", so.finalIterations));
   so.frameIterations = int(args.num("frameIters", so.frameIterations));
@@ -389,6 +390,56 @@ int main(int argc, char** argv)
   js.add("endpoint_residual_energy", f.totalResidualEnergy);
   js.add("endpoint_residual_norm", f.diagnostics.residualNorm);
   summarize("", m);
+  js.add("continuation_steps", double(plan->statistics().continuationSteps));
+  js.add("rejected_steps", double(plan->statistics().rejectedSteps));
+  if (args.num("pathcheck", 0) != 0)
+  {
+    // The distance of in-between frames to the converged path: the same plan's frames against frames
+    // iterated to convergence at their own t (frameIterations), at t = 0.05, 0.15, ..., 0.95; with the
+    // frames' EstimatedError beside it.
+    Status rs;
+    auto ref = MorphPlan::build(src.points, geo, rs);
+    SolverOptions ro = so;
+    ro.tolerance = 0.0;
+    ro.frameIterations = int(args.num("pathIters", 6));
+    if (ref && ref->setSolverOptions(ro) && ref->setTarget(tgt))
+    {
+      double worst = 0.0, estAtWorst = 0.0, estMax = 0.0, ratioMin = INFINITY, ratioMax = 0.0;
+      for (int i = 0; i < 10; ++i)
+      {
+        const double t = 0.05 + 0.1 * i;
+        Frame a, b;
+        plan->frame(t, a);
+        ref->frame(t, b);
+        double d = 0.0;
+        for (std::size_t q = 0; q < n; ++q)
+        {
+          const double dx = a.positions[3 * q] - b.positions[3 * q],
+                       dy = a.positions[3 * q + 1] - b.positions[3 * q + 1],
+                       dz = a.positions[3 * q + 2] - b.positions[3 * q + 2];
+          d = std::max(d, std::sqrt(dx * dx + dy * dy + dz * dz));
+        }
+        d /= diag;
+        const double e = a.diagnostics.estimatedError;
+        estMax = std::max(estMax, e);
+        if (d > worst)
+        {
+          worst = d;
+          estAtWorst = e;
+        }
+        if (d > 0 && e > 0)
+        {
+          ratioMin = std::min(ratioMin, e / d);
+          ratioMax = std::max(ratioMax, e / d);
+        }
+      }
+      js.add("path_error_max", worst);
+      js.add("estimated_at_worst", estAtWorst);
+      js.add("estimated_max", estMax);
+      js.add("estimate_over_error_min", ratioMin);
+      js.add("estimate_over_error_max", ratioMax);
+    }
+  }
   if (const std::string dump = args.get("dump", ""); !dump.empty())
   {
     // the frame at t = 0.5 (untimed), raw little-endian doubles, for comparison with a reference run

@@ -130,17 +130,43 @@ void MorphPlanImpl::rigidFrame(double t, Frame& out) const
 // frameIterations, Gauss-Newton iterations at t from there).
 Status MorphPlanImpl::interpolatedFrame(double t, Frame& out, const ProgressCallback& progress)
 {
-  const int N = solver.incrementalSteps;
+  const int N = int(path.states.size()) - 1;
   const bool naive = solver.update == UpdateRule::NaiveIncrement;
-  const double kt = t * N;
-  int k = int(std::floor(kt + 1e-12));
-  k = std::min(std::max(k, 0), N);
-  out.diagnostics.nearestCachedStep = int(std::lround(kt));
-  const bool between = k < N && kt - k > 1e-12;
+  int k = 0;
+  bool between = false;
+  double s = 0.0, dt = 1.0 / N;
+  if (solver.tolerance > 0.0 && !naive && !target.rigid)
+  {
+    // Steps by need: the segment [t_k, t_k+1] holding t, and the estimated distance to the converged path
+    // (the Hermite error peaks at the midpoint with the segment's estimate, as 16 s^2 (1 - s)^2; plus the
+    // states' own convergence).
+    k = int(std::upper_bound(path.times.begin(), path.times.end(), t) - path.times.begin()) - 1;
+    k = std::min(std::max(k, 0), N);
+    between = k < N && t > path.times[std::size_t(k)];
+    if (between)
+    {
+      dt = path.times[std::size_t(k) + 1] - path.times[std::size_t(k)];
+      s = (t - path.times[std::size_t(k)]) / dt;
+    }
+    out.diagnostics.nearestCachedStep = s < 0.5 ? k : k + 1;
+    const double bubble = 16.0 * s * s * (1.0 - s) * (1.0 - s);
+    const double converged =
+      (1.0 - s) * path.stateError[std::size_t(k)] + (between ? s * path.stateError[std::size_t(k) + 1] : 0.0);
+    out.diagnostics.estimatedError =
+      ((between ? bubble * path.segmentError[std::size_t(k)] : 0.0) + converged) / stats.diagonal;
+  }
+  else
+  {
+    const double kt = t * N;
+    k = int(std::floor(kt + 1e-12));
+    k = std::min(std::max(k, 0), N);
+    out.diagnostics.nearestCachedStep = int(std::lround(kt));
+    between = k < N && kt - k > 1e-12;
+    s = between ? kt - k : 0.0;
+  }
   const StepState& A = path.states[std::size_t(k)];
   const StepState& B = path.states[std::size_t(std::min(k + 1, N))];
   const bool hermite = between && !A.v.empty() && !B.v.empty();
-  const double s = between ? kt - k : 0.0, dt = 1.0 / N;
   const double h00 = hermite ? (2 * s - 3) * s * s + 1 : 1 - s, h01 = 1 - h00;
   const double h10 = hermite ? ((s - 2) * s + 1) * s * dt : 0.0, h11 = hermite ? (s - 1) * s * s * dt : 0.0;
   const int frameIterations = between && !naive ? solver.frameIterations : 0;

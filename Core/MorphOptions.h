@@ -63,7 +63,13 @@ struct Material
 struct SolverOptions
 {
   Material material;
-  int incrementalSteps = 5;  ///< continuation steps N, t_k = k / N (5: the knee of speed vs error)
+  int incrementalSteps = 5; ///< continuation steps N, t_k = k / N (5: the knee of speed vs error)
+  /// 0 (default): the fixed continuation above. > 0: steps by need, so that the distance of every frame
+  /// to the converged path stays below tolerance x the source's bounding-box diagonal: each step is
+  /// iterated to convergence, the interpolation error of each Hermite segment is estimated at its
+  /// midpoint, and the step grows or shrinks with (tolerance / estimate)^(1/4) (the cubic's error is
+  /// fourth order in the step). Frames then carry FrameDiagnostics::estimatedError.
+  double tolerance = 0.0;
   int iterationsPerStep = 2; ///< Gauss-Newton iterations per step
   /// Extra iterations at t = 1 beyond those the convergence test asks for (the last step iterates until
   /// its update is below 1e-6 of the diagonal, at most 20 more).
@@ -100,7 +106,7 @@ inline bool operator==(const Material& a, const Material& b)
 }
 inline bool operator==(const SolverOptions& a, const SolverOptions& b)
 {
-  return a.material == b.material && a.incrementalSteps == b.incrementalSteps &&
+  return a.material == b.material && a.incrementalSteps == b.incrementalSteps && a.tolerance == b.tolerance &&
     a.iterationsPerStep == b.iterationsPerStep && a.finalIterations == b.finalIterations &&
     a.frameIterations == b.frameIterations && a.frameCache == b.frameCache && a.update == b.update &&
     a.solver == b.solver && a.detailOffsets == b.detailOffsets && a.computeEnergies == b.computeEnergies &&

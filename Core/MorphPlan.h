@@ -26,6 +26,9 @@ struct FrameDiagnostics
   int nearestCachedStep = 0;  ///< index of the cached continuation state it started from
   double residualNorm = 0.0;  ///< sqrt(residual energy / total area) of the frame
   bool rigidShortcut = false; ///< target is a rigid motion of the source: no elastic solve
+  /// Estimated distance of the frame to the converged path, relative to the source's bounding-box
+  /// diagonal (SolverOptions::tolerance > 0 only; -1 when not estimated).
+  double estimatedError = -1.0;
 };
 
 /// One in-between shape. Arrays are per surfel (per input point), 3 components where stated.
@@ -55,9 +58,11 @@ struct PlanStatistics
   double diagonal = 0;           ///< bounding-box diagonal of the source
   double alphaOverBeta = 0;      ///< membrane to bending stiffness ratio (12 / h^2 for a uniform shell)
   std::size_t factorNonZeros = 0;
-  double factorFlops = 0;  ///< flops of one numeric factorisation
-  int iterationsAtEnd = 0; ///< Gauss-Newton iterations the last step needed to converge
-  int factorizations = 0;  ///< numeric factorisations of the continuation
+  double factorFlops = 0;    ///< flops of one numeric factorisation
+  int iterationsAtEnd = 0;   ///< Gauss-Newton iterations the last step needed to converge
+  int factorizations = 0;    ///< numeric factorisations of the continuation
+  int continuationSteps = 0; ///< accepted continuation steps (with a tolerance: chosen by need)
+  int rejectedSteps = 0;     ///< steps tried and rejected (with a tolerance)
   std::size_t frameCacheBytes =
     0; ///< memory of the frame cache (jets of the cached states), 0 if over budget
 };

@@ -129,6 +129,9 @@ struct PathData
 {
   bool ready = false;
   std::vector<StepState> states;
+  std::vector<double> times;        // t of each state (k / N for the fixed continuation)
+  std::vector<double> segmentError; // with a tolerance: estimated interpolation error of each segment
+  std::vector<double> stateError;   // with a tolerance: the last Gauss-Newton update of each state
   // Frame cache: per cached state k, per surfel, the jets of x_k and of v_k (2 x 18 doubles). A frame
   // between t_k and t_k+1 combines four jets with the Hermite weights instead of summing K neighbours.
   std::vector<std::vector<ApproximantJet>> stateJets;
@@ -168,6 +171,8 @@ public:
   Status gaussNewtonStep(std::vector<Eigen::Vector3d>& x, double t, double tPrevious, bool naive,
     std::shared_ptr<const Factorization>* assembled, std::vector<Eigen::Vector3d>* assembledAt = nullptr,
     double* stepSize = nullptr);
+  Status computeAdaptiveStates(const ProgressCallback& progress);
+  Status estimateSegmentError(const StepState& a, const StepState& b, double ta, double tb, double& error);
   Status tangent(
     const std::vector<Eigen::Vector3d>& at, const Factorization& factor, std::vector<Eigen::Vector3d>& v);
   void cacheStateJets();
@@ -175,6 +180,9 @@ public:
   {
     path.ready = false;
     path.states.clear();
+    path.times.clear();
+    path.segmentError.clear();
+    path.stateError.clear();
     path.stateJets.clear();
     stats.frameCacheBytes = 0;
   }

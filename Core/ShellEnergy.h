@@ -4,7 +4,8 @@
 // load and the stiffness, the frame evaluation for the energy densities, and TestShellEnergy checks
 // exactly this kernel against centred finite differences.
 //
-// The energy of quadrature point q with area weight w at node positions x (docs/Design.md, "Corrected mechanics"):
+// The energy of quadrature point q with area weight w at node positions x (docs/Design.md, "Corrected
+// mechanics"):
 //   E_q(x) = w alpha/2 r_m^T D r_m + w beta/2 r_b^T D r_b,
 //   r_m = (t (gT - g0) - (g(x) - g0)) / 2,   r_b = t (bT - b0) - (b(x) - b0)   (Voigt [11, 22, 2*12]),
 // the strain left against the linearly interpolated target forms. With the linearised strains

@@ -1,6 +1,7 @@
 // PointMorph Core: Kirchhoff-Love shell strains, their linearisation and the constitutive matrix.
 //
-// Corrected forms (docs/Design.md, "Corrected mechanics"): eps_ij = (g_ij - g0_ij)/2, kappa_ij = b_ij - b0_ij, and
+// Corrected forms (docs/Design.md, "Corrected mechanics"): eps_ij = (g_ij - g0_ij)/2, kappa_ij = b_ij -
+// b0_ij, and
 //   d eps_ij   = (a_i . u_,j + a_j . u_,i) / 2,
 //   d kappa_ij = n . (u_,ij - Gamma^k_ij u_,k)          (Koiter form; the paper's sign is wrong).
 // Voigt order [11, 22, 2*12] throughout. The energy built from them, its force and stiffness are in

@@ -10,6 +10,7 @@ set(core_tests
   TestShellEnergy
   TestExceptions
   TestInvalidation
+  TestAdaptiveContinuation
   TestNodeSampling
   TestRigidModes
   TestMorphBar

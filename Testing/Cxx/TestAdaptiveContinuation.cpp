@@ -1,0 +1,114 @@
+// Continuation steps by need (SolverOptions::tolerance): every in-between frame within the tolerance of
+// the converged path, an EstimatedError that tracks the measured error, few steps for a small
+// deformation and more for a large one, and t = 1 still on the target.
+#include "MorphPlan.h"
+#include "MorphTesting.h"
+#include "Shapes.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+using namespace pointmorph;
+
+namespace
+{
+struct PathCheck
+{
+  double worstError = 0.0;      // max over frames of the largest point distance to the converged path
+  double estimateAtWorst = 0.0; // EstimatedError of that frame
+  int steps = 0;
+  double endpoint = 0.0;
+};
+
+// The bar 40 x 8 bent by `angle`, morphed with a tolerance, against frames iterated to convergence at
+// their own t (frameIterations), at t = 0.05, 0.15, ..., 0.95. Distances over the diagonal.
+PathCheck checkPath(double angle, double tolerance)
+{
+  const shapes::Mesh bar = shapes::barGrid(40, 8, 1.0, 0.2);
+  const shapes::Points target = shapes::bendBar(bar.points, angle);
+  const double diag = shapes::diagonal(bar.points);
+  SolverOptions adaptive;
+  adaptive.tolerance = tolerance;
+  SolverOptions converged;
+  converged.frameIterations = 8;
+  PathCheck c;
+  Status st;
+  auto plan = MorphPlan::build(bar.points, GeometryOptions(), st);
+  auto ref = MorphPlan::build(bar.points, GeometryOptions(), st);
+  EXPECT_TRUE(plan && ref) << st.message;
+  EXPECT_TRUE(plan->setSolverOptions(adaptive) && ref->setSolverOptions(converged));
+  EXPECT_TRUE(plan->setTarget(target) && ref->setTarget(target));
+  for (int i = 0; i < 10; ++i)
+  {
+    const double t = 0.05 + 0.1 * i;
+    Frame a, b;
+    EXPECT_TRUE(plan->frame(t, a));
+    EXPECT_TRUE(ref->frame(t, b));
+    double d = 0.0;
+    for (std::size_t q = 0; q < a.positions.size(); q += 3)
+    {
+      d = std::max(d,
+        std::hypot(a.positions[q] - b.positions[q], a.positions[q + 1] - b.positions[q + 1],
+          a.positions[q + 2] - b.positions[q + 2]));
+    }
+    if (d / diag > c.worstError)
+    {
+      c.worstError = d / diag;
+      c.estimateAtWorst = a.diagnostics.estimatedError;
+    }
+    EXPECT_GE(a.diagnostics.estimatedError, 0.0);
+  }
+  Frame end;
+  EXPECT_TRUE(plan->frame(1.0, end));
+  c.endpoint = shapes::rmsAfterAlignment(end.positions, target) / diag;
+  c.steps = plan->statistics().continuationSteps;
+  std::printf("angle %.3f tolerance %.0e: %d steps (%d rejected), worst path error %.2e, its estimate %.2e, "
+              "endpoint %.1e\n",
+    angle, tolerance, c.steps, plan->statistics().rejectedSteps, c.worstError, c.estimateAtWorst, c.endpoint);
+  return c;
+}
+} // namespace
+
+TEST(AdaptiveContinuation, HonoursTheToleranceWithAnHonestEstimate)
+{
+  // The half cylinder (180 degrees). Measured: 1e-2: 1 step, error 1.6e-3; 1e-3: 2 steps, 7.9e-4; 1e-4:
+  // 3 steps, 8.6e-5; estimates within 0.9-1.0 of the errors.
+  int previousSteps = 0;
+  for (double tolerance : { 1e-2, 1e-3, 1e-4 })
+  {
+    const PathCheck c = checkPath(3.14159265358979323846, tolerance);
+    EXPECT_LE(c.worstError, tolerance);
+    EXPECT_GT(c.estimateAtWorst, c.worstError / 3.0);
+    EXPECT_LT(c.estimateAtWorst, c.worstError * 3.0);
+    EXPECT_GE(c.steps, previousSteps) << "a tighter tolerance took fewer steps";
+    previousSteps = c.steps;
+    EXPECT_LT(c.endpoint, morphtesting::ConvergedEndpoint);
+  }
+}
+
+TEST(AdaptiveContinuation, SmallDeformationTakesOneStep)
+{
+  const PathCheck c = checkPath(0.2, 1e-3);
+  EXPECT_EQ(c.steps, 1);
+  EXPECT_LE(c.worstError, 1e-3);
+  EXPECT_LT(c.endpoint, morphtesting::ConvergedEndpoint);
+}
+
+TEST(AdaptiveContinuation, ToleranceOutOfRangeIsAnError)
+{
+  const shapes::Mesh bar = shapes::barGrid(20, 6, 1.0, 0.25);
+  Status st;
+  auto plan = MorphPlan::build(bar.points, GeometryOptions(), st);
+  ASSERT_TRUE(plan) << st.message;
+  for (double bad : { -1e-3, std::nan(""), 0.5 })
+  {
+    SolverOptions o;
+    o.tolerance = bad;
+    const Status s = plan->setSolverOptions(o);
+    EXPECT_EQ(s.code, Status::Code::InvalidInput) << bad;
+    EXPECT_NE(s.message.find("Tolerance"), std::string::npos) << s.message;
+  }
+}
