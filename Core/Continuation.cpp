@@ -357,8 +357,9 @@ Status MorphPlanImpl::computeAdaptiveStates(const ProgressCallback& progress)
       dt *= converges ? std::max(0.2, std::min(0.9, 0.9 * std::pow(tol / error, 0.25))) : 0.25;
       if (dt < MinAdaptiveStep)
       {
-        return Status::numerical("the continuation needs steps below 1e-4 of the path to meet the Tolerance: "
-                                 "raise Tolerance or Thickness, or check the correspondence");
+        return Status::numerical(
+          "the continuation needs steps below 1e-4 of the path to meet the path tolerance: "
+          "raise the tolerance or Thickness, or check the correspondence");
       }
       continue;
     }

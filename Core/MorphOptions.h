@@ -69,6 +69,11 @@ struct SolverOptions
   /// iterated to convergence, the interpolation error of each Hermite segment is estimated at its
   /// midpoint, and the step grows or shrinks with (tolerance / estimate)^(1/4) (the cubic's error is
   /// fourth order in the step). Frames then carry FrameDiagnostics::estimatedError.
+  /// Experimental, not in the filter yet (issue 10): honoured, with the estimate within 0.9-1.0 of the
+  /// measured error, on the bar bent by 180 degrees (TestAdaptiveContinuation); not on articulated poses,
+  /// where Gauss-Newton converges slowly in the soft modes: horse_ref -> horse-03 at 1e-2 took 3 steps and
+  /// 69 factorisations (the fixed model 13) and stayed 2.0e-2 from the path; cat-reference -> cat-05 at
+  /// 1e-2 failed (steps below 1e-4 of the path).
   double tolerance = 0.0;
   int iterationsPerStep = 2; ///< Gauss-Newton iterations per step
   /// Extra iterations at t = 1 beyond those the convergence test asks for (the last step iterates until

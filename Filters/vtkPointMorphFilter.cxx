@@ -486,8 +486,7 @@ bool vtkPointMorphFilter::CheckParameters()
       { { "NumberOfNodes", static_cast<double>(this->NumberOfNodes) }, { "Basis", this->Basis },
         { "NeighborhoodSize", this->NeighborhoodSize }, { "YoungsModulus", this->YoungsModulus },
         { "PoissonRatio", this->PoissonRatio }, { "Thickness", this->Thickness },
-        { "IncrementalSteps", this->IncrementalSteps }, { "IterationsPerStep", this->IterationsPerStep },
-        { "Tolerance", this->Tolerance } });
+        { "IncrementalSteps", this->IncrementalSteps }, { "IterationsPerStep", this->IterationsPerStep } });
   }
   return this->Succeeded(pointmorph::checkParameters(values), "Checking the parameters");
 }
@@ -650,7 +649,6 @@ bool vtkPointMorphFilter::UpdateSolverOptions()
   solver.material.thickness = this->Thickness;
   solver.incrementalSteps = this->IncrementalSteps;
   solver.iterationsPerStep = this->IterationsPerStep;
-  solver.tolerance = this->Tolerance;
   solver.detailOffsets = this->DetailOffsets;
   solver.computeEnergies = this->ComputeEnergies;
   pointmorph::MorphPlan& plan = *this->Internals->Plan;
@@ -729,10 +727,6 @@ void vtkPointMorphFilter::FillOutput(
     solves->SetNumberOfTuples(1);
     solves->SetValue(0, frame.diagnostics.solves);
     fd->AddArray(solves);
-    if (frame.diagnostics.estimatedError >= 0.0)
-    {
-      AddFieldValue(fd, "EstimatedError", frame.diagnostics.estimatedError);
-    }
   }
 }
 
@@ -748,7 +742,6 @@ void vtkPointMorphFilter::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "Thickness: " << this->Thickness << "\n";
   os << indent << "IncrementalSteps: " << this->IncrementalSteps << "\n";
   os << indent << "IterationsPerStep: " << this->IterationsPerStep << "\n";
-  os << indent << "Tolerance: " << this->Tolerance << "\n";
   os << indent << "Method: " << (this->Method == LINEAR ? "Linear" : "Physical") << "\n";
   os << indent << "CorrespondenceArrayName: "
      << (this->CorrespondenceArrayName ? this->CorrespondenceArrayName : "(none)") << "\n";

@@ -158,17 +158,6 @@ public:
   ///@}
 
   ///@{
-  /**
-   * Wanted distance of every frame to the converged path, relative to the source's bounding-box
-   * diagonal, in [0, 0.1]. 0 (default): the fixed IncrementalSteps x IterationsPerStep continuation.
-   * Above 0 the continuation steps are chosen by need (each converged, each segment's interpolation
-   * error estimated at its midpoint) and every frame carries the field value EstimatedError.
-   */
-  vtkSetMacro(Tolerance, double);
-  vtkGetMacro(Tolerance, double);
-  ///@}
-
-  ///@{
   /** Method: PHYSICAL (0, default) or LINEAR (1, blend of positions). */
   vtkSetMacro(Method, int);
   vtkGetMacro(Method, int);
@@ -228,7 +217,6 @@ protected:
   double Thickness = 0.0;
   int IncrementalSteps = 5;
   int IterationsPerStep = 2;
-  double Tolerance = 0.0;
   int Method = PHYSICAL;
   char* CorrespondenceArrayName = nullptr;
   bool ComputeEnergies = true;

@@ -177,22 +177,6 @@
         </Documentation>
       </IntVectorProperty>
 
-      <DoubleVectorProperty name="Tolerance" command="SetTolerance"
-        number_of_elements="1" default_values="0" panel_visibility="advanced">
-        <DoubleRangeDomain name="range" min="0" max="0.1"/>
-        <Documentation
-          short_help="Wanted distance of every frame to the converged path (0: fixed steps)."
-          long_help="Wanted distance of every in-between frame to the converged path, relative to the source's bounding-box diagonal; 0 keeps the fixed IncrementalSteps.">
-          Wanted distance of every in-between frame to the converged path, relative to the source's
-          bounding-box diagonal, in [0, 0.1]. 0 (default) keeps the fixed IncrementalSteps x
-          IterationsPerStep continuation. Above 0 the steps are chosen by need: each step is iterated
-          to convergence and the interpolation error of each segment is estimated at its midpoint (one
-          more factorisation); a small deformation takes one step, a large rotation as many as it
-          needs. Every frame then carries the field value EstimatedError, in the same units (measured
-          on the bar bent by 180 degrees: within 0.98-1.01 of the frames' true distance to the path).
-        </Documentation>
-      </DoubleVectorProperty>
-
       <IntVectorProperty name="ComputeEnergies" command="SetComputeEnergies"
         number_of_elements="1" default_values="1" panel_visibility="advanced">
         <BooleanDomain name="bool"/>
@@ -269,7 +253,6 @@
       <PropertyGroup label="Solver">
         <Property name="IncrementalSteps"/>
         <Property name="IterationsPerStep"/>
-        <Property name="Tolerance"/>
         <Property name="ComputeEnergies"/>
       </PropertyGroup>
 

@@ -109,6 +109,6 @@ TEST(AdaptiveContinuation, ToleranceOutOfRangeIsAnError)
     o.tolerance = bad;
     const Status s = plan->setSolverOptions(o);
     EXPECT_EQ(s.code, Status::Code::InvalidInput) << bad;
-    EXPECT_NE(s.message.find("Tolerance"), std::string::npos) << s.message;
+    EXPECT_NE(s.message.find("path tolerance"), std::string::npos) << s.message;
   }
 }

@@ -128,8 +128,8 @@ TEST(ParameterDomains, XmlMatchesCore)
       << name << ": the XML default " << p.defaultValue << " breaks Core's rule";
     ++checked;
   }
-  // NumberOfFrames, Method, Basis, NumberOfNodes, NeighborhoodSize, E, nu, h, steps, iterations, tolerance
-  EXPECT_EQ(checked, 11);
+  EXPECT_EQ(checked,
+    10); // NumberOfFrames, Method, Basis, NumberOfNodes, NeighborhoodSize, E, nu, h, steps, iterations
   // The other way round: every rule named after a property has its domain in the XML.
   for (const ParameterRule& rule : parameterRules())
   {

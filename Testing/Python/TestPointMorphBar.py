@@ -94,23 +94,6 @@ d = pmt.fetch(morph, 0.37)
 ok.check(d.GetPointData().GetArray("BendingEnergy") is None, "ComputeEnergies off: no energy arrays")
 ok.check(d.GetPointData().GetArray("Displacement") is not None, "ComputeEnergies off: Displacement")
 
-# Steps by need: with a Tolerance the frames carry EstimatedError, and stay within the tolerance of the
-# fixed model's converged path. Measured on this bar at 1e-3: estimate 6.4e-4 at t = 0.5; the fixed 5 x 2
-# frame differs by 7.3e-4 of the diagonal (both are within their errors of the converged path); t = 1 lands.
-morph.ComputeEnergies = 1
-fixed = pmt.points_of(pmt.fetch(morph, 0.5))
-ok.check(pmt.field_value(pmt.fetch(morph, 0.5), "EstimatedError") is None,
-         "no EstimatedError without a Tolerance")
-morph.Tolerance = 1e-3
-d = pmt.fetch(morph, 0.5)
-est = pmt.field_value(d, "EstimatedError")
-diff = np.linalg.norm(pmt.points_of(d) - fixed, axis=1).max() / diag
-print("Tolerance 1e-3 at t = 0.5: EstimatedError %s, distance to the fixed model's frame %.2e" % (est, diff))
-ok.check(est is not None and 0.0 < est <= 1e-3, "EstimatedError in (0, Tolerance] (%s)" % est)
-ok.check(diff < 2e-3, "within the two models' errors of the fixed frame (%.2e)" % diff)
-end = pmt.points_of(pmt.fetch(morph, 1.0))
-ok.check(pmt.rms(end, target) / diag < TOL, "t = 1 still equals the target with a Tolerance")
-
 progress.remove()
 Delete(morph)
 ok.exit()
