@@ -28,6 +28,7 @@ void MorphPlanImpl::evaluateSurfels(const JetAt& jetAt, double t, Frame& out) co
 {
   const std::size_t n = plan.surfels.size();
   out.positions.assign(3 * n, 0.0);
+  out.normals.assign(3 * n, 0.0);
   const bool energies = solver.computeEnergies;
   out.stretchingEnergy.assign(energies ? n : 0, 0.0);
   out.bendingEnergy.assign(energies ? n : 0, 0.0);
@@ -41,7 +42,15 @@ void MorphPlanImpl::evaluateSurfels(const JetAt& jetAt, double t, Frame& out) co
         ApproximantJet jet;
         jetAt(q, jet);
         SurfaceGeometry geo;
-        const bool ok = geometryFromJet(jet, geo, false) && s.valid; // position is set even where degenerate
+        const bool defined = geometryFromJet(jet, geo, false); // position is set even where degenerate
+        const bool ok = defined && s.valid;
+        // The chart normal with the surfel's fixed sign; where the shell is degenerate at t, the
+        // source's (placed with the frame below), so that every normal stays a unit vector.
+        const Eigen::Vector3d normal = orientation.at(q) * (defined ? geo.normal : s.normal0);
+        for (int c = 0; c < 3; ++c)
+        {
+          out.normals[3 * q + c] = normal[c];
+        }
         Eigen::Vector3d y;
         if (solver.detailOffsets && ok)
         {
@@ -109,12 +118,15 @@ void MorphPlanImpl::rigidFrame(double t, Frame& out) const
   const std::size_t n = plan.source.size();
   const RigidMotion m = interpolate(target.rigidMotion, t);
   out.positions.resize(3 * n);
+  out.normals.resize(3 * n);
   for (std::size_t q = 0; q < n; ++q)
   {
     const Eigen::Vector3d y = m.apply(plan.source[q]);
+    const Eigen::Vector3d normal = m.rotation * (orientation.at(q) * plan.surfels[q].normal0);
     for (int c = 0; c < 3; ++c)
     {
       out.positions[3 * q + c] = y[c];
+      out.normals[3 * q + c] = normal[c];
     }
   }
   const bool energies = solver.computeEnergies;
@@ -237,9 +249,12 @@ void MorphPlanImpl::placeRigidly(double t, Frame& out) const
   for (std::size_t q = 0; q < n; ++q)
   {
     const Eigen::Vector3d p = place.apply(y[q]);
+    const Eigen::Vector3d normal =
+      place.rotation * Eigen::Vector3d(out.normals[3 * q], out.normals[3 * q + 1], out.normals[3 * q + 2]);
     for (int c = 0; c < 3; ++c)
     {
       out.positions[3 * q + c] = p[c];
+      out.normals[3 * q + c] = normal[c];
     }
   }
 }
@@ -268,8 +283,8 @@ Status MorphPlanImpl::finishFrame(Frame& out) const
   const auto finite = [](const std::vector<double>& v) {
     return std::all_of(v.begin(), v.end(), [](double d) { return std::isfinite(d); });
   };
-  if (!finite(out.positions) || !finite(out.stretchingEnergy) || !finite(out.bendingEnergy) ||
-    !std::isfinite(out.totalResidualEnergy))
+  if (!finite(out.positions) || !finite(out.normals) || !finite(out.stretchingEnergy) ||
+    !finite(out.bendingEnergy) || !std::isfinite(out.totalResidualEnergy))
   {
     out = Frame();
     return Status::numerical("the frame is not finite (the solve broke down): raise IncrementalSteps or "

@@ -8,6 +8,7 @@
 
 #include <Eigen/Dense>
 
+#include <cmath>
 #include <exception>
 #include <new>
 #include <string>
@@ -131,6 +132,33 @@ Status MorphPlan::setTarget(const std::vector<double>& target, const ProgressCal
       return s;
     }
     p.target.set = true;
+    return Status::success();
+  });
+}
+
+Status MorphPlan::setReferenceNormals(const std::vector<double>& normals)
+{
+  MorphPlanImpl& p = *Impl;
+  return guarded("setting the reference normals", [&]() -> Status {
+    const std::size_t n = p.plan.surfels.size();
+    if (normals.empty())
+    {
+      p.orientation.sign.clear();
+      return Status::success();
+    }
+    if (normals.size() != 3 * n)
+    {
+      return Status::invalid("the reference normals have " + std::to_string(normals.size()) +
+        " values; give 3 per source point (" + std::to_string(3 * n) + ")");
+    }
+    std::vector<double> sign(n, 1.0);
+    for (std::size_t q = 0; q < n; ++q)
+    {
+      const Eigen::Vector3d r(normals[3 * q], normals[3 * q + 1], normals[3 * q + 2]);
+      const double d = r.dot(p.plan.surfels[q].normal0);
+      sign[q] = std::isfinite(d) && d < 0.0 ? -1.0 : 1.0;
+    }
+    p.orientation.sign = std::move(sign);
     return Status::success();
   });
 }

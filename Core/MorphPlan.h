@@ -34,6 +34,7 @@ struct Frame
   double t = 0.0;
   std::vector<double> positions;        ///< 3n, placed rigidly (slerp of the end rotation)
   std::vector<double> displacement;     ///< 3n, positions - source
+  std::vector<double> normals;          ///< 3n, unit: the shell's normal, placed like the positions
   std::vector<double> stretchingEnergy; ///< n, alpha/2 eps^T D eps, eps from the SOURCE forms
   std::vector<double> bendingEnergy;    ///< n, beta/2 kappa^T D kappa, kappa from the SOURCE forms
   std::vector<double> residualEnergy;   ///< n, energy density of the strain left against the target at t
@@ -95,6 +96,12 @@ public:
   /// Material, continuation and placement. Clears the cached states if anything changed; a no-op (the
   /// cached path stays) when the options equal the current ones.
   Status setSolverOptions(const SolverOptions& options);
+
+  /// Orient the frames' normals: 3n doubles, one direction per source point (need not be unit). Each
+  /// surfel's normal takes the sign that agrees with its reference at t = 0 and keeps it along the
+  /// path; where a reference is zero or not finite the chart's own sign stays. Empty: the charts' own
+  /// orientation (consistent within a chart only). Kept until the next build(); the path stays cached.
+  Status setReferenceNormals(const std::vector<double>& normals);
 
   /// Compute (or fetch from the cache) the frame at t in [0,1].
   Status frame(double t, Frame& out, const ProgressCallback& progress = {});

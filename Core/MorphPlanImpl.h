@@ -64,9 +64,11 @@ struct Surfel
   std::vector<std::size_t> nodes; // sorted node indices
   ShapeFunctions sf;              // emptied once packed into PlanData::packed (radius, condition stay)
   double area = 0.0;
-  bool valid = true;                                 // source geometry well defined
-  Eigen::Matrix2d g0, b0;                            // source forms
-  Eigen::Vector3d position0;                         // approximant at the source
+  bool valid = true;         // source geometry well defined
+  Eigen::Matrix2d g0, b0;    // source forms
+  Eigen::Vector3d position0; // approximant at the source
+  Eigen::Vector3d normal0 =
+    Eigen::Vector3d::UnitZ();                        // its chart normal (sign arbitrary; UnitZ if degenerate)
   Eigen::Vector3d detail0 = Eigen::Vector3d::Zero(); // p_q - position0 in the source detail frame
 };
 
@@ -136,10 +138,20 @@ struct PathData
   std::shared_ptr<const Factorization> scratchFactor; // reused for factors that are not cached
 };
 
+/// The sign of each surfel's chart normal in the frames' normals: +1 or -1, chosen once per plan by
+/// setReferenceNormals() so that the normals at t = 0 agree with the caller's (the chart's own sign is
+/// arbitrary per surfel). Empty: every sign +1 (the charts' orientation). Does not touch the path.
+struct OrientationData
+{
+  std::vector<double> sign;
+  double at(std::size_t q) const { return sign.empty() ? 1.0 : sign[q]; }
+};
+
 class MorphPlanImpl
 {
 public:
   PlanData plan;
+  OrientationData orientation;
   TargetData target;
   SolverOptions solver;
   MaterialData material;

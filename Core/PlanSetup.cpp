@@ -122,6 +122,7 @@ Status MorphPlanImpl::buildPlan(const ProgressCallback& progress)
         s.g0 = geo.g;
         s.b0 = geo.b;
         s.position0 = geo.position;
+        s.normal0 = geo.normal;
         if (s.valid)
         {
           s.detail0 = detailFrame(geo).transpose() * (plan.source[q] - geo.position);

@@ -215,6 +215,74 @@ std::vector<double> AreasOf(const OutputTopology& topo, const std::vector<double
   return areas;
 }
 
+/// The directions that orient the output's normals (MorphPlan::setReferenceNormals): the source's own
+/// point normals if it has them, else the area-weighted normals of the triangles (polygons fanned,
+/// strips split) around each point, else none (a point cloud: Core's chart orientation stays).
+std::vector<double> ReferenceNormalsOf(
+  vtkPointSet* source, const OutputTopology& topo, const std::vector<double>& xyz)
+{
+  const std::size_t n = xyz.size() / 3;
+  vtkDataArray* given = source->GetPointData()->GetNormals();
+  if (given && given->GetNumberOfComponents() == 3 &&
+    static_cast<std::size_t>(given->GetNumberOfTuples()) == n)
+  {
+    std::vector<double> normals(3 * n);
+    for (std::size_t i = 0; i < n; ++i)
+    {
+      given->GetTuple(static_cast<vtkIdType>(i), &normals[3 * i]);
+    }
+    return normals;
+  }
+  std::vector<double> normals(3 * n, 0.0);
+  bool any = false;
+  // (b - a) x (c - a) is twice the triangle's area times its unit normal: the sum weights by area.
+  auto addTriangle = [&](vtkIdType a, vtkIdType b, vtkIdType c, bool flip) {
+    if (a < 0 || b < 0 || c < 0 || static_cast<std::size_t>(std::max({ a, b, c })) >= n)
+    {
+      return;
+    }
+    const double* pa = &xyz[3 * a];
+    const double* pb = &xyz[3 * b];
+    const double* pc = &xyz[3 * c];
+    const double u[3] = { pb[0] - pa[0], pb[1] - pa[1], pb[2] - pa[2] };
+    const double v[3] = { pc[0] - pa[0], pc[1] - pa[1], pc[2] - pa[2] };
+    const double sign = flip ? -1.0 : 1.0;
+    const double w[3] = { sign * (u[1] * v[2] - u[2] * v[1]), sign * (u[2] * v[0] - u[0] * v[2]),
+      sign * (u[0] * v[1] - u[1] * v[0]) };
+    for (const vtkIdType p : { a, b, c })
+    {
+      for (int k = 0; k < 3; ++k)
+      {
+        normals[3 * p + k] += w[k];
+      }
+    }
+    any = true;
+  };
+  vtkIdType npts;
+  const vtkIdType* pts;
+  if (topo.Polys)
+  {
+    for (topo.Polys->InitTraversal(); topo.Polys->GetNextCell(npts, pts);)
+    {
+      for (vtkIdType k = 1; k + 1 < npts; ++k)
+      {
+        addTriangle(pts[0], pts[k], pts[k + 1], false);
+      }
+    }
+  }
+  if (topo.Strips)
+  {
+    for (topo.Strips->InitTraversal(); topo.Strips->GetNextCell(npts, pts);)
+    {
+      for (vtkIdType k = 0; k + 2 < npts; ++k)
+      {
+        addTriangle(pts[k], pts[k + 1], pts[k + 2], k % 2 == 1); // every other strip triangle turns back
+      }
+    }
+  }
+  return any ? normals : std::vector<double>();
+}
+
 /// The Core buffers VTK arrays hold without a copy, keyed by their data pointer. A VTK free function
 /// receives only that pointer, so the vector it belongs to is found here. Never destroyed: arrays may be
 /// released after static destruction began (at exit).
@@ -636,6 +704,12 @@ bool vtkPointMorphFilter::UpdatePlan(vtkPointSet* source)
     internals.Plan.reset();
     return this->Succeeded(status, "Building the morph plan");
   }
+  const std::vector<double> reference = ReferenceNormalsOf(source, internals.TopologyFor(source), xyz);
+  if (!this->Succeeded(internals.Plan->setReferenceNormals(reference), "Orienting the normals"))
+  {
+    internals.Plan.reset();
+    return false;
+  }
   internals.PlanSourceStamp = stamp;
   return true;
 }
@@ -700,6 +774,10 @@ void vtkPointMorphFilter::FillOutput(
     output->GetCellData()->PassData(source->GetCellData());
   }
   outPD->AddArray(MoveToArray("Displacement", 3, std::move(frame.displacement)));
+  if (frame.normals.size() == 3 * n)
+  {
+    outPD->SetNormals(MoveToArray("Normals", 3, std::move(frame.normals)));
+  }
   const std::pair<const char*, std::vector<double>*> energies[] = { { "StretchingEnergy",
                                                                       &frame.stretchingEnergy },
     { "BendingEnergy", &frame.bendingEnergy }, { "ResidualEnergy", &frame.residualEnergy } };

@@ -32,7 +32,11 @@
  * Output: a vtkPolyData with the morphed points, the source's vertices, lines, polygons and strips
  * (for a vtkPolyData source; 0-, 1- and 2-D cells for other point sets; vertex cells for a point
  * cloud), the source's point data (except normals, which no longer apply) and the point arrays
- * Displacement (3 components), StretchingEnergy, BendingEnergy and ResidualEnergy (energy per unit
+ * Normals (with Method Physical, set as the output's point normals: the unit normal of the morphed
+ * shell at each point, oriented once per source so that at t = 0 it agrees with the source's own point
+ * normals if it has them, else with the area-weighted normals of its polygons, else (a point cloud)
+ * with the sign of Core's local charts, which need not agree between neighbours), Displacement (3
+ * components), StretchingEnergy, BendingEnergy and ResidualEnergy (energy per unit
  * area; only with ComputeEnergies and Method Physical). The points and these arrays are Core's own
  * buffers, handed to VTK without a copy. Field data: MorphTime (the t used); with Method Physical
  * also Solves (linear solves spent on this frame; 0 when it is interpolated from the cached path)

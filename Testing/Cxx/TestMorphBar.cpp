@@ -4,6 +4,7 @@
 #include "Parallel.h"
 #include "Shapes.h"
 
+#include <Eigen/Geometry>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -164,5 +165,65 @@ TEST(MorphBar, ResultsDoNotDependOnTheThreadCount)
   for (std::size_t i = 0; i < a.positions.size(); ++i)
   {
     ASSERT_EQ(a.positions[i], b.positions[i]) << "bit-identical frames expected at " << i;
+  }
+}
+
+// The frames' normals: unit vectors, oriented by the reference normals once at t = 0 and kept along the
+// path, so that the flat bar's +z side becomes the half cylinder's inner side (the bend is towards +z:
+// the axis is the line x = 0, z = 1/pi), and placed like the positions (at t = 1 in place).
+TEST(MorphBar, NormalsAreTheCylindersAndKeepTheReferenceSide)
+{
+  BarCase bar;
+  auto plan = makePlan(bar, GeometryOptions(), SolverOptions());
+  const std::size_t n = bar.flat.points.size() / 3;
+  std::vector<double> up(3 * n, 0.0);
+  for (std::size_t i = 0; i < n; ++i)
+  {
+    up[3 * i + 2] = 1.0;
+  }
+  ASSERT_TRUE(plan->setReferenceNormals(up).ok());
+  EXPECT_FALSE(plan->setReferenceNormals(std::vector<double>(3, 1.0)).ok()); // wrong count refused
+  Frame f0, fh, f1;
+  ASSERT_TRUE(plan->frame(0.0, f0).ok());
+  ASSERT_TRUE(plan->frame(0.5, fh).ok());
+  ASSERT_TRUE(plan->frame(1.0, f1).ok());
+  const auto worstAngle = [&](const Frame& f, double k, double& unitError) {
+    double worst = 0.0;
+    unitError = 0.0;
+    for (std::size_t i = 0; i < n; ++i)
+    {
+      const Eigen::Vector3d m(f.normals[3 * i], f.normals[3 * i + 1], f.normals[3 * i + 2]);
+      const double a = k * bar.flat.points[3 * i];
+      const Eigen::Vector3d exact(-std::sin(a), 0.0, std::cos(a)); // towards the axis
+      unitError = std::max(unitError, std::abs(m.norm() - 1.0));
+      worst = std::max(worst, std::atan2(m.cross(exact).norm(), m.dot(exact)));
+    }
+    return worst;
+  };
+  double u0, uh, u1;
+  const double a0 = worstAngle(f0, 0.0, u0), ah = worstAngle(fh, Pi / 2, uh), a1 = worstAngle(f1, Pi, u1);
+  std::printf("bar normals: worst angle %.3g (t = 0), %.3g (t = 0.5), %.3g rad (t = 1); unit length off by "
+              "%.2g\n",
+    a0, ah, a1, std::max({ u0, uh, u1 }));
+  // Measured: 0 at t = 0 (the flat bar's chart normals are exact), 1.4e-3 at t = 0.5 and 6.1e-4 rad at
+  // t = 1. The positions at t = 1 are the target's to round-off (detail offsets), the normals are the
+  // quadratic MLS approximant's: its error on the cylinder, largest at the one-sided boundary supports.
+  EXPECT_LT(a0, 1e-12);
+  EXPECT_LT(ah, 1e-2);
+  EXPECT_LT(a1, 5e-3);
+  EXPECT_LT(std::max({ u0, uh, u1 }), 1e-14); // unit vectors to round-off
+  // The opposite reference flips every normal and nothing else.
+  for (double& v : up)
+  {
+    v = -v;
+  }
+  ASSERT_TRUE(plan->setReferenceNormals(up).ok());
+  Frame g1;
+  ASSERT_TRUE(plan->frame(1.0, g1).ok());
+  EXPECT_EQ(g1.positions, f1.positions);
+  EXPECT_EQ(g1.diagnostics.solves, 0); // the path stayed cached
+  for (std::size_t i = 0; i < g1.normals.size(); ++i)
+  {
+    EXPECT_EQ(g1.normals[i], -f1.normals[i]);
   }
 }
