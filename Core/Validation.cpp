@@ -83,7 +83,7 @@ std::string numberText(double v)
 const std::vector<ParameterRule>& parameterRules()
 {
   static const std::vector<ParameterRule> rules = {
-    { "NumberOfFrames", 2, 1001, false, false, true, "11 is the default; any t in [0, 1] can be shown" },
+    { "NumberOfFrames", 2, 1001, false, false, true, "101 is the default; any t in [0, 1] can be shown" },
     { "Method", 0, 1, false, false, true, "use 0 (Physical) or 1 (Linear)" },
     { "Basis", 0, 1, false, false, true, "use 0 (Quadratic) or 1 (Linear, paper)" },
     { "NumberOfNodes", 0, Infinity, false, false, true, "use 0 (automatic) or a positive count" },

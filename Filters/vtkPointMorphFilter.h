@@ -102,7 +102,8 @@ public:
 
   ///@{
   /**
-   * Number of time steps reported to the pipeline, evenly spanning [0, 1] (default 11, in [2, 1001]).
+   * Number of time steps reported to the pipeline, evenly spanning [0, 1] (default 101, in [2, 1001]: the
+   * quarter times are among the steps; the paper shows 100 frames, and a frame costs about a millisecond).
    * Any time in [0, 1] can be requested, not only these.
    */
   vtkSetMacro(NumberOfFrames, int);
@@ -213,7 +214,7 @@ protected:
   int RequestData(
     vtkInformation* request, vtkInformationVector** inputVector, vtkInformationVector* outputVector) override;
 
-  int NumberOfFrames = 11;
+  int NumberOfFrames = 101;
   vtkIdType NumberOfNodes = 0;
   int NeighborhoodSize = 24;
   double YoungsModulus = 1.0;

@@ -84,12 +84,13 @@
       </IntVectorProperty>
 
       <IntVectorProperty name="NumberOfFrames" command="SetNumberOfFrames" number_of_elements="1"
-        default_values="11">
+        default_values="101">
         <IntRangeDomain name="range" min="2" max="1001"/>
         <Documentation
           short_help="Number of time steps reported, evenly spanning [0, 1]."
           long_help="Number of time steps the filter reports for the animation, evenly spanning t in [0, 1].">
-          Number of time steps the filter reports, evenly spanning t in [0, 1] (in [2, 1001]). Any
+          Number of time steps the filter reports, evenly spanning t in [0, 1] (in [2, 1001];
+          the default 101 puts t = 0.25, 0.5 and 0.75 on the time toolbar). Any
           time in [0, 1] can still be requested, for example with the animation in Sequence mode.
         </Documentation>
       </IntVectorProperty>

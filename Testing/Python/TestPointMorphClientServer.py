@@ -44,7 +44,7 @@ try:
     src = simple.XMLPolyDataReader(FileName=[src_file])
     tgt = simple.XMLPolyDataReader(FileName=[tgt_file])
     morph = simple.PointMorph(Input=src, Target=tgt)
-    ok.check(len(morph.TimestepValues) == 11, "11 time steps reach the client")
+    ok.check(len(morph.TimestepValues) == 101, "101 time steps reach the client")
     source = pmt.points_of(servermanager.Fetch(src))
     target = pmt.points_of(servermanager.Fetch(tgt))
     diag = pmt.diagonal(source)

@@ -35,7 +35,7 @@ try:
     lines.append("points at t = 0.5: %d" % n)
     arrays = [morph.PointData.GetArray(i).GetName() for i in range(len(morph.PointData))]
     lines.append("arrays %s" % arrays)
-    good = n == 200 and len(steps) == 11 and "BendingEnergy" in arrays
+    good = n == 200 and len(steps) == 101 and "BendingEnergy" in arrays
     lines.append("RESULT " + ("PASS" if good else "FAIL"))
 except Exception:  # noqa: BLE001 - report anything
     lines.append(traceback.format_exc())

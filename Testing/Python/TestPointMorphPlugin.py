@@ -38,7 +38,7 @@ tgt.Transform.Rotate = [0, 0, 30]
 morph = PointMorph(Input=src, Target=tgt)
 
 expected = {
-    "NumberOfFrames": 11,
+    "NumberOfFrames": 101,
     "NumberOfNodes": 0,
     "NeighborhoodSize": 24,
     "YoungsModulus": 1.0,
@@ -68,15 +68,16 @@ for name in expected:
     ok.check(doc is not None and doc.GetShortHelp(), "%s has a short help" % name)
 
 steps = list(morph.TimestepValues)
-ok.check(len(steps) == 11, "11 TimestepValues (got %d)" % len(steps))
-ok.check(builtins.max(abs(a - i / 10.0) for i, a in enumerate(steps)) < 1e-12, "TimestepValues = 0, 0.1 .. 1")
+ok.check(len(steps) == 101, "101 TimestepValues (got %d)" % len(steps))
+ok.check(builtins.max(abs(a - i / 100.0) for i, a in enumerate(steps)) < 1e-12, "TimestepValues = 0, 0.01 .. 1")
+# the quarter times are on the time toolbar exactly (i / 100 is what the filter computes)
+ok.check(builtins.all(q in steps for q in (0.25, 0.5, 0.75)), "t = 0.25, 0.5, 0.75 are time steps")
 time_range = list(morph.GetPropertyValue("TimeRange"))
 ok.check(time_range == [0.0, 1.0], "TimeRange = [0, 1] (got %s)" % time_range)
 morph.NumberOfFrames = 5
 morph.UpdatePipelineInformation()
 ok.check(list(morph.TimestepValues) == [0.0, 0.25, 0.5, 0.75, 1.0], "NumberOfFrames 5 -> 5 steps")
 morph.NumberOfFrames = 11
-
 # the animation scene picks up the time steps
 scene = GetAnimationScene()
 scene.UpdateAnimationUsingDataTimeSteps()
