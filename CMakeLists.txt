@@ -53,12 +53,25 @@ if (POINTMORPH_BUILD_PLUGIN)
   endforeach ()
   # PARAVIEW_PLUGIN_SUBDIR (paraview-config.cmake) is the folder this ParaView looks for plugins in under
   # its library folder: paraview-<major>.<minor>/plugins.
+  # The filter's help behind the GUI's "?" button: paraview_add_plugin turns the server-manager XML into
+  # a Qt help file (xmlpatterns, then qhelpgenerator) and compiles it into the plugin. That needs Qt5
+  # Help's CMake package (Debian: qttools5-dev) and a real xmlpatterns (qtxmlpatterns5-dev-tools; the
+  # /usr/bin/xmlpatterns wrapper alone fails with "could not exec"). Without them, no help is built.
+  find_package(Qt5 QUIET COMPONENTS Help)
+  find_program(POINTMORPH_XMLPATTERNS NAMES xmlpatterns-qt5 xmlpatterns
+    HINTS "${Qt5_DIR}/../../../bin" "${Qt5_DIR}/../../../libexec/qt5/bin" /usr/lib/qt5/bin NO_DEFAULT_PATH)
+  if (Qt5Help_FOUND AND POINTMORPH_XMLPATTERNS)
+    set(_pm_no_help OFF)
+  else ()
+    set(_pm_no_help ON)
+    message(STATUS "PointMorph: no help for the \"?\" button (needs qttools5-dev and qtxmlpatterns5-dev-tools)")
+  endif ()
   paraview_plugin_build(
     RUNTIME_DESTINATION "${CMAKE_INSTALL_BINDIR}"
     LIBRARY_DESTINATION "${CMAKE_INSTALL_LIBDIR}"
     LIBRARY_SUBDIRECTORY "${PARAVIEW_PLUGIN_SUBDIR}"
     PLUGINS ${plugins}
-    DISABLE_XML_DOCUMENTATION ON)
+    DISABLE_XML_DOCUMENTATION ${_pm_no_help})
   # Where the plugin lands, for the scripts (.ci/setup.sh, Benchmarks/run.sh, render_morph.py): they read
   # this file instead of spelling the ParaView version in a path.
   file(GENERATE OUTPUT "${CMAKE_BINARY_DIR}/PointMorphPlugin.path" CONTENT "$<TARGET_FILE:PointMorph>\n")

@@ -10,10 +10,24 @@
         morphing of point-sampled surfaces", 2005, with corrected mechanics). The morph parameter
         is exposed as time: the filter reports NumberOfFrames time steps in [0, 1] and any time in
         [0, 1] can be shown. Points correspond by index, or through a Target point array holding
-        the Input index of each Target point. The output carries the Input's cells and point data
-        and the arrays Displacement, StretchingEnergy, BendingEnergy and ResidualEnergy (energy
-        per unit area), with the totals in field data (use Plot Data Over Time to plot them
-        against t). Method Linear gives the plain blend of positions for comparison.
+        the Input index of each Target point. Method Linear gives the plain blend of positions
+        for comparison.
+
+        Point arrays: Normals (the point normals of the morphed shell, unit length, oriented like
+        the Input's own normals or, without them, like its polygons), Displacement (position minus
+        Input position), StretchingEnergy and BendingEnergy (energy per unit area of the
+        deformation away from the Input: membrane and bending parts) and ResidualEnergy (energy
+        per unit area of the strain left against the target strain interpolated to t). Energies
+        and normals are given with Method Physical only.
+
+        Field data (one value each; plot them against t with Plot Global Variables Over Time):
+        MorphTime, the t of this frame (the requested time clamped to [0, 1]);
+        TotalStretchingEnergy, TotalBendingEnergy and TotalResidualEnergy, the area-weighted sums
+        of the point energies (the shell's energies of this frame);
+        Solves, the number of linear solves spent on this frame: 0 when it is served from the
+        cached continuation path (the default: every frame after the first), positive only when
+        a frame is refined by Gauss-Newton iterations at t. The continuation itself runs once,
+        at the first request after a change of the inputs or parameters.
       </Documentation>
 
       <InputProperty name="Input" command="SetInputConnection" port_index="0">
@@ -104,6 +118,10 @@
           Young's modulus E, in [1e-100, 1e100]. It scales the stretching and the bending stiffness
           alike, so with a uniform material it changes the energy values, not the shapes.
         </Documentation>
+        <Hints>
+          <!-- only the Physical method (0) uses it: hidden with Method Linear -->
+          <PropertyWidgetDecorator type="GenericDecorator" mode="visibility" property="Method" value="0"/>
+        </Hints>
       </DoubleVectorProperty>
 
       <DoubleVectorProperty name="PoissonRatio" command="SetPoissonRatio" label="Poisson Ratio"
@@ -116,6 +134,10 @@
           negative values describe auxetic materials). With nu = 0 the energy is the Frobenius norm
           of the strain change, as in the paper.
         </Documentation>
+        <Hints>
+          <!-- only the Physical method (0) uses it: hidden with Method Linear -->
+          <PropertyWidgetDecorator type="GenericDecorator" mode="visibility" property="Method" value="0"/>
+        </Hints>
       </DoubleVectorProperty>
 
       <DoubleVectorProperty name="Thickness" command="SetThickness" number_of_elements="1"
@@ -128,6 +150,10 @@
           bounding-box diagonal. The ratio of stretching to bending stiffness is 12 / h^2: thinner
           shells bend rather than stretch.
         </Documentation>
+        <Hints>
+          <!-- only the Physical method (0) uses it: hidden with Method Linear -->
+          <PropertyWidgetDecorator type="GenericDecorator" mode="visibility" property="Method" value="0"/>
+        </Hints>
       </DoubleVectorProperty>
 
       <IntVectorProperty name="NumberOfNodes" command="SetNumberOfNodes" number_of_elements="1"
@@ -140,6 +166,10 @@
           nodes chosen by hierarchical clustering above that. Fewer nodes are faster; every point
           is still evaluated from the nodes. Other than 0, at least NeighborhoodSize + 1.
         </Documentation>
+        <Hints>
+          <!-- only the Physical method (0) uses it: hidden with Method Linear -->
+          <PropertyWidgetDecorator type="GenericDecorator" mode="visibility" property="Method" value="0"/>
+        </Hints>
       </IntVectorProperty>
 
       <IntVectorProperty name="NeighborhoodSize" command="SetNeighborhoodSize"
@@ -152,6 +182,10 @@
           24, in [3, 256]). Smaller is faster but noisier; the quadratic basis needs at least 6,
           the linear one 3, and the Input at least K + 1 points.
         </Documentation>
+        <Hints>
+          <!-- only the Physical method (0) uses it: hidden with Method Linear -->
+          <PropertyWidgetDecorator type="GenericDecorator" mode="visibility" property="Method" value="0"/>
+        </Hints>
       </IntVectorProperty>
 
       <IntVectorProperty name="IncrementalSteps" command="SetIncrementalSteps"
@@ -165,6 +199,10 @@
           steps is a cubic Hermite interpolation of the cached path (no solve). More steps follow
           large rotations more reliably.
         </Documentation>
+        <Hints>
+          <!-- only the Physical method (0) uses it: hidden with Method Linear -->
+          <PropertyWidgetDecorator type="GenericDecorator" mode="visibility" property="Method" value="0"/>
+        </Hints>
       </IntVectorProperty>
 
       <IntVectorProperty name="IterationsPerStep" command="SetIterationsPerStep"
@@ -176,6 +214,10 @@
           Gauss-Newton iterations per continuation step (default 2, in [1, 50]). One is faster and
           less accurate; more than three rarely helps.
         </Documentation>
+        <Hints>
+          <!-- only the Physical method (0) uses it: hidden with Method Linear -->
+          <PropertyWidgetDecorator type="GenericDecorator" mode="visibility" property="Method" value="0"/>
+        </Hints>
       </IntVectorProperty>
 
       <IntVectorProperty name="ComputeEnergies" command="SetComputeEnergies"
@@ -188,6 +230,10 @@
           unit area, measured from the Input) and their totals in field data. Off saves time when
           only the shapes are needed.
         </Documentation>
+        <Hints>
+          <!-- only the Physical method (0) uses it: hidden with Method Linear -->
+          <PropertyWidgetDecorator type="GenericDecorator" mode="visibility" property="Method" value="0"/>
+        </Hints>
       </IntVectorProperty>
 
       <IntVectorProperty name="DetailOffsets" command="SetDetailOffsets" number_of_elements="1"
@@ -200,6 +246,10 @@
           detail finer than the node spacing (or noise) follows the surface instead of being
           smoothed away.
         </Documentation>
+        <Hints>
+          <!-- only the Physical method (0) uses it: hidden with Method Linear -->
+          <PropertyWidgetDecorator type="GenericDecorator" mode="visibility" property="Method" value="0"/>
+        </Hints>
       </IntVectorProperty>
 
       <IntVectorProperty name="Basis" command="SetBasis" number_of_elements="1"
@@ -215,6 +265,10 @@
           (1, x, y), whose second derivatives vanish, so bending is not represented; kept to
           compare with the paper.
         </Documentation>
+        <Hints>
+          <!-- only the Physical method (0) uses it: hidden with Method Linear -->
+          <PropertyWidgetDecorator type="GenericDecorator" mode="visibility" property="Method" value="0"/>
+        </Hints>
       </IntVectorProperty>
 
       <DoubleVectorProperty name="TimestepValues" information_only="1" repeatable="1">

@@ -1,6 +1,7 @@
 """The plugin loads; the filter has its properties and defaults; it reports the morph as time
 (TimestepValues) without the inputs' own time; a change of time does not re-execute upstream."""
 import builtins
+import os
 
 from paraview.simple import *  # noqa: F401,F403
 from paraview import servermanager
@@ -104,6 +105,32 @@ catcher = pmt.ErrorCatcher(morph.GetClientSideObject())
 d = pmt.fetch(morph, 1.5)
 ok.check(abs(pmt.field_value(d, "MorphTime") - 1.0) < 1e-15, "t = 1.5 is clamped to 1")
 ok.check(any("clamped" in w for w in catcher.warnings), "clamping warns (%s)" % catcher.warnings)
+
+# The panel hides what Method Linear does not use: a visibility decorator on Method = 0 (Physical).
+physical_only = ("YoungsModulus", "PoissonRatio", "Thickness", "NumberOfNodes", "NeighborhoodSize", "Basis",
+                 "DetailOffsets", "IncrementalSteps", "IterationsPerStep", "ComputeEnergies")
+for name in physical_only + ("NumberOfFrames", "CorrespondenceArrayName"):
+    hints = morph.GetProperty(name).SMProperty.GetHints()
+    decorator = hints.FindNestedElementByName("PropertyWidgetDecorator") if hints else None
+    hidden = (decorator is not None and decorator.GetAttribute("type") == "GenericDecorator"
+              and decorator.GetAttribute("mode") == "visibility" and decorator.GetAttribute("property") == "Method"
+              and decorator.GetAttribute("value") == "0")
+    ok.check(hidden == (name in physical_only),
+             "%s is %s with Method Linear" % (name, "hidden" if name in physical_only else "shown"))
+
+# Every field-data value is explained in the filter's help, and the help is built for the "?" button
+# when this ParaView's documentation tools are installed (see the top-level CMakeLists.txt).
+doc = morph.SMProxy.GetDocumentation().GetDescription()
+for word in ("MorphTime", "TotalStretchingEnergy", "TotalBendingEnergy", "TotalResidualEnergy", "Solves",
+             "linear solves", "Normals"):
+    ok.check(word in doc, "the filter's documentation explains %s" % word)
+help_html = os.path.join(os.environ.get("POINTMORPH_BUILD_DIR", ""), "Plugin", "paraview_help",
+                         "filters.PointMorph.html")
+if os.environ.get("POINTMORPH_HELP_BUILT") == "ON":
+    ok.check(os.path.isfile(help_html) and "linear solves" in open(help_html).read(),
+             "the GUI help page is built (%s)" % help_html)
+else:
+    print("skip  the GUI help page: the Qt help tools were not found at configure time")
 
 Delete(morph)
 ok.exit()
