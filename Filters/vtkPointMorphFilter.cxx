@@ -588,9 +588,19 @@ bool vtkPointMorphFilter::TargetInSourceOrder(vtkPointSet* target, vtkIdType n, 
   const auto un = static_cast<std::size_t>(n);
   if (idName.empty())
   {
-    if (!this->Succeeded(pointmorph::correspondenceByIndex(un, target->GetNumberOfPoints()), stage))
+    pointmorph::Status counts = pointmorph::correspondenceByIndex(un, target->GetNumberOfPoints());
+    if (!counts.ok())
     {
-      return false;
+      // Core states the counts and the two ways out; the usual ways into it are ParaView's own.
+      counts.message += " Usual causes of a count mismatch between two samplings of one surface: "
+                        "Generate Surface Normals with Splitting on duplicates the points along sharp "
+                        "edges (turn Splitting off, or apply it after Point Morph); ParaView's OBJ reader "
+                        "splits vertices per face corner when the OBJ carries per-face normals (f v//vn), "
+                        "for example 3301 vertices read as 19794 points. Apply Clean (Merge Points on) to "
+                        "such an input before Point Morph; Clean numbers the points in the order its cells "
+                        "use them, so two inputs with the same cells, cleaned alike, still correspond by "
+                        "index.";
+      return this->Succeeded(counts, stage);
     }
     xyz = PointsOf(target);
     return true;

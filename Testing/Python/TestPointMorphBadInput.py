@@ -44,7 +44,8 @@ for method in ("Physical", "Linear"):
     # different counts without correspondence
     few = pmt.producer(cloud(target[:300]))
     m = PointMorph(Input=src, Target=few, Method=method)
-    expect_error(method + " count mismatch", m, ["320", "300", "CorrespondenceArrayName"])
+    expect_error(method + " count mismatch", m, ["320", "300", "CorrespondenceArrayName", "Splitting",
+                                                 "per-face normals", "Clean", "Merge Points"])
     Delete(m)
 
     # correspondence array missing / out of range / repeated / wrong components
@@ -82,6 +83,28 @@ for method in ("Physical", "Linear"):
     m = PointMorph(Input=pmt.producer(vtkPolyData()), Target=tgt, Method=method)
     expect_error(method + " empty source", m, ["no points"])
     Delete(m)
+
+# The usual way into a count mismatch: Generate Surface Normals with Splitting on (a cylinder's rims are
+# sharp edges) against the same surface without; the fix the message gives (Clean on both) works.
+cylinder = Triangulate(Input=Clean(Input=Cylinder(Resolution=24, Height=2.0, Capping=1)))
+split = GenerateSurfaceNormals(Input=cylinder, Splitting=1, FeatureAngle=30.0)
+moved = Transform(Input=GenerateSurfaceNormals(Input=cylinder, Splitting=0))
+moved.Transform.Rotate = [0.0, 0.0, 20.0]
+n_split = servermanager.Fetch(split).GetNumberOfPoints()
+n_moved = servermanager.Fetch(moved).GetNumberOfPoints()
+m = PointMorph(Input=split, Target=moved)
+expect_error("split normals", m, [str(n_split), str(n_moved), "Splitting", "Clean"])
+Delete(m)
+m = PointMorph(Input=Clean(Input=split), Target=Clean(Input=moved))
+d = pmt.fetch(m, 0.5)
+ok.check(d.GetNumberOfPoints() == n_moved, "after Clean on both: %d points morphed (split input had %d)"
+         % (d.GetNumberOfPoints(), n_split))
+# The cleaned pair corresponds point for point: the Target is a rotation of the Input, so the shell is
+# not stretched. Measured 1.8e-17 (the Transform's float32 points are rigid only to 1e-7, too far for
+# the rigid shortcut); a wrong order would stretch the shell by order one.
+energy = pmt.field_value(d, "TotalStretchingEnergy")
+ok.check(energy < 1e-12, "after Clean on both: the pair corresponds (rigid, stretching energy %s)" % energy)
+Delete(m)
 
 # too few points for the neighbourhood
 tiny = pmt.producer(cloud(source[:10]))
