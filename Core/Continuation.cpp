@@ -7,6 +7,7 @@
 
 #include <Eigen/Dense>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <string>
@@ -227,6 +228,7 @@ Status MorphPlanImpl::computeStates(const ProgressCallback& progress)
   }
   path.endAlignment = kabsch(y, target.points, plan.areaWeights);
   cacheStateJets();
+  computeEnergyRanges();
   path.ready = true;
   // Frames need no factor (Hermite interpolation of the cached path): give its memory back.
   path.scratchFactor.reset();
@@ -271,6 +273,48 @@ void MorphPlanImpl::cacheStateJets()
     });
   }
   stats.frameCacheBytes = bytes;
+}
+
+namespace
+{
+// The smallest value and the 99th percentile (nearest rank) of values; reorders them.
+void minAndPercentile(std::vector<double>& values, double range[2])
+{
+  range[0] = range[1] = 0.0;
+  if (values.empty())
+  {
+    return;
+  }
+  range[0] = *std::min_element(values.begin(), values.end());
+  const auto rank = std::ptrdiff_t(std::ceil(0.99 * double(values.size()))) - 1;
+  std::nth_element(values.begin(), values.begin() + rank, values.end());
+  range[1] = values[std::size_t(rank)];
+}
+} // namespace
+
+// The energy densities' range over the path, from the cached states (one surfel evaluation each, about a
+// frame's cost): every frame reports it, so colours can be fixed once for the whole morph. Per point,
+// not area-weighted: it is for colouring points. Frames between the states interpolate them, so their
+// values stay near this range (the 99th percentile leaves the hottest 1% above it on purpose).
+void MorphPlanImpl::computeEnergyRanges()
+{
+  path.stretchingRange[0] = path.stretchingRange[1] = 0.0;
+  path.bendingRange[0] = path.bendingRange[1] = 0.0;
+  if (!solver.computeEnergies)
+  {
+    return;
+  }
+  const int N = solver.incrementalSteps;
+  std::vector<double> stretching, bending;
+  Frame state;
+  for (int k = 0; k <= N; ++k)
+  {
+    evaluateFrame(path.states[std::size_t(k)].x, double(k) / N, state);
+    stretching.insert(stretching.end(), state.stretchingEnergy.begin(), state.stretchingEnergy.end());
+    bending.insert(bending.end(), state.bendingEnergy.begin(), state.bendingEnergy.end());
+  }
+  minAndPercentile(stretching, path.stretchingRange);
+  minAndPercentile(bending, path.bendingRange);
 }
 
 } // namespace pointmorph

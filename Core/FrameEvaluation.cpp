@@ -108,6 +108,11 @@ Status MorphPlanImpl::frame(double t, Frame& out, const ProgressCallback& progre
       return s;
     }
     placeRigidly(t, out);
+    for (int c = 0; c < 2; ++c)
+    {
+      out.stretchingEnergyRange[c] = path.stretchingRange[c];
+      out.bendingEnergyRange[c] = path.bendingRange[c];
+    }
   }
   return finishFrame(out);
 }

@@ -41,6 +41,13 @@ struct Frame
   double totalStretchingEnergy = 0.0;   ///< area-weighted sum of stretchingEnergy
   double totalBendingEnergy = 0.0;      ///< area-weighted sum of bendingEnergy
   double totalResidualEnergy = 0.0;     ///< area-weighted sum of residualEnergy
+  /// The energy densities' range over the whole path (not this frame): the smallest value and the 99th
+  /// percentile of all points' values at all cached continuation states. The same in every frame of a
+  /// path, so a colour map set from it means the same at every t; the percentile, not the maximum, so
+  /// that a few hot spots do not leave the rest of the surface in one colour. Zero with computeEnergies
+  /// off or for a rigid target (all energies are zero).
+  double stretchingEnergyRange[2] = { 0.0, 0.0 };
+  double bendingEnergyRange[2] = { 0.0, 0.0 };
   FrameDiagnostics diagnostics;
 };
 

@@ -134,7 +134,9 @@ struct PathData
   // Frame cache: per cached state k, per surfel, the jets of x_k and of v_k (2 x 18 doubles). A frame
   // between t_k and t_k+1 combines four jets with the Hermite weights instead of summing K neighbours.
   std::vector<std::vector<ApproximantJet>> stateJets;
-  RigidMotion endAlignment;                           // y(1) -> target
+  RigidMotion endAlignment;                 // y(1) -> target
+  double stretchingRange[2] = { 0.0, 0.0 }; // min and 99th percentile over the cached states
+  double bendingRange[2] = { 0.0, 0.0 };
   std::shared_ptr<const Factorization> scratchFactor; // reused for factors that are not cached
 };
 
@@ -183,6 +185,7 @@ public:
   Status tangent(
     const std::vector<Eigen::Vector3d>& at, const Factorization& factor, std::vector<Eigen::Vector3d>& v);
   void cacheStateJets();
+  void computeEnergyRanges();
   void clearStates()
   {
     path.ready = false;

@@ -25,6 +25,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <memory>
 #include <mutex>
 #include <sstream>
@@ -333,6 +334,39 @@ vtkSmartPointer<vtkDoubleArray> MoveToArray(const char* name, int components, st
   array->SetArray(data, size, 0, vtkAbstractArray::VTK_DATA_ARRAY_USER_DEFINED);
   array->SetArrayFreeFunction(&ReleaseHandedBuffer);
   return array;
+}
+
+/// The log-scaled energies' floor: six decades below the top of the path's range (the 99th percentile),
+/// so the log colours span the whole path's pattern and the zeros (t = 0, degenerate points) sit at the
+/// bottom. A path without energy (rigid) has no top: its floor is the smallest normal double.
+double LogFloor(const double range[2])
+{
+  return range[1] > 0.0 ? 1e-6 * range[1] : std::numeric_limits<double>::min();
+}
+
+/// log10(max(e, floor)) of each value.
+vtkSmartPointer<vtkDoubleArray> LogArray(const char* name, const std::vector<double>& values, double floor)
+{
+  auto array = vtkSmartPointer<vtkDoubleArray>::New();
+  array->SetName(name);
+  array->SetNumberOfTuples(static_cast<vtkIdType>(values.size()));
+  for (std::size_t i = 0; i < values.size(); ++i)
+  {
+    array->SetValue(static_cast<vtkIdType>(i), std::log10(std::max(values[i], floor)));
+  }
+  return array;
+}
+
+/// A field array of one tuple of two components (a range).
+void AddFieldRange(vtkFieldData* fd, const char* name, double lo, double hi)
+{
+  auto array = vtkSmartPointer<vtkDoubleArray>::New();
+  array->SetName(name);
+  array->SetNumberOfComponents(2);
+  array->SetNumberOfTuples(1);
+  array->SetTypedComponent(0, 0, lo);
+  array->SetTypedComponent(0, 1, hi);
+  fd->AddArray(array);
 }
 
 void AddFieldValue(vtkFieldData* fd, const char* name, double value)
@@ -791,6 +825,12 @@ void vtkPointMorphFilter::FillOutput(
   const std::pair<const char*, std::vector<double>*> energies[] = { { "StretchingEnergy",
                                                                       &frame.stretchingEnergy },
     { "BendingEnergy", &frame.bendingEnergy }, { "ResidualEnergy", &frame.residualEnergy } };
+  if (physical && this->ComputeEnergies && frame.stretchingEnergy.size() == n)
+  {
+    outPD->AddArray(
+      LogArray("LogStretchingEnergy", frame.stretchingEnergy, LogFloor(frame.stretchingEnergyRange)));
+    outPD->AddArray(LogArray("LogBendingEnergy", frame.bendingEnergy, LogFloor(frame.bendingEnergyRange)));
+  }
   for (const auto& [name, values] : energies)
   {
     if (physical && this->ComputeEnergies && values->size() == n)
@@ -809,6 +849,17 @@ void vtkPointMorphFilter::FillOutput(
       AddFieldValue(fd, "TotalStretchingEnergy", frame.totalStretchingEnergy);
       AddFieldValue(fd, "TotalBendingEnergy", frame.totalBendingEnergy);
       AddFieldValue(fd, "TotalResidualEnergy", frame.totalResidualEnergy);
+      // The path's range (the same in every frame): for a colour map that holds over the whole morph.
+      const std::pair<const char*, const double*> ranges[] = {
+        { "StretchingEnergy", frame.stretchingEnergyRange }, { "BendingEnergy", frame.bendingEnergyRange }
+      };
+      for (const auto& [name, range] : ranges)
+      {
+        const double floor = LogFloor(range);
+        AddFieldRange(fd, (std::string(name) + "Range").c_str(), range[0], range[1]);
+        AddFieldRange(fd, (std::string("Log") + name + "Range").c_str(),
+          std::log10(std::max(range[0], floor)), std::log10(std::max(range[1], floor)));
+      }
     }
     auto solves = vtkSmartPointer<vtkIntArray>::New();
     solves->SetName("Solves");

@@ -17,13 +17,21 @@
         the Input's own normals or, without them, like its polygons), Displacement (position minus
         Input position), StretchingEnergy and BendingEnergy (energy per unit area of the
         deformation away from the Input: membrane and bending parts) and ResidualEnergy (energy
-        per unit area of the strain left against the target strain interpolated to t). Energies
-        and normals are given with Method Physical only.
+        per unit area of the strain left against the target strain interpolated to t),
+        LogStretchingEnergy and LogBendingEnergy (log10 of the energy, floored at 1e-6 times the
+        top of the path's range, so zeros sit at the bottom of the scale). Energies and normals
+        are given with Method Physical only.
 
         Field data (one value each; plot them against t with Plot Global Variables Over Time):
         MorphTime, the t of this frame (the requested time clamped to [0, 1]);
         TotalStretchingEnergy, TotalBendingEnergy and TotalResidualEnergy, the area-weighted sums
         of the point energies (the shell's energies of this frame);
+        StretchingEnergyRange and BendingEnergyRange, two components: the smallest value and the
+        99th percentile of the energy over all points of all cached continuation states, the same
+        in every frame (a colour range for the whole morph, already known at t = 0 where every
+        energy is 0; the percentile keeps a few hot spots from flattening the rest);
+        LogStretchingEnergyRange and LogBendingEnergyRange, the same for the log arrays (six
+        decades up to the log of the top);
         Solves, the number of linear solves spent on this frame: 0 when it is served from the
         cached continuation path (the default: every frame after the first), positive only when
         a frame is refined by Gauss-Newton iterations at t. The continuation itself runs once,

@@ -1,9 +1,13 @@
 """Render a PointMorph morph to a PNG sequence and a Linear-versus-Physical still (pvbatch).
 
-    pvbatch render_morph.py [output-folder] [--model bar|human] [--frames N] [--plugin PointMorph.so]
+    pvbatch render_morph.py [output-folder] [--model bar|human] [--frames N] [--log-colours]
+                            [--plugin PointMorph.so]
 
 Writes into the output folder (default ./morph-frames):
-  morph_0000.png ... morph_<N-1>.png  the Physical morph, coloured by BendingEnergy, fixed camera;
+  morph_0000.png ... morph_<N-1>.png  the Physical morph, coloured by BendingEnergy on the path's
+                                      range (field data BendingEnergyRange, the same in every frame;
+                                      with --log-colours LogBendingEnergy on LogBendingEnergyRange),
+                                      fixed camera;
   compare_t0.5.png                    Linear blend (left) and Physical morph (right) at t = 0.5, with
                                       the source and the target as thin outlines for small models
                                       (the paper's Figures 1 and 2: the blend shortens what the
@@ -70,6 +74,9 @@ def parse_arguments(argv):
     parser.add_argument("--source", help="source file (any reader ParaView has)")
     parser.add_argument("--target", help="target file with corresponding points")
     parser.add_argument("--frames", type=int, default=21, help="number of frames (default 21)")
+    parser.add_argument("--log-colours", action="store_true",
+                        help="colour by LogBendingEnergy on the path's log range (default: BendingEnergy "
+                             "on the path's range [0, 99th percentile])")
     parser.add_argument("--size", type=int, nargs=2, default=(800, 600), metavar=("W", "H"))
     parser.add_argument("--plugin", help="path of PointMorph.so")
     parser.add_argument("--no-compare", action="store_true", help="skip the side-by-side still")
@@ -178,28 +185,33 @@ def main(argv):
     times = [i / (args.frames - 1) for i in range(args.frames)]
     bounds = union_bounds([morph], times)
 
-    # energy range over the whole morph, so the colours mean the same in every frame
-    top = 0.0
-    for t in times:
-        morph.UpdatePipeline(t)
-        info = morph.GetDataInformation().GetPointDataInformation().GetArrayInformation(
-            "BendingEnergy")
-        if info is not None:
-            top = builtins.max(top, info.GetComponentRange(0)[1])
-    top = top if top > 0 else 1.0
+    # The energy range over the whole morph, so the colours mean the same in every frame: the filter
+    # puts the path's range (min and 99th percentile over the cached continuation states) in field data
+    # as BendingEnergyRange, the same in every frame, known already at t = 0 where every energy is 0.
+    # With --log-colours the log-scaled array and its range (six decades below the top) are used: the
+    # pattern over a whole body instead of its few hot spots.
+    morph.UpdatePipeline(0.0)
+    colour = "LogBendingEnergy" if args.log_colours else "BendingEnergy"
+    path_range = morph.FieldData[colour + "Range"]
+    if path_range is not None:
+        bottom, top = path_range.GetRange(0)[0], path_range.GetRange(1)[0]
+    else:
+        bottom, top = 0.0, 0.0
+    if not top > bottom:
+        bottom, top = 0.0, 1.0
 
     aspect = args.size[0] / float(args.size[1])
     view = new_view(args.size)
     display = simple.Show(morph, view)
-    simple.ColorBy(display, ("POINTS", "BendingEnergy"))
-    lut = simple.GetColorTransferFunction("BendingEnergy")
+    simple.ColorBy(display, ("POINTS", colour))
+    lut = simple.GetColorTransferFunction(colour)
     lut.ApplyPreset("Inferno (matplotlib)", True)
     lut.AutomaticRescaleRangeMode = "Never"
-    lut.RescaleTransferFunction(0.0, top)
-    simple.GetOpacityTransferFunction("BendingEnergy").RescaleTransferFunction(0.0, top)
+    lut.RescaleTransferFunction(bottom, top)
+    simple.GetOpacityTransferFunction(colour).RescaleTransferFunction(bottom, top)
     display.SetScalarBarVisibility(view, True)
     bar = simple.GetScalarBar(lut, view)
-    bar.Title = "Bending energy density"
+    bar.Title = "log10 bending energy density" if args.log_colours else "Bending energy density"
     bar.ComponentTitle = ""
     bar.TitleColor = bar.LabelColor = [0.1, 0.1, 0.1]
     place_camera(view, bounds, direction, up, aspect)
@@ -226,7 +238,7 @@ def main(argv):
                 show_outline(target, v, t)
             d = simple.Show(proxy, v)
             if proxy is morph:
-                simple.ColorBy(d, ("POINTS", "BendingEnergy"))
+                simple.ColorBy(d, ("POINTS", colour))
             else:
                 d.ColorArrayName = ["POINTS", ""]
                 d.AmbientColor = d.DiffuseColor = [0.75, 0.75, 0.8]
@@ -236,7 +248,7 @@ def main(argv):
             views.append(v)
         # showing the morph in new views may rescale the shared colour map: pin it again
         lut.AutomaticRescaleRangeMode = "Never"
-        lut.RescaleTransferFunction(0.0, top)
+        lut.RescaleTransferFunction(bottom, top)
         layout = simple.CreateLayout("compare")
         layout.SplitHorizontal(0, 0.5)
         simple.AssignViewToLayout(view=views[0], layout=layout, hint=1)

@@ -7,6 +7,7 @@
 #include <Eigen/Geometry>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 using namespace pointmorph;
@@ -225,5 +226,51 @@ TEST(MorphBar, NormalsAreTheCylindersAndKeepTheReferenceSide)
   for (std::size_t i = 0; i < g1.normals.size(); ++i)
   {
     EXPECT_EQ(g1.normals[i], -f1.normals[i]);
+  }
+}
+
+// The path's energy range, in every frame: known at t = 0 (where every energy is 0), the same at every t,
+// and holding the later frames' energies: the bottom at or below each frame's smallest value, the top
+// (the 99th percentile of all points of the cached states) above the interior's exact bending density
+// at t = 1 and above all but the hottest few percent of any frame's points.
+TEST(MorphBar, EnergyRangeHoldsOverThePath)
+{
+  BarCase bar;
+  auto plan = makePlan(bar, GeometryOptions(), SolverOptions());
+  Frame f0;
+  ASSERT_TRUE(plan->frame(0.0, f0).ok());
+  const double* s = f0.stretchingEnergyRange;
+  const double* b = f0.bendingEnergyRange;
+  const double h = 0.01 * bar.diag, nu = 0.3;
+  const double exact = 0.5 * h * h * h / (12 * (1 - nu * nu)) * Pi * Pi; // interior bending at t = 1
+  std::printf("bar energy range: stretching [%.3g, %.3g], bending [%.3g, %.3g] (interior bending at t = 1: "
+              "%.3g); t = 0 energies max %.3g\n",
+    s[0], s[1], b[0], b[1], exact, *std::max_element(f0.bendingEnergy.begin(), f0.bendingEnergy.end()));
+  // At t = 0 the energies are 0 (the source), the range is not.
+  EXPECT_EQ(*std::max_element(f0.bendingEnergy.begin(), f0.bendingEnergy.end()), 0.0);
+  // Measured: bending top 1.003 times the interior's exact value (the top 1% are t = 1 boundary points),
+  // stretching top 0.23 of the bending top (the boundary's one-sided supports stretch a little).
+  EXPECT_GT(b[1], 0.9 * exact);
+  EXPECT_LT(b[1], 3.0 * exact);
+  EXPECT_GT(s[1], 0.0);
+  EXPECT_LT(s[1], b[1]);
+  EXPECT_EQ(b[0], 0.0);
+  for (double t : { 0.25, 0.37, 0.5, 0.75, 1.0 })
+  {
+    Frame f;
+    ASSERT_TRUE(plan->frame(t, f).ok());
+    EXPECT_EQ(f.bendingEnergyRange[0], b[0]);
+    EXPECT_EQ(f.bendingEnergyRange[1], b[1]);
+    EXPECT_EQ(f.stretchingEnergyRange[1], s[1]);
+    const auto within = [](const std::vector<double>& e, const double* r) {
+      return double(std::count_if(e.begin(), e.end(), [&](double v) { return v >= r[0] && v <= r[1]; })) /
+        double(e.size());
+    };
+    const double inB = within(f.bendingEnergy, b), inS = within(f.stretchingEnergy, s);
+    std::printf("  t = %.2f: %.1f%% of bending, %.1f%% of stretching densities inside the range\n", t,
+      100 * inB, 100 * inS);
+    // Measured: all points inside up to t = 0.5, 94.1% (bending) and 97.8% (stretching) at t = 1.
+    EXPECT_GT(inB, 0.9);
+    EXPECT_GT(inS, 0.9);
   }
 }

@@ -101,7 +101,7 @@ ok.check(d.GetNumberOfPoints() == n_moved, "after Clean on both: %d points morph
          % (d.GetNumberOfPoints(), n_split))
 # The cleaned pair corresponds point for point: the Target is a rotation of the Input, so the shell is
 # not stretched. Measured 1.8e-17 (the Transform's float32 points are rigid only to 1e-7, too far for
-# the rigid shortcut); a wrong order would stretch the shell by order one.
+# the rigid shortcut); a wrong order would stretch the shell.
 energy = pmt.field_value(d, "TotalStretchingEnergy")
 ok.check(energy < 1e-12, "after Clean on both: the pair corresponds (rigid, stretching energy %s)" % energy)
 Delete(m)

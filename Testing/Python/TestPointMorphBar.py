@@ -89,6 +89,40 @@ ok.check(progress.values and not progress.inside(), "repeating t = 0.37 runs no 
          % progress.values)
 ok.check(solves == 0, "repeating t = 0.37 costs no solve (%s)" % solves)
 ok.check(np.array_equal(pmt.points_of(again), p), "repeating t = 0.37 gives the same frame")
+# The path's energy ranges in field data (min, 99th percentile over the cached states): the same in
+# every frame, not degenerate at t = 0 where every energy is 0, and holding the later frames' energies;
+# the log arrays are log10(max(e, 1e-6 x the range's top)).
+def field_range(data, name):
+    a = data.GetFieldData().GetArray(name)
+    return None if a is None or a.GetNumberOfComponents() != 2 else a.GetTuple2(0)
+
+
+ranges = {}
+for t in (0.0, 0.25, 0.5, 0.75, 1.0):
+    d = pmt.fetch(morph, t)
+    for name in ("StretchingEnergy", "BendingEnergy"):
+        r = field_range(d, name + "Range")
+        lr = field_range(d, "Log" + name + "Range")
+        if not ok.check(r is not None and lr is not None, "t = %g: field data %sRange and Log%sRange"
+                        % (t, name, name)):
+            continue
+        e = pmt.point_array(d, name)
+        log_e = pmt.point_array(d, "Log" + name)
+        floor = 1e-6 * r[1]
+        ranges.setdefault(name, r)
+        ok.check(r == ranges[name], "t = %g: %sRange is the path's (%s)" % (t, name, r))
+        ok.check(r[0] == 0.0 and r[1] > 0.0, "t = %g: %sRange [%.3g, %.3g] is not degenerate" % (t, name, *r))
+        inside = np.mean((e >= r[0]) & (e <= r[1]))
+        # Measured: every point inside up to t = 0.5, 94.1% (bending) at t = 1 (its boundary is hottest).
+        ok.check(inside > 0.9, "t = %g: %.1f%% of %s inside the range" % (t, 100 * inside, name))
+        ok.check(log_e is not None and np.abs(log_e - np.log10(np.maximum(e, floor))).max() < 1e-12,
+                 "t = %g: Log%s = log10(max(e, %.2g))" % (t, name, floor))
+        ok.check(abs(lr[0] - np.log10(floor)) < 1e-12 and abs(lr[1] - np.log10(r[1])) < 1e-12,
+                 "t = %g: Log%sRange = [%.2f, %.2f]" % (t, name, *lr))
+        if t == 0.0:
+            ok.check(e.max() == 0.0, "t = 0: %s is 0 everywhere" % name)
+print("path ranges: %s" % ranges)
+
 morph.ComputeEnergies = 0
 d = pmt.fetch(morph, 0.37)
 ok.check(d.GetPointData().GetArray("BendingEnergy") is None, "ComputeEnergies off: no energy arrays")
