@@ -38,6 +38,8 @@ namespace
 {
 /// The entry the XML panel shows for "no correspondence array".
 const char* const ByIndexName = "(by index)";
+/// The entry the XML panel shows for "no per-point material array".
+const char* const NoArrayName = "(none)";
 
 /// The polygonal cells the output carries, derived from the source once per source change.
 struct OutputTopology
@@ -429,6 +431,8 @@ vtkPointMorphFilter::vtkPointMorphFilter()
 vtkPointMorphFilter::~vtkPointMorphFilter()
 {
   this->SetCorrespondenceArrayName(nullptr);
+  this->SetYoungsModulusScaleArrayName(nullptr);
+  this->SetThicknessArrayName(nullptr);
   delete this->Internals;
 }
 
@@ -709,7 +713,7 @@ bool vtkPointMorphFilter::PhysicalFrame(
 {
   // Each step re-uses what is still valid: the plan (source and geometry options), the solver options,
   // the target forms; a change of time only evaluates the frame from the cached states.
-  const bool computed = this->UpdatePlan(source) && this->UpdateSolverOptions() &&
+  const bool computed = this->UpdatePlan(source) && this->UpdateSolverOptions(source) &&
     this->UpdateTarget(target, source->GetNumberOfPoints()) &&
     this->Succeeded(
       this->Internals->Plan->frame(t, frame, ProgressIn(this, 0.6, 1.0)), "Computing the frame");
@@ -759,19 +763,76 @@ bool vtkPointMorphFilter::UpdatePlan(vtkPointSet* source)
 }
 
 //------------------------------------------------------------------------------
-bool vtkPointMorphFilter::UpdateSolverOptions()
+bool vtkPointMorphFilter::PerPointValues(
+  vtkPointSet* source, const char* property, const char* name, std::vector<double>& values)
+{
+  values.clear();
+  const std::string arrayName = name ? name : "";
+  if (arrayName.empty() || arrayName == NoArrayName)
+  {
+    return true;
+  }
+  vtkDataArray* array = source->GetPointData()->GetArray(arrayName.c_str());
+  if (!array)
+  {
+    std::ostringstream names;
+    for (int a = 0; a < source->GetPointData()->GetNumberOfArrays(); ++a)
+    {
+      const char* arrayNameA = source->GetPointData()->GetArrayName(a);
+      names << (a ? ", " : "") << (arrayNameA ? arrayNameA : "(unnamed)");
+    }
+    vtkErrorMacro(<< property << " is '" << arrayName
+                  << "' but the Input has no numeric point array of that name (point arrays: "
+                  << (names.str().empty() ? std::string("none") : names.str())
+                  << "). Pick an existing array or choose (none) for a uniform material. The output is "
+                     "empty.");
+    return false;
+  }
+  if (array->GetNumberOfComponents() != 1)
+  {
+    vtkErrorMacro(<< property << " '" << arrayName << "' has " << array->GetNumberOfComponents()
+                  << " components; it must have one (a value per Input point). The output is empty.");
+    return false;
+  }
+  values.resize(static_cast<std::size_t>(array->GetNumberOfTuples()));
+  for (std::size_t i = 0; i < values.size(); ++i)
+  {
+    values[i] = array->GetComponent(static_cast<vtkIdType>(i), 0);
+  }
+  return true;
+}
+
+//------------------------------------------------------------------------------
+bool vtkPointMorphFilter::UpdateSolverOptions(vtkPointSet* source)
 {
   pointmorph::SolverOptions solver;
   solver.material.youngsModulus = this->YoungsModulus;
   solver.material.poissonRatio = this->PoissonRatio;
   solver.material.thickness = this->Thickness;
+  if (!this->PerPointValues(source, "YoungsModulusScaleArrayName", this->YoungsModulusScaleArrayName,
+        solver.material.youngsModulusScale) ||
+    !this->PerPointValues(
+      source, "ThicknessArrayName", this->ThicknessArrayName, solver.material.thicknessPerPoint))
+  {
+    return false;
+  }
   solver.incrementalSteps = this->IncrementalSteps;
   solver.iterationsPerStep = this->IterationsPerStep;
   solver.detailOffsets = this->DetailOffsets;
   solver.computeEnergies = this->ComputeEnergies;
   pointmorph::MorphPlan& plan = *this->Internals->Plan;
   // Core keeps the cached path when the options equal the current ones.
-  return this->Succeeded(plan.setSolverOptions(solver), "Setting the solver options");
+  // A bad per-point value is found by Core; the stage names the arrays it came from.
+  std::string stage = "Setting the solver options";
+  if (!solver.material.youngsModulusScale.empty())
+  {
+    stage += std::string(" (YoungsModulusScaleArrayName '") + this->YoungsModulusScaleArrayName + "')";
+  }
+  if (!solver.material.thicknessPerPoint.empty())
+  {
+    stage += std::string(" (ThicknessArrayName '") + this->ThicknessArrayName + "')";
+  }
+  return this->Succeeded(plan.setSolverOptions(solver), stage.c_str());
 }
 
 //------------------------------------------------------------------------------
@@ -884,6 +945,10 @@ void vtkPointMorphFilter::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "Method: " << (this->Method == LINEAR ? "Linear" : "Physical") << "\n";
   os << indent << "CorrespondenceArrayName: "
      << (this->CorrespondenceArrayName ? this->CorrespondenceArrayName : "(none)") << "\n";
+  os << indent << "YoungsModulusScaleArrayName: "
+     << (this->YoungsModulusScaleArrayName ? this->YoungsModulusScaleArrayName : "(none)") << "\n";
+  os << indent << "ThicknessArrayName: " << (this->ThicknessArrayName ? this->ThicknessArrayName : "(none)")
+     << "\n";
   os << indent << "ComputeEnergies: " << this->ComputeEnergies << "\n";
   os << indent << "DetailOffsets: " << this->DetailOffsets << "\n";
   os << indent << "Basis: " << (this->Basis == LINEAR_PAPER ? "Linear (paper)" : "Quadratic") << "\n";

@@ -151,6 +151,19 @@ public:
   ///@}
 
   ///@{
+  /**
+   * Per-point materials (soft and stiff regions of one surface): the names of one-component point
+   * arrays of the Input holding, per point, a factor on YoungsModulus and an absolute thickness
+   * (replacing Thickness there). Empty (default) or "(none)": uniform. Values must be positive and
+   * finite; Core checks them.
+   */
+  vtkSetStringMacro(YoungsModulusScaleArrayName);
+  vtkGetStringMacro(YoungsModulusScaleArrayName);
+  vtkSetStringMacro(ThicknessArrayName);
+  vtkGetStringMacro(ThicknessArrayName);
+  ///@}
+
+  ///@{
   /** Number of continuation steps N between t = 0 and t = 1 (default 5, in [1, 1000]). */
   vtkSetMacro(IncrementalSteps, int);
   vtkGetMacro(IncrementalSteps, int);
@@ -224,6 +237,8 @@ protected:
   int IterationsPerStep = 2;
   int Method = PHYSICAL;
   char* CorrespondenceArrayName = nullptr;
+  char* YoungsModulusScaleArrayName = nullptr;
+  char* ThicknessArrayName = nullptr;
   bool ComputeEnergies = true;
   bool DetailOffsets = true;
   int Basis = QUADRATIC;
@@ -248,7 +263,10 @@ private:
   bool LinearFrame(vtkPointSet* source, vtkPointSet* target, double t, pointmorph::Frame& frame);
   bool PhysicalFrame(vtkPointSet* source, vtkPointSet* target, double t, pointmorph::Frame& frame);
   bool UpdatePlan(vtkPointSet* source);
-  bool UpdateSolverOptions();
+  bool UpdateSolverOptions(vtkPointSet* source);
+  /// The values of the Input point array named by a per-point material property (empty for none).
+  bool PerPointValues(
+    vtkPointSet* source, const char* property, const char* name, std::vector<double>& values);
   bool UpdateTarget(vtkPointSet* target, vtkIdType n);
   bool TargetInSourceOrder(vtkPointSet* target, vtkIdType n, std::vector<double>& xyz);
   void FillOutput(vtkPointSet* source, double t, pointmorph::Frame& frame, vtkPolyData* output);

@@ -46,6 +46,8 @@
         <DataTypeDomain name="input_type">
           <DataType value="vtkPointSet"/>
         </DataTypeDomain>
+        <InputArrayDomain name="input_point_arrays" attribute_type="point"
+          number_of_components="1" optional="1"/>
         <Documentation
           short_help="The source surface (t = 0)."
           long_help="The source point set: a surface mesh or a point cloud (any vtkPointSet).">
@@ -163,6 +165,46 @@
           <PropertyWidgetDecorator type="GenericDecorator" mode="visibility" property="Method" value="0"/>
         </Hints>
       </DoubleVectorProperty>
+
+      <StringVectorProperty name="YoungsModulusScaleArrayName" command="SetYoungsModulusScaleArrayName"
+        label="Young's Modulus Scale Array Name" number_of_elements="1" default_values="(none)">
+        <ArrayListDomain name="array_list" input_domain_name="input_point_arrays" none_string="(none)">
+          <RequiredProperties>
+            <Property name="Input" function="Input"/>
+          </RequiredProperties>
+        </ArrayListDomain>
+        <Documentation
+          short_help="Optional Input point array: a per-point factor on Young's modulus."
+          long_help="A one-component Input point array of positive factors on Young's Modulus: stiff and soft regions of one surface. (none): uniform.">
+          Optional one-component point array of the Input: per point, a positive factor on
+          Young's Modulus, for stiff and soft regions of one surface (a stiff region keeps its
+          shape longer). (none): a uniform material.
+        </Documentation>
+        <Hints>
+          <!-- only the Physical method (0) uses it: hidden with Method Linear -->
+          <PropertyWidgetDecorator type="GenericDecorator" mode="visibility" property="Method" value="0"/>
+        </Hints>
+      </StringVectorProperty>
+
+      <StringVectorProperty name="ThicknessArrayName" command="SetThicknessArrayName"
+        label="Thickness Array Name" number_of_elements="1" default_values="(none)">
+        <ArrayListDomain name="array_list" input_domain_name="input_point_arrays" none_string="(none)">
+          <RequiredProperties>
+            <Property name="Input" function="Input"/>
+          </RequiredProperties>
+        </ArrayListDomain>
+        <Documentation
+          short_help="Optional Input point array: a per-point shell thickness (data units)."
+          long_help="A one-component Input point array of positive thicknesses in data units, replacing Thickness. (none): uniform.">
+          Optional one-component point array of the Input: per point, the shell thickness in data
+          units (positive), replacing Thickness. Bending stiffness grows as the cube of the
+          thickness, stretching stiffness linearly. (none): a uniform thickness.
+        </Documentation>
+        <Hints>
+          <!-- only the Physical method (0) uses it: hidden with Method Linear -->
+          <PropertyWidgetDecorator type="GenericDecorator" mode="visibility" property="Method" value="0"/>
+        </Hints>
+      </StringVectorProperty>
 
       <IntVectorProperty name="NumberOfNodes" command="SetNumberOfNodes" number_of_elements="1"
         default_values="0" panel_visibility="advanced">
@@ -306,6 +348,8 @@
         <Property name="YoungsModulus"/>
         <Property name="PoissonRatio"/>
         <Property name="Thickness"/>
+        <Property name="YoungsModulusScaleArrayName"/>
+        <Property name="ThicknessArrayName"/>
       </PropertyGroup>
       <PropertyGroup label="Discretisation">
         <Property name="NumberOfNodes"/>

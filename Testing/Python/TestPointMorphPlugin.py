@@ -107,7 +107,8 @@ ok.check(abs(pmt.field_value(d, "MorphTime") - 1.0) < 1e-15, "t = 1.5 is clamped
 ok.check(any("clamped" in w for w in catcher.warnings), "clamping warns (%s)" % catcher.warnings)
 
 # The panel hides what Method Linear does not use: a visibility decorator on Method = 0 (Physical).
-physical_only = ("YoungsModulus", "PoissonRatio", "Thickness", "NumberOfNodes", "NeighborhoodSize", "Basis",
+physical_only = ("YoungsModulus", "PoissonRatio", "Thickness", "YoungsModulusScaleArrayName",
+                 "ThicknessArrayName", "NumberOfNodes", "NeighborhoodSize", "Basis",
                  "DetailOffsets", "IncrementalSteps", "IterationsPerStep", "ComputeEnergies")
 for name in physical_only + ("NumberOfFrames", "CorrespondenceArrayName"):
     hints = morph.GetProperty(name).SMProperty.GetHints()
