@@ -37,10 +37,15 @@
  * normals if it has them, else with the area-weighted normals of its polygons, else (a point cloud)
  * with the sign of Core's local charts, which need not agree between neighbours), Displacement (3
  * components), StretchingEnergy, BendingEnergy and ResidualEnergy (energy per unit
- * area; only with ComputeEnergies and Method Physical). The points and these arrays are Core's own
- * buffers, handed to VTK without a copy. Field data: MorphTime (the t used); with Method Physical
- * also Solves (linear solves spent on this frame; 0 when it is interpolated from the cached path)
- * and, with ComputeEnergies, TotalStretchingEnergy, TotalBendingEnergy and TotalResidualEnergy.
+ * area; only with ComputeEnergies and Method Physical) and LogStretchingEnergy, LogBendingEnergy
+ * (log10 of the energy, floored at 1e-6 of the top of the path's range). The points and the
+ * Core arrays are Core's own buffers, handed to VTK without a copy. Field data: MorphTime (the t
+ * used); with Method Physical also Solves (linear solves spent on this frame; 0 when it is
+ * interpolated from the cached path) and, with ComputeEnergies, TotalStretchingEnergy,
+ * TotalBendingEnergy and TotalResidualEnergy, and the path's ranges StretchingEnergyRange,
+ * BendingEnergyRange (two components: the smallest value and the 99th percentile over all points
+ * of the cached continuation states, the same in every frame: a colour range for the whole morph)
+ * and LogStretchingEnergyRange, LogBendingEnergyRange (the same for the log arrays).
  * The output's DATA_TIME_STEP is the requested time.
  *
  * Parameters: the ranges are Core's (pointmorph::parameterRules in Core/Validation.h, the same as
