@@ -25,6 +25,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <memory>
 #include <mutex>
 #include <sstream>
@@ -37,6 +38,8 @@ namespace
 {
 /// The entry the XML panel shows for "no correspondence array".
 const char* const ByIndexName = "(by index)";
+/// The entry the XML panel shows for "no per-point material array".
+const char* const NoArrayName = "(none)";
 
 /// The polygonal cells the output carries, derived from the source once per source change.
 struct OutputTopology
@@ -215,6 +218,74 @@ std::vector<double> AreasOf(const OutputTopology& topo, const std::vector<double
   return areas;
 }
 
+/// The directions that orient the output's normals (MorphPlan::setReferenceNormals): the source's own
+/// point normals if it has them, else the area-weighted normals of the triangles (polygons fanned,
+/// strips split) around each point, else none (a point cloud: Core's chart orientation stays).
+std::vector<double> ReferenceNormalsOf(
+  vtkPointSet* source, const OutputTopology& topo, const std::vector<double>& xyz)
+{
+  const std::size_t n = xyz.size() / 3;
+  vtkDataArray* given = source->GetPointData()->GetNormals();
+  if (given && given->GetNumberOfComponents() == 3 &&
+    static_cast<std::size_t>(given->GetNumberOfTuples()) == n)
+  {
+    std::vector<double> normals(3 * n);
+    for (std::size_t i = 0; i < n; ++i)
+    {
+      given->GetTuple(static_cast<vtkIdType>(i), &normals[3 * i]);
+    }
+    return normals;
+  }
+  std::vector<double> normals(3 * n, 0.0);
+  bool any = false;
+  // (b - a) x (c - a) is twice the triangle's area times its unit normal: the sum weights by area.
+  auto addTriangle = [&](vtkIdType a, vtkIdType b, vtkIdType c, bool flip) {
+    if (a < 0 || b < 0 || c < 0 || static_cast<std::size_t>(std::max({ a, b, c })) >= n)
+    {
+      return;
+    }
+    const double* pa = &xyz[3 * a];
+    const double* pb = &xyz[3 * b];
+    const double* pc = &xyz[3 * c];
+    const double u[3] = { pb[0] - pa[0], pb[1] - pa[1], pb[2] - pa[2] };
+    const double v[3] = { pc[0] - pa[0], pc[1] - pa[1], pc[2] - pa[2] };
+    const double sign = flip ? -1.0 : 1.0;
+    const double w[3] = { sign * (u[1] * v[2] - u[2] * v[1]), sign * (u[2] * v[0] - u[0] * v[2]),
+      sign * (u[0] * v[1] - u[1] * v[0]) };
+    for (const vtkIdType p : { a, b, c })
+    {
+      for (int k = 0; k < 3; ++k)
+      {
+        normals[3 * p + k] += w[k];
+      }
+    }
+    any = true;
+  };
+  vtkIdType npts;
+  const vtkIdType* pts;
+  if (topo.Polys)
+  {
+    for (topo.Polys->InitTraversal(); topo.Polys->GetNextCell(npts, pts);)
+    {
+      for (vtkIdType k = 1; k + 1 < npts; ++k)
+      {
+        addTriangle(pts[0], pts[k], pts[k + 1], false);
+      }
+    }
+  }
+  if (topo.Strips)
+  {
+    for (topo.Strips->InitTraversal(); topo.Strips->GetNextCell(npts, pts);)
+    {
+      for (vtkIdType k = 0; k + 2 < npts; ++k)
+      {
+        addTriangle(pts[k], pts[k + 1], pts[k + 2], k % 2 == 1); // every other strip triangle turns back
+      }
+    }
+  }
+  return any ? normals : std::vector<double>();
+}
+
 /// The Core buffers VTK arrays hold without a copy, keyed by their data pointer. A VTK free function
 /// receives only that pointer, so the vector it belongs to is found here. Never destroyed: arrays may be
 /// released after static destruction began (at exit).
@@ -265,6 +336,39 @@ vtkSmartPointer<vtkDoubleArray> MoveToArray(const char* name, int components, st
   array->SetArray(data, size, 0, vtkAbstractArray::VTK_DATA_ARRAY_USER_DEFINED);
   array->SetArrayFreeFunction(&ReleaseHandedBuffer);
   return array;
+}
+
+/// The log-scaled energies' floor: six decades below the top of the path's range (the 99th percentile),
+/// so the log colours span the whole path's pattern and the zeros (t = 0, degenerate points) sit at the
+/// bottom. A path without energy (rigid) has no top: its floor is the smallest normal double.
+double LogFloor(const double range[2])
+{
+  return range[1] > 0.0 ? 1e-6 * range[1] : std::numeric_limits<double>::min();
+}
+
+/// log10(max(e, floor)) of each value.
+vtkSmartPointer<vtkDoubleArray> LogArray(const char* name, const std::vector<double>& values, double floor)
+{
+  auto array = vtkSmartPointer<vtkDoubleArray>::New();
+  array->SetName(name);
+  array->SetNumberOfTuples(static_cast<vtkIdType>(values.size()));
+  for (std::size_t i = 0; i < values.size(); ++i)
+  {
+    array->SetValue(static_cast<vtkIdType>(i), std::log10(std::max(values[i], floor)));
+  }
+  return array;
+}
+
+/// A field array of one tuple of two components (a range).
+void AddFieldRange(vtkFieldData* fd, const char* name, double lo, double hi)
+{
+  auto array = vtkSmartPointer<vtkDoubleArray>::New();
+  array->SetName(name);
+  array->SetNumberOfComponents(2);
+  array->SetNumberOfTuples(1);
+  array->SetTypedComponent(0, 0, lo);
+  array->SetTypedComponent(0, 1, hi);
+  fd->AddArray(array);
 }
 
 void AddFieldValue(vtkFieldData* fd, const char* name, double value)
@@ -327,6 +431,8 @@ vtkPointMorphFilter::vtkPointMorphFilter()
 vtkPointMorphFilter::~vtkPointMorphFilter()
 {
   this->SetCorrespondenceArrayName(nullptr);
+  this->SetYoungsModulusScaleArrayName(nullptr);
+  this->SetThicknessArrayName(nullptr);
   delete this->Internals;
 }
 
@@ -520,9 +626,19 @@ bool vtkPointMorphFilter::TargetInSourceOrder(vtkPointSet* target, vtkIdType n, 
   const auto un = static_cast<std::size_t>(n);
   if (idName.empty())
   {
-    if (!this->Succeeded(pointmorph::correspondenceByIndex(un, target->GetNumberOfPoints()), stage))
+    pointmorph::Status counts = pointmorph::correspondenceByIndex(un, target->GetNumberOfPoints());
+    if (!counts.ok())
     {
-      return false;
+      // Core states the counts and the two ways out; the usual ways into it are ParaView's own.
+      counts.message += " Usual causes of a count mismatch between two samplings of one surface: "
+                        "Generate Surface Normals with Splitting on duplicates the points along sharp "
+                        "edges (turn Splitting off, or apply it after Point Morph); ParaView's OBJ reader "
+                        "splits vertices per face corner when the OBJ carries per-face normals (f v//vn), "
+                        "for example 3301 vertices read as 19794 points. Apply Clean (Merge Points on) to "
+                        "such an input before Point Morph; Clean numbers the points in the order its cells "
+                        "use them, so two inputs with the same cells, cleaned alike, still correspond by "
+                        "index.";
+      return this->Succeeded(counts, stage);
     }
     xyz = PointsOf(target);
     return true;
@@ -597,7 +713,7 @@ bool vtkPointMorphFilter::PhysicalFrame(
 {
   // Each step re-uses what is still valid: the plan (source and geometry options), the solver options,
   // the target forms; a change of time only evaluates the frame from the cached states.
-  const bool computed = this->UpdatePlan(source) && this->UpdateSolverOptions() &&
+  const bool computed = this->UpdatePlan(source) && this->UpdateSolverOptions(source) &&
     this->UpdateTarget(target, source->GetNumberOfPoints()) &&
     this->Succeeded(
       this->Internals->Plan->frame(t, frame, ProgressIn(this, 0.6, 1.0)), "Computing the frame");
@@ -636,24 +752,87 @@ bool vtkPointMorphFilter::UpdatePlan(vtkPointSet* source)
     internals.Plan.reset();
     return this->Succeeded(status, "Building the morph plan");
   }
+  const std::vector<double> reference = ReferenceNormalsOf(source, internals.TopologyFor(source), xyz);
+  if (!this->Succeeded(internals.Plan->setReferenceNormals(reference), "Orienting the normals"))
+  {
+    internals.Plan.reset();
+    return false;
+  }
   internals.PlanSourceStamp = stamp;
   return true;
 }
 
 //------------------------------------------------------------------------------
-bool vtkPointMorphFilter::UpdateSolverOptions()
+bool vtkPointMorphFilter::PerPointValues(
+  vtkPointSet* source, const char* property, const char* name, std::vector<double>& values)
+{
+  values.clear();
+  const std::string arrayName = name ? name : "";
+  if (arrayName.empty() || arrayName == NoArrayName)
+  {
+    return true;
+  }
+  vtkDataArray* array = source->GetPointData()->GetArray(arrayName.c_str());
+  if (!array)
+  {
+    std::ostringstream names;
+    for (int a = 0; a < source->GetPointData()->GetNumberOfArrays(); ++a)
+    {
+      const char* arrayNameA = source->GetPointData()->GetArrayName(a);
+      names << (a ? ", " : "") << (arrayNameA ? arrayNameA : "(unnamed)");
+    }
+    vtkErrorMacro(<< property << " is '" << arrayName
+                  << "' but the Input has no numeric point array of that name (point arrays: "
+                  << (names.str().empty() ? std::string("none") : names.str())
+                  << "). Pick an existing array or choose (none) for a uniform material. The output is "
+                     "empty.");
+    return false;
+  }
+  if (array->GetNumberOfComponents() != 1)
+  {
+    vtkErrorMacro(<< property << " '" << arrayName << "' has " << array->GetNumberOfComponents()
+                  << " components; it must have one (a value per Input point). The output is empty.");
+    return false;
+  }
+  values.resize(static_cast<std::size_t>(array->GetNumberOfTuples()));
+  for (std::size_t i = 0; i < values.size(); ++i)
+  {
+    values[i] = array->GetComponent(static_cast<vtkIdType>(i), 0);
+  }
+  return true;
+}
+
+//------------------------------------------------------------------------------
+bool vtkPointMorphFilter::UpdateSolverOptions(vtkPointSet* source)
 {
   pointmorph::SolverOptions solver;
   solver.material.youngsModulus = this->YoungsModulus;
   solver.material.poissonRatio = this->PoissonRatio;
   solver.material.thickness = this->Thickness;
+  if (!this->PerPointValues(source, "YoungsModulusScaleArrayName", this->YoungsModulusScaleArrayName,
+        solver.material.youngsModulusScale) ||
+    !this->PerPointValues(
+      source, "ThicknessArrayName", this->ThicknessArrayName, solver.material.thicknessPerPoint))
+  {
+    return false;
+  }
   solver.incrementalSteps = this->IncrementalSteps;
   solver.iterationsPerStep = this->IterationsPerStep;
   solver.detailOffsets = this->DetailOffsets;
   solver.computeEnergies = this->ComputeEnergies;
   pointmorph::MorphPlan& plan = *this->Internals->Plan;
   // Core keeps the cached path when the options equal the current ones.
-  return this->Succeeded(plan.setSolverOptions(solver), "Setting the solver options");
+  // A bad per-point value is found by Core; the stage names the arrays it came from.
+  std::string stage = "Setting the solver options";
+  if (!solver.material.youngsModulusScale.empty())
+  {
+    stage += std::string(" (YoungsModulusScaleArrayName '") + this->YoungsModulusScaleArrayName + "')";
+  }
+  if (!solver.material.thicknessPerPoint.empty())
+  {
+    stage += std::string(" (ThicknessArrayName '") + this->ThicknessArrayName + "')";
+  }
+  return this->Succeeded(plan.setSolverOptions(solver), stage.c_str());
 }
 
 //------------------------------------------------------------------------------
@@ -700,9 +879,19 @@ void vtkPointMorphFilter::FillOutput(
     output->GetCellData()->PassData(source->GetCellData());
   }
   outPD->AddArray(MoveToArray("Displacement", 3, std::move(frame.displacement)));
+  if (frame.normals.size() == 3 * n)
+  {
+    outPD->SetNormals(MoveToArray("Normals", 3, std::move(frame.normals)));
+  }
   const std::pair<const char*, std::vector<double>*> energies[] = { { "StretchingEnergy",
                                                                       &frame.stretchingEnergy },
     { "BendingEnergy", &frame.bendingEnergy }, { "ResidualEnergy", &frame.residualEnergy } };
+  if (physical && this->ComputeEnergies && frame.stretchingEnergy.size() == n)
+  {
+    outPD->AddArray(
+      LogArray("LogStretchingEnergy", frame.stretchingEnergy, LogFloor(frame.stretchingEnergyRange)));
+    outPD->AddArray(LogArray("LogBendingEnergy", frame.bendingEnergy, LogFloor(frame.bendingEnergyRange)));
+  }
   for (const auto& [name, values] : energies)
   {
     if (physical && this->ComputeEnergies && values->size() == n)
@@ -721,6 +910,17 @@ void vtkPointMorphFilter::FillOutput(
       AddFieldValue(fd, "TotalStretchingEnergy", frame.totalStretchingEnergy);
       AddFieldValue(fd, "TotalBendingEnergy", frame.totalBendingEnergy);
       AddFieldValue(fd, "TotalResidualEnergy", frame.totalResidualEnergy);
+      // The path's range (the same in every frame): for a colour map that holds over the whole morph.
+      const std::pair<const char*, const double*> ranges[] = {
+        { "StretchingEnergy", frame.stretchingEnergyRange }, { "BendingEnergy", frame.bendingEnergyRange }
+      };
+      for (const auto& [name, range] : ranges)
+      {
+        const double floor = LogFloor(range);
+        AddFieldRange(fd, (std::string(name) + "Range").c_str(), range[0], range[1]);
+        AddFieldRange(fd, (std::string("Log") + name + "Range").c_str(),
+          std::log10(std::max(range[0], floor)), std::log10(std::max(range[1], floor)));
+      }
     }
     auto solves = vtkSmartPointer<vtkIntArray>::New();
     solves->SetName("Solves");
@@ -745,6 +945,10 @@ void vtkPointMorphFilter::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "Method: " << (this->Method == LINEAR ? "Linear" : "Physical") << "\n";
   os << indent << "CorrespondenceArrayName: "
      << (this->CorrespondenceArrayName ? this->CorrespondenceArrayName : "(none)") << "\n";
+  os << indent << "YoungsModulusScaleArrayName: "
+     << (this->YoungsModulusScaleArrayName ? this->YoungsModulusScaleArrayName : "(none)") << "\n";
+  os << indent << "ThicknessArrayName: " << (this->ThicknessArrayName ? this->ThicknessArrayName : "(none)")
+     << "\n";
   os << indent << "ComputeEnergies: " << this->ComputeEnergies << "\n";
   os << indent << "DetailOffsets: " << this->DetailOffsets << "\n";
   os << indent << "Basis: " << (this->Basis == LINEAR_PAPER ? "Linear (paper)" : "Quadratic") << "\n";

@@ -32,11 +32,20 @@
  * Output: a vtkPolyData with the morphed points, the source's vertices, lines, polygons and strips
  * (for a vtkPolyData source; 0-, 1- and 2-D cells for other point sets; vertex cells for a point
  * cloud), the source's point data (except normals, which no longer apply) and the point arrays
- * Displacement (3 components), StretchingEnergy, BendingEnergy and ResidualEnergy (energy per unit
- * area; only with ComputeEnergies and Method Physical). The points and these arrays are Core's own
- * buffers, handed to VTK without a copy. Field data: MorphTime (the t used); with Method Physical
- * also Solves (linear solves spent on this frame; 0 when it is interpolated from the cached path)
- * and, with ComputeEnergies, TotalStretchingEnergy, TotalBendingEnergy and TotalResidualEnergy.
+ * Normals (with Method Physical, set as the output's point normals: the unit normal of the morphed
+ * shell at each point, oriented once per source so that at t = 0 it agrees with the source's own point
+ * normals if it has them, else with the area-weighted normals of its polygons, else (a point cloud)
+ * with the sign of Core's local charts, which need not agree between neighbours), Displacement (3
+ * components), StretchingEnergy, BendingEnergy and ResidualEnergy (energy per unit
+ * area; only with ComputeEnergies and Method Physical) and LogStretchingEnergy, LogBendingEnergy
+ * (log10 of the energy, floored at 1e-6 of the top of the path's range). The points and the
+ * Core arrays are Core's own buffers, handed to VTK without a copy. Field data: MorphTime (the t
+ * used); with Method Physical also Solves (linear solves spent on this frame; 0 when it is
+ * interpolated from the cached path) and, with ComputeEnergies, TotalStretchingEnergy,
+ * TotalBendingEnergy and TotalResidualEnergy, and the path's ranges StretchingEnergyRange,
+ * BendingEnergyRange (two components: the smallest value and the 99th percentile over all points
+ * of the cached continuation states, the same in every frame: a colour range for the whole morph)
+ * and LogStretchingEnergyRange, LogBendingEnergyRange (the same for the log arrays).
  * The output's DATA_TIME_STEP is the requested time.
  *
  * Parameters: the ranges are Core's (pointmorph::parameterRules in Core/Validation.h, the same as
@@ -98,7 +107,8 @@ public:
 
   ///@{
   /**
-   * Number of time steps reported to the pipeline, evenly spanning [0, 1] (default 11, in [2, 1001]).
+   * Number of time steps reported to the pipeline, evenly spanning [0, 1] (default 101, in [2, 1001]: the
+   * quarter times are among the steps; the paper shows 100 frames, and a frame costs about a millisecond).
    * Any time in [0, 1] can be requested, not only these.
    */
   vtkSetMacro(NumberOfFrames, int);
@@ -143,6 +153,19 @@ public:
    */
   vtkSetMacro(Thickness, double);
   vtkGetMacro(Thickness, double);
+  ///@}
+
+  ///@{
+  /**
+   * Per-point materials (soft and stiff regions of one surface): the names of one-component point
+   * arrays of the Input holding, per point, a factor on YoungsModulus and an absolute thickness
+   * (replacing Thickness there). Empty (default) or "(none)": uniform. Values must be positive and
+   * finite; Core checks them.
+   */
+  vtkSetStringMacro(YoungsModulusScaleArrayName);
+  vtkGetStringMacro(YoungsModulusScaleArrayName);
+  vtkSetStringMacro(ThicknessArrayName);
+  vtkGetStringMacro(ThicknessArrayName);
   ///@}
 
   ///@{
@@ -209,7 +232,7 @@ protected:
   int RequestData(
     vtkInformation* request, vtkInformationVector** inputVector, vtkInformationVector* outputVector) override;
 
-  int NumberOfFrames = 11;
+  int NumberOfFrames = 101;
   vtkIdType NumberOfNodes = 0;
   int NeighborhoodSize = 24;
   double YoungsModulus = 1.0;
@@ -219,6 +242,8 @@ protected:
   int IterationsPerStep = 2;
   int Method = PHYSICAL;
   char* CorrespondenceArrayName = nullptr;
+  char* YoungsModulusScaleArrayName = nullptr;
+  char* ThicknessArrayName = nullptr;
   bool ComputeEnergies = true;
   bool DetailOffsets = true;
   int Basis = QUADRATIC;
@@ -243,7 +268,10 @@ private:
   bool LinearFrame(vtkPointSet* source, vtkPointSet* target, double t, pointmorph::Frame& frame);
   bool PhysicalFrame(vtkPointSet* source, vtkPointSet* target, double t, pointmorph::Frame& frame);
   bool UpdatePlan(vtkPointSet* source);
-  bool UpdateSolverOptions();
+  bool UpdateSolverOptions(vtkPointSet* source);
+  /// The values of the Input point array named by a per-point material property (empty for none).
+  bool PerPointValues(
+    vtkPointSet* source, const char* property, const char* name, std::vector<double>& values);
   bool UpdateTarget(vtkPointSet* target, vtkIdType n);
   bool TargetInSourceOrder(vtkPointSet* target, vtkIdType n, std::vector<double>& xyz);
   void FillOutput(vtkPointSet* source, double t, pointmorph::Frame& frame, vtkPolyData* output);

@@ -10,10 +10,32 @@
         morphing of point-sampled surfaces", 2005, with corrected mechanics). The morph parameter
         is exposed as time: the filter reports NumberOfFrames time steps in [0, 1] and any time in
         [0, 1] can be shown. Points correspond by index, or through a Target point array holding
-        the Input index of each Target point. The output carries the Input's cells and point data
-        and the arrays Displacement, StretchingEnergy, BendingEnergy and ResidualEnergy (energy
-        per unit area), with the totals in field data (use Plot Data Over Time to plot them
-        against t). Method Linear gives the plain blend of positions for comparison.
+        the Input index of each Target point. Method Linear gives the plain blend of positions
+        for comparison.
+
+        Point arrays: Normals (the point normals of the morphed shell, unit length, oriented like
+        the Input's own normals or, without them, like its polygons), Displacement (position minus
+        Input position), StretchingEnergy and BendingEnergy (energy per unit area of the
+        deformation away from the Input: membrane and bending parts) and ResidualEnergy (energy
+        per unit area of the strain left against the target strain interpolated to t),
+        LogStretchingEnergy and LogBendingEnergy (log10 of the energy, floored at 1e-6 times the
+        top of the path's range, so zeros sit at the bottom of the scale). Energies and normals
+        are given with Method Physical only.
+
+        Field data (one value each; plot them against t with Plot Global Variables Over Time):
+        MorphTime, the t of this frame (the requested time clamped to [0, 1]);
+        TotalStretchingEnergy, TotalBendingEnergy and TotalResidualEnergy, the area-weighted sums
+        of the point energies (the shell's energies of this frame);
+        StretchingEnergyRange and BendingEnergyRange, two components: the smallest value and the
+        99th percentile of the energy over all points of all cached continuation states, the same
+        in every frame (a colour range for the whole morph, already known at t = 0 where every
+        energy is 0; the percentile keeps a few hot spots from flattening the rest);
+        LogStretchingEnergyRange and LogBendingEnergyRange, the same for the log arrays (six
+        decades up to the log of the top);
+        Solves, the number of linear solves spent on this frame: 0 when it is served from the
+        cached continuation path (the default: every frame after the first), positive only when
+        a frame is refined by Gauss-Newton iterations at t. The continuation itself runs once,
+        at the first request after a change of the inputs or parameters.
       </Documentation>
 
       <InputProperty name="Input" command="SetInputConnection" port_index="0">
@@ -24,6 +46,8 @@
         <DataTypeDomain name="input_type">
           <DataType value="vtkPointSet"/>
         </DataTypeDomain>
+        <InputArrayDomain name="input_point_arrays" attribute_type="point"
+          number_of_components="1" optional="1"/>
         <Documentation
           short_help="The source surface (t = 0)."
           long_help="The source point set: a surface mesh or a point cloud (any vtkPointSet).">
@@ -84,12 +108,13 @@
       </IntVectorProperty>
 
       <IntVectorProperty name="NumberOfFrames" command="SetNumberOfFrames" number_of_elements="1"
-        default_values="11">
+        default_values="101">
         <IntRangeDomain name="range" min="2" max="1001"/>
         <Documentation
           short_help="Number of time steps reported, evenly spanning [0, 1]."
           long_help="Number of time steps the filter reports for the animation, evenly spanning t in [0, 1].">
-          Number of time steps the filter reports, evenly spanning t in [0, 1] (in [2, 1001]). Any
+          Number of time steps the filter reports, evenly spanning t in [0, 1] (in [2, 1001];
+          the default 101 puts t = 0.25, 0.5 and 0.75 on the time toolbar). Any
           time in [0, 1] can still be requested, for example with the animation in Sequence mode.
         </Documentation>
       </IntVectorProperty>
@@ -103,6 +128,10 @@
           Young's modulus E, in [1e-100, 1e100]. It scales the stretching and the bending stiffness
           alike, so with a uniform material it changes the energy values, not the shapes.
         </Documentation>
+        <Hints>
+          <!-- only the Physical method (0) uses it: hidden with Method Linear -->
+          <PropertyWidgetDecorator type="GenericDecorator" mode="visibility" property="Method" value="0"/>
+        </Hints>
       </DoubleVectorProperty>
 
       <DoubleVectorProperty name="PoissonRatio" command="SetPoissonRatio" label="Poisson Ratio"
@@ -115,6 +144,10 @@
           negative values describe auxetic materials). With nu = 0 the energy is the Frobenius norm
           of the strain change, as in the paper.
         </Documentation>
+        <Hints>
+          <!-- only the Physical method (0) uses it: hidden with Method Linear -->
+          <PropertyWidgetDecorator type="GenericDecorator" mode="visibility" property="Method" value="0"/>
+        </Hints>
       </DoubleVectorProperty>
 
       <DoubleVectorProperty name="Thickness" command="SetThickness" number_of_elements="1"
@@ -127,7 +160,51 @@
           bounding-box diagonal. The ratio of stretching to bending stiffness is 12 / h^2: thinner
           shells bend rather than stretch.
         </Documentation>
+        <Hints>
+          <!-- only the Physical method (0) uses it: hidden with Method Linear -->
+          <PropertyWidgetDecorator type="GenericDecorator" mode="visibility" property="Method" value="0"/>
+        </Hints>
       </DoubleVectorProperty>
+
+      <StringVectorProperty name="YoungsModulusScaleArrayName" command="SetYoungsModulusScaleArrayName"
+        label="Young's Modulus Scale Array Name" number_of_elements="1" default_values="(none)">
+        <ArrayListDomain name="array_list" input_domain_name="input_point_arrays" none_string="(none)">
+          <RequiredProperties>
+            <Property name="Input" function="Input"/>
+          </RequiredProperties>
+        </ArrayListDomain>
+        <Documentation
+          short_help="Optional Input point array: a per-point factor on Young's modulus."
+          long_help="A one-component Input point array of positive factors on Young's Modulus: stiff and soft regions of one surface. (none): uniform.">
+          Optional one-component point array of the Input: per point, a positive factor on
+          Young's Modulus, for stiff and soft regions of one surface (a stiff region keeps its
+          shape longer). (none): a uniform material.
+        </Documentation>
+        <Hints>
+          <!-- only the Physical method (0) uses it: hidden with Method Linear -->
+          <PropertyWidgetDecorator type="GenericDecorator" mode="visibility" property="Method" value="0"/>
+        </Hints>
+      </StringVectorProperty>
+
+      <StringVectorProperty name="ThicknessArrayName" command="SetThicknessArrayName"
+        label="Thickness Array Name" number_of_elements="1" default_values="(none)">
+        <ArrayListDomain name="array_list" input_domain_name="input_point_arrays" none_string="(none)">
+          <RequiredProperties>
+            <Property name="Input" function="Input"/>
+          </RequiredProperties>
+        </ArrayListDomain>
+        <Documentation
+          short_help="Optional Input point array: a per-point shell thickness (data units)."
+          long_help="A one-component Input point array of positive thicknesses in data units, replacing Thickness. (none): uniform.">
+          Optional one-component point array of the Input: per point, the shell thickness in data
+          units (positive), replacing Thickness. Bending stiffness grows as the cube of the
+          thickness, stretching stiffness linearly. (none): a uniform thickness.
+        </Documentation>
+        <Hints>
+          <!-- only the Physical method (0) uses it: hidden with Method Linear -->
+          <PropertyWidgetDecorator type="GenericDecorator" mode="visibility" property="Method" value="0"/>
+        </Hints>
+      </StringVectorProperty>
 
       <IntVectorProperty name="NumberOfNodes" command="SetNumberOfNodes" number_of_elements="1"
         default_values="0" panel_visibility="advanced">
@@ -139,6 +216,10 @@
           nodes chosen by hierarchical clustering above that. Fewer nodes are faster; every point
           is still evaluated from the nodes. Other than 0, at least NeighborhoodSize + 1.
         </Documentation>
+        <Hints>
+          <!-- only the Physical method (0) uses it: hidden with Method Linear -->
+          <PropertyWidgetDecorator type="GenericDecorator" mode="visibility" property="Method" value="0"/>
+        </Hints>
       </IntVectorProperty>
 
       <IntVectorProperty name="NeighborhoodSize" command="SetNeighborhoodSize"
@@ -151,6 +232,10 @@
           24, in [3, 256]). Smaller is faster but noisier; the quadratic basis needs at least 6,
           the linear one 3, and the Input at least K + 1 points.
         </Documentation>
+        <Hints>
+          <!-- only the Physical method (0) uses it: hidden with Method Linear -->
+          <PropertyWidgetDecorator type="GenericDecorator" mode="visibility" property="Method" value="0"/>
+        </Hints>
       </IntVectorProperty>
 
       <IntVectorProperty name="IncrementalSteps" command="SetIncrementalSteps"
@@ -164,6 +249,10 @@
           steps is a cubic Hermite interpolation of the cached path (no solve). More steps follow
           large rotations more reliably.
         </Documentation>
+        <Hints>
+          <!-- only the Physical method (0) uses it: hidden with Method Linear -->
+          <PropertyWidgetDecorator type="GenericDecorator" mode="visibility" property="Method" value="0"/>
+        </Hints>
       </IntVectorProperty>
 
       <IntVectorProperty name="IterationsPerStep" command="SetIterationsPerStep"
@@ -175,6 +264,10 @@
           Gauss-Newton iterations per continuation step (default 2, in [1, 50]). One is faster and
           less accurate; more than three rarely helps.
         </Documentation>
+        <Hints>
+          <!-- only the Physical method (0) uses it: hidden with Method Linear -->
+          <PropertyWidgetDecorator type="GenericDecorator" mode="visibility" property="Method" value="0"/>
+        </Hints>
       </IntVectorProperty>
 
       <IntVectorProperty name="ComputeEnergies" command="SetComputeEnergies"
@@ -187,6 +280,10 @@
           unit area, measured from the Input) and their totals in field data. Off saves time when
           only the shapes are needed.
         </Documentation>
+        <Hints>
+          <!-- only the Physical method (0) uses it: hidden with Method Linear -->
+          <PropertyWidgetDecorator type="GenericDecorator" mode="visibility" property="Method" value="0"/>
+        </Hints>
       </IntVectorProperty>
 
       <IntVectorProperty name="DetailOffsets" command="SetDetailOffsets" number_of_elements="1"
@@ -199,6 +296,10 @@
           detail finer than the node spacing (or noise) follows the surface instead of being
           smoothed away.
         </Documentation>
+        <Hints>
+          <!-- only the Physical method (0) uses it: hidden with Method Linear -->
+          <PropertyWidgetDecorator type="GenericDecorator" mode="visibility" property="Method" value="0"/>
+        </Hints>
       </IntVectorProperty>
 
       <IntVectorProperty name="Basis" command="SetBasis" number_of_elements="1"
@@ -214,6 +315,10 @@
           (1, x, y), whose second derivatives vanish, so bending is not represented; kept to
           compare with the paper.
         </Documentation>
+        <Hints>
+          <!-- only the Physical method (0) uses it: hidden with Method Linear -->
+          <PropertyWidgetDecorator type="GenericDecorator" mode="visibility" property="Method" value="0"/>
+        </Hints>
       </IntVectorProperty>
 
       <DoubleVectorProperty name="TimestepValues" information_only="1" repeatable="1">
@@ -243,6 +348,8 @@
         <Property name="YoungsModulus"/>
         <Property name="PoissonRatio"/>
         <Property name="Thickness"/>
+        <Property name="YoungsModulusScaleArrayName"/>
+        <Property name="ThicknessArrayName"/>
       </PropertyGroup>
       <PropertyGroup label="Discretisation">
         <Property name="NumberOfNodes"/>

@@ -4,8 +4,10 @@
 #include "Parallel.h"
 #include "Shapes.h"
 
+#include <Eigen/Geometry>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 using namespace pointmorph;
@@ -164,5 +166,111 @@ TEST(MorphBar, ResultsDoNotDependOnTheThreadCount)
   for (std::size_t i = 0; i < a.positions.size(); ++i)
   {
     ASSERT_EQ(a.positions[i], b.positions[i]) << "bit-identical frames expected at " << i;
+  }
+}
+
+// The frames' normals: unit vectors, oriented by the reference normals once at t = 0 and kept along the
+// path, so that the flat bar's +z side becomes the half cylinder's inner side (the bend is towards +z:
+// the axis is the line x = 0, z = 1/pi), and placed like the positions (at t = 1 in place).
+TEST(MorphBar, NormalsAreTheCylindersAndKeepTheReferenceSide)
+{
+  BarCase bar;
+  auto plan = makePlan(bar, GeometryOptions(), SolverOptions());
+  const std::size_t n = bar.flat.points.size() / 3;
+  std::vector<double> up(3 * n, 0.0);
+  for (std::size_t i = 0; i < n; ++i)
+  {
+    up[3 * i + 2] = 1.0;
+  }
+  ASSERT_TRUE(plan->setReferenceNormals(up).ok());
+  EXPECT_FALSE(plan->setReferenceNormals(std::vector<double>(3, 1.0)).ok()); // wrong count refused
+  Frame f0, fh, f1;
+  ASSERT_TRUE(plan->frame(0.0, f0).ok());
+  ASSERT_TRUE(plan->frame(0.5, fh).ok());
+  ASSERT_TRUE(plan->frame(1.0, f1).ok());
+  const auto worstAngle = [&](const Frame& f, double k, double& unitError) {
+    double worst = 0.0;
+    unitError = 0.0;
+    for (std::size_t i = 0; i < n; ++i)
+    {
+      const Eigen::Vector3d m(f.normals[3 * i], f.normals[3 * i + 1], f.normals[3 * i + 2]);
+      const double a = k * bar.flat.points[3 * i];
+      const Eigen::Vector3d exact(-std::sin(a), 0.0, std::cos(a)); // towards the axis
+      unitError = std::max(unitError, std::abs(m.norm() - 1.0));
+      worst = std::max(worst, std::atan2(m.cross(exact).norm(), m.dot(exact)));
+    }
+    return worst;
+  };
+  double u0, uh, u1;
+  const double a0 = worstAngle(f0, 0.0, u0), ah = worstAngle(fh, Pi / 2, uh), a1 = worstAngle(f1, Pi, u1);
+  std::printf("bar normals: worst angle %.3g (t = 0), %.3g (t = 0.5), %.3g rad (t = 1); unit length off by "
+              "%.2g\n",
+    a0, ah, a1, std::max({ u0, uh, u1 }));
+  // Measured: 0 at t = 0 (the flat bar's chart normals are exact), 1.4e-3 at t = 0.5 and 6.1e-4 rad at
+  // t = 1. The positions at t = 1 are the target's to round-off (detail offsets), the normals are the
+  // quadratic MLS approximant's: its error on the cylinder, largest at the one-sided boundary supports.
+  EXPECT_LT(a0, 1e-12);
+  EXPECT_LT(ah, 1e-2);
+  EXPECT_LT(a1, 5e-3);
+  EXPECT_LT(std::max({ u0, uh, u1 }), 1e-14); // unit vectors to round-off
+  // The opposite reference flips every normal and nothing else.
+  for (double& v : up)
+  {
+    v = -v;
+  }
+  ASSERT_TRUE(plan->setReferenceNormals(up).ok());
+  Frame g1;
+  ASSERT_TRUE(plan->frame(1.0, g1).ok());
+  EXPECT_EQ(g1.positions, f1.positions);
+  EXPECT_EQ(g1.diagnostics.solves, 0); // the path stayed cached
+  for (std::size_t i = 0; i < g1.normals.size(); ++i)
+  {
+    EXPECT_EQ(g1.normals[i], -f1.normals[i]);
+  }
+}
+
+// The path's energy range, in every frame: known at t = 0 (where every energy is 0), the same at every t,
+// and holding the later frames' energies: the bottom at or below each frame's smallest value, the top
+// (the 99th percentile of all points of the cached states) above the interior's exact bending density
+// at t = 1 and above all but the hottest few percent of any frame's points.
+TEST(MorphBar, EnergyRangeHoldsOverThePath)
+{
+  BarCase bar;
+  auto plan = makePlan(bar, GeometryOptions(), SolverOptions());
+  Frame f0;
+  ASSERT_TRUE(plan->frame(0.0, f0).ok());
+  const double* s = f0.stretchingEnergyRange;
+  const double* b = f0.bendingEnergyRange;
+  const double h = 0.01 * bar.diag, nu = 0.3;
+  const double exact = 0.5 * h * h * h / (12 * (1 - nu * nu)) * Pi * Pi; // interior bending at t = 1
+  std::printf("bar energy range: stretching [%.3g, %.3g], bending [%.3g, %.3g] (interior bending at t = 1: "
+              "%.3g); t = 0 energies max %.3g\n",
+    s[0], s[1], b[0], b[1], exact, *std::max_element(f0.bendingEnergy.begin(), f0.bendingEnergy.end()));
+  // At t = 0 the energies are 0 (the source), the range is not.
+  EXPECT_EQ(*std::max_element(f0.bendingEnergy.begin(), f0.bendingEnergy.end()), 0.0);
+  // Measured: bending top 1.003 times the interior's exact value (the top 1% are t = 1 boundary points),
+  // stretching top 0.23 of the bending top (the boundary's one-sided supports stretch a little).
+  EXPECT_GT(b[1], 0.9 * exact);
+  EXPECT_LT(b[1], 3.0 * exact);
+  EXPECT_GT(s[1], 0.0);
+  EXPECT_LT(s[1], b[1]);
+  EXPECT_EQ(b[0], 0.0);
+  for (double t : { 0.25, 0.37, 0.5, 0.75, 1.0 })
+  {
+    Frame f;
+    ASSERT_TRUE(plan->frame(t, f).ok());
+    EXPECT_EQ(f.bendingEnergyRange[0], b[0]);
+    EXPECT_EQ(f.bendingEnergyRange[1], b[1]);
+    EXPECT_EQ(f.stretchingEnergyRange[1], s[1]);
+    const auto within = [](const std::vector<double>& e, const double* r) {
+      return double(std::count_if(e.begin(), e.end(), [&](double v) { return v >= r[0] && v <= r[1]; })) /
+        double(e.size());
+    };
+    const double inB = within(f.bendingEnergy, b), inS = within(f.stretchingEnergy, s);
+    std::printf("  t = %.2f: %.1f%% of bending, %.1f%% of stretching densities inside the range\n", t,
+      100 * inB, 100 * inS);
+    // Measured: all points inside up to t = 0.5, 94.1% (bending) and 97.8% (stretching) at t = 1.
+    EXPECT_GT(inB, 0.9);
+    EXPECT_GT(inS, 0.9);
   }
 }

@@ -10,7 +10,9 @@ set(_pm_env
   "POINTMORPH_PLUGIN=$<TARGET_FILE:PointMorph>"
   "PYTHONPATH=${CMAKE_CURRENT_SOURCE_DIR}"
   "POINTMORPH_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
-  "POINTMORPH_TEST_OUTPUT=${CMAKE_CURRENT_BINARY_DIR}/output")
+  "POINTMORPH_TEST_OUTPUT=${CMAKE_CURRENT_BINARY_DIR}/output"
+  "POINTMORPH_BUILD_DIR=${PROJECT_BINARY_DIR}"
+  "POINTMORPH_HELP_BUILT=$<IF:$<BOOL:${_pm_no_help}>,OFF,ON>")
 file(MAKE_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}/output")
 
 # pointmorph_python_test(<name> <script> [TIMEOUT s] [RENDER] [WILL_FAIL] [COMMAND ...] [ARGS ...])
@@ -71,6 +73,8 @@ endfunction ()
 set(_dir "${CMAKE_CURRENT_SOURCE_DIR}")
 pointmorph_python_test(PointMorph.Python.Plugin "${_dir}/TestPointMorphPlugin.py")
 pointmorph_python_test(PointMorph.Python.Bar "${_dir}/TestPointMorphBar.py")
+pointmorph_python_test(PointMorph.Python.Normals "${_dir}/TestPointMorphNormals.py")
+pointmorph_python_test(PointMorph.Python.Materials "${_dir}/TestPointMorphMaterials.py")
 pointmorph_python_test(PointMorph.Python.Linear "${_dir}/TestPointMorphLinear.py")
 pointmorph_python_test(PointMorph.Python.BadInput "${_dir}/TestPointMorphBadInput.py")
 pointmorph_python_test(PointMorph.Python.Caching "${_dir}/TestPointMorphCaching.py")

@@ -1,6 +1,7 @@
 """The plugin loads; the filter has its properties and defaults; it reports the morph as time
 (TimestepValues) without the inputs' own time; a change of time does not re-execute upstream."""
 import builtins
+import os
 
 from paraview.simple import *  # noqa: F401,F403
 from paraview import servermanager
@@ -38,7 +39,7 @@ tgt.Transform.Rotate = [0, 0, 30]
 morph = PointMorph(Input=src, Target=tgt)
 
 expected = {
-    "NumberOfFrames": 11,
+    "NumberOfFrames": 101,
     "NumberOfNodes": 0,
     "NeighborhoodSize": 24,
     "YoungsModulus": 1.0,
@@ -68,15 +69,16 @@ for name in expected:
     ok.check(doc is not None and doc.GetShortHelp(), "%s has a short help" % name)
 
 steps = list(morph.TimestepValues)
-ok.check(len(steps) == 11, "11 TimestepValues (got %d)" % len(steps))
-ok.check(builtins.max(abs(a - i / 10.0) for i, a in enumerate(steps)) < 1e-12, "TimestepValues = 0, 0.1 .. 1")
+ok.check(len(steps) == 101, "101 TimestepValues (got %d)" % len(steps))
+ok.check(builtins.max(abs(a - i / 100.0) for i, a in enumerate(steps)) < 1e-12, "TimestepValues = 0, 0.01 .. 1")
+# the quarter times are on the time toolbar exactly (i / 100 is what the filter computes)
+ok.check(builtins.all(q in steps for q in (0.25, 0.5, 0.75)), "t = 0.25, 0.5, 0.75 are time steps")
 time_range = list(morph.GetPropertyValue("TimeRange"))
 ok.check(time_range == [0.0, 1.0], "TimeRange = [0, 1] (got %s)" % time_range)
 morph.NumberOfFrames = 5
 morph.UpdatePipelineInformation()
 ok.check(list(morph.TimestepValues) == [0.0, 0.25, 0.5, 0.75, 1.0], "NumberOfFrames 5 -> 5 steps")
 morph.NumberOfFrames = 11
-
 # the animation scene picks up the time steps
 scene = GetAnimationScene()
 scene.UpdateAnimationUsingDataTimeSteps()
@@ -103,6 +105,33 @@ catcher = pmt.ErrorCatcher(morph.GetClientSideObject())
 d = pmt.fetch(morph, 1.5)
 ok.check(abs(pmt.field_value(d, "MorphTime") - 1.0) < 1e-15, "t = 1.5 is clamped to 1")
 ok.check(any("clamped" in w for w in catcher.warnings), "clamping warns (%s)" % catcher.warnings)
+
+# The panel hides what Method Linear does not use: a visibility decorator on Method = 0 (Physical).
+physical_only = ("YoungsModulus", "PoissonRatio", "Thickness", "YoungsModulusScaleArrayName",
+                 "ThicknessArrayName", "NumberOfNodes", "NeighborhoodSize", "Basis",
+                 "DetailOffsets", "IncrementalSteps", "IterationsPerStep", "ComputeEnergies")
+for name in physical_only + ("NumberOfFrames", "CorrespondenceArrayName"):
+    hints = morph.GetProperty(name).SMProperty.GetHints()
+    decorator = hints.FindNestedElementByName("PropertyWidgetDecorator") if hints else None
+    hidden = (decorator is not None and decorator.GetAttribute("type") == "GenericDecorator"
+              and decorator.GetAttribute("mode") == "visibility" and decorator.GetAttribute("property") == "Method"
+              and decorator.GetAttribute("value") == "0")
+    ok.check(hidden == (name in physical_only),
+             "%s is %s with Method Linear" % (name, "hidden" if name in physical_only else "shown"))
+
+# Every field-data value is explained in the filter's help, and the help is built for the "?" button
+# when this ParaView's documentation tools are installed (see the top-level CMakeLists.txt).
+doc = morph.SMProxy.GetDocumentation().GetDescription()
+for word in ("MorphTime", "TotalStretchingEnergy", "TotalBendingEnergy", "TotalResidualEnergy", "Solves",
+             "linear solves", "Normals"):
+    ok.check(word in doc, "the filter's documentation explains %s" % word)
+help_html = os.path.join(os.environ.get("POINTMORPH_BUILD_DIR", ""), "Plugin", "paraview_help",
+                         "filters.PointMorph.html")
+if os.environ.get("POINTMORPH_HELP_BUILT") == "ON":
+    ok.check(os.path.isfile(help_html) and "linear solves" in open(help_html).read(),
+             "the GUI help page is built (%s)" % help_html)
+else:
+    print("skip  the GUI help page: the Qt help tools were not found at configure time")
 
 Delete(morph)
 ok.exit()
