@@ -445,12 +445,11 @@ void MorphPlanImpl::computeEnergyRanges()
   {
     return;
   }
-  const int N = solver.incrementalSteps;
   std::vector<double> stretching, bending;
   Frame state;
-  for (int k = 0; k <= N; ++k)
+  for (std::size_t k = 0; k < path.states.size(); ++k)
   {
-    evaluateFrame(path.states[std::size_t(k)].x, double(k) / N, state);
+    evaluateFrame(path.states[k].x, path.times[k], state);
     stretching.insert(stretching.end(), state.stretchingEnergy.begin(), state.stretchingEnergy.end());
     bending.insert(bending.end(), state.bendingEnergy.begin(), state.bendingEnergy.end());
   }
