@@ -3,41 +3,6 @@
 namespace pointmorph
 {
 
-ShellStrains residualStrains(const Eigen::Matrix2d& g, const Eigen::Matrix2d& b, const Eigen::Matrix2d& g0,
-  const Eigen::Matrix2d& b0, const Eigen::Matrix2d& gT, const Eigen::Matrix2d& bT, double t)
-{
-  ShellStrains r;
-  r.membrane = toVoigt(0.5 * (t * (gT - g0) - (g - g0)));
-  r.bending = toVoigt(t * (bT - b0) - (b - b0));
-  return r;
-}
-
-ShellStrains incrementStrains(const Eigen::Matrix2d& g0, const Eigen::Matrix2d& b0, const Eigen::Matrix2d& gT,
-  const Eigen::Matrix2d& bT, double dt)
-{
-  ShellStrains r;
-  r.membrane = toVoigt(0.5 * dt * (gT - g0));
-  r.bending = toVoigt(dt * (bT - b0));
-  return r;
-}
-
-ShellStrains strainsFromRest(
-  const Eigen::Matrix2d& g, const Eigen::Matrix2d& b, const Eigen::Matrix2d& g0, const Eigen::Matrix2d& b0)
-{
-  ShellStrains r;
-  r.membrane = membraneStrain(g, g0);
-  r.bending = bendingStrain(b, b0);
-  return r;
-}
-
-ShellEnergies shellEnergies(const ShellStrains& r, const Eigen::Matrix3d& D, double alpha, double beta)
-{
-  ShellEnergies e;
-  e.membrane = 0.5 * alpha * r.membrane.dot(D * r.membrane);
-  e.bending = 0.5 * beta * r.bending.dot(D * r.bending);
-  return e;
-}
-
 void ShellEnergyKernel::setPoint(const SurfaceGeometry& geo, const double* coefficients, std::size_t count,
   const Eigen::Matrix3d& D, double weightedAlpha, double weightedBeta, const ShellStrains& residual)
 {
