@@ -16,6 +16,8 @@ add_library(PointMorphCore STATIC
   TargetForms.cpp
   Assembly.cpp
   Continuation.cpp
+  StepControl.cpp
+  PathCaches.cpp
   FrameEvaluation.cpp
   MorphPlan.cpp)
 target_include_directories(PointMorphCore

@@ -6,7 +6,9 @@
 //   TargetForms.cpp     target -> TargetData (its forms in the source charts); material -> MaterialData
 //   ShellEnergy.cpp     the energy of one quadrature point, its force and stiffness (the kernel)
 //   Assembly.cpp        PlanData + TargetData + MaterialData at node positions x -> K(x), f(x)
-//   Continuation.cpp    Gauss-Newton steps t_k = k/N, path tangents, frame cache -> PathData
+//   Continuation.cpp    Gauss-Newton steps t_k = k/N, path tangents -> PathData
+//   StepControl.cpp     (experimental) steps by need for a path tolerance -> PathData
+//   PathCaches.cpp      the frame cache's jets and the energy ranges over the path
 //   FrameEvaluation.cpp PathData at any t -> Frame (Hermite interpolation, surfels, rigid placement)
 //   MorphPlan.cpp       the public API: validation, invalidation, exceptions
 #pragma once
@@ -33,6 +35,10 @@ namespace pointmorph
 // (surfels x neighbours, ~4000 surfels at K = 24): below it, starting and joining threads costs more than
 // the loop saves (torus 12000 surfels: 1.35 ms per frame on two threads against 1.6 ms on one).
 constexpr std::size_t ParallelWork = 100000;
+// The last continuation step iterates until its update is below FinalTolerance x diagonal (at most
+// MaxExtraFinalIterations more), so that t = 1 lands on the target (Continuation.cpp, StepControl.cpp).
+constexpr double FinalTolerance = 1e-6;
+constexpr int MaxExtraFinalIterations = 20;
 
 inline bool report(const ProgressCallback& cb, double fraction, const char* stage)
 {
@@ -185,10 +191,12 @@ public:
   Status gaussNewtonStep(std::vector<Eigen::Vector3d>& x, double t, double tPrevious, bool naive,
     std::shared_ptr<const Factorization>* assembled, std::vector<Eigen::Vector3d>* assembledAt = nullptr,
     double* stepSize = nullptr);
-  Status computeAdaptiveStates(const ProgressCallback& progress);
-  Status estimateSegmentError(const StepState& a, const StepState& b, double ta, double tb, double& error);
   Status tangent(
     const std::vector<Eigen::Vector3d>& at, const Factorization& factor, std::vector<Eigen::Vector3d>& v);
+  // StepControl.cpp
+  Status computeAdaptiveStates(const ProgressCallback& progress);
+  Status estimateSegmentError(const StepState& a, const StepState& b, double ta, double tb, double& error);
+  // PathCaches.cpp
   void cacheStateJets();
   void computeEnergyRanges();
   void clearStates()

@@ -1,0 +1,101 @@
+// PointMorph Core, stage 4c: what is kept of the path once the continuation has run, so that a frame
+// costs no solve: the frame cache (the approximant jets of every cached state and tangent) and the
+// energy ranges over the whole path (for colour maps that hold over all frames).
+#include "MorphPlanImpl.h"
+
+#include "Parallel.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace pointmorph
+{
+
+namespace
+{
+// The frame cache is kept up to this size; larger plans evaluate frames from the node positions instead.
+constexpr std::size_t FrameCacheBudgetBytes = std::size_t(256) << 20;
+} // namespace
+
+// The frame cache. The jet (approximant and its derivatives) is linear in the node values, so the jet of
+// the Hermite interpolant h00 x_k + h01 x_k+1 + h10 v_k + h11 v_k+1 is the same combination of the four
+// cached jets: a frame costs 4 x 18 multiply-adds per surfel instead of 6 K x 3 (K = 24: 72 against 432)
+// and reads 576 bytes per surfel instead of the 1248 bytes of its shape functions. Identical to the
+// direct evaluation up to rounding. Skipped above FrameCacheBudgetBytes (1M surfels at 5 steps would need
+// 1.7 GB); frames are then evaluated from the interpolated node positions.
+void MorphPlanImpl::cacheStateJets()
+{
+  path.stateJets.clear();
+  stats.frameCacheBytes = 0;
+  const std::size_t n = plan.surfels.size();
+  const std::size_t bytes = path.states.size() * 2 * n * sizeof(ApproximantJet);
+  if (!solver.frameCache || target.rigid || bytes > FrameCacheBudgetBytes)
+  {
+    return;
+  }
+  path.stateJets.resize(path.states.size());
+  for (std::size_t k = 0; k < path.states.size(); ++k)
+  {
+    const StepState& state = path.states[k];
+    std::vector<ApproximantJet>& jets = path.stateJets[k];
+    jets.resize(2 * n);
+    parallelFor(n, ParallelWork / std::max<std::size_t>(plan.K, 1), [&](std::size_t begin, std::size_t end) {
+      for (std::size_t q = begin; q < end; ++q)
+      {
+        evaluateJet(plan.coeffs(q), plan.nodesOf(q), plan.K, state.x, jets[2 * q]);
+        if (state.v.empty())
+        {
+          jets[2 * q + 1].columns.setZero();
+        }
+        else
+        {
+          evaluateJet(plan.coeffs(q), plan.nodesOf(q), plan.K, state.v, jets[2 * q + 1]);
+        }
+      }
+    });
+  }
+  stats.frameCacheBytes = bytes;
+}
+
+namespace
+{
+// The smallest value and the 99th percentile (nearest rank) of values; reorders them.
+void minAndPercentile(std::vector<double>& values, double range[2])
+{
+  range[0] = range[1] = 0.0;
+  if (values.empty())
+  {
+    return;
+  }
+  range[0] = *std::min_element(values.begin(), values.end());
+  const auto rank = std::ptrdiff_t(std::ceil(0.99 * double(values.size()))) - 1;
+  std::nth_element(values.begin(), values.begin() + rank, values.end());
+  range[1] = values[std::size_t(rank)];
+}
+} // namespace
+
+// The energy densities' range over the path, from the cached states (one surfel evaluation each, about a
+// frame's cost): every frame reports it, so colours can be fixed once for the whole morph. Per point,
+// not area-weighted: it is for colouring points. Frames between the states interpolate them, so their
+// values stay near this range (the 99th percentile leaves the hottest 1% above it on purpose).
+void MorphPlanImpl::computeEnergyRanges()
+{
+  path.stretchingRange[0] = path.stretchingRange[1] = 0.0;
+  path.bendingRange[0] = path.bendingRange[1] = 0.0;
+  if (!solver.computeEnergies)
+  {
+    return;
+  }
+  std::vector<double> stretching, bending;
+  Frame state;
+  for (std::size_t k = 0; k < path.states.size(); ++k)
+  {
+    evaluateFrame(path.states[k].x, path.times[k], state);
+    stretching.insert(stretching.end(), state.stretchingEnergy.begin(), state.stretchingEnergy.end());
+    bending.insert(bending.end(), state.bendingEnergy.begin(), state.bendingEnergy.end());
+  }
+  minAndPercentile(stretching, path.stretchingRange);
+  minAndPercentile(bending, path.bendingRange);
+}
+
+} // namespace pointmorph
