@@ -18,6 +18,7 @@
 #include "vtkPolyData.h"
 #include "vtkSmartPointer.h"
 #include "vtkStreamingDemandDrivenPipeline.h"
+#include "vtkUnsignedCharArray.h"
 
 #include "Correspondence.h"
 #include "MorphPlan.h"
@@ -415,6 +416,28 @@ public:
   std::unique_ptr<pointmorph::MorphPlan> Plan;
   InputStamp PlanSourceStamp;
   InputStamp PlanTargetStamp;
+
+  // 1 at the points the plan chose as simulation nodes, 0 elsewhere (the paper's Figure 6: where the
+  // model spent its nodes); made once per plan, shared by every frame's output.
+  const pointmorph::MorphPlan* NodeMaskPlan = nullptr;
+  vtkSmartPointer<vtkUnsignedCharArray> NodeMask;
+
+  vtkUnsignedCharArray* NodeMaskFor(const pointmorph::MorphPlan& plan, vtkIdType n)
+  {
+    if (this->NodeMaskPlan != &plan || !this->NodeMask || this->NodeMask->GetNumberOfTuples() != n)
+    {
+      this->NodeMask = vtkSmartPointer<vtkUnsignedCharArray>::New();
+      this->NodeMask->SetName("SimulationNode");
+      this->NodeMask->SetNumberOfTuples(n);
+      this->NodeMask->Fill(0);
+      for (std::size_t i : plan.nodeIndices())
+      {
+        this->NodeMask->SetValue(static_cast<vtkIdType>(i), 1);
+      }
+      this->NodeMaskPlan = &plan;
+    }
+    return this->NodeMask;
+  }
 };
 
 vtkStandardNewMacro(vtkPointMorphFilter);
@@ -882,6 +905,10 @@ void vtkPointMorphFilter::FillOutput(
   if (frame.normals.size() == 3 * n)
   {
     outPD->SetNormals(MoveToArray("Normals", 3, std::move(frame.normals)));
+  }
+  if (physical && this->Internals->Plan)
+  {
+    outPD->AddArray(this->Internals->NodeMaskFor(*this->Internals->Plan, static_cast<vtkIdType>(n)));
   }
   const std::pair<const char*, std::vector<double>*> energies[] = { { "StretchingEnergy",
                                                                       &frame.stretchingEnergy },

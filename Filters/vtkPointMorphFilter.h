@@ -38,7 +38,8 @@
  * with the sign of Core's local charts, which need not agree between neighbours), Displacement (3
  * components), StretchingEnergy, BendingEnergy and ResidualEnergy (energy per unit
  * area; only with ComputeEnergies and Method Physical) and LogStretchingEnergy, LogBendingEnergy
- * (log10 of the energy, floored at 1e-6 of the top of the path's range). The points and the
+ * (log10 of the energy, floored at 1e-6 of the top of the path's range), and SimulationNode (unsigned
+ * char, Method Physical: 1 at the points the plan chose as simulation nodes). The points and the
  * Core arrays are Core's own buffers, handed to VTK without a copy. Field data: MorphTime (the t
  * used); with Method Physical also Solves (linear solves spent on this frame; 0 when it is
  * interpolated from the cached path) and, with ComputeEnergies, TotalStretchingEnergy,

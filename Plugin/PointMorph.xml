@@ -19,8 +19,9 @@
         deformation away from the Input: membrane and bending parts) and ResidualEnergy (energy
         per unit area of the strain left against the target strain interpolated to t),
         LogStretchingEnergy and LogBendingEnergy (log10 of the energy, floored at 1e-6 times the
-        top of the path's range, so zeros sit at the bottom of the scale). Energies and normals
-        are given with Method Physical only.
+        top of the path's range, so zeros sit at the bottom of the scale), SimulationNode (1 at
+        the points chosen as simulation nodes, 0 elsewhere: where the model spent its nodes).
+        Energies, normals and SimulationNode are given with Method Physical only.
 
         Field data (one value each; plot them against t with Plot Global Variables Over Time):
         MorphTime, the t of this frame (the requested time clamped to [0, 1]);

@@ -123,6 +123,16 @@ for t in (0.0, 0.25, 0.5, 0.75, 1.0):
             ok.check(e.max() == 0.0, "t = 0: %s is 0 everywhere" % name)
 print("path ranges: %s" % ranges)
 
+# Where the model spent its nodes: SimulationNode is 1 at the plan's nodes (all 320 points here, as
+# the automatic model takes every point up to 2048), and exactly NumberOfNodes of them when it is set.
+mask = pmt.point_array(again, "SimulationNode")
+ok.check(mask is not None and int(mask.sum()) == n, "SimulationNode marks all %d points as nodes (%s)"
+         % (n, None if mask is None else int(mask.sum())))
+morph.NumberOfNodes = 64
+mask = pmt.point_array(pmt.fetch(morph, 0.37), "SimulationNode")
+ok.check(mask is not None and int(mask.sum()) == 64 and set(np.unique(mask)) == {0, 1},
+         "NumberOfNodes 64: SimulationNode marks 64 points (%s)" % (None if mask is None else int(mask.sum())))
+morph.NumberOfNodes = 0
 morph.ComputeEnergies = 0
 d = pmt.fetch(morph, 0.37)
 ok.check(d.GetPointData().GetArray("BendingEnergy") is None, "ComputeEnergies off: no energy arrays")
