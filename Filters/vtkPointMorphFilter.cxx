@@ -172,23 +172,17 @@ OutputTopology TopologyOf(vtkPointSet* source)
   return topo;
 }
 
-/// Per-point areas: one third of the area of every incident triangle (polygons fan-triangulated).
-/// Empty when some point touches no triangle (then Core estimates areas from the neighbourhoods).
-std::vector<double> AreasOf(const OutputTopology& topo, const std::vector<double>& xyz)
+/// Every triangle of the output's polygons (fanned) and strips, as point ids a, b, c in the cell's
+/// orientation (flip: a strip triangle whose a, b, c order turns against the strip's), skipping any
+/// that names a point outside [0, n).
+template <class Body>
+void ForEachTriangle(const OutputTopology& topo, std::size_t n, Body&& body)
 {
-  const std::size_t n = xyz.size() / 3;
-  std::vector<double> areas(n, 0.0);
-  bool any = false;
-  auto addTriangle = [&](vtkIdType a, vtkIdType b, vtkIdType c) {
-    if (a < 0 || b < 0 || c < 0 || static_cast<std::size_t>(std::max({ a, b, c })) >= n)
+  auto visit = [&](vtkIdType a, vtkIdType b, vtkIdType c, bool flip) {
+    if (a >= 0 && b >= 0 && c >= 0 && static_cast<std::size_t>(std::max({ a, b, c })) < n)
     {
-      return;
+      body(a, b, c, flip);
     }
-    const double third = TriangleArea(&xyz[3 * a], &xyz[3 * b], &xyz[3 * c]) / 3.0;
-    areas[a] += third;
-    areas[b] += third;
-    areas[c] += third;
-    any = true;
   };
   vtkIdType npts;
   const vtkIdType* pts;
@@ -198,7 +192,7 @@ std::vector<double> AreasOf(const OutputTopology& topo, const std::vector<double
     {
       for (vtkIdType k = 1; k + 1 < npts; ++k)
       {
-        addTriangle(pts[0], pts[k], pts[k + 1]);
+        visit(pts[0], pts[k], pts[k + 1], false);
       }
     }
   }
@@ -208,15 +202,44 @@ std::vector<double> AreasOf(const OutputTopology& topo, const std::vector<double
     {
       for (vtkIdType k = 0; k + 2 < npts; ++k)
       {
-        addTriangle(pts[k], pts[k + 1], pts[k + 2]);
+        visit(pts[k], pts[k + 1], pts[k + 2], k % 2 == 1); // every other strip triangle turns back
       }
     }
   }
+}
+
+/// Per-point areas: one third of the area of every incident triangle (polygons fan-triangulated).
+/// Empty when some point touches no triangle (then Core estimates areas from the neighbourhoods).
+std::vector<double> AreasOf(const OutputTopology& topo, const std::vector<double>& xyz)
+{
+  const std::size_t n = xyz.size() / 3;
+  std::vector<double> areas(n, 0.0);
+  bool any = false;
+  ForEachTriangle(topo, n, [&](vtkIdType a, vtkIdType b, vtkIdType c, bool) {
+    const double third = TriangleArea(&xyz[3 * a], &xyz[3 * b], &xyz[3 * c]) / 3.0;
+    areas[a] += third;
+    areas[b] += third;
+    areas[c] += third;
+    any = true;
+  });
   if (!any || std::any_of(areas.begin(), areas.end(), [](double a) { return !(a > 0.0); }))
   {
     return {};
   }
   return areas;
+}
+
+/// The names of a data set's point arrays, for messages: "a, b, c", or "none".
+std::string PointArrayNames(vtkPointSet* data)
+{
+  std::ostringstream names;
+  vtkPointData* pd = data->GetPointData();
+  for (int a = 0; a < pd->GetNumberOfArrays(); ++a)
+  {
+    const char* name = pd->GetArrayName(a);
+    names << (a ? ", " : "") << (name ? name : "(unnamed)");
+  }
+  return names.str().empty() ? std::string("none") : names.str();
 }
 
 /// The directions that orient the output's normals (MorphPlan::setReferenceNormals): the source's own
@@ -241,10 +264,6 @@ std::vector<double> ReferenceNormalsOf(
   bool any = false;
   // (b - a) x (c - a) is twice the triangle's area times its unit normal: the sum weights by area.
   auto addTriangle = [&](vtkIdType a, vtkIdType b, vtkIdType c, bool flip) {
-    if (a < 0 || b < 0 || c < 0 || static_cast<std::size_t>(std::max({ a, b, c })) >= n)
-    {
-      return;
-    }
     const double* pa = &xyz[3 * a];
     const double* pb = &xyz[3 * b];
     const double* pc = &xyz[3 * c];
@@ -262,28 +281,7 @@ std::vector<double> ReferenceNormalsOf(
     }
     any = true;
   };
-  vtkIdType npts;
-  const vtkIdType* pts;
-  if (topo.Polys)
-  {
-    for (topo.Polys->InitTraversal(); topo.Polys->GetNextCell(npts, pts);)
-    {
-      for (vtkIdType k = 1; k + 1 < npts; ++k)
-      {
-        addTriangle(pts[0], pts[k], pts[k + 1], false);
-      }
-    }
-  }
-  if (topo.Strips)
-  {
-    for (topo.Strips->InitTraversal(); topo.Strips->GetNextCell(npts, pts);)
-    {
-      for (vtkIdType k = 0; k + 2 < npts; ++k)
-      {
-        addTriangle(pts[k], pts[k + 1], pts[k + 2], k % 2 == 1); // every other strip triangle turns back
-      }
-    }
-  }
+  ForEachTriangle(topo, n, addTriangle);
   return any ? normals : std::vector<double>();
 }
 
@@ -669,15 +667,9 @@ bool vtkPointMorphFilter::TargetInSourceOrder(vtkPointSet* target, vtkIdType n, 
   vtkDataArray* ids = target->GetPointData()->GetArray(idName.c_str());
   if (!ids)
   {
-    std::ostringstream names;
-    for (int a = 0; a < target->GetPointData()->GetNumberOfArrays(); ++a)
-    {
-      const char* name = target->GetPointData()->GetArrayName(a);
-      names << (a ? ", " : "") << (name ? name : "(unnamed)");
-    }
     vtkErrorMacro("CorrespondenceArrayName is '"
-      << idName << "' but the Target has no numeric point array of that name (point arrays: "
-      << (names.str().empty() ? std::string("none") : names.str())
+      << idName
+      << "' but the Target has no numeric point array of that name (point arrays: " << PointArrayNames(target)
       << "). Pick an existing id array or clear the name to correspond by index. The output is empty.");
     return false;
   }
@@ -798,15 +790,9 @@ bool vtkPointMorphFilter::PerPointValues(
   vtkDataArray* array = source->GetPointData()->GetArray(arrayName.c_str());
   if (!array)
   {
-    std::ostringstream names;
-    for (int a = 0; a < source->GetPointData()->GetNumberOfArrays(); ++a)
-    {
-      const char* arrayNameA = source->GetPointData()->GetArrayName(a);
-      names << (a ? ", " : "") << (arrayNameA ? arrayNameA : "(unnamed)");
-    }
     vtkErrorMacro(<< property << " is '" << arrayName
                   << "' but the Input has no numeric point array of that name (point arrays: "
-                  << (names.str().empty() ? std::string("none") : names.str())
+                  << PointArrayNames(source)
                   << "). Pick an existing array or choose (none) for a uniform material. The output is "
                      "empty.");
     return false;
