@@ -416,13 +416,13 @@ public:
   InputStamp PlanTargetStamp;
 
   // 1 at the points the plan chose as simulation nodes, 0 elsewhere (the paper's Figure 6: where the
-  // model spent its nodes); made once per plan, shared by every frame's output.
-  const pointmorph::MorphPlan* NodeMaskPlan = nullptr;
+  // model spent its nodes); made once per plan (UpdatePlan drops it with the plan), shared by every
+  // frame's output.
   vtkSmartPointer<vtkUnsignedCharArray> NodeMask;
 
   vtkUnsignedCharArray* NodeMaskFor(const pointmorph::MorphPlan& plan, vtkIdType n)
   {
-    if (this->NodeMaskPlan != &plan || !this->NodeMask || this->NodeMask->GetNumberOfTuples() != n)
+    if (!this->NodeMask)
     {
       this->NodeMask = vtkSmartPointer<vtkUnsignedCharArray>::New();
       this->NodeMask->SetName("SimulationNode");
@@ -432,7 +432,6 @@ public:
       {
         this->NodeMask->SetValue(static_cast<vtkIdType>(i), 1);
       }
-      this->NodeMaskPlan = &plan;
     }
     return this->NodeMask;
   }
@@ -756,6 +755,7 @@ bool vtkPointMorphFilter::UpdatePlan(vtkPointSet* source)
     }
   }
   internals.Plan.reset();
+  internals.NodeMask = nullptr;
   internals.PlanSourceStamp = InputStamp();
   internals.PlanTargetStamp = InputStamp();
   const std::vector<double> xyz = PointsOf(source); // Core keeps its own copy; this one is dropped

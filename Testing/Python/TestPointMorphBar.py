@@ -133,6 +133,9 @@ mask = pmt.point_array(pmt.fetch(morph, 0.37), "SimulationNode")
 ok.check(mask is not None and int(mask.sum()) == 64 and set(np.unique(mask)) == {0, 1},
          "NumberOfNodes 64: SimulationNode marks 64 points (%s)" % (None if mask is None else int(mask.sum())))
 morph.NumberOfNodes = 0
+mask = pmt.point_array(pmt.fetch(morph, 0.37), "SimulationNode")
+ok.check(mask is not None and int(mask.sum()) == n, "back to the automatic model: the mask follows the new "
+         "plan (%s)" % (None if mask is None else int(mask.sum())))
 morph.ComputeEnergies = 0
 d = pmt.fetch(morph, 0.37)
 ok.check(d.GetPointData().GetArray("BendingEnergy") is None, "ComputeEnergies off: no energy arrays")
