@@ -140,7 +140,7 @@ Status MorphPlanImpl::computeStates(const ProgressCallback& progress)
   }
   stats.continuationSteps = N;
   stats.rejectedSteps = 0;
-  if (!target.rigid && solver.tolerance > 0.0 && !naive)
+  if (stepsByNeed())
   {
     if (Status s = computeAdaptiveStates(progress); !s)
     {

@@ -152,7 +152,7 @@ Status MorphPlanImpl::interpolatedFrame(double t, Frame& out, const ProgressCall
   int k = 0;
   bool between = false;
   double s = 0.0, dt = 1.0 / N;
-  if (solver.tolerance > 0.0 && !naive && !target.rigid)
+  if (stepsByNeed())
   {
     // Steps by need: the segment [t_k, t_k+1] holding t, and the estimated distance to the converged path
     // (the Hermite error peaks at the midpoint with the segment's estimate, as 16 s^2 (1 - s)^2; plus the

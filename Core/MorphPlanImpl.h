@@ -194,6 +194,12 @@ public:
   Status tangent(
     const std::vector<Eigen::Vector3d>& at, const Factorization& factor, std::vector<Eigen::Vector3d>& v);
   // StepControl.cpp
+  /// The path's steps are chosen by need (a tolerance, the residual rule, a non-rigid target): its
+  /// times are path.times, not k / N.
+  bool stepsByNeed() const
+  {
+    return solver.tolerance > 0.0 && solver.update != UpdateRule::NaiveIncrement && !target.rigid;
+  }
   Status computeAdaptiveStates(const ProgressCallback& progress);
   Status estimateSegmentError(const StepState& a, const StepState& b, double ta, double tb, double& error);
   // PathCaches.cpp
