@@ -206,8 +206,8 @@ TEST(ShellEnergy, ForceIsMinusTheEnergyGradient)
           return e;
         },
         Eigen::MatrixXd(-f.transpose()));
-      // Measured: 1e-10 .. 6e-10 at the best epsilon (1e-6 .. 1e-7).
-      expectSecondOrder(errors, 1e-8);
+      // Measured: 1.2e-10 .. 3.1e-10 at the best epsilon (1e-6 .. 1e-7).
+      expectSecondOrder(errors, 3e-9);
     }
   }
 }
@@ -227,8 +227,8 @@ TEST(ShellEnergy, StiffnessIsTheHessianAtZeroResidual)
       const Eigen::MatrixXd K = p.stiffness(x, t);
       const std::vector<double> errors = sweep(
         x, Epsilons, [&](const Config& y) { return Eigen::VectorXd(-p.force(y, t)); }, K);
-      // Measured: 3e-11 .. 5e-11 at the best epsilon (1e-6).
-      expectSecondOrder(errors, 1e-9);
+      // Measured: 2.6e-11 .. 5.1e-11 at the best epsilon (1e-6).
+      expectSecondOrder(errors, 5e-10);
     }
   }
 }
@@ -267,8 +267,12 @@ TEST(ShellEnergy, RigidMotionsHaveNoEnergyForceOrStiffness)
     v = R * v + Eigen::Vector3d(1.0, 2.0, -0.5);
   }
   const double scale = p.energy(perturbed(x, 0.005, 3), 0.0);
-  EXPECT_LT(p.energy(moved, 0.0), 1e-20 * scale + 1e-28);
-  EXPECT_LT(p.force(moved, 0.0).norm(), 1e-10 * p.force(perturbed(x, 0.005, 3), 0.0).norm());
+  std::printf("rigid: energy %.1e of a deformed one, force %.1e\n", p.energy(moved, 0.0) / scale,
+    p.force(moved, 0.0).norm() / p.force(perturbed(x, 0.005, 3), 0.0).norm());
+  // Round-off floors: measured energy 3.6e-28 of a deformed shape's (strains of 1e-14, squared), force
+  // 2.0e-14 of a deformed shape's, |K u| below 1.7e-16 of |K| |u|.
+  EXPECT_LT(p.energy(moved, 0.0), 1e-26 * scale);
+  EXPECT_LT(p.force(moved, 0.0).norm(), 1e-12 * p.force(perturbed(x, 0.005, 3), 0.0).norm());
   // K u = 0 for the infinitesimal rigid motions u = w x x + v.
   const Eigen::MatrixXd K = p.stiffness(x, 0.0);
   for (int mode = 0; mode < 6; ++mode)
@@ -279,7 +283,8 @@ TEST(ShellEnergy, RigidMotionsHaveNoEnergyForceOrStiffness)
       const Eigen::Vector3d e = Eigen::Vector3d::Unit(mode % 3);
       u.segment<3>(3 * a) = mode < 3 ? e : Eigen::Vector3d(e.cross(x[a]));
     }
-    EXPECT_LT((K * u).norm(), 1e-9 * K.norm() * u.norm()) << "mode " << mode;
+    std::printf("rigid mode %d: |K u| %.1e of |K| |u|\n", mode, (K * u).norm() / (K.norm() * u.norm()));
+    EXPECT_LT((K * u).norm(), 1e-14 * K.norm() * u.norm()) << "mode " << mode;
   }
 }
 
