@@ -81,6 +81,17 @@ InputStamp StampOf(vtkPointSet* input, const std::string& extra)
   return s;
 }
 
+/// The first component of every tuple, as doubles (exact for ids up to 2^53).
+std::vector<double> ValuesOf(vtkDataArray* array)
+{
+  std::vector<double> values(static_cast<std::size_t>(array->GetNumberOfTuples()));
+  for (std::size_t j = 0; j < values.size(); ++j)
+  {
+    values[j] = array->GetComponent(static_cast<vtkIdType>(j), 0);
+  }
+  return values;
+}
+
 std::vector<double> PointsOf(vtkPointSet* input)
 {
   const vtkIdType n = input->GetNumberOfPoints();
@@ -639,12 +650,26 @@ std::string vtkPointMorphFilter::IdArrayName() const
 }
 
 //------------------------------------------------------------------------------
-bool vtkPointMorphFilter::TargetInSourceOrder(vtkPointSet* target, vtkIdType n, std::vector<double>& xyz)
+bool vtkPointMorphFilter::TargetInSourceOrder(
+  vtkPointSet* source, vtkPointSet* target, std::vector<double>& xyz)
 {
   const char* stage = "Matching the Target to the Input";
   const std::string idName = this->IdArrayName();
-  const auto un = static_cast<std::size_t>(n);
-  if (idName.empty())
+  const auto un = static_cast<std::size_t>(source->GetNumberOfPoints());
+  // Global point ids (partitioned readers, D3, RedistributeDataSet) name the points whatever order the
+  // pieces were merged in, so with them the correspondence is by global id (issue 12): the Target's
+  // correspondence array names the Input's global ids, and without an array, two inputs that both
+  // carry GlobalIds pair the points with equal global ids.
+  vtkDataArray* sourceGlobal = source->GetPointData()->GetGlobalIds();
+  vtkDataArray* targetGlobal = target->GetPointData()->GetGlobalIds();
+  vtkDataArray* ids = nullptr;
+  std::string name = idName;
+  if (idName.empty() && sourceGlobal && targetGlobal)
+  {
+    ids = targetGlobal;
+    name = targetGlobal->GetName() ? targetGlobal->GetName() : "GlobalIds";
+  }
+  else if (idName.empty())
   {
     pointmorph::Status counts = pointmorph::correspondenceByIndex(un, target->GetNumberOfPoints());
     if (!counts.ok())
@@ -663,29 +688,29 @@ bool vtkPointMorphFilter::TargetInSourceOrder(vtkPointSet* target, vtkIdType n, 
     xyz = PointsOf(target);
     return true;
   }
-  vtkDataArray* ids = target->GetPointData()->GetArray(idName.c_str());
-  if (!ids)
+  else
   {
-    vtkErrorMacro("CorrespondenceArrayName is '"
-      << idName
-      << "' but the Target has no numeric point array of that name (point arrays: " << PointArrayNames(target)
-      << "). Pick an existing id array or clear the name to correspond by index. The output is empty.");
-    return false;
+    ids = target->GetPointData()->GetArray(idName.c_str());
+    if (!ids)
+    {
+      vtkErrorMacro("CorrespondenceArrayName is '"
+        << idName << "' but the Target has no numeric point array of that name (point arrays: "
+        << PointArrayNames(target)
+        << "). Pick an existing id array or clear the name to correspond by index. The output is empty.");
+      return false;
+    }
   }
   if (ids->GetNumberOfComponents() != 1)
   {
-    vtkErrorMacro("Correspondence array '" << idName << "' has " << ids->GetNumberOfComponents()
+    vtkErrorMacro("Correspondence array '" << name << "' has " << ids->GetNumberOfComponents()
                                            << " components; it must have one (the Input point index of "
                                               "each Target point). The output is empty.");
     return false;
   }
-  std::vector<double> values(static_cast<std::size_t>(ids->GetNumberOfTuples()));
-  for (std::size_t j = 0; j < values.size(); ++j)
-  {
-    values[j] = ids->GetComponent(static_cast<vtkIdType>(j), 0);
-  }
   std::vector<std::size_t> order;
-  if (!this->Succeeded(pointmorph::correspondenceByIds(idName, values, un, order), stage))
+  if (!this->Succeeded(pointmorph::correspondenceByIds(name, ValuesOf(ids), un, order,
+                         sourceGlobal ? ValuesOf(sourceGlobal) : std::vector<double>()),
+        stage))
   {
     return false;
   }
@@ -706,7 +731,7 @@ bool vtkPointMorphFilter::LinearFrame(
   std::vector<double> g;
   pointmorph::Points checked;
   if (!this->Succeeded(pointmorph::readPoints(s, "source", checked), "Reading the Input") ||
-    !this->TargetInSourceOrder(target, source->GetNumberOfPoints(), g) ||
+    !this->TargetInSourceOrder(source, target, g) ||
     !this->Succeeded(pointmorph::readPoints(g, "target", checked), "Reading the Target"))
   {
     return false;
@@ -728,7 +753,7 @@ bool vtkPointMorphFilter::PhysicalFrame(
   // Each step re-uses what is still valid: the plan (source and geometry options), the solver options,
   // the target forms; a change of time only evaluates the frame from the cached states.
   const bool computed = this->UpdatePlan(source) && this->UpdateSolverOptions(source) &&
-    this->UpdateTarget(target, source->GetNumberOfPoints()) &&
+    this->UpdateTarget(source, target) &&
     this->Succeeded(
       this->Internals->Plan->frame(t, frame, ProgressIn(this, 0.6, 1.0)), "Computing the frame");
   this->SetProgressText(nullptr);
@@ -845,7 +870,7 @@ bool vtkPointMorphFilter::UpdateSolverOptions(vtkPointSet* source)
 }
 
 //------------------------------------------------------------------------------
-bool vtkPointMorphFilter::UpdateTarget(vtkPointSet* target, vtkIdType n)
+bool vtkPointMorphFilter::UpdateTarget(vtkPointSet* source, vtkPointSet* target)
 {
   vtkInternals& internals = *this->Internals;
   const InputStamp stamp = StampOf(target, this->IdArrayName());
@@ -855,7 +880,7 @@ bool vtkPointMorphFilter::UpdateTarget(vtkPointSet* target, vtkIdType n)
   }
   internals.PlanTargetStamp = InputStamp();
   std::vector<double> xyz; // Core keeps its own copy; this one is dropped
-  if (!this->TargetInSourceOrder(target, n, xyz) ||
+  if (!this->TargetInSourceOrder(source, target, xyz) ||
     !this->Succeeded(internals.Plan->setTarget(xyz, ProgressIn(this, 0.5, 0.6)), "Setting the target"))
   {
     return false;

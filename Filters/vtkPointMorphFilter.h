@@ -261,7 +261,8 @@ private:
    * frame from Core; PhysicalFrame runs UpdatePlan (rebuilt when the source stamp or the geometry
    * options change), UpdateSolverOptions, UpdateTarget (set when the target stamp or the
    * correspondence array changes) and MorphPlan::frame. TargetInSourceOrder: the target points
-   * reordered by the correspondence. FillOutput: Core's arrays moved into the output.
+   * reordered by the correspondence (by index, by the correspondence array, or by global point ids).
+   * FillOutput: Core's arrays moved into the output.
    */
   double MorphTime(vtkInformation* outInfo, vtkDataObject* output);
   bool CheckParameters();
@@ -273,8 +274,8 @@ private:
   /// The values of the Input point array named by a per-point material property (empty for none).
   bool PerPointValues(
     vtkPointSet* source, const char* property, const char* name, std::vector<double>& values);
-  bool UpdateTarget(vtkPointSet* target, vtkIdType n);
-  bool TargetInSourceOrder(vtkPointSet* target, vtkIdType n, std::vector<double>& xyz);
+  bool UpdateTarget(vtkPointSet* source, vtkPointSet* target);
+  bool TargetInSourceOrder(vtkPointSet* source, vtkPointSet* target, std::vector<double>& xyz);
   void FillOutput(vtkPointSet* source, double t, pointmorph::Frame& frame, vtkPolyData* output);
   ///@}
   /// The correspondence array's name, empty for correspondence by index.

@@ -89,7 +89,11 @@
           long_help="A one-component Target point array: the Target point carrying id i corresponds to Input point i. (by index): point i corresponds to point i.">
           Optional one-component point array of the Target: the Target point carrying id i
           corresponds to Input point i. The ids must be a permutation of 0 .. n-1. Choose
-          "(by index)" to match Target point i with Input point i.
+          "(by index)" to match Target point i with Input point i. When the Input carries global
+          point ids (the GlobalIds attribute that partitioned readers, D3 and Redistribute DataSet
+          give), an id names the Input point with that global id instead of an index, so it keeps
+          its meaning whatever order the Input's pieces were merged in; and with "(by index)", if
+          both inputs carry GlobalIds, the points with equal global ids correspond.
         </Documentation>
       </StringVectorProperty>
 

@@ -92,3 +92,58 @@ TEST(Correspondence, RepeatedId)
     "correspond to exactly one Target point.");
   EXPECT_TRUE(order.empty());
 }
+
+TEST(Correspondence, GlobalIdsNameSourcePointsInAnyPieceOrder)
+{
+  // A source read from two pieces: its points come in piece order, each with its global id. The
+  // target's ids name global ids, so they must pair the same points whatever the merged order is.
+  const std::size_t n = 1000;
+  std::vector<std::size_t> merged(n); // merged[i]: the original (global) id of merged source point i
+  std::iota(merged.begin(), merged.end(), 0);
+  std::shuffle(merged.begin(), merged.end(), std::mt19937(11));
+  std::vector<double> globalIds(merged.begin(), merged.end());
+  for (double& g : globalIds)
+  {
+    g += 5000; // global ids need not start at 0
+  }
+  std::vector<std::size_t> targetOrder(n); // target point j corresponds to global id targetOrder[j]
+  std::iota(targetOrder.begin(), targetOrder.end(), 0);
+  std::shuffle(targetOrder.begin(), targetOrder.end(), std::mt19937(12));
+  std::vector<double> ids(n);
+  for (std::size_t j = 0; j < n; ++j)
+  {
+    ids[j] = static_cast<double>(targetOrder[j] + 5000);
+  }
+  std::vector<std::size_t> order;
+  ASSERT_TRUE(correspondenceByIds("SourceId", ids, n, order, globalIds).ok());
+  ASSERT_EQ(order.size(), n);
+  for (std::size_t i = 0; i < n; ++i)
+  {
+    EXPECT_EQ(ids[order[i]], globalIds[i]) << "source point " << i;
+  }
+}
+
+TEST(Correspondence, GlobalIdsErrors)
+{
+  std::vector<std::size_t> order;
+  // A target id that is an index (2) but no global id of the source (10, 11, 12).
+  Status s = correspondenceByIds("GlobalIds", { 10, 2, 12 }, 3, order, { 10, 11, 12 });
+  EXPECT_EQ(s.code, Status::Code::InvalidInput);
+  EXPECT_EQ(s.message,
+    "Correspondence array 'GlobalIds': Target point 1 has id 2, which is not a global id of the Input. "
+    "The Input carries GlobalIds, so the ids name Input points by their global id, not by their index.");
+  EXPECT_TRUE(order.empty());
+  // Two source points with one global id: a piece boundary duplicated.
+  s = correspondenceByIds("GlobalIds", { 10, 11, 12 }, 3, order, { 10, 12, 12 });
+  EXPECT_EQ(s.code, Status::Code::InvalidInput);
+  EXPECT_NE(s.message.find("repeat id 12 (points 1 and 2)"), std::string::npos) << s.message;
+  EXPECT_NE(s.message.find("Clean"), std::string::npos) << s.message;
+  s = correspondenceByIds(
+    "GlobalIds", { 10, 11, 12 }, 3, order, { 10, std::numeric_limits<double>::quiet_NaN(), 12 });
+  EXPECT_NE(s.message.find("not an integer"), std::string::npos) << s.message;
+  // A repeated target id is named by its global id.
+  s = correspondenceByIds("GlobalIds", { 11, 10, 11 }, 3, order, { 10, 11, 12 });
+  EXPECT_EQ(s.message,
+    "Correspondence array 'GlobalIds': id 11 is repeated (Target points 0 and 2); each Input point must "
+    "correspond to exactly one Target point.");
+}

@@ -1,0 +1,129 @@
+"""Correspondence by global point ids (issue 12): a source read whole from a two-piece .pvtp comes in
+piece order, not in the order its correspondence was written against. Its GlobalIds name the points
+whatever that order, so
+- a Target correspondence array names the Input's GLOBAL ids (not its merged indices), and
+- two inputs that both carry GlobalIds (no array) pair the points with equal global ids.
+The bar 40 x 8 bent into the half cylinder (320 points, all nodes) is split into two shuffled pieces;
+t = 1 must land each merged source point on the half-cylinder point of its own global id (1e-12 of the
+diagonal: the endpoint is exact), t = 0 on itself, and t = 0.5 on the same shape as the unsplit morph.
+Before this, the ids were read as merged indices and the bar was pulled onto the wrong points."""
+import os
+import tempfile
+
+import numpy as np
+from paraview.simple import *  # noqa: F401,F403
+from vtkmodules.util import numpy_support
+from vtkmodules.vtkCommonCore import vtkPoints
+from vtkmodules.vtkCommonDataModel import vtkCellArray, vtkPolyData
+
+import pointmorph_testing as pmt
+
+pmt.load_plugin(globals())
+ok = pmt.Checker()
+TOL = 1e-12  # endpoint round-off, as TestPointMorphBar (measured 1.6e-15 RMS there)
+
+workdir = tempfile.mkdtemp(prefix="pointmorph-globalids-")
+# Jittered in the plane (0.1% of the spacing) so that no two neighbours are equally far: the morph of
+# the reordered source is then the same problem, and differs only by the order of sums.
+jitter = np.random.default_rng(3).uniform(-1, 1, (320, 2)) * 2.5e-5
+bar = pmt.bar_points()
+bar[:, :2] += jitter
+radius = 1.0 / np.pi  # bent isometrically into the half cylinder, as pmt.half_cylinder_points
+cyl = np.column_stack([0.5 - radius * np.cos(bar[:, 0] / radius), bar[:, 1], radius * np.sin(bar[:, 0] / radius)])
+n = bar.shape[0]
+diag = pmt.diagonal(bar)
+
+
+def cloud(points, global_ids=None, extra=None):
+    """Points with one vertex cell each, optional GlobalIds attribute and extra int arrays."""
+    pd = vtkPolyData()
+    pts = vtkPoints()
+    pts.SetDataTypeToDouble()
+    pts.SetData(numpy_support.numpy_to_vtk(np.ascontiguousarray(points), deep=1))
+    pd.SetPoints(pts)
+    verts = vtkCellArray()
+    for i in range(points.shape[0]):
+        verts.InsertNextCell(1, (i,))
+    pd.SetVerts(verts)
+    if global_ids is not None:
+        g = numpy_support.numpy_to_vtkIdTypeArray(np.ascontiguousarray(global_ids, dtype=np.int64), deep=1)
+        g.SetName("GlobalIds")
+        pd.GetPointData().SetGlobalIds(g)
+    for name, values in (extra or {}).items():
+        a = numpy_support.numpy_to_vtk(np.ascontiguousarray(values, dtype=np.int64), deep=1)
+        a.SetName(name)
+        pd.GetPointData().AddArray(a)
+    return pd
+
+
+def write_pieces(points, perm, name):
+    """Two .vtp pieces (perm's first and second part, with global id = original index) and the .pvtp
+    that names them; returns the .pvtp path."""
+    half = len(perm) // 2
+    sources = []
+    for k, ids in enumerate((perm[:half], perm[half:])):
+        path = os.path.join(workdir, "%s_%d.vtp" % (name, k))
+        pmt.write_vtp(cloud(points[ids], global_ids=ids), path)
+        sources.append(os.path.basename(path))
+    pvtp = os.path.join(workdir, name + ".pvtp")
+    with open(pvtp, "w") as f:
+        f.write('<?xml version="1.0"?>\n<VTKFile type="PPolyData" version="1.0" byte_order="LittleEndian">\n'
+                '  <PPolyData GhostLevel="0">\n    <PPointData GlobalIds="GlobalIds">\n'
+                '      <PDataArray type="Int64" Name="GlobalIds"/>\n    </PPointData>\n'
+                '    <PPoints>\n      <PDataArray type="Float64" NumberOfComponents="3"/>\n    </PPoints>\n')
+        for s in sources:
+            f.write('    <Piece Source="%s"/>\n' % s)
+        f.write("  </PPolyData>\n</VTKFile>\n")
+    return pvtp
+
+
+rng = np.random.default_rng(5)
+perm = rng.permutation(n)
+src = XMLPartitionedPolydataReader(FileName=[write_pieces(bar, perm, "bar")])
+merged = servermanager.Fetch(src)
+merged_ids = pmt.point_array(merged, "GlobalIds").astype(np.int64)
+ok.check(merged.GetPointData().GetGlobalIds() is not None, "the merged source keeps its GlobalIds attribute")
+ok.check(np.array_equal(merged_ids, perm), "the source is merged in piece order (its global ids are perm)")
+ok.check(np.abs(pmt.points_of(merged) - bar[merged_ids]).max() == 0.0, "merged points are the bar's")
+# By index the merged source would be paired with the wrong half-cylinder points:
+wrong = np.linalg.norm(cyl - cyl[merged_ids], axis=1).mean() / diag
+ok.check(wrong > 0.1, "pairing by merged index would be wrong (mean %.3f of the diagonal)" % wrong)
+
+# The unsplit morph (source and target in the original order, by index): the shape to reproduce.
+whole = PointMorph(Input=pmt.producer(cloud(bar)), Target=pmt.producer(cloud(cyl)))
+reference = pmt.points_of(pmt.fetch(whole, 0.5))
+
+cases = [
+    ("correspondence array naming global ids",
+     pmt.producer(cloud(cyl, extra={"SourceId": np.arange(n)})), "SourceId"),
+    ("both inputs with GlobalIds, no array",
+     XMLPartitionedPolydataReader(FileName=[write_pieces(cyl, rng.permutation(n), "cylinder")]), ""),
+]
+for label, target, array in cases:
+    morph = PointMorph(Input=src, Target=target, CorrespondenceArrayName=array)
+    errors = pmt.ErrorCatcher(morph.GetClientSideObject())
+    d1 = pmt.fetch(morph, 1.0)
+    p1 = pmt.points_of(d1) if d1.GetNumberOfPoints() else np.zeros((0, 3))
+    if not ok.check(p1.shape[0] == n, "%s: t = 1 has %d points (errors: %s)" % (label, p1.shape[0], errors.errors)):
+        continue
+    e1 = np.linalg.norm(p1 - cyl[merged_ids], axis=1).max() / diag
+    ok.check(e1 < TOL, "%s: t = 1 lands on the points of the same global id (max %.2e of the diagonal)"
+             % (label, e1))
+    e0 = np.abs(pmt.points_of(pmt.fetch(morph, 0.0)) - bar[merged_ids]).max() / diag
+    ok.check(e0 < TOL, "%s: t = 0 is the source (max %.2e)" % (label, e0))
+    # Same problem in another point order: equal up to the order of sums (measured 8.2e-14).
+    p5 = pmt.points_of(pmt.fetch(morph, 0.5))
+    e5 = np.linalg.norm(p5 - reference[merged_ids], axis=1).max() / diag
+    print("%s: t = 0.5 differs from the unsplit morph by %.2e of the diagonal" % (label, e5))
+    ok.check(e5 < 1e-12, "%s: t = 0.5 is the unsplit morph's shape (max %.2e of the diagonal)" % (label, e5))
+
+# A correspondence array written against merged indices, while the Input has GlobalIds 0..n-1 in
+# another order: still read as global ids (an id outside them is an error naming the reason).
+bad = PointMorph(Input=src, Target=pmt.producer(cloud(cyl, extra={"SourceId": np.arange(n) + n})),
+                 CorrespondenceArrayName="SourceId")
+errors = pmt.ErrorCatcher(bad.GetClientSideObject())
+d = pmt.fetch(bad, 0.5)
+ok.check(d.GetNumberOfPoints() == 0, "ids that are no global id of the Input: empty output")
+ok.check(any("not a global id of the Input" in m for m in errors.errors),
+         "the error says the ids name global ids: %s" % errors.errors)
+ok.exit()
