@@ -3,5 +3,7 @@
 # forward-declares the Core state.
 vtk_module_add_module(PointMorph::Filters
   FORCE_STATIC
-  CLASSES vtkPointMorphFilter)
+  CLASSES vtkPointMorphFilter
+  SOURCES PointMorphPieces.cxx
+  PRIVATE_HEADERS PointMorphPieces.h)
 vtk_module_link(PointMorph::Filters PRIVATE PointMorphCore)

@@ -4,12 +4,14 @@
 #include "vtkCellArray.h"
 #include "vtkCellData.h"
 #include "vtkCellType.h"
+#include "vtkCommunicator.h"
 #include "vtkDataArray.h"
 #include "vtkDoubleArray.h"
 #include "vtkFieldData.h"
 #include "vtkIdList.h"
 #include "vtkInformation.h"
 #include "vtkInformationVector.h"
+#include "vtkMultiProcessController.h"
 #include "vtkIntArray.h"
 #include "vtkObjectFactory.h"
 #include "vtkPointData.h"
@@ -19,6 +21,8 @@
 #include "vtkSmartPointer.h"
 #include "vtkStreamingDemandDrivenPipeline.h"
 #include "vtkUnsignedCharArray.h"
+
+#include "PointMorphPieces.h"
 
 #include "Correspondence.h"
 #include "MorphPlan.h"
@@ -41,16 +45,6 @@ namespace
 const char* const ByIndexName = "(by index)";
 /// The entry the XML panel shows for "no per-point material array".
 const char* const NoArrayName = "(none)";
-
-/// The polygonal cells the output carries, derived from the source once per source change.
-struct OutputTopology
-{
-  vtkSmartPointer<vtkCellArray> Verts;
-  vtkSmartPointer<vtkCellArray> Lines;
-  vtkSmartPointer<vtkCellArray> Polys;
-  vtkSmartPointer<vtkCellArray> Strips;
-  bool PassCellData = false; ///< true when the cells are the source's own (vtkPolyData source)
-};
 
 /// What identifies an input's state cheaply: the object and its modification times.
 struct InputStamp
@@ -111,83 +105,11 @@ double TriangleArea(const double* a, const double* b, const double* c)
   return 0.5 * std::sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2]);
 }
 
-/// Builds the output cells from the source: a polydata's own cells, the 0/1/2-D cells of any other
-/// point set, or one vertex per point when there are no usable cells.
-OutputTopology TopologyOf(vtkPointSet* source)
-{
-  OutputTopology topo;
-  const vtkIdType n = source->GetNumberOfPoints();
-  if (auto* pd = vtkPolyData::SafeDownCast(source))
-  {
-    topo.Verts = pd->GetVerts();
-    topo.Lines = pd->GetLines();
-    topo.Polys = pd->GetPolys();
-    topo.Strips = pd->GetStrips();
-    topo.PassCellData = true;
-  }
-  else if (source->GetNumberOfCells() > 0)
-  {
-    topo.Verts = vtkSmartPointer<vtkCellArray>::New();
-    topo.Lines = vtkSmartPointer<vtkCellArray>::New();
-    topo.Polys = vtkSmartPointer<vtkCellArray>::New();
-    topo.Strips = vtkSmartPointer<vtkCellArray>::New();
-    auto ids = vtkSmartPointer<vtkIdList>::New();
-    for (vtkIdType c = 0; c < source->GetNumberOfCells(); ++c)
-    {
-      source->GetCellPoints(c, ids);
-      switch (source->GetCellType(c))
-      {
-        case VTK_VERTEX:
-        case VTK_POLY_VERTEX:
-          topo.Verts->InsertNextCell(ids);
-          break;
-        case VTK_LINE:
-        case VTK_POLY_LINE:
-          topo.Lines->InsertNextCell(ids);
-          break;
-        case VTK_TRIANGLE:
-        case VTK_QUAD:
-        case VTK_POLYGON:
-          topo.Polys->InsertNextCell(ids);
-          break;
-        case VTK_PIXEL:
-        {
-          // pixel order 0 1 3 2 is not a polygon loop
-          const vtkIdType q[4] = { ids->GetId(0), ids->GetId(1), ids->GetId(3), ids->GetId(2) };
-          topo.Polys->InsertNextCell(4, q);
-          break;
-        }
-        case VTK_TRIANGLE_STRIP:
-          topo.Strips->InsertNextCell(ids);
-          break;
-        default: // 3-D and higher-order cells are not carried
-          break;
-      }
-    }
-  }
-  const bool noCells = (!topo.Verts || topo.Verts->GetNumberOfCells() == 0) &&
-    (!topo.Lines || topo.Lines->GetNumberOfCells() == 0) &&
-    (!topo.Polys || topo.Polys->GetNumberOfCells() == 0) &&
-    (!topo.Strips || topo.Strips->GetNumberOfCells() == 0);
-  if (noCells && n > 0)
-  {
-    // a point cloud: one vertex per point so that it renders
-    topo = OutputTopology();
-    topo.Verts = vtkSmartPointer<vtkCellArray>::New();
-    topo.Verts->AllocateExact(n, n);
-    for (vtkIdType i = 0; i < n; ++i)
-    {
-      topo.Verts->InsertNextCell(1, &i);
-    }
-  }
-  return topo;
-}
-
 /// Every triangle of the output's polygons (fanned) and strips, as point ids a, b, c in the cell's
 /// orientation (flip: a strip triangle whose a, b, c order turns against the strip's), skipping any
 /// that names a point outside [0, n).
 template <class Body>
-void ForEachTriangle(const OutputTopology& topo, std::size_t n, Body&& body)
+void ForEachTriangle(const PointMorphTopology& topo, std::size_t n, Body&& body)
 {
   auto visit = [&](vtkIdType a, vtkIdType b, vtkIdType c, bool flip) {
     if (a >= 0 && b >= 0 && c >= 0 && static_cast<std::size_t>(std::max({ a, b, c })) < n)
@@ -221,7 +143,7 @@ void ForEachTriangle(const OutputTopology& topo, std::size_t n, Body&& body)
 
 /// Per-point areas: one third of the area of every incident triangle (polygons fan-triangulated).
 /// Empty when some point touches no triangle (then Core estimates areas from the neighbourhoods).
-std::vector<double> AreasOf(const OutputTopology& topo, const std::vector<double>& xyz)
+std::vector<double> AreasOf(const PointMorphTopology& topo, const std::vector<double>& xyz)
 {
   const std::size_t n = xyz.size() / 3;
   std::vector<double> areas(n, 0.0);
@@ -257,7 +179,7 @@ std::string PointArrayNames(vtkPointSet* data)
 /// point normals if it has them, else the area-weighted normals of the triangles (polygons fanned,
 /// strips split) around each point, else none (a point cloud: Core's chart orientation stays).
 std::vector<double> ReferenceNormalsOf(
-  vtkPointSet* source, const OutputTopology& topo, const std::vector<double>& xyz)
+  vtkPointSet* source, const PointMorphTopology& topo, const std::vector<double>& xyz)
 {
   const std::size_t n = xyz.size() / 3;
   vtkDataArray* given = source->GetPointData()->GetNormals();
@@ -408,18 +330,22 @@ class vtkPointMorphFilter::vtkInternals
 public:
   // the output cells, derived from the source
   InputStamp TopologyStamp;
-  OutputTopology Topology;
+  PointMorphTopology Topology;
 
-  const OutputTopology& TopologyFor(vtkPointSet* source)
+  const PointMorphTopology& TopologyFor(vtkPointSet* source)
   {
     const InputStamp stamp = StampOf(source, std::string());
     if (!(stamp == this->TopologyStamp))
     {
-      this->Topology = TopologyOf(source);
+      this->Topology = PointMorphTopologyOf(source);
       this->TopologyStamp = stamp;
     }
     return this->Topology;
   }
+
+  // with several processes: the whole inputs, gathered from every process's piece
+  PointMorphWholeInput WholeSource;
+  PointMorphWholeInput WholeTarget;
 
   // the Core plan holds the only copy of the source and target points; the stamps say which inputs
   std::unique_ptr<pointmorph::MorphPlan> Plan;
@@ -513,8 +439,19 @@ int vtkPointMorphFilter::RequestInformation(
 
 //------------------------------------------------------------------------------
 int vtkPointMorphFilter::RequestUpdateExtent(
-  vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector*)
+  vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
 {
+  // With several processes every process asks for its own piece (the pipeline's request, passed on)
+  // and RequestData gathers the whole; one process asks for the whole inputs, whatever piece is
+  // requested, and pieces > 0 stay empty (a streaming writer gets the frame once).
+  vtkInformation* outInfo = outputVector->GetInformationObject(0);
+  const bool distributed = Distributed() != nullptr;
+  const int piece = distributed && outInfo->Has(vtkStreamingDemandDrivenPipeline::UPDATE_PIECE_NUMBER())
+    ? outInfo->Get(vtkStreamingDemandDrivenPipeline::UPDATE_PIECE_NUMBER())
+    : 0;
+  const int pieces = distributed && outInfo->Has(vtkStreamingDemandDrivenPipeline::UPDATE_NUMBER_OF_PIECES())
+    ? outInfo->Get(vtkStreamingDemandDrivenPipeline::UPDATE_NUMBER_OF_PIECES())
+    : 1;
   for (int port = 0; port < 2; ++port)
   {
     vtkInformation* inInfo = inputVector[port]->GetInformationObject(0);
@@ -524,9 +461,8 @@ int vtkPointMorphFilter::RequestUpdateExtent(
     }
     // No time: a change of the morph parameter must not re-execute the upstream pipeline.
     inInfo->Remove(vtkStreamingDemandDrivenPipeline::UPDATE_TIME_STEP());
-    // The solve is global: every process asks for the whole of both inputs.
-    inInfo->Set(vtkStreamingDemandDrivenPipeline::UPDATE_PIECE_NUMBER(), 0);
-    inInfo->Set(vtkStreamingDemandDrivenPipeline::UPDATE_NUMBER_OF_PIECES(), 1);
+    inInfo->Set(vtkStreamingDemandDrivenPipeline::UPDATE_PIECE_NUMBER(), piece);
+    inInfo->Set(vtkStreamingDemandDrivenPipeline::UPDATE_NUMBER_OF_PIECES(), pieces);
     inInfo->Set(vtkStreamingDemandDrivenPipeline::UPDATE_NUMBER_OF_GHOST_LEVELS(), 0);
   }
   return 1;
@@ -548,12 +484,17 @@ int vtkPointMorphFilter::RequestData(
   output->Initialize();
   const double t = this->MorphTime(outInfo, output);
 
-  // Every process holds the whole inputs; piece 0 carries the whole frame, the others stay empty.
+  vtkPointSet* source = vtkPointSet::GetData(inputVector[0], 0);
+  vtkPointSet* target = vtkPointSet::GetData(inputVector[1], 0);
+  if (vtkMultiProcessController* controller = Distributed())
+  {
+    this->DistributedFrame(controller, source, target, t, output);
+    return 1;
+  }
+  // One process holds the whole inputs; piece 0 carries the whole frame, the others stay empty.
   const int piece = outInfo->Has(vtkStreamingDemandDrivenPipeline::UPDATE_PIECE_NUMBER())
     ? outInfo->Get(vtkStreamingDemandDrivenPipeline::UPDATE_PIECE_NUMBER())
     : 0;
-  vtkPointSet* source = vtkPointSet::GetData(inputVector[0], 0);
-  vtkPointSet* target = vtkPointSet::GetData(inputVector[1], 0);
   if (piece > 0 || !this->CheckParameters() || !this->CheckInputs(source, target))
   {
     return 1;
@@ -567,6 +508,50 @@ int vtkPointMorphFilter::RequestData(
     this->FillOutput(source, t, frame, output);
   }
   return 1;
+}
+
+//------------------------------------------------------------------------------
+vtkMultiProcessController* vtkPointMorphFilter::Distributed()
+{
+  vtkMultiProcessController* controller = vtkMultiProcessController::GetGlobalController();
+  return controller && controller->GetNumberOfProcesses() > 1 ? controller : nullptr;
+}
+
+//------------------------------------------------------------------------------
+void vtkPointMorphFilter::DistributedFrame(vtkMultiProcessController* controller, vtkPointSet* source,
+  vtkPointSet* target, double t, vtkPolyData* output)
+{
+  // Collective: every process takes the same steps, so no process waits for one that returned early.
+  int inputsOk = source && target ? 1 : 0;
+  int allOk = 0;
+  controller->AllReduce(&inputsOk, &allOk, 1, vtkCommunicator::MIN_OP);
+  if (!allOk)
+  {
+    if (!inputsOk)
+    {
+      this->CheckInputs(source, target); // says what is wrong here
+    }
+    return;
+  }
+  vtkInternals& internals = *this->Internals;
+  internals.WholeSource.Update(controller, source);
+  internals.WholeTarget.Update(controller, target);
+  vtkPointSet* wholeSource = internals.WholeSource.Whole();
+  vtkPointSet* wholeTarget = internals.WholeTarget.Whole();
+  // From here on every process has the same whole inputs and takes the same decisions.
+  if (!this->CheckParameters())
+  {
+    return;
+  }
+  pointmorph::Frame frame;
+  const bool computed = this->Method == LINEAR ? this->LinearFrame(wholeSource, wholeTarget, t, frame)
+                                               : this->PhysicalFrame(wholeSource, wholeTarget, t, frame);
+  if (computed)
+  {
+    auto whole = vtkSmartPointer<vtkPolyData>::New();
+    this->FillOutput(wholeSource, t, frame, whole);
+    PointMorphExtractPiece(whole, internals.WholeSource, source, output);
+  }
 }
 
 //------------------------------------------------------------------------------
@@ -898,7 +883,7 @@ void vtkPointMorphFilter::FillOutput(
   auto points = vtkSmartPointer<vtkPoints>::New();
   points->SetData(MoveToArray("Points", 3, std::move(frame.positions)));
   output->SetPoints(points);
-  const OutputTopology& topo = this->Internals->TopologyFor(source);
+  const PointMorphTopology& topo = this->Internals->TopologyFor(source);
   output->SetVerts(topo.Verts);
   output->SetLines(topo.Lines);
   output->SetPolys(topo.Polys);

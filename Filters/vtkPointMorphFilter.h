@@ -69,6 +69,7 @@
 #include <string> // for IdArrayName
 #include <vector> // for TargetInSourceOrder
 
+class vtkMultiProcessController;
 class vtkPointSet;
 namespace pointmorph
 {
@@ -265,6 +266,12 @@ private:
    * FillOutput: Core's arrays moved into the output.
    */
   double MorphTime(vtkInformation* outInfo, vtkDataObject* output);
+  /// The global controller when there are several processes (each holding a piece), else nullptr.
+  static vtkMultiProcessController* Distributed();
+  /// RequestData with several processes: gather the whole inputs (collective), morph the whole on every
+  /// process, output this process's own points with its own cells (PointMorphPieces.h).
+  void DistributedFrame(vtkMultiProcessController* controller, vtkPointSet* source, vtkPointSet* target,
+    double t, vtkPolyData* output);
   bool CheckParameters();
   bool CheckInputs(vtkPointSet* source, vtkPointSet* target);
   bool LinearFrame(vtkPointSet* source, vtkPointSet* target, double t, pointmorph::Frame& frame);

@@ -106,6 +106,22 @@ if (POINTMORPH_MPIEXEC)
     FIXTURES_SETUP PointMorphParallelReference)
   set_tests_properties(PointMorph.Parallel.EqualsSerial PROPERTIES
     FIXTURES_REQUIRED PointMorphParallelReference)
+  # Each process outputs its own piece of a two-piece .pvtp and of Redistribute DataSet's pieces; the
+  # union equals the serial frame (issue 12).
+  pointmorph_python_test(PointMorph.Parallel.PiecesSerialReference "${_dir}/TestPointMorphPieces.py"
+    BATCH ARGS --write "${CMAKE_CURRENT_BINARY_DIR}/output/pieces-serial.npz")
+  add_test(NAME PointMorph.Parallel.PiecesEqualSerial
+    COMMAND "${POINTMORPH_MPIEXEC}" --allow-run-as-root --oversubscribe -n 2
+      "${POINTMORPH_PVBATCH}" "${_dir}/TestPointMorphPieces.py"
+      --compare "${CMAKE_CURRENT_BINARY_DIR}/output/pieces-serial.npz"
+    WORKING_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}")
+  set_tests_properties(PointMorph.Parallel.PiecesEqualSerial PROPERTIES
+    ENVIRONMENT "${_pm_env};OMPI_MCA_rmaps_base_oversubscribe=1"
+    TIMEOUT 300 LABELS "PointMorph;Python;MPI")
+  set_tests_properties(PointMorph.Parallel.PiecesSerialReference PROPERTIES
+    FIXTURES_SETUP PointMorphPiecesReference)
+  set_tests_properties(PointMorph.Parallel.PiecesEqualSerial PROPERTIES
+    FIXTURES_REQUIRED PointMorphPiecesReference)
 endif ()
 
 # GUI smoke test: the paraview client under xvfb auto-loads the plugin from PV_PLUGIN_PATH and runs

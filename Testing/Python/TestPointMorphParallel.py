@@ -3,8 +3,10 @@
     pvbatch TestPointMorphParallel.py --write serial.npz          (reference, one process)
     mpiexec -n 2 pvbatch TestPointMorphParallel.py --compare serial.npz
 
-Every process requests the whole inputs (the solve is global); piece 0 carries the whole frame, so
-the gathered output has each point once, in the serial order.
+The inputs are one-piece .vtp files, so process 0 reads them whole and process 1 gets an empty piece;
+the morph gathers the whole inputs on every process and each outputs its own points, so process 0
+carries the whole frame and the gathered output has each point once, in the serial order
+(TestPointMorphPieces.py covers inputs in several pieces).
 """
 import argparse
 import os

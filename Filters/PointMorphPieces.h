@@ -1,0 +1,81 @@
+/**
+ * @file   PointMorphPieces.h
+ * @brief  The output's cells, and the whole of an input distributed over MPI processes.
+ *
+ * Under pvbatch or a pvserver with several processes the pipeline gives every process its own piece
+ * of each input (a partitioned reader, D3, Redistribute DataSet). The morph's simulation nodes,
+ * quadrature and continuation are global, so every process needs the whole source and target:
+ * PointMorphWholeInput gathers them (pieces in rank order, points with equal GlobalIds merged into
+ * one, so a point duplicated where two pieces meet is one point of the shell), and
+ * PointMorphExtractPiece hands each process back its own points of a whole frame, with its own cells.
+ * Every process then outputs a piece, and the pieces together are the whole frame.
+ *
+ * Not yet (issue 12): the whole is replicated, so every process holds and solves the whole problem;
+ * memory and time per process do not fall with the number of processes.
+ *
+ * Internal to the Filters module (not wrapped).
+ * @sa vtkPointMorphFilter
+ */
+#ifndef PointMorphPieces_h
+#define PointMorphPieces_h
+
+#include "vtkSmartPointer.h"
+#include "vtkType.h"
+
+#include <vector>
+
+class vtkCellArray;
+class vtkMultiProcessController;
+class vtkPointSet;
+class vtkPolyData;
+
+/// The polygonal cells the output carries, derived from the source once per source change.
+struct PointMorphTopology
+{
+  vtkSmartPointer<vtkCellArray> Verts;
+  vtkSmartPointer<vtkCellArray> Lines;
+  vtkSmartPointer<vtkCellArray> Polys;
+  vtkSmartPointer<vtkCellArray> Strips;
+  bool PassCellData = false; ///< true when the cells are the source's own (vtkPolyData source)
+};
+
+/// A polydata's own cells, the 0/1/2-D cells of any other point set, or one vertex per point when
+/// there are no usable cells.
+PointMorphTopology PointMorphTopologyOf(vtkPointSet* source);
+
+/**
+ * The whole of one input over all processes of a controller, the same on every process.
+ */
+class PointMorphWholeInput
+{
+public:
+  /**
+   * Collective: every process must call it, with its own piece (nullptr or an empty set for none).
+   * Gathers again only when some process's piece changed since the last call, so that an unchanged
+   * whole keeps its object and modification time (the filter's caches key on them).
+   */
+  void Update(vtkMultiProcessController* controller, vtkPointSet* local);
+
+  /// The whole input: a vtkPolyData, points of rank 0's piece first.
+  vtkPolyData* Whole() const { return this->WholeData; }
+
+  /// Where each point of this process's piece sits in Whole().
+  const std::vector<vtkIdType>& LocalToWhole() const { return this->LocalIndex; }
+
+private:
+  vtkSmartPointer<vtkPolyData> WholeData;
+  std::vector<vtkIdType> LocalIndex;
+  const void* LocalObject = nullptr;
+  vtkMTimeType LocalTime = 0;
+};
+
+/**
+ * This process's piece of a whole frame: the whole output's points and point arrays at the local
+ * points, the local piece's cells (and cell data when the piece is a polydata, as the serial output
+ * passes the source's), the whole output's field data (the frame totals are global).
+ */
+void PointMorphExtractPiece(
+  vtkPolyData* wholeOutput, const PointMorphWholeInput& source, vtkPointSet* localSource, vtkPolyData* piece);
+
+#endif
+// VTK-HeaderTest-Exclude: PointMorphPieces.h

@@ -1,0 +1,171 @@
+"""Each MPI process outputs its own piece (issue 12): under `mpiexec -n 2 pvbatch` the morph gathers the
+pieces into the whole inputs, morphs the whole, and gives every process back its own points with its
+own cells. The union of the pieces must equal the serial frame.
+
+    pvbatch TestPointMorphPieces.py --write serial.npz           (reference: one process, whole inputs)
+    mpiexec -n 2 pvbatch TestPointMorphPieces.py --compare serial.npz
+
+The bar 40 x 8 (jittered by 0.1% of its spacing, so that no two neighbours are equally far and a
+reordered problem is the same problem) bent into the half cylinder. Cases under MPI, each compared with
+the serial frame point by point through the GlobalIds (original point index) every point carries:
+- pieces: a two-piece .pvtp (columns 0-20 and 20-39: the points of column 20 are in both pieces, as a
+  partitioned writer leaves them), target a one-piece .vtp with a correspondence array of global ids;
+- redistributed: the one-piece .vtp through Redistribute DataSet (spatial pieces), target by GlobalIds.
+Bound: 1e-10 relative to the largest value (the issue's), measured in the output.
+"""
+import argparse
+import os
+import sys
+import tempfile
+
+import numpy as np
+from paraview import servermanager, simple
+from vtkmodules.util import numpy_support
+from vtkmodules.vtkCommonCore import vtkPoints
+from vtkmodules.vtkCommonDataModel import vtkCellArray, vtkPolyData
+
+import pointmorph_testing as pmt
+
+parser = argparse.ArgumentParser()
+parser.add_argument("--write")
+parser.add_argument("--compare")
+args = parser.parse_args([a for a in sys.argv[1:] if not a.endswith(".so")])
+
+pmt.load_plugin(vars(simple))
+ok = pmt.Checker()
+ranks = servermanager.vtkProcessModule.GetProcessModule().GetNumberOfLocalPartitions()
+print("processes:", ranks)
+workdir = os.path.join(os.environ.get("POINTMORPH_TEST_OUTPUT", tempfile.gettempdir()),
+                       "pieces-%s" % ("serial" if args.write else "mpi"))
+os.makedirs(workdir, exist_ok=True)
+
+NU, NV = 40, 8
+bar = pmt.bar_points(NU, NV)
+bar[:, :2] += np.random.default_rng(3).uniform(-1, 1, (NU * NV, 2)) * 2.5e-5
+radius = 1.0 / np.pi  # bent isometrically, as pmt.half_cylinder_points
+cyl = np.column_stack([0.5 - radius * np.cos(bar[:, 0] / radius), bar[:, 1], radius * np.sin(bar[:, 0] / radius)])
+TIMES = (0.0, 0.37, 1.0)
+ARRAYS = ("StretchingEnergy", "BendingEnergy", "Normals")
+
+
+def polydata(points, ids, triangles, extra=None):
+    pd = vtkPolyData()
+    pts = vtkPoints()
+    pts.SetDataTypeToDouble()
+    pts.SetData(numpy_support.numpy_to_vtk(np.ascontiguousarray(points), deep=1))
+    pd.SetPoints(pts)
+    cells = vtkCellArray()
+    for tri in triangles:
+        cells.InsertNextCell(3, tri)
+    pd.SetPolys(cells)
+    g = numpy_support.numpy_to_vtkIdTypeArray(np.ascontiguousarray(ids, dtype=np.int64), deep=1)
+    g.SetName("GlobalIds")
+    pd.GetPointData().SetGlobalIds(g)
+    for name, values in (extra or {}).items():
+        a = numpy_support.numpy_to_vtk(np.ascontiguousarray(values, dtype=np.int64), deep=1)
+        a.SetName(name)
+        pd.GetPointData().AddArray(a)
+    return pd
+
+
+def grid_triangles(columns):
+    """The grid's triangles in the cells whose left column is in columns, as original indices."""
+    tris = []
+    for j in range(NV - 1):
+        for i in columns:
+            a = j * NU + i
+            tris += [(a, a + 1, a + NU + 1), (a, a + NU + 1, a + NU)]
+    return tris
+
+
+def piece(points, columns, cell_columns):
+    ids = np.array([j * NU + i for j in range(NV) for i in columns])
+    local = {g: k for k, g in enumerate(ids)}
+    tris = [tuple(local[g] for g in t) for t in grid_triangles(cell_columns)]
+    return polydata(points[ids], ids, tris)
+
+
+everything = np.arange(NU * NV)
+whole_tris = grid_triangles(range(NU - 1))
+src_vtp = pmt.write_vtp(polydata(bar, everything, whole_tris), os.path.join(workdir, "bar.vtp"))
+tgt_vtp = pmt.write_vtp(polydata(cyl, everything, whole_tris, {"SourceId": everything}),
+                        os.path.join(workdir, "half_cylinder.vtp"))
+
+
+def frames_of(morph):
+    """{key: values in original point order} at every t; each point's values from any piece holding it
+    (duplicates must agree, checked)."""
+    out = {}
+    for t in TIMES:
+        morph.UpdatePipeline(t)
+        d = servermanager.Fetch(morph)
+        gids = pmt.point_array(d, "GlobalIds")
+        n = d.GetNumberOfPoints()
+        if not ok.check(gids is not None and n >= NU * NV, "t = %.2f: %d points with GlobalIds" % (t, n)):
+            return out
+        gids = gids.astype(np.int64)
+        for name, values in [("points", pmt.points_of(d))] + [(a, pmt.point_array(d, a)) for a in ARRAYS]:
+            if not ok.check(values is not None, "t = %.2f: array %s" % (t, name)):
+                continue
+            ordered = np.full((NU * NV,) + values.shape[1:], np.nan)
+            ordered[gids] = values
+            spread = np.abs(ordered[gids] - values).max()
+            ok.check(spread == 0.0, "t = %.2f %s: points in two pieces agree (%.1e)" % (t, name, spread))
+            ok.check(not np.isnan(ordered).any(), "t = %.2f %s: every point is in some piece" % (t, name))
+            out["%s_%.2f" % (name, t)] = ordered
+    return out
+
+
+if args.write:
+    src = simple.XMLPolyDataReader(FileName=[src_vtp])
+    tgt = simple.XMLPolyDataReader(FileName=[tgt_vtp])
+    frames = frames_of(simple.PointMorph(Input=src, Target=tgt))
+    np.savez(args.write, **frames)
+    print("wrote", args.write, len(frames), "arrays")
+
+
+
+def compare_pieces():
+    ok.check(ranks == 2, "running on 2 processes (%d)" % ranks)
+    reference = np.load(args.compare)
+    # Two pieces: columns 0-20 and 20-39 (column 20 in both).
+    names = []
+    for k, (columns, cells) in enumerate(((range(0, 21), range(0, 20)), (range(20, NU), range(20, NU - 1)))):
+        names.append(os.path.basename(pmt.write_vtp(piece(bar, columns, cells), os.path.join(workdir, "bar_%d.vtp" % k))))
+    pvtp = os.path.join(workdir, "bar.pvtp")
+    with open(pvtp, "w") as f:
+        f.write('<?xml version="1.0"?>\n<VTKFile type="PPolyData" version="1.0" byte_order="LittleEndian">\n'
+                '  <PPolyData GhostLevel="0">\n    <PPointData GlobalIds="GlobalIds">\n'
+                '      <PDataArray type="Int64" Name="GlobalIds"/>\n    </PPointData>\n'
+                '    <PPoints>\n      <PDataArray type="Float64" NumberOfComponents="3"/>\n    </PPoints>\n'
+                + "".join('    <Piece Source="%s"/>\n' % s for s in names) + "  </PPolyData>\n</VTKFile>\n")
+
+    cases = {
+        "pieces": (simple.XMLPartitionedPolydataReader(FileName=[pvtp]),
+                   simple.XMLPolyDataReader(FileName=[tgt_vtp]), "SourceId"),
+        "redistributed": (simple.RedistributeDataSet(Input=simple.XMLPolyDataReader(FileName=[src_vtp])),
+                          simple.XMLPolyDataReader(FileName=[tgt_vtp]), "(by index)"),
+    }
+    for label, (src, tgt, array) in cases.items():
+        morph = simple.PointMorph(Input=src, Target=tgt, CorrespondenceArrayName=array)
+        # Every process outputs a non-empty piece: count points per process.
+        morph.UpdatePipeline(0.37)
+        ids = simple.ProcessIdScalars(Input=morph)
+        ids.UpdatePipeline(0.37)
+        per = pmt.point_array(servermanager.Fetch(ids), "ProcessId")
+        counts = np.bincount(per.astype(np.int64), minlength=2) if per is not None else np.zeros(2)
+        print("%s: points per process %s" % (label, counts.tolist()))
+        ok.check(len(counts) == 2 and counts.min() > 0, "%s: both processes output a non-empty piece %s"
+                 % (label, counts.tolist()))
+        simple.Delete(ids)
+        frames = frames_of(morph)
+        for key, ref in reference.items():
+            if ok.check(key in frames, "%s: %s computed" % (label, key)):
+                err = np.abs(frames[key] - ref).max() / max(1e-300, np.abs(ref).max())
+                ok.check(err <= 1e-10, "%s: %s equals serial (relative max difference %.1e)" % (label, key, err))
+        simple.Delete(morph)
+
+
+if args.compare:
+    compare_pieces()
+ok.exit(clean=True)
