@@ -140,3 +140,8 @@ endif ()
 # Client-server: pvpython starts a pvserver, loads the plugin there and morphs remotely.
 pointmorph_python_test(PointMorph.ClientServer.Morph "${_dir}/TestPointMorphClientServer.py"
   TIMEOUT 180 LABELS ClientServer)
+if (POINTMORPH_MPIEXEC)
+  # The same with the pvserver on two MPI processes and the source spread over them (issue 12).
+  pointmorph_python_test(PointMorph.ClientServer.TwoRanks "${_dir}/TestPointMorphClientServer.py"
+    TIMEOUT 300 LABELS "ClientServer;MPI" ARGS --server-ranks 2)
+endif ()

@@ -23,13 +23,8 @@ ok = pmt.Checker()
 TOL = 1e-12  # endpoint round-off, as TestPointMorphBar (measured 1.6e-15 RMS there)
 
 workdir = tempfile.mkdtemp(prefix="pointmorph-globalids-")
-# Jittered in the plane (0.1% of the spacing) so that no two neighbours are equally far: the morph of
-# the reordered source is then the same problem, and differs only by the order of sums.
-jitter = np.random.default_rng(3).uniform(-1, 1, (320, 2)) * 2.5e-5
-bar = pmt.bar_points()
-bar[:, :2] += jitter
-radius = 1.0 / np.pi  # bent isometrically into the half cylinder, as pmt.half_cylinder_points
-cyl = np.column_stack([0.5 - radius * np.cos(bar[:, 0] / radius), bar[:, 1], radius * np.sin(bar[:, 0] / radius)])
+# Jittered, so that the morph of the reordered source is the same problem, equal to round-off.
+bar, cyl = pmt.jittered_bar_pair()
 n = bar.shape[0]
 diag = pmt.diagonal(bar)
 

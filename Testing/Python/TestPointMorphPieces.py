@@ -40,10 +40,7 @@ workdir = os.path.join(os.environ.get("POINTMORPH_TEST_OUTPUT", tempfile.gettemp
 os.makedirs(workdir, exist_ok=True)
 
 NU, NV = 40, 8
-bar = pmt.bar_points(NU, NV)
-bar[:, :2] += np.random.default_rng(3).uniform(-1, 1, (NU * NV, 2)) * 2.5e-5
-radius = 1.0 / np.pi  # bent isometrically, as pmt.half_cylinder_points
-cyl = np.column_stack([0.5 - radius * np.cos(bar[:, 0] / radius), bar[:, 1], radius * np.sin(bar[:, 0] / radius)])
+bar, cyl = pmt.jittered_bar_pair(NU, NV)
 TIMES = (0.0, 0.37, 1.0)
 ARRAYS = ("StretchingEnergy", "BendingEnergy", "Normals")
 

@@ -109,6 +109,18 @@ def write_vtp(pd, path):
     return path
 
 
+def jittered_bar_pair(nu=40, nv=8, seed=3):
+    """The bar with its points moved in the plane by up to 0.1% of the spacing (so that no two
+    neighbours are equally far, and the morph of the bar in another point order is the same problem,
+    equal to round-off), and that bar bent isometrically into the half cylinder: (bar, cylinder)."""
+    bar = bar_points(nu, nv)
+    bar[:, :2] += np.random.default_rng(seed).uniform(-1, 1, (nu * nv, 2)) * 2.5e-5
+    radius = 1.0 / math.pi
+    theta = bar[:, 0] / radius
+    cylinder = np.column_stack([0.5 - radius * np.cos(theta), bar[:, 1], radius * np.sin(theta)])
+    return bar, cylinder
+
+
 def bar_pair_files(directory, nu=40, nv=8):
     """Write bar.vtp and half_cylinder.vtp into directory; return both paths."""
     os.makedirs(directory, exist_ok=True)
