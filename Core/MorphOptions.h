@@ -86,8 +86,12 @@ struct SolverOptions
   /// Keep, for every cached state, the per-surfel jets (approximant and derivatives) of its positions
   /// and tangent, so that a frame combines four jets instead of summing K neighbours (bar, torus,
   /// sphere of the benchmark: frames 1.7-1.9x cheaper; 1.7 kB per surfel at 5 steps, skipped above
-  /// 256 MB). Off: less memory, the same frames to rounding.
+  /// frameCacheBudget). Off: less memory, the same frames to rounding.
   bool frameCache = true;
+  /// The frame cache is kept only up to this many MiB (about 1.7 kB per surfel at 5 steps: the default
+  /// 256 covers some 150 000 surfels); a larger one is skipped and frames are evaluated from the node
+  /// positions (the same frames to rounding, about 1.8x the time per frame). 0: never kept.
+  double frameCacheBudget = 256.0;
   UpdateRule update = UpdateRule::Residual;
   LinearSolver solver = LinearSolver::CholmodSupernodal;
   bool detailOffsets = true;   ///< carry each surfel's offset from the node approximant in its frame
@@ -113,9 +117,9 @@ inline bool operator==(const SolverOptions& a, const SolverOptions& b)
 {
   return a.material == b.material && a.incrementalSteps == b.incrementalSteps && a.tolerance == b.tolerance &&
     a.iterationsPerStep == b.iterationsPerStep && a.finalIterations == b.finalIterations &&
-    a.frameIterations == b.frameIterations && a.frameCache == b.frameCache && a.update == b.update &&
-    a.solver == b.solver && a.detailOffsets == b.detailOffsets && a.computeEnergies == b.computeEnergies &&
-    a.anchors == b.anchors;
+    a.frameIterations == b.frameIterations && a.frameCache == b.frameCache &&
+    a.frameCacheBudget == b.frameCacheBudget && a.update == b.update && a.solver == b.solver &&
+    a.detailOffsets == b.detailOffsets && a.computeEnergies == b.computeEnergies && a.anchors == b.anchors;
 }
 inline bool operator!=(const GeometryOptions& a, const GeometryOptions& b)
 {

@@ -11,25 +11,19 @@
 namespace pointmorph
 {
 
-namespace
-{
-// The frame cache is kept up to this size; larger plans evaluate frames from the node positions instead.
-constexpr std::size_t FrameCacheBudgetBytes = std::size_t(256) << 20;
-} // namespace
-
 // The frame cache. The jet (approximant and its derivatives) is linear in the node values, so the jet of
 // the Hermite interpolant h00 x_k + h01 x_k+1 + h10 v_k + h11 v_k+1 is the same combination of the four
 // cached jets: a frame costs 4 x 18 multiply-adds per surfel instead of 6 K x 3 (K = 24: 72 against 432)
 // and reads 576 bytes per surfel instead of the 1248 bytes of its shape functions. Identical to the
-// direct evaluation up to rounding. Skipped above FrameCacheBudgetBytes (1M surfels at 5 steps would need
-// 1.7 GB); frames are then evaluated from the interpolated node positions.
+// direct evaluation up to rounding. Skipped above SolverOptions::frameCacheBudget (256 MiB by default; 1M
+// surfels at 5 steps would need 1.7 GB); frames are then evaluated from the interpolated node positions.
 void MorphPlanImpl::cacheStateJets()
 {
   path.stateJets.clear();
   stats.frameCacheBytes = 0;
   const std::size_t n = plan.surfels.size();
   const std::size_t bytes = path.states.size() * 2 * n * sizeof(ApproximantJet);
-  if (!solver.frameCache || target.rigid || bytes > FrameCacheBudgetBytes)
+  if (!solver.frameCache || target.rigid || double(bytes) > solver.frameCacheBudget * double(1 << 20))
   {
     return;
   }

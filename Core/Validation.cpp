@@ -80,6 +80,7 @@ std::string numberText(double v)
 // - Thickness [0, 1e30]: 0 = automatic; 1e30 is the largest coordinate readPoints accepts.
 // - IncrementalSteps [1, 1000], IterationsPerStep [1, 50], final and frame iterations [0, 50]: beyond
 //   these the run time grows with no measured gain (5 steps of 2 iterations land at round-off).
+// - FrameCacheBudget [0, 1e6] MiB: 0 = no frame cache; a terabyte is beyond any machine this runs on.
 // - path tolerance [0, 0.1] of the diagonal (SolverOptions::tolerance; Core only until it holds on real
 //   poses): 0 = the fixed continuation; above a tenth of the shape's size an
 //   in-between frame would carry no shape information.
@@ -96,6 +97,8 @@ const std::vector<ParameterRule>& parameterRules()
     { "Thickness", 0, 1e30, false, false, false, "0 = automatic: 1% of the bounding-box diagonal" },
     { "IncrementalSteps", 1, 1000, false, false, true, "5 is the default" },
     { "IterationsPerStep", 1, 50, false, false, true, "2 is the default" },
+    { "FrameCacheBudget", 0, 1e6, false, false, false,
+      "in MiB; 256 is the default, 0 never keeps the frame cache" },
     { "path tolerance", 0, 0.1, false, false, false,
       "0 (the default) keeps the fixed IncrementalSteps; 1e-4 .. 1e-2 chooses the steps by need" },
     { "final iterations", 0, 50, false, false, true, "0 is the default" },
@@ -354,7 +357,8 @@ Status checkSolverOptions(const SolverOptions& options, std::size_t numberOfPoin
   for (const auto& [name, value] :
     { std::pair<const char*, double>{ "IncrementalSteps", options.incrementalSteps },
       { "IterationsPerStep", options.iterationsPerStep }, { "path tolerance", options.tolerance },
-      { "final iterations", options.finalIterations }, { "frame iterations", options.frameIterations } })
+      { "final iterations", options.finalIterations }, { "frame iterations", options.frameIterations },
+      { "FrameCacheBudget", options.frameCacheBudget } })
   {
     if (Status s = checkParameter(name, value); !s)
     {

@@ -608,7 +608,8 @@ bool vtkPointMorphFilter::CheckParameters()
       { { "NumberOfNodes", static_cast<double>(this->NumberOfNodes) }, { "Basis", this->Basis },
         { "NeighborhoodSize", this->NeighborhoodSize }, { "YoungsModulus", this->YoungsModulus },
         { "PoissonRatio", this->PoissonRatio }, { "Thickness", this->Thickness },
-        { "IncrementalSteps", this->IncrementalSteps }, { "IterationsPerStep", this->IterationsPerStep } });
+        { "IncrementalSteps", this->IncrementalSteps }, { "IterationsPerStep", this->IterationsPerStep },
+        { "FrameCacheBudget", this->FrameCacheBudget } });
   }
   return this->Succeeded(pointmorph::checkParameters(values), "Checking the parameters");
 }
@@ -837,6 +838,7 @@ bool vtkPointMorphFilter::UpdateSolverOptions(vtkPointSet* source)
   }
   solver.incrementalSteps = this->IncrementalSteps;
   solver.iterationsPerStep = this->IterationsPerStep;
+  solver.frameCacheBudget = this->FrameCacheBudget;
   solver.detailOffsets = this->DetailOffsets;
   solver.computeEnergies = this->ComputeEnergies;
   pointmorph::MorphPlan& plan = *this->Internals->Plan;
@@ -965,6 +967,7 @@ void vtkPointMorphFilter::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "Thickness: " << this->Thickness << "\n";
   os << indent << "IncrementalSteps: " << this->IncrementalSteps << "\n";
   os << indent << "IterationsPerStep: " << this->IterationsPerStep << "\n";
+  os << indent << "FrameCacheBudget: " << this->FrameCacheBudget << " MiB\n";
   os << indent << "Method: " << (this->Method == LINEAR ? "Linear" : "Physical") << "\n";
   os << indent << "CorrespondenceArrayName: "
      << (this->CorrespondenceArrayName ? this->CorrespondenceArrayName : "(none)") << "\n";

@@ -183,6 +183,15 @@ public:
   ///@}
 
   ///@{
+  /**
+   * MiB the frame cache may take (default 256, in [0, 1e6]; 0 never keeps it): above, frames are
+   * evaluated from the nodes instead of the cached per-point jets (the same frames to rounding).
+   */
+  vtkSetMacro(FrameCacheBudget, double);
+  vtkGetMacro(FrameCacheBudget, double);
+  ///@}
+
+  ///@{
   /** Method: PHYSICAL (0, default) or LINEAR (1, blend of positions). */
   vtkSetMacro(Method, int);
   vtkGetMacro(Method, int);
@@ -242,6 +251,7 @@ protected:
   double Thickness = 0.0;
   int IncrementalSteps = 5;
   int IterationsPerStep = 2;
+  double FrameCacheBudget = 256.0;
   int Method = PHYSICAL;
   char* CorrespondenceArrayName = nullptr;
   char* YoungsModulusScaleArrayName = nullptr;

@@ -275,6 +275,25 @@
         </Hints>
       </IntVectorProperty>
 
+      <DoubleVectorProperty name="FrameCacheBudget" command="SetFrameCacheBudget"
+        label="Frame Cache Budget" number_of_elements="1" default_values="256"
+        panel_visibility="advanced">
+        <DoubleRangeDomain name="range" min="0" max="1e6"/>
+        <Documentation
+          short_help="Memory (MiB) the frame cache may take; 0 never keeps it."
+          long_help="The frame cache keeps, for every cached continuation state, each point's approximant and derivatives, so a new frame costs about half. It is kept only up to this many MiB (about 1.7 kB per point at 5 steps); above, frames are computed from the nodes.">
+          The frame cache keeps, for every cached continuation state, each point's approximant and
+          its derivatives, so that a new frame costs about half as much (measured 1.7-1.9x on the
+          benchmark's bar, torus and sphere). It takes about 1.7 kB per point at 5 steps and is kept
+          only up to this many MiB (default 256, some 150 000 points; in [0, 1e6]); above it, frames are computed
+          from the simulation nodes, the same frames to rounding. 0 never keeps it.
+        </Documentation>
+        <Hints>
+          <!-- only the Physical method (0) uses it: hidden with Method Linear -->
+          <PropertyWidgetDecorator type="GenericDecorator" mode="visibility" property="Method" value="0"/>
+        </Hints>
+      </DoubleVectorProperty>
+
       <IntVectorProperty name="ComputeEnergies" command="SetComputeEnergies"
         number_of_elements="1" default_values="1" panel_visibility="advanced">
         <BooleanDomain name="bool"/>
@@ -366,6 +385,7 @@
         <Property name="IncrementalSteps"/>
         <Property name="IterationsPerStep"/>
         <Property name="ComputeEnergies"/>
+        <Property name="FrameCacheBudget"/>
       </PropertyGroup>
 
       <Hints>

@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <utility>
 
 using namespace pointmorph;
 
@@ -205,4 +206,43 @@ TEST(MorphOptions, FrameCacheGivesTheDirectFrames)
   }
   EXPECT_GT(a->statistics().frameCacheBytes, 0u);
   EXPECT_EQ(b->statistics().frameCacheBytes, 0u);
+}
+
+TEST(MorphOptions, FrameCacheBudgetDecidesWhetherTheCacheIsKept)
+{
+  // The bar 60 x 12 at 5 steps: 6 states x 2 jets x 720 surfels x sizeof(ApproximantJet). A budget just
+  // above that keeps the cache, just below (or 0) skips it; the frames are the same to rounding either
+  // way (FrameCacheGivesTheDirectFrames), so the budget only trades memory for time.
+  const auto bar = shapes::barGrid(60, 12, 1.0, 0.2);
+  const auto bent = shapes::bendBar(bar.points, Pi);
+  SolverOptions kept;
+  auto a = plan(bar.points, bent, kept);
+  ASSERT_TRUE(a);
+  Frame fa;
+  ASSERT_TRUE(a->frame(0.4, fa).ok());
+  const std::size_t bytes = a->statistics().frameCacheBytes;
+  std::printf("frame cache of the bar 60 x 12: %zu bytes (%.0f per surfel)\n", bytes, bytes / 720.0);
+  ASSERT_GT(bytes, 0u);
+  const double mib = double(bytes) / double(1 << 20);
+  for (const auto& [budget, expectKept] :
+    { std::pair<double, bool>{ 1.01 * mib, true }, { 0.99 * mib, false }, { 0.0, false } })
+  {
+    SolverOptions s;
+    s.frameCacheBudget = budget;
+    auto p = plan(bar.points, bent, s);
+    ASSERT_TRUE(p);
+    Frame f;
+    ASSERT_TRUE(p->frame(0.4, f).ok());
+    EXPECT_EQ(p->statistics().frameCacheBytes, expectKept ? bytes : 0u) << "budget " << budget << " MiB";
+    EXPECT_LT(maxDiff(f.positions, fa.positions), 1e-13) << "budget " << budget << " MiB";
+  }
+  // A budget that is negative, not a number or beyond the rule is refused with its name.
+  SolverOptions bad;
+  for (double v : { -1.0, std::nan(""), 2e6 })
+  {
+    bad.frameCacheBudget = v;
+    const Status s = a->setSolverOptions(bad);
+    EXPECT_EQ(s.code, Status::Code::InvalidInput) << v;
+    EXPECT_NE(s.message.find("FrameCacheBudget"), std::string::npos) << s.message;
+  }
 }

@@ -128,8 +128,9 @@ TEST(ParameterDomains, XmlMatchesCore)
       << name << ": the XML default " << p.defaultValue << " breaks Core's rule";
     ++checked;
   }
-  EXPECT_EQ(checked,
-    10); // NumberOfFrames, Method, Basis, NumberOfNodes, NeighborhoodSize, E, nu, h, steps, iterations
+  // NumberOfFrames, Method, Basis, NumberOfNodes, NeighborhoodSize, E, nu, h, steps, iterations, the
+  // frame cache's budget
+  EXPECT_EQ(checked, 11);
   // The other way round: every rule named after a property has its domain in the XML.
   for (const ParameterRule& rule : parameterRules())
   {
