@@ -1,7 +1,10 @@
 # vtkPointMorphFilter: converts vtkPointSet to plain arrays, calls PointMorph Core, converts back.
 # Static (folded into the plugin .so). Core, Eigen and CHOLMOD are private: the wrapped header only
-# forward-declares the Core state.
+# forward-declares the Core state. vtkPointMorphSelfIntersections (the self-intersection count) is a
+# plain C++ helper, not a vtkObject: a private header, not wrapped.
 vtk_module_add_module(PointMorph::Filters
   FORCE_STATIC
-  CLASSES vtkPointMorphFilter)
+  CLASSES vtkPointMorphFilter
+  SOURCES vtkPointMorphSelfIntersections.cxx
+  PRIVATE_HEADERS vtkPointMorphSelfIntersections.h)
 vtk_module_link(PointMorph::Filters PRIVATE PointMorphCore)

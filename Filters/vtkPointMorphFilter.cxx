@@ -13,6 +13,7 @@
 #include "vtkIntArray.h"
 #include "vtkObjectFactory.h"
 #include "vtkPointData.h"
+#include "vtkPointMorphSelfIntersections.h"
 #include "vtkPointSet.h"
 #include "vtkPoints.h"
 #include "vtkPolyData.h"
@@ -398,6 +399,8 @@ public:
   // the output cells, derived from the source
   InputStamp TopologyStamp;
   OutputTopology Topology;
+  // the topology that CountSelfIntersections last warned about (it has no triangles): once per source
+  InputStamp NoTrianglesWarnedFor;
 
   const OutputTopology& TopologyFor(vtkPointSet* source)
   {
@@ -941,6 +944,41 @@ void vtkPointMorphFilter::FillOutput(
     solves->SetValue(0, frame.diagnostics.solves);
     fd->AddArray(solves);
   }
+  if (this->CountSelfIntersections)
+  {
+    this->AddSelfIntersections(output);
+  }
+}
+
+//------------------------------------------------------------------------------
+void vtkPointMorphFilter::AddSelfIntersections(vtkPolyData* output)
+{
+  // Counted on every frame (the points move); the topology is the source's, so a point cloud stays one.
+  const vtkPointMorphSelfIntersections::Result found = vtkPointMorphSelfIntersections::Find(output);
+  vtkInternals& internals = *this->Internals;
+  if (found.Triangles == 0)
+  {
+    if (!(internals.NoTrianglesWarnedFor == internals.TopologyStamp))
+    {
+      vtkWarningMacro("CountSelfIntersections is on but the Input has no polygons or triangle strips (a "
+                      "point cloud): there are no triangles whose intersections could be counted, so the "
+                      "output has no SelfIntersections field data and no SelfIntersecting cell array. "
+                      "Mesh the Input first (for example with Delaunay 2D or a surface reconstruction) "
+                      "or turn CountSelfIntersections off.");
+      internals.NoTrianglesWarnedFor = internals.TopologyStamp;
+    }
+    return;
+  }
+  auto pairs = vtkSmartPointer<vtkIntArray>::New();
+  pairs->SetName("SelfIntersections");
+  pairs->SetNumberOfTuples(1);
+  pairs->SetValue(0, static_cast<int>(found.Pairs.size()));
+  output->GetFieldData()->AddArray(pairs);
+  auto partners = vtkSmartPointer<vtkIntArray>::New();
+  partners->SetName("SelfIntersecting");
+  partners->SetNumberOfTuples(static_cast<vtkIdType>(found.Partners.size()));
+  std::copy(found.Partners.begin(), found.Partners.end(), partners->GetPointer(0));
+  output->GetCellData()->AddArray(partners);
 }
 
 //------------------------------------------------------------------------------
@@ -965,4 +1003,5 @@ void vtkPointMorphFilter::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "ComputeEnergies: " << this->ComputeEnergies << "\n";
   os << indent << "DetailOffsets: " << this->DetailOffsets << "\n";
   os << indent << "Basis: " << (this->Basis == LINEAR_PAPER ? "Linear (paper)" : "Quadratic") << "\n";
+  os << indent << "CountSelfIntersections: " << this->CountSelfIntersections << "\n";
 }

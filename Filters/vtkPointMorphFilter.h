@@ -47,6 +47,8 @@
  * BendingEnergyRange (two components: the smallest value and the 99th percentile over all points
  * of the cached continuation states, the same in every frame: a colour range for the whole morph)
  * and LogStretchingEnergyRange, LogBendingEnergyRange (the same for the log arrays).
+ * With CountSelfIntersections (both methods, meshes only) also the field value SelfIntersections and
+ * the cell array SelfIntersecting (see CountSelfIntersections).
  * The output's DATA_TIME_STEP is the requested time.
  *
  * Parameters: the ranges are Core's (pointmorph::parameterRules in Core/Validation.h, the same as
@@ -221,6 +223,20 @@ public:
   vtkGetMacro(Basis, int);
   ///@}
 
+  ///@{
+  /**
+   * Count the self-intersections of each frame, for both methods (default off: on a 10^4-triangle
+   * mesh the count costs several times a cached frame). Adds the field data SelfIntersections (int:
+   * the number of intersecting pairs of triangles that share no point) and the cell array
+   * SelfIntersecting (int: the number of such pairs each cell takes part in, 0 for none). A source
+   * without polygons or strips (a point cloud) has no triangles: then neither array is added and a
+   * warning is given once per source. See vtkPointMorphSelfIntersections.
+   */
+  vtkSetMacro(CountSelfIntersections, bool);
+  vtkGetMacro(CountSelfIntersections, bool);
+  vtkBooleanMacro(CountSelfIntersections, bool);
+  ///@}
+
 protected:
   vtkPointMorphFilter();
   ~vtkPointMorphFilter() override;
@@ -248,6 +264,7 @@ protected:
   bool ComputeEnergies = true;
   bool DetailOffsets = true;
   int Basis = QUADRATIC;
+  bool CountSelfIntersections = false;
 
 private:
   vtkPointMorphFilter(const vtkPointMorphFilter&) = delete;
@@ -276,6 +293,8 @@ private:
   bool UpdateTarget(vtkPointSet* target, vtkIdType n);
   bool TargetInSourceOrder(vtkPointSet* target, vtkIdType n, std::vector<double>& xyz);
   void FillOutput(vtkPointSet* source, double t, pointmorph::Frame& frame, vtkPolyData* output);
+  /// The SelfIntersections field value and SelfIntersecting cell array of the filled output.
+  void AddSelfIntersections(vtkPolyData* output);
   ///@}
   /// The correspondence array's name, empty for correspondence by index.
   std::string IdArrayName() const;

@@ -37,6 +37,10 @@
         cached continuation path (the default: every frame after the first), positive only when
         a frame is refined by Gauss-Newton iterations at t. The continuation itself runs once,
         at the first request after a change of the inputs or parameters.
+
+        With Count Self Intersections on (both methods, meshes only): field data
+        SelfIntersections, the number of intersecting pairs of triangles that share no point, and
+        the cell array SelfIntersecting, the number of such pairs each cell takes part in.
       </Documentation>
 
       <InputProperty name="Input" command="SetInputConnection" port_index="0">
@@ -117,6 +121,24 @@
           Number of time steps the filter reports, evenly spanning t in [0, 1] (in [2, 1001];
           the default 101 puts t = 0.25, 0.5 and 0.75 on the time toolbar). Any
           time in [0, 1] can still be requested, for example with the animation in Sequence mode.
+        </Documentation>
+      </IntVectorProperty>
+
+      <IntVectorProperty name="CountSelfIntersections" command="SetCountSelfIntersections"
+        label="Count Self Intersections" number_of_elements="1" default_values="0">
+        <BooleanDomain name="bool"/>
+        <Documentation
+          short_help="Count the intersecting triangle pairs of each frame (meshes; both methods)."
+          long_help="Adds field data SelfIntersections (the number of intersecting pairs of triangles that share no point) and the cell array SelfIntersecting (per cell, the number of such pairs it takes part in). Off by default: it costs more than a frame.">
+          Count, in every frame and for both methods, the pairs of triangles that intersect (cross,
+          touch or overlap) without sharing a point: field data SelfIntersections (one integer;
+          plot it with Plot Global Variables Over Time) and the cell array SelfIntersecting (per
+          cell, the number of such pairs it takes part in: 0 where the surface is clear; Threshold
+          it at 1 to see where the surface passes through itself). Polygons count as their fan
+          triangles, strips as their triangles. Triangles sharing a point are never counted, so
+          merge duplicate points (Clean) first. A point cloud has no triangles: nothing is counted
+          and a warning says so. Off by default: on a mesh of 10^4 triangles the count takes
+          several milliseconds, several times a frame from the cached path.
         </Documentation>
       </IntVectorProperty>
 
@@ -344,6 +366,7 @@
         <Property name="CorrespondenceArrayName"/>
         <Property name="Method"/>
         <Property name="NumberOfFrames"/>
+        <Property name="CountSelfIntersections"/>
       </PropertyGroup>
       <PropertyGroup label="Material">
         <Property name="YoungsModulus"/>
