@@ -129,7 +129,7 @@
         <BooleanDomain name="bool"/>
         <Documentation
           short_help="Count the intersecting triangle pairs of each frame (meshes; both methods)."
-          long_help="Adds field data SelfIntersections (the number of intersecting pairs of triangles that share no point) and the cell array SelfIntersecting (per cell, the number of such pairs it takes part in). Off by default: it costs more than a frame.">
+          long_help="Adds field data SelfIntersections (the number of intersecting pairs of triangles that share no point) and the cell array SelfIntersecting (per cell, the number of such pairs it takes part in). Off by default: it costs some 30 frames.">
           Count, in every frame and for both methods, the pairs of triangles that intersect (cross,
           touch or overlap) without sharing a point: field data SelfIntersections (one integer;
           plot it with Plot Global Variables Over Time) and the cell array SelfIntersecting (per
@@ -137,8 +137,8 @@
           it at 1 to see where the surface passes through itself). Polygons count as their fan
           triangles, strips as their triangles. Triangles sharing a point are never counted, so
           merge duplicate points (Clean) first. A point cloud has no triangles: nothing is counted
-          and a warning says so. Off by default: on a mesh of 10^4 triangles the count takes
-          several milliseconds, several times a frame from the cached path.
+          and a warning says so. Off by default: on cat-05 (14410 triangles) a count takes about
+          0.02 s of CPU, some 30 times a frame served from the cached path.
         </Documentation>
       </IntVectorProperty>
 
