@@ -48,7 +48,8 @@ public:
     /// the mesh's cell order: vertices, lines, polygons, strips), sorted. A polygon pair appears once
     /// for every pair of their fan triangles that intersects.
     std::vector<std::pair<vtkIdType, vtkIdType>> Pairs;
-    /// For every cell of the mesh, the number of pairs it takes part in (0 for vertices and lines).
+    /// For every cell of the mesh, the number of pairs it takes part in (0 for vertices and lines; a
+    /// pair of two triangles of one strip counts twice there).
     std::vector<int> Partners;
   };
 
