@@ -2,12 +2,14 @@
 - the property exists, is off by default, and has no visibility decorator (it applies to both methods);
 - two strips that cross at t = 1 (Method Linear: t = 1 is the target exactly): SelfIntersections is the
   count worked out on the crossing line (1-D intervals), 0 at t = 0 where the strips are apart; the cell
-  array SelfIntersecting marks exactly the crossing triangles and sums to twice the pairs;
+  array SelfIntersecting marks exactly the crossing triangles; Plot Global Variables Over Time plots the
+  count against t;
 - the SMPL pair (Data/), both methods: the arrays are there at t = 0.5 and agree with each other, and
   ParaView lists SelfIntersecting among the cell arrays and SelfIntersections among the field arrays."""
 import os
 
 import numpy as np
+from paraview import servermanager
 from paraview.simple import *  # noqa: F401,F403
 from vtkmodules.util import numpy_support
 from vtkmodules.vtkCommonCore import vtkPoints
@@ -88,6 +90,16 @@ d0 = pmt.fetch(morph, 0.0)
 pairs0 = pmt.field_value(d0, "SelfIntersections")
 ok.check(pairs0 == 0 and not numpy_support.vtk_to_numpy(d0.GetCellData().GetArray("SelfIntersecting")).any(),
          "t = 0, strips apart: %s pairs (expected 0)" % pairs0)
+
+# Plot Global Variables Over Time (the README's way to plot field data against t) has the count per frame
+morph.NumberOfFrames = 11
+plot = PlotGlobalVariablesOverTime(Input=morph)
+table = servermanager.Fetch(plot)
+column = table.GetColumnByName("SelfIntersections")
+series = [column.GetValue(i) for i in range(column.GetNumberOfTuples())] if column else []
+ok.check(len(series) == 11 and series[0] == 0 and series[-1] == expected_pairs,
+         "Plot Global Variables Over Time: SelfIntersections over the 11 frames %s (0 first, %d last)"
+         % (series, expected_pairs))
 
 man_file = os.path.join(pmt.DATA_DIR, "human_man.obj")
 woman_file = os.path.join(pmt.DATA_DIR, "human_woman.obj")
