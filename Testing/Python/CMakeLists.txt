@@ -80,6 +80,7 @@ pointmorph_python_test(PointMorph.Python.BadInput "${_dir}/TestPointMorphBadInpu
 pointmorph_python_test(PointMorph.Python.Caching "${_dir}/TestPointMorphCaching.py")
 pointmorph_python_test(PointMorph.Python.GlobalIds "${_dir}/TestPointMorphGlobalIds.py")
 pointmorph_python_test(PointMorph.Python.Human "${_dir}/TestPointMorphHuman.py" TIMEOUT 600)
+pointmorph_python_test(PointMorph.Python.SelfIntersections "${_dir}/TestPointMorphSelfIntersections.py")
 
 # Image regression (pvbatch under xvfb-run) and proof that a wrong image fails the comparison.
 pointmorph_python_test(PointMorph.Render.Image "${_dir}/TestPointMorphImage.py" RENDER)
