@@ -104,6 +104,9 @@ def parse_arguments(argv):
     parser.add_argument("--method", default="Physical", choices=("Physical", "Linear"),
                         help="method of the right-hand panel (default Physical; Linear only to show "
                              "that the image test can fail)")
+    parser.add_argument("--no-captions", action="store_true",
+                        help="no titles, times, arm lengths or colour legend (the image test: fonts differ between "
+                             "machines, and a caption alone would tell two times apart)")
     parser.add_argument("--movie", action="store_true",
                         help="also write morph.ogv with SaveAnimation (renders every frame again)")
     parser.add_argument("--no-extras", action="store_true",
@@ -113,6 +116,8 @@ def parse_arguments(argv):
 
 
 def load_plugin(path):
+    if hasattr(simple, "PointMorph"):  # loaded already (a second main() in one session)
+        return
     candidates = [path, os.environ.get("POINTMORPH_PLUGIN")]
     # A build next to the sources: CMake writes the plugin's path into PointMorphPlugin.path there.
     for found in sorted(glob.glob(os.path.join(SOURCE_DIR, "build*", "PointMorphPlugin.path"))):
@@ -254,7 +259,7 @@ class Scene:
         self.colour = ("" if args.linear_colours else "Log") + args.energy + "Energy"
         self.colour_range = self.path_range()
         self.arm_points = None
-        if args.model == "arm" and not args.source:
+        if args.model == "arm" and not args.source and not args.no_captions:
             self.arm_points = self.arm_probe()
 
         panel = list(args.size)
@@ -270,7 +275,7 @@ class Scene:
             # ParaView's default map: its low end is a mid blue, so the shading of the body, where
             # the energy is at the floor, still shows (Inferno's black hid it)
             self.lut.ApplyPreset("Cool to Warm", True)
-            right.SetScalarBarVisibility(self.views[1], True)
+            right.SetScalarBarVisibility(self.views[1], not args.no_captions)
             bar = simple.GetScalarBar(self.lut, self.views[1])
             bar.Title = ("" if args.linear_colours else "log10 ") + args.energy.lower() + " energy"
             bar.ComponentTitle = ""
@@ -282,6 +287,7 @@ class Scene:
             bar.ScalarBarLength = 0.4
             bar.RangeLabelFormat = "%-#.1f"
             bar.LabelFormat = "%-#.0f"
+            bar.Visibility = 0 if args.no_captions else 1
             self.pin_colours()
         else:  # Linear on the right (the image test's wrong image)
             self.lut = None
@@ -292,8 +298,9 @@ class Scene:
         self.captions = []
         for view, title in zip(self.views, titles):
             place_camera(view, self.bounds, direction, up, aspect)
-            caption(view, title, "Upper Center", 20)
-            self.captions.append(caption(view, "", "Lower Center", 16))
+            if not args.no_captions:
+                caption(view, title, "Upper Center", 20)
+                self.captions.append(caption(view, "", "Lower Center", 16))
         self.layout = simple.CreateLayout("morph")
         self.layout.SplitHorizontal(0, 0.5)
         simple.AssignViewToLayout(view=self.views[0], layout=self.layout, hint=1)
@@ -341,8 +348,9 @@ class Scene:
     def show(self, t):
         """Set every view to time t and write the captions."""
         simple.GetAnimationScene().AnimationTime = t
-        for view, proxy, text in zip(self.views, (self.linear, self.morph), self.captions):
+        for view in self.views:
             view.ViewTime = t
+        for proxy, text in zip((self.linear, self.morph), self.captions):
             words = "t = %.3f" % t
             if self.arm_points is not None:
                 words += ", arm length %.2f of the source's" % self.arm_length(proxy, t)

@@ -81,13 +81,14 @@ pointmorph_python_test(PointMorph.Python.Caching "${_dir}/TestPointMorphCaching.
 pointmorph_python_test(PointMorph.Python.Human "${_dir}/TestPointMorphHuman.py" TIMEOUT 600)
 
 # Image regression (pvbatch under xvfb-run) and proof that a wrong image fails the comparison.
+# The main job's scene (the SMPL man raising his arm, Plugin/Scripts/render_morph.py's Scene).
 pointmorph_python_test(PointMorph.Render.Image "${_dir}/TestPointMorphImage.py" RENDER)
 pointmorph_python_test(PointMorph.Render.WrongImageFails.Linear "${_dir}/TestPointMorphImage.py"
-  RENDER ARGS --method Linear --expect-mismatch --name PointMorphBarLinear)
+  RENDER ARGS --method Linear --expect-mismatch --name PointMorphArmLinear)
 pointmorph_python_test(PointMorph.Render.WrongImageFails.Time "${_dir}/TestPointMorphImage.py"
-  RENDER ARGS --time 0.45 --expect-mismatch --name PointMorphBarT045)
+  RENDER ARGS --time 0.45 --expect-mismatch --name PointMorphArmT045)
 pointmorph_python_test(PointMorph.Render.Script "${_dir}/TestRenderScript.py" RENDER
-  TIMEOUT 600 ARGS bar human)
+  TIMEOUT 600 ARGS arm bar)
 
 # Parallel: mpiexec -n 2 pvbatch must give the serial frames (a serial run writes the reference).
 if (POINTMORPH_MPIEXEC)

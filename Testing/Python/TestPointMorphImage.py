@@ -1,14 +1,18 @@
-"""Image regression of the bar -> half cylinder morph at t = 0.5, coloured by BendingEnergy with a
-fixed colour range and camera, compared with Testing/Baseline/PointMorphBar.png by vtkTesting at a
-threshold of 0.05 (the usual 10 passes nearly anything).
+"""Image regression of the main job's scene: the SMPL man raising his left arm, the linear blend
+(left) beside the physical morph (right, log10 stretching energy on the path's range) at t = 0.5,
+drawn by Plugin/Scripts/render_morph.py's own Scene (so the test follows the main job) without
+captions (fonts differ between machines), compared with Testing/Baseline/PointMorphArm.png by
+vtkTesting at a threshold of 0.05 (the usual 10 passes nearly anything).
 
     pvbatch --force-offscreen-rendering TestPointMorphImage.py [--method Linear] [--time t]
             [--expect-mismatch] [--generate] [--baseline file] [--output dir]
 
 --expect-mismatch inverts the verdict: the test passes only if the render differs from the
-baseline, which proves the comparison can fail. --generate writes the baseline instead.
+baseline, which proves the comparison can fail (ctest runs it with the blend in both panels, and at
+t = 0.45). --generate writes the baseline instead.
 """
 import argparse
+import importlib.util
 import os
 import shutil
 import sys
@@ -26,47 +30,30 @@ parser.add_argument("--threshold", type=float, default=0.05)
 parser.add_argument("--expect-mismatch", action="store_true")
 parser.add_argument("--generate", action="store_true")
 parser.add_argument("--baseline", default=os.path.join(pmt.SOURCE_DIR, "Testing", "Baseline",
-                                                       "PointMorphBar.png"))
+                                                       "PointMorphArm.png"))
 parser.add_argument("--output", default=os.environ.get("POINTMORPH_TEST_OUTPUT",
                                                        tempfile.gettempdir()))
-parser.add_argument("--name", default="PointMorphBar")
+parser.add_argument("--name", default="PointMorphArm")
 args = parser.parse_args([a for a in sys.argv[1:] if not a.endswith(".so")])
 
-pmt.load_plugin(vars(simple))
+pmt.require_data(os.path.join(pmt.DATA_DIR, "human_man.obj"))
+spec = importlib.util.spec_from_file_location(
+    "render_morph", os.path.join(pmt.SCRIPTS_DIR, "render_morph.py"))
+render_morph = importlib.util.module_from_spec(spec)
+spec.loader.exec_module(render_morph)
+
 os.makedirs(args.output, exist_ok=True)
 workdir = tempfile.mkdtemp(prefix="pointmorph-image-")
-src_file, tgt_file = pmt.bar_pair_files(workdir)
-src = simple.XMLPolyDataReader(FileName=[src_file])
-tgt = simple.XMLPolyDataReader(FileName=[tgt_file])
-morph = simple.PointMorph(Input=src, Target=tgt, Method=args.method)
-morph.UpdatePipeline(args.time)
-
-view = simple.CreateView("RenderView")
-view.ViewSize = [400, 300]
-view.OrientationAxesVisibility = 0
-if hasattr(view, "UseColorPaletteForBackground"):
-    view.UseColorPaletteForBackground = 0
-view.Background = [1.0, 1.0, 1.0]
-display = simple.Show(morph, view)
-if morph.PointData.GetArray("BendingEnergy") is not None:
-    simple.ColorBy(display, ("POINTS", "BendingEnergy"))
-    lut = simple.GetColorTransferFunction("BendingEnergy")
-    lut.ApplyPreset("Inferno (matplotlib)", True)
-    lut.AutomaticRescaleRangeMode = "Never"
-    lut.RescaleTransferFunction(0.0, 2.5e-7)
-else:
-    display.ColorArrayName = ["POINTS", ""]
-    display.DiffuseColor = [0.75, 0.75, 0.8]
-view.CameraFocalPoint = [0.5, 0.1, 0.16]
-view.CameraPosition = [0.5 + 0.35 * 2.2, 0.1 - 1.0 * 2.2, 0.16 + 0.45 * 2.2]
-view.CameraViewUp = [0.0, 0.0, 1.0]
-view.CameraViewAngle = 30.0
-view.ViewTime = args.time
-simple.Render(view)
-
+options = render_morph.parse_arguments(
+    [workdir, "--model", "arm", "--frames", "3", "--size", "240", "260", "--no-captions",
+     "--method", args.method, "--plugin", pmt.plugin_path()])
+render_morph.load_plugin(options.plugin)
+scene = render_morph.Scene(options)
+print("colour %s on [%.3g, %.3g]" % (scene.colour, scene.colour_range[0], scene.colour_range[1]))
 image = os.path.join(args.output, "%s.png" % args.name)
-simple.SaveScreenshot(image, view, ImageResolution=[400, 300])
-simple.Delete(view)  # pvbatch crashes at exit with live views
+scene.save(args.time, image)
+scene.close()
+shutil.rmtree(workdir, ignore_errors=True)
 
 if args.generate:
     shutil.copyfile(image, args.baseline)

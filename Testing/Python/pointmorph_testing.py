@@ -17,6 +17,11 @@ from vtkmodules.vtkIOXML import vtkXMLPolyDataWriter
 HERE = os.path.dirname(os.path.abspath(__file__))
 SOURCE_DIR = os.path.abspath(os.path.join(HERE, "..", ".."))
 DATA_DIR = os.path.join(SOURCE_DIR, "Data")
+SCRIPTS_DIR = os.path.join(SOURCE_DIR, "Plugin", "Scripts")
+# The pose generator lives next to the render script, which the main job runs: one place for both.
+if SCRIPTS_DIR not in sys.path:
+    sys.path.append(SCRIPTS_DIR)
+import pointmorph_poses  # noqa: E402
 
 
 def plugin_path():
@@ -117,6 +122,30 @@ def bar_pair_files(directory, nu=40, nv=8):
         grid_polydata(half_cylinder_points(nu, nv), nu, nv),
         os.path.join(directory, "half_cylinder.vtp"),
     )
+    return src, tgt
+
+
+def read_obj(path):
+    """A vtkPolyData of an OBJ file (VTK's reader: one point per vertex for `f v v v` faces)."""
+    from vtkmodules.vtkIOGeometry import vtkOBJReader
+
+    reader = vtkOBJReader()
+    reader.SetFileName(path)
+    reader.Update()
+    out = vtkPolyData()
+    out.ShallowCopy(reader.GetOutput())
+    return out
+
+
+def arm_pair_files(directory, degrees=pointmorph_poses.DEGREES):
+    """The main job's pair: the SMPL man (Data/human_man.obj) and the same man with his left arm
+    raised by code (pointmorph_poses), written as man.vtp and man_arm_raised.vtp into directory;
+    returns both paths."""
+    os.makedirs(directory, exist_ok=True)
+    man = read_obj(os.path.join(DATA_DIR, "human_man.obj"))
+    src = write_vtp(man, os.path.join(directory, "man.vtp"))
+    tgt = write_vtp(pointmorph_poses.posed_polydata(man, degrees),
+                    os.path.join(directory, "man_arm_raised.vtp"))
     return src, tgt
 
 
