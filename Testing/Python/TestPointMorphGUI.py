@@ -53,7 +53,15 @@ try:
         scene.AnimationTime = t
         simple.Render(view)
         if t == 0.5 and os.environ.get("POINTMORPH_GUI_SCREENSHOT"):
-            simple.SaveScreenshot(os.environ["POINTMORPH_GUI_SCREENSHOT"], view)
+            shot = os.environ["POINTMORPH_GUI_SCREENSHOT"]
+            simple.SaveScreenshot(shot, view)
+            try:  # the whole client window as Xvfb shows it (Pillow's X grab; no xwd here)
+                from PIL import ImageGrab
+
+                ImageGrab.grab(xdisplay=os.environ.get("DISPLAY")).save(
+                    os.path.splitext(shot)[0] + "-screen.png")
+            except Exception as error:  # noqa: BLE001 - a missing grab is no test failure
+                lines.append("no screen grab: %s" % error)
         ranges.append((lut.RGBPoints[0], lut.RGBPoints[-4]))
         info = morph.PointData["LogStretchingEnergy"]
         tops.append(info.GetRange()[1] if info is not None else None)
