@@ -89,6 +89,8 @@ pointmorph_python_test(PointMorph.Render.WrongImageFails.Time "${_dir}/TestPoint
   RENDER ARGS --time 0.45 --expect-mismatch --name PointMorphArmT045)
 pointmorph_python_test(PointMorph.Render.Script "${_dir}/TestRenderScript.py" RENDER
   TIMEOUT 600 ARGS arm bar)
+# README.md's pvpython block, run as written.
+pointmorph_python_test(PointMorph.Render.Readme "${_dir}/TestReadme.py" RENDER)
 
 # Parallel: mpiexec -n 2 pvbatch must give the serial frames (a serial run writes the reference).
 if (POINTMORPH_MPIEXEC)
