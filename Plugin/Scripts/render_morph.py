@@ -381,7 +381,9 @@ def write_gif(frames, path, width):
     for name in frames:
         image = Image.open(name).convert("RGB")
         height = int(round(image.height * width / float(image.width)))
-        images.append(image.resize((width, height), Image.LANCZOS).quantize(colors=255))
+        # fast octree palettes: a median cut per frame took most of the GIF's time
+        images.append(image.resize((width, height), Image.BILINEAR)
+                      .quantize(colors=255, method=Image.FASTOCTREE))
     sequence = images + images[-2:0:-1]
     durations = [600 if i in (0, len(images) - 1) else 80 for i in range(len(images))]
     durations += durations[-2:0:-1]

@@ -122,6 +122,26 @@ for model in models:
                  "arm: t = %.2f: at least 4 of the 6 decades hold 1%% of the points" % t)
     simple.Delete(physical)
 
+    # The pose is plausible: no triangle folds or shrinks much (measured area ratios 0.71 .. 2.06,
+    # edge ratios 0.71 .. 1.94), the hand turns by the full angle, the feet stay.
+    posed = pmt.points_of(pmt.fetch(tgt, 0.0))
+    cells = numpy_support.vtk_to_numpy(pmt.fetch(src, 0.0).GetPolys().GetConnectivityArray()).reshape(-1, 3)
+
+    def areas(xyz):
+        return np.linalg.norm(np.cross(xyz[cells[:, 1]] - xyz[cells[:, 0]],
+                                       xyz[cells[:, 2]] - xyz[cells[:, 0]]), axis=1)
+
+    ratio = areas(posed) / areas(source)
+    print("arm: pose: triangle area ratios %.3f .. %.3f" % (ratio.min(), ratio.max()))
+    ok.check(0.5 < ratio.min() and ratio.max() < 3.0, "arm: pose: no triangle folds (area ratio > 0.5)")
+    turned = math.degrees(math.atan2(posed[hand, 1] - pivot[1], posed[hand, 0] - pivot[0])
+                          - math.atan2(rest[1], rest[0]))
+    foot = int(source[:, 1].argmin())
+    print("arm: pose: hand turned by %.6f degrees, foot moved %.2e" % (turned, np.linalg.norm(posed[foot] - source[foot])))
+    # (the foot's weight is 0: it is rotated by 0 about the pivot, which moves it by round-off)
+    ok.check(abs(turned - 90.0) < 1e-9 and np.linalg.norm(posed[foot] - source[foot]) < 1e-12,
+             "arm: pose: the hand turns by 90 degrees, the foot stays")
+
     for method in ("Linear", "Physical"):
         morph = simple.PointMorph(Input=src, Target=tgt, Method=method)
         lengths = [np.linalg.norm(pmt.points_of(pmt.fetch(morph, t))[hand] - pivot) / np.linalg.norm(rest)
