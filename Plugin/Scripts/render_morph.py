@@ -419,6 +419,9 @@ def plot_totals(morph, path, size):
     chart.LeftAxisTitle = "TotalStretchingEnergy"
     chart.RightAxisTitle = "TotalBendingEnergy"
     chart.LegendLocation = "TopLeft"
+    for axis in ("Left", "Right", "Bottom"):  # the default 18-point bold titles crowd an 800 x 500 chart
+        setattr(chart, axis + "AxisTitleFontSize", 13)
+        setattr(chart, axis + "AxisLabelFontSize", 12)
     if hasattr(chart, "ShowTimeMarker"):  # the current-time line is of no use in a still
         chart.ShowTimeMarker = 0
     display = simple.Show(plot, chart)
