@@ -247,9 +247,13 @@ class Scene:
                                        NumberOfFrames=steps)
         self.linear = simple.PointMorph(Input=source, Target=target, Method="Linear",
                                         NumberOfFrames=steps)
-        # The blend has no normals of its own: smooth ones, so both panels are lit alike. No splitting,
-        # so the points stay the source's.
+        # Both panels are lit by the mesh's own smooth normals (no splitting: the points stay the
+        # source's), so they are lit alike: the blend has no normals, and the filter's Normals (the
+        # shell's MLS normals) are off by more than 60 degrees at 9% of the SMPL man's points, on
+        # the fingers, toes and between the legs, where a node neighbourhood spans both sides of a
+        # thin part (dark blotches in the render).
         self.linear_shaded = simple.GenerateSurfaceNormals(Input=self.linear, Splitting=0)
+        self.morph_shaded = simple.GenerateSurfaceNormals(Input=self.morph, Splitting=0)
         self.times = [i / (args.frames - 1) for i in range(args.frames)]
         start = time.time()
         self.morph.UpdatePipeline(0.5)  # the continuation runs here, once
@@ -268,7 +272,7 @@ class Scene:
         left = simple.Show(self.linear_shaded, self.views[0])
         left.ColorArrayName = ["POINTS", ""]
         left.AmbientColor = left.DiffuseColor = GREY
-        right = simple.Show(self.morph, self.views[1])
+        right = simple.Show(self.morph_shaded, self.views[1])
         if self.morph.PointData.GetArray(self.colour) is not None:
             simple.ColorBy(right, ("POINTS", self.colour))
             self.lut = simple.GetColorTransferFunction(self.colour)

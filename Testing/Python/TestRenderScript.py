@@ -1,8 +1,8 @@
 """Plugin/Scripts/render_morph.py, the main job's script, under pvbatch: for the SMPL man raising
 his arm (the main job's model) it writes the frames, the GIF, the contact sheet and the plot of the
 totals; the linear blend shortens the arm to cos(45 deg) of its length at t = 0.5 while the physical
-morph keeps it; the physical panel's colours show structure (the low end and many colours, and
-at least 4 of the range's 6 decades each hold 1% of the points) at t = 0.25, 0.5 and 0.75. For the generated bar (linear colours) the colour range is the path's
+morph keeps it; the physical panel's colours show structure (the low end and colours far from
+it, and at least 4 of the range's 6 decades each hold 1% of the points) at t = 0.25, 0.5 and 0.75. For the generated bar (linear colours) the colour range is the path's
 [0, 99th percentile].
 
     pvbatch TestRenderScript.py [arm] [bar]
@@ -41,16 +41,18 @@ def read_png(path):
 
 
 def colour_spread(path, lut):
-    """For the right-hand panel: the fraction of its pixels near the colour map's low end (lit, so
-    compared by chromaticity), and the number of distinct saturated colours (RGB in 16 levels)."""
+    """For the right-hand panel without its colour legend (the right 20%): the fractions of its
+    pixels whose colour is the colour map's low end, and of those far from it. Compared by
+    chromaticity (the colour's direction in RGB), so that the shading of one colour counts as one
+    colour; saturated pixels only (not the white background)."""
     pixels = read_png(path)
-    right = pixels[:, pixels.shape[1] // 2:, :].reshape(-1, 3)
-    saturated = right.max(axis=1) - right.min(axis=1) > 0.15  # not the white background or grey
+    w = pixels.shape[1] // 2
+    right = pixels[:, w:w + int(0.8 * w), :].reshape(-1, 3)
+    saturated = right.max(axis=1) - right.min(axis=1) > 0.15
     low = np.array(lut.RGBPoints).reshape(-1, 4)[0, 1:]
     direction = right / np.maximum(np.linalg.norm(right, axis=1, keepdims=True), 1e-9)
-    near_low = float(np.mean(saturated & (direction @ (low / np.linalg.norm(low)) > 0.995)))
-    levels = np.unique(np.floor(right[saturated] * 15.999).astype(int), axis=0)
-    return near_low, len(levels)
+    cosine = direction @ (low / np.linalg.norm(low))
+    return float(np.mean(saturated & (cosine > 0.995))), float(np.mean(saturated & (cosine < 0.9)))
 
 
 for model in models:
@@ -87,13 +89,17 @@ for model in models:
     ok.check(sheet.shape[:2] == (3 * frame.shape[0] // 2, 3 * frame.shape[1] // 2),
              "arm: contact sheet %s is 3 x 3 frames %s at half size" % (sheet.shape[:2], frame.shape[:2]))
     # Structure, not one colour: at the quarter times (frames 2, 4, 6 of 9) the physical panel shows
-    # the map's low end (the still body) and many colours between (the shoulder and the arm).
-    # Measured at 280 x 300 a panel: low end 0.07 - 0.08 of the pixels, 220 - 246 colours.
-    for i, t in ((2, 0.25), (4, 0.5), (6, 0.75)):
-        low, colours = colour_spread(os.path.join(out, "frame_%04d.png" % i), lut)
-        print("arm: t = %.2f: %.3f of the panel near the low colour, %d distinct colours"
-              % (t, low, colours))
-        ok.check(low > 0.02 and colours > 40, "arm: t = %.2f: the colours show structure" % t)
+    # the map's low end (the still body) and colours far from it (the shoulder and the arm); at
+    # t = 0, where every energy is 0, only the low end. Measured at 280 x 300 a panel: low end
+    # 0.075 - 0.083 of the pixels at every t; far from it 0.0000 at t = 0, 0.009 / 0.011 / 0.013 at
+    # t = 0.25 / 0.5 / 0.75 (the body covers about 0.125).
+    for i, t in ((0, 0.0), (2, 0.25), (4, 0.5), (6, 0.75)):
+        low, far = colour_spread(os.path.join(out, "frame_%04d.png" % i), lut)
+        print("arm: t = %.2f: %.4f of the panel at the low colour, %.4f far from it" % (t, low, far))
+        if t == 0.0:
+            ok.check(low > 0.02 and far < 0.001, "arm: t = 0: one colour (every energy is 0)")
+        else:
+            ok.check(low > 0.02 and far > 0.003, "arm: t = %.2f: the colours show structure" % t)
 
     # Arm length: the hand's distance from the shoulder pivot, relative to the source's. The blend
     # of a rigid rotation by 90 degrees shortens it to cos(45 deg) in the plane of the rotation; the
