@@ -2,8 +2,9 @@
 his arm (the main job's model) it writes the frames, the GIF, the contact sheet and the plot of the
 totals; the linear blend shortens the arm to cos(45 deg) of its length at t = 0.5 while the physical
 morph keeps it; the physical panel's colours show structure (the low end and colours far from
-it, and at least 4 of the range's 6 decades each hold 1% of the points) at t = 0.25, 0.5 and 0.75. For the generated bar (linear colours) the colour range is the path's
-[0, 99th percentile].
+it, and at least 4 of the range's 6 decades each hold 1% of the points) at t = 0.25, 0.5 and 0.75,
+and one colour at t = 0. For the generated bar (linear colours) the colour range is the path's
+[0, 99th percentile]; the pose itself folds no triangle.
 
     pvbatch TestRenderScript.py [arm] [bar]
 """
