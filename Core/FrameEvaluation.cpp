@@ -44,9 +44,12 @@ void MorphPlanImpl::evaluateSurfels(const JetAt& jetAt, double t, Frame& out) co
         SurfaceGeometry geo;
         const bool defined = geometryFromJet(jet, geo, false); // position is set even where degenerate
         const bool ok = defined && s.valid;
-        // The chart normal with the surfel's fixed sign; where the shell is degenerate at t, the
-        // source's (placed with the frame below), so that every normal stays a unit vector.
-        const Eigen::Vector3d normal = orientation.at(q) * (defined ? geo.normal : s.normal0);
+        // The chart normal with the surfel's fixed sign (where the shell is degenerate at t, the
+        // source's), and the reference normal turned with it (OrientationData); placed with the frame
+        // below. Every normal stays a unit vector.
+        const Eigen::Vector3d chart0 = orientation.at(q) * s.normal0;
+        const Eigen::Vector3d normal =
+          orientation.follow(q, defined ? orientation.at(q) * geo.normal : chart0, chart0);
         for (int c = 0; c < 3; ++c)
         {
           out.normals[3 * q + c] = normal[c];
@@ -127,7 +130,8 @@ void MorphPlanImpl::rigidFrame(double t, Frame& out) const
   for (std::size_t q = 0; q < n; ++q)
   {
     const Eigen::Vector3d y = m.apply(plan.source[q]);
-    const Eigen::Vector3d normal = m.rotation * (orientation.at(q) * plan.surfels[q].normal0);
+    const Eigen::Vector3d chart0 = orientation.at(q) * plan.surfels[q].normal0;
+    const Eigen::Vector3d normal = m.rotation * orientation.follow(q, chart0, chart0);
     for (int c = 0; c < 3; ++c)
     {
       out.positions[3 * q + c] = y[c];

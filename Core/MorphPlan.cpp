@@ -136,7 +136,7 @@ Status MorphPlan::setTarget(const std::vector<double>& target, const ProgressCal
   });
 }
 
-Status MorphPlan::setReferenceNormals(const std::vector<double>& normals)
+Status MorphPlan::setReferenceNormals(const std::vector<double>& normals, bool estimated)
 {
   MorphPlanImpl& p = *Impl;
   return guarded("setting the reference normals", [&]() -> Status {
@@ -144,6 +144,7 @@ Status MorphPlan::setReferenceNormals(const std::vector<double>& normals)
     if (normals.empty())
     {
       p.orientation.sign.clear();
+      p.orientation.reference.clear();
       return Status::success();
     }
     if (normals.size() != 3 * n)
@@ -152,13 +153,22 @@ Status MorphPlan::setReferenceNormals(const std::vector<double>& normals)
         " values; give 3 per source point (" + std::to_string(3 * n) + ")");
     }
     std::vector<double> sign(n, 1.0);
+    std::vector<Eigen::Vector3d> reference(n, Eigen::Vector3d::Zero());
     for (std::size_t q = 0; q < n; ++q)
     {
       const Eigen::Vector3d r(normals[3 * q], normals[3 * q + 1], normals[3 * q + 2]);
       const double d = r.dot(p.plan.surfels[q].normal0);
       sign[q] = std::isfinite(d) && d < 0.0 ? -1.0 : 1.0;
+      const double length = r.norm();
+      const double agreement = std::isfinite(length) && length > 0.0 ? std::abs(d) / length : 1.0;
+      // An estimate is kept only where the chart disagrees with it (see EstimatedNormalTrust).
+      if (std::isfinite(length) && length > 0.0 && (!estimated || agreement < std::cos(EstimatedNormalTrust)))
+      {
+        reference[q] = r / length;
+      }
     }
     p.orientation.sign = std::move(sign);
+    p.orientation.reference = std::move(reference);
     return Status::success();
   });
 }

@@ -109,11 +109,18 @@ public:
   /// cached path stays) when the options equal the current ones.
   Status setSolverOptions(const SolverOptions& options);
 
-  /// Orient the frames' normals: 3n doubles, one direction per source point (need not be unit). Each
-  /// surfel's normal takes the sign that agrees with its reference at t = 0 and keeps it along the
-  /// path; where a reference is zero or not finite the chart's own sign stays. Empty: the charts' own
-  /// orientation (consistent within a chart only). Kept until the next build(); the path stays cached.
-  Status setReferenceNormals(const std::vector<double>& normals);
+  /// The frames' normals: 3n doubles, one direction per source point (need not be unit). A frame's
+  /// normal is the reference turned by the rotation of the surfel's chart normal from t = 0 to t, so
+  /// t = 0 gives the references themselves; where a reference is zero or not finite, the chart normal
+  /// with the chart's own sign. Empty: the chart normals with the charts' own orientation (consistent
+  /// within a chart only). Kept until the next build(); the path stays cached.
+  /// estimated: the references are estimates (the filter's, from the triangles around each point), less
+  /// accurate than the chart normal on a smooth, well-sampled surface (a 32 x 32 sphere: 1.8e-2 rad
+  /// against 3.5e-4); they then replace the chart normal only where the two differ by more than
+  /// EstimatedNormalTrust (30 degrees), which is where the chart fit mixes both sides of a thin part.
+  Status setReferenceNormals(const std::vector<double>& normals, bool estimated = false);
+  /// See setReferenceNormals: the angle (radians) beyond which an estimated reference overrules the chart.
+  static constexpr double EstimatedNormalTrust = 0.5235987755982988; // 30 degrees
 
   /// Compute (or fetch from the cache) the frame at t in [0,1].
   Status frame(double t, Frame& out, const ProgressCallback& progress = {});

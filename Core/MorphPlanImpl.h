@@ -21,6 +21,7 @@
 #include "Validation.h"
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 
 #include <algorithm>
 #include <cstddef>
@@ -149,13 +150,29 @@ struct PathData
   std::shared_ptr<const Factorization> scratchFactor; // reused for factors that are not cached
 };
 
-/// The sign of each surfel's chart normal in the frames' normals: +1 or -1, chosen once per plan by
-/// setReferenceNormals() so that the normals at t = 0 agree with the caller's (the chart's own sign is
-/// arbitrary per surfel). Empty: every sign +1 (the charts' orientation). Does not touch the path.
+/// The frames' normals, set once per plan by setReferenceNormals(); does not touch the path.
+/// sign: +1 or -1 per surfel, so that its chart normal agrees with the caller's reference at t = 0 (the
+/// chart's own sign is arbitrary per surfel); empty: every sign +1.
+/// reference: the caller's unit normals (zero where unusable). A frame's normal is the reference turned
+/// by the rotation that takes the surfel's chart normal at t = 0 to its chart normal at t, so that t = 0
+/// gives the caller's normals exactly. The chart normal alone is the normal of a plane fitted to the K
+/// nearest nodes, which on parts thinner than the node spacing (fingers, ears) mixes both sides and
+/// turns sideways: measured on the SMPL man at t = 0, 647 of 6890 points more than 60 degrees from the
+/// mesh's normals, 24 backwards. Without a reference: the signed chart normal.
 struct OrientationData
 {
   std::vector<double> sign;
+  std::vector<Eigen::Vector3d> reference;
   double at(std::size_t q) const { return sign.empty() ? 1.0 : sign[q]; }
+  /// The normal of surfel q whose signed chart normal is chart now and was chart0 at t = 0.
+  Eigen::Vector3d follow(std::size_t q, const Eigen::Vector3d& chart, const Eigen::Vector3d& chart0) const
+  {
+    if (reference.empty() || reference[q].isZero(0.0))
+    {
+      return chart;
+    }
+    return Eigen::Quaterniond::FromTwoVectors(chart0, chart) * reference[q];
+  }
 };
 
 class MorphPlanImpl

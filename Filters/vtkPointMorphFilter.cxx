@@ -176,13 +176,14 @@ std::string PointArrayNames(vtkPointSet* data)
   return names.str().empty() ? std::string("none") : names.str();
 }
 
-/// The directions that orient the output's normals (MorphPlan::setReferenceNormals): the source's own
-/// point normals if it has them, else the area-weighted normals of the triangles (polygons fanned,
-/// strips split) around each point, else none (a point cloud: Core's chart orientation stays).
+/// The output's reference normals (MorphPlan::setReferenceNormals): the source's own point normals if
+/// it has them, else (estimated = true) the area-weighted normals of the triangles (polygons fanned,
+/// strips split) around each point, else none (a point cloud: Core's chart normals stay).
 std::vector<double> ReferenceNormalsOf(
-  vtkPointSet* source, const PointMorphTopology& topo, const std::vector<double>& xyz)
+  vtkPointSet* source, const PointMorphTopology& topo, const std::vector<double>& xyz, bool& estimated)
 {
   const std::size_t n = xyz.size() / 3;
+  estimated = false;
   vtkDataArray* given = source->GetPointData()->GetNormals();
   if (given && given->GetNumberOfComponents() == 3 &&
     static_cast<std::size_t>(given->GetNumberOfTuples()) == n)
@@ -216,6 +217,7 @@ std::vector<double> ReferenceNormalsOf(
     any = true;
   };
   ForEachTriangle(topo, n, addTriangle);
+  estimated = any;
   return any ? normals : std::vector<double>();
 }
 
@@ -781,8 +783,10 @@ bool vtkPointMorphFilter::UpdatePlan(vtkPointSet* source)
     internals.Plan.reset();
     return this->Succeeded(status, "Building the morph plan");
   }
-  const std::vector<double> reference = ReferenceNormalsOf(source, internals.TopologyFor(source), xyz);
-  if (!this->Succeeded(internals.Plan->setReferenceNormals(reference), "Orienting the normals"))
+  bool estimated = false;
+  const std::vector<double> reference =
+    ReferenceNormalsOf(source, internals.TopologyFor(source), xyz, estimated);
+  if (!this->Succeeded(internals.Plan->setReferenceNormals(reference, estimated), "Orienting the normals"))
   {
     internals.Plan.reset();
     return false;

@@ -2,7 +2,11 @@
 morphed shell's own normal, oriented consistently. The bar (no source normals: its triangles orient
 them) bent into a half cylinder has the cylinder's radial normals at t = 1; a sphere morphed into an
 ellipsoid has outward normals at every t, whether the sphere carries its own normals or only triangles;
-a point cloud still gets unit normals."""
+a point cloud still gets unit normals. On a body with thin parts (the SMPL man's fingers, feet and ears,
+thinner than the node spacing) the normals follow the mesh's: the chart normal alone, fitted to the K
+nearest nodes, mixes both sides there (647 of 6890 points more than 60 degrees from the mesh's normals
+at t = 0, 24 backwards, before the reference normals were turned with the charts)."""
+import os
 import numpy as np
 from paraview.simple import *  # noqa: F401,F403
 
@@ -95,4 +99,31 @@ nrm = normals_of(d)
 if ok.check(nrm is not None and d.GetNumberOfPolys() == 0, "point cloud: point normals present"):
     unit = np.abs(np.linalg.norm(nrm, axis=1) - 1.0).max()
     ok.check(unit < 1e-14, "point cloud: unit normals (off by %.1e)" % unit)
+
+# The SMPL man (Data/, no point normals: its triangles give the references) into the woman: the output's
+# normals against the mesh's own (vtkPolyDataNormals of the output frame, splitting off, oriented).
+from vtkmodules.vtkFiltersCore import vtkPolyDataNormals  # noqa: E402
+
+man = OpenDataFile(os.path.join(pmt.DATA_DIR, "human_man.obj"))
+woman = OpenDataFile(os.path.join(pmt.DATA_DIR, "human_woman.obj"))
+m = PointMorph(Input=man, Target=woman)
+for t in (0.0, 0.5, 1.0):
+    d = pmt.fetch(m, t)
+    nrm = normals_of(d)
+    if not ok.check(nrm is not None, "SMPL t = %g: point normals present" % t):
+        continue
+    mesh = vtkPolyDataNormals()
+    mesh.SetInputData(d)
+    mesh.SplittingOff()
+    mesh.ConsistencyOn()
+    mesh.AutoOrientNormalsOn()
+    mesh.Update()
+    ref = pmt.point_array(mesh.GetOutput(), "Normals")
+    a = angles(nrm, ref)
+    far = int((a > np.pi / 3).sum())
+    print("SMPL t = %g: angle to the mesh's normals: median %.3f rad, 99th percentile %.3f, %d of %d beyond "
+          "60 degrees, %d beyond 90" % (t, np.median(a), np.percentile(a, 99), far, len(a), (a > np.pi / 2).sum()))
+    # Measured 2 / 3 / 4 points beyond 60 degrees (at the soles and where the legs meet), against 647 at
+    # t = 0 with the chart normals alone.
+    ok.check(far <= 20, "SMPL t = %g: at most 20 points beyond 60 degrees of the mesh's normals (%d)" % (t, far))
 ok.exit()
