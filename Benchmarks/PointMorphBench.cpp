@@ -159,14 +159,18 @@ int main(int argc, char** argv)
   double barCurvature = 0.0;
   const auto tShape = Clock::now();
   // The synthetic cases are the shared test shapes (Testing/Cxx/Shapes.h), the real pairs OBJ files.
-  if (name == "bar" || name == "torus" || name == "scale" || name == "sphere")
+  double barStart = -1e300;
+  if (name == "bar" || name == "torus" || name == "scale" || name == "sphere" || name == "strip")
   {
-    shapes::MorphCase c = name == "bar" ? shapes::barCase(int(args.num("nx", 200)), int(args.num("ny", 20)))
+    const int nx = int(args.num("nx", 200)), ny = int(args.num("ny", 20));
+    shapes::MorphCase c = name == "bar" ? shapes::barCase(nx, ny)
+      : name == "strip"                 ? shapes::partialBendCase(nx, ny)
       : name == "sphere"                ? shapes::sphereCase(int(args.num("m", 41)))
                                         : shapes::torusCase(args.num("n", name == "torus" ? 12000 : 100000));
     src = std::move(c.source);
     tgt = std::move(c.target);
     barCurvature = c.barCurvature;
+    barStart = c.barBendStart;
     if (barCurvature != 0.0)
     {
       flat = src.points;
@@ -174,9 +178,11 @@ int main(int argc, char** argv)
   }
   else
   {
+    // pose=NN picks another pose of the horse or cat (issue 10 measures horse-01 and cat-01).
+    const std::string pose = args.get("pose", "");
     const std::map<std::string, std::pair<std::string, std::string>> real = {
-      { "horse", { "horse/horse_ref.obj", "horse/horse-03.obj" } },
-      { "cat", { "cat/cat-reference.obj", "cat/cat-05.obj" } },
+      { "horse", { "horse/horse_ref.obj", "horse/horse-" + (pose.empty() ? "03" : pose) + ".obj" } },
+      { "cat", { "cat/cat-reference.obj", "cat/cat-" + (pose.empty() ? "05" : pose) + ".obj" } },
       { "human", { "human/human_man.obj", "human/human_woman.obj" } },
     };
     auto it = real.find(name);
@@ -216,7 +222,9 @@ int main(int argc, char** argv)
     }
     if (barCurvature != 0.0)
     {
-      m.arc.push_back(shapes::rmsAfterAlignment(p, shapes::bendBar(flat, t * barCurvature)) / diag);
+      const shapes::Points exact = barStart > -1e300 ? shapes::bendBarEnd(flat, barStart, t * barCurvature)
+                                                     : shapes::bendBar(flat, t * barCurvature);
+      m.arc.push_back(shapes::rmsAfterAlignment(p, exact) / diag);
     }
     if (!src.edges.empty())
     {
@@ -278,6 +286,9 @@ int main(int argc, char** argv)
   // ---- options
   GeometryOptions geo;
   geo.numberOfNodes = std::size_t(args.num("nodes", 0));
+  geo.placement = args.get("placement", "shape") == "need" ? NodePlacement::Need : NodePlacement::Shape;
+  geo.needFloor = args.real("floor", geo.needFloor);
+  geo.needStop = args.real("stop", geo.needStop);
   geo.neighborhoodSize = int(args.num("K", geo.neighborhoodSize));
   geo.numberOfQuadraturePoints = std::size_t(args.num("quad", 0));
   geo.basis = args.get("basis", "quadratic") == "linear" ? Basis::Linear : Basis::Quadratic;
@@ -301,6 +312,10 @@ int main(int argc, char** argv)
     js.add(std::string("opt_") + k, double(args.num(k, k[0] == 'K' ? geo.neighborhoodSize : 0)));
   }
   js.add("opt_basis", args.get("basis", "quadratic"));
+  js.add("opt_placement", args.get("placement", "shape"));
+  js.add("opt_floor", geo.needFloor);
+  js.add("opt_stop", geo.needStop);
+  js.add("opt_pose", args.get("pose", ""));
   js.add("opt_update", args.get("update", "residual"));
   js.add("opt_frameCache", double(so.frameCache ? 1 : 0));
   js.add("opt_solver", solver);

@@ -29,11 +29,24 @@ enum class LinearSolver
   ConjugateGradient  ///< Eigen's Jacobi-preconditioned CG (for comparison)
 };
 
+/// Where the simulation nodes go (NodeSampling.h).
+enum class NodePlacement
+{
+  Shape, ///< by the source's shape alone, chosen at build()
+  Need   ///< by the deformation's need, chosen at setTarget() (the rigid-fit residual of each cluster)
+};
+
 /// Everything the plan's geometry depends on: changing any of these rebuilds the plan.
 struct GeometryOptions
 {
   std::size_t numberOfNodes = 0; ///< 0 = automatic (all points up to 2048, else 2048 clustered)
-  int neighborhoodSize = 24;     ///< K nearest nodes per surfel (the quadratic basis needs >= 6, at most 256)
+  NodePlacement placement = NodePlacement::Shape;
+  /// With NodePlacement::Need (NodeSampling.h, selectNodesByNeed): a cluster of m points has the need
+  /// m (needFloor + its rigid-fit residual source -> target over its radius); clusters are split until
+  /// numberOfNodes, or (numberOfNodes = 0) until every need is below needStop x the point count.
+  double needFloor = 0.1;
+  double needStop = 1e-3;
+  int neighborhoodSize = 24; ///< K nearest nodes per surfel (the quadratic basis needs >= 6, at most 256)
   /// Quadrature points of the energy: 0 = automatic (every surfel when all points are nodes, else
   /// 2 per node chosen by clustering, weighted by the area they stand for).
   std::size_t numberOfQuadraturePoints = 0;
@@ -99,7 +112,8 @@ struct SolverOptions
 /// Equality of every field (NaN never equals: such options go on to validation, which rejects them).
 inline bool operator==(const GeometryOptions& a, const GeometryOptions& b)
 {
-  return a.numberOfNodes == b.numberOfNodes && a.neighborhoodSize == b.neighborhoodSize &&
+  return a.numberOfNodes == b.numberOfNodes && a.placement == b.placement && a.needFloor == b.needFloor &&
+    a.needStop == b.needStop && a.neighborhoodSize == b.neighborhoodSize &&
     a.numberOfQuadraturePoints == b.numberOfQuadraturePoints && a.basis == b.basis &&
     a.conditionLimit == b.conditionLimit && a.areas == b.areas;
 }

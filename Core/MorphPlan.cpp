@@ -86,14 +86,6 @@ std::unique_ptr<MorphPlan> MorphPlan::build(const std::vector<double>& source, c
     {
       return s;
     }
-    if (Status s = impl->chooseQuadrature(progress); !s)
-    {
-      return s;
-    }
-    if (Status s = impl->setPattern(); !s)
-    {
-      return s;
-    }
     if (!report(progress, 1.0, "symbolic analysis"))
     {
       return Status::cancelled();
@@ -127,6 +119,13 @@ Status MorphPlan::setTarget(const std::vector<double>& target, const ProgressCal
     p.target.set = false;
     p.clearStates();
     p.target.points = std::move(t);
+    if (p.plan.geometry.placement == NodePlacement::Need)
+    {
+      if (Status s = p.placeNodesByNeed(progress); !s)
+      {
+        return s;
+      }
+    }
     if (Status s = p.prepareTarget(progress); !s)
     {
       return s;
@@ -140,25 +139,14 @@ Status MorphPlan::setReferenceNormals(const std::vector<double>& normals)
 {
   MorphPlanImpl& p = *Impl;
   return guarded("setting the reference normals", [&]() -> Status {
-    const std::size_t n = p.plan.surfels.size();
-    if (normals.empty())
-    {
-      p.orientation.sign.clear();
-      return Status::success();
-    }
-    if (normals.size() != 3 * n)
+    const std::size_t n = p.plan.source.size();
+    if (!normals.empty() && normals.size() != 3 * n)
     {
       return Status::invalid("the reference normals have " + std::to_string(normals.size()) +
         " values; give 3 per source point (" + std::to_string(3 * n) + ")");
     }
-    std::vector<double> sign(n, 1.0);
-    for (std::size_t q = 0; q < n; ++q)
-    {
-      const Eigen::Vector3d r(normals[3 * q], normals[3 * q + 1], normals[3 * q + 2]);
-      const double d = r.dot(p.plan.surfels[q].normal0);
-      sign[q] = std::isfinite(d) && d < 0.0 ? -1.0 : 1.0;
-    }
-    p.orientation.sign = std::move(sign);
+    p.orientation.reference = normals;
+    p.orient(); // again whenever nodes by need rebuild the model
     return Status::success();
   });
 }
@@ -178,7 +166,7 @@ Status MorphPlan::setSolverOptions(const SolverOptions& options)
     const bool solverChanged = options.solver != p.solver.solver;
     p.solver = options;
     p.clearStates();
-    if (solverChanged)
+    if (solverChanged && p.modelBuilt())
     {
       if (Status s = p.setPattern(); !s)
       {

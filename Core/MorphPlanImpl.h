@@ -154,6 +154,7 @@ struct PathData
 /// arbitrary per surfel). Empty: every sign +1 (the charts' orientation). Does not touch the path.
 struct OrientationData
 {
+  std::vector<double> reference; // the caller's directions, 3n (kept: a plan rebuilt by need re-orients)
   std::vector<double> sign;
   double at(std::size_t q) const { return sign.empty() ? 1.0 : sign[q]; }
 };
@@ -170,7 +171,12 @@ public:
   PlanStatistics stats;
 
   // PlanSetup.cpp
+  /// Nodes by shape and the model on them; with NodePlacement::Need only the diagonal (nodes at target).
   Status buildPlan(const ProgressCallback& progress);
+  Status buildModel(std::vector<std::size_t> nodes, const ProgressCallback& progress);
+  Status placeNodesByNeed(const ProgressCallback& progress);
+  void orient();
+  bool modelBuilt() const { return !plan.surfels.empty(); }
   Status chooseQuadrature(const ProgressCallback& progress);
   Status setPattern();
 

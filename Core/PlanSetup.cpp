@@ -20,6 +20,8 @@ namespace pointmorph
 namespace
 {
 constexpr std::size_t AutomaticNodeLimit = 2048;
+// Nodes by need never go below this many (a well-posed shell with K = 24 neighbours per surfel).
+constexpr std::size_t MinimumNeedNodes = 64;
 // Surfels per chunk of the plan's shape-function loop (progress and abort are polled between chunks).
 constexpr std::size_t PlanChunk = 1024;
 // Quadrature points per node when the nodes are a subset: 2 is the knee (measured: bar 4000/512 same arc
@@ -41,13 +43,74 @@ Status MorphPlanImpl::buildPlan(const ProgressCallback& progress)
   }
   stats.diagonal = (hi - lo).norm();
   stats.surfels = n;
-
+  if (plan.geometry.placement == NodePlacement::Need)
+  {
+    return Status::success(); // the nodes follow the deformation: chosen by setTarget (placeNodesByNeed)
+  }
   std::size_t wanted = plan.geometry.numberOfNodes;
   if (wanted == 0)
   {
     wanted = std::min(n, AutomaticNodeLimit);
   }
-  plan.nodeIndex = selectNodesByClustering(plan.source, wanted);
+  return buildModel(selectNodesByClustering(plan.source, wanted), progress);
+}
+
+// Nodes by need: the target is known, so each cluster's rigid-fit residual says how far it is from
+// moving rigidly. Rebuilds the model only when the nodes differ from the current ones (a new target
+// that asks for the same nodes keeps the shape functions, quadrature and symbolic analysis).
+Status MorphPlanImpl::placeNodesByNeed(const ProgressCallback& progress)
+{
+  const std::size_t n = plan.source.size();
+  NeedClustering rule;
+  rule.floor = plan.geometry.needFloor;
+  if (plan.geometry.numberOfNodes > 0)
+  {
+    rule.minCount = rule.maxCount = plan.geometry.numberOfNodes;
+  }
+  else
+  {
+    rule.maxCount = std::min(n, AutomaticNodeLimit);
+    rule.minCount = std::min(n, MinimumNeedNodes);
+    rule.stopBelow = plan.geometry.needStop * double(n);
+  }
+  std::vector<std::size_t> nodes = selectNodesByNeed(plan.source, target.points, rule);
+  if (!plan.surfels.empty() && nodes == plan.nodeIndex)
+  {
+    return Status::success();
+  }
+  if (Status s = buildModel(std::move(nodes), progress); !s)
+  {
+    return s;
+  }
+  prepareMaterial();
+  orient();
+  return Status::success();
+}
+
+void MorphPlanImpl::orient()
+{
+  const std::size_t n = plan.surfels.size();
+  orientation.sign.clear();
+  if (orientation.reference.size() != 3 * n || n == 0)
+  {
+    return;
+  }
+  std::vector<double> sign(n, 1.0);
+  for (std::size_t q = 0; q < n; ++q)
+  {
+    const Eigen::Vector3d r(
+      orientation.reference[3 * q], orientation.reference[3 * q + 1], orientation.reference[3 * q + 2]);
+    const double d = r.dot(plan.surfels[q].normal0);
+    sign[q] = std::isfinite(d) && d < 0.0 ? -1.0 : 1.0;
+  }
+  orientation.sign = std::move(sign);
+}
+
+// The model on given nodes: neighbourhoods, charts, shape functions, source forms, quadrature, pattern.
+Status MorphPlanImpl::buildModel(std::vector<std::size_t> nodes, const ProgressCallback& progress)
+{
+  const std::size_t n = plan.source.size();
+  plan.nodeIndex = std::move(nodes);
   plan.nodes0.resize(plan.nodeIndex.size());
   for (std::size_t i = 0; i < plan.nodeIndex.size(); ++i)
   {
@@ -172,7 +235,11 @@ Status MorphPlanImpl::buildPlan(const ProgressCallback& progress)
       " points (nearly coincident or collinear neighbourhoods): raise NeighborhoodSize "
       "or remove duplicate points");
   }
-  return Status::success();
+  if (Status s = chooseQuadrature(progress); !s)
+  {
+    return s;
+  }
+  return setPattern();
 }
 
 // Quadrature points: every surfel while the nodes are all the points; with fewer nodes, a clustered
@@ -207,7 +274,14 @@ Status MorphPlanImpl::chooseQuadrature(const ProgressCallback& progress)
   }
   else
   {
-    for (std::size_t q : selectNodesByClustering(plan.source, wanted))
+    // With nodes by need the quadrature follows the same need (twice as many clusters), so that a
+    // region rich in nodes is rich in quadrature points too.
+    NeedClustering rule;
+    rule.floor = plan.geometry.needFloor;
+    rule.minCount = rule.maxCount = wanted;
+    const bool byNeed = plan.geometry.placement == NodePlacement::Need;
+    for (std::size_t q : byNeed ? selectNodesByNeed(plan.source, target.points, rule)
+                                : selectNodesByClustering(plan.source, wanted))
     {
       if (plan.surfels[q].valid)
       {

@@ -71,7 +71,7 @@ Status MorphPlanImpl::prepareTarget(const ProgressCallback& progress)
 
 void MorphPlanImpl::prepareMaterial()
 {
-  const std::size_t n = plan.source.size();
+  const std::size_t n = plan.surfels.size(); // 0 while nodes by need wait for the target
   const Material& m = solver.material;
   const double nu = m.direct ? 0.0 : m.poissonRatio;
   const double hAuto = m.thickness > 0.0 ? m.thickness : 0.01 * stats.diagonal;
@@ -94,7 +94,7 @@ void MorphPlanImpl::prepareMaterial()
     }
     material.D[q] = constitutiveMatrix(plan.surfels[q].g0, nu);
   }
-  stats.alphaOverBeta = material.alpha[0] / material.beta[0];
+  stats.alphaOverBeta = n > 0 ? material.alpha[0] / material.beta[0] : 0.0;
 }
 
 } // namespace pointmorph

@@ -242,6 +242,32 @@ MorphCase barCase(int nx, int ny)
   return c;
 }
 
+Points bendBarEnd(const Points& flat, double start, double k)
+{
+  Points out = flat;
+  for (std::size_t i = 0; i < flat.size() / 3; ++i)
+  {
+    const double s = flat[3 * i] - start;
+    if (s <= 0.0 || std::abs(k) < 1e-14)
+    {
+      continue;
+    }
+    out[3 * i] = start + std::sin(s * k) / k;
+    out[3 * i + 2] = (1.0 - std::cos(s * k)) / k;
+  }
+  return out;
+}
+
+MorphCase partialBendCase(int nx, int ny)
+{
+  MorphCase c;
+  c.source = barGrid(nx, ny, 1.0, 0.1);
+  c.barBendStart = 0.25;
+  c.barCurvature = Pi / 0.25;
+  c.target = bendBarEnd(c.source.points, c.barBendStart, c.barCurvature);
+  return c;
+}
+
 MorphCase torusCase(long long n)
 {
   // nu : nv = 5 : 2 (R / r = 2.5 keeps the samples about square)

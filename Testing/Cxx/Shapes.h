@@ -57,11 +57,20 @@ struct MorphCase
 {
   Mesh source; ///< with edges (and triangles where the shape is closed)
   Points target;
-  double barCurvature = 0.0; ///< the bar's: the exact frame at t is bendBar(source, t * curvature)
+  double barCurvature = 0.0;    ///< the bar's: the exact frame at t is bendBar(source, t * curvature)
+  double barBendStart = -1e300; ///< partialBendCase's: the exact frame is bendBarEnd(source, start, t k)
 };
 
 /// The benchmark's bar: an nx x ny grid on 1.0 x 0.1 bent into a half cylinder (curvature pi).
 MorphCase barCase(int nx = 200, int ny = 20);
+
+/// The flat bar (x along the length) with only its part beyond x = start bent, by curvature k; the
+/// rest stays where it is (issue 10's partial bend: the exact frame at t is bendBarEnd(flat, start, t k)).
+Points bendBarEnd(const Points& flat, double start, double curvature);
+
+/// The benchmark's partial bend: barGrid(nx, ny, 1.0, 0.1) whose last quarter (x > 0.25) bends by 180
+/// degrees (curvature 4 pi); barCurvature is that curvature, barBendStart 0.25.
+MorphCase partialBendCase(int nx = 200, int ny = 20);
 
 /// The benchmark's torus (R = 1, r = 0.4) of about n samples (exactly n where a grid allows, 12000 =
 /// 150 x 80) squeezed to half its height in z (the paper's Figure 7).
