@@ -9,6 +9,7 @@
 // each further frame t_i = i / (frames - 1); the linear blend of the same frames is timed and measured
 // in the same process. Errors are measured outside the timed regions.
 #include "MorphPlan.h"
+#include <Eigen/Geometry>
 #include "Neighborhoods.h"
 #include "Shapes.h"
 #include "SparseSystem.h"
@@ -160,7 +161,35 @@ int main(int argc, char** argv)
   const auto tShape = Clock::now();
   // The synthetic cases are the shared test shapes (Testing/Cxx/Shapes.h), the real pairs OBJ files.
   double barStart = -1e300;
-  if (name == "bar" || name == "torus" || name == "scale" || name == "sphere" || name == "strip")
+  if (name == "dent" || name == "rigid")
+  {
+    // Issue 10's "rigid motion plus a small local dent": the benchmark torus (12000 points) turned by 40
+    // degrees about (1, 2, 3) and moved; with case=dent the points within 0.2 of the outer equator's
+    // (1.4, 0, 0) are first pushed towards the tube's centre circle by up to 0.04 (a smooth bump
+    // (1 - d^2 / 0.04)^2); case=rigid is the same motion without the dent (the rigid shortcut).
+    shapes::MorphCase c = shapes::torusCase(args.num("n", 12000));
+    src = std::move(c.source);
+    tgt = src.points;
+    const Eigen::Matrix3d R =
+      Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
+    for (std::size_t i = 0; i < tgt.size() / 3; ++i)
+    {
+      Eigen::Vector3d p(tgt[3 * i], tgt[3 * i + 1], tgt[3 * i + 2]);
+      const double d2 = (p - Eigen::Vector3d(1.4, 0, 0)).squaredNorm();
+      if (name == "dent" && d2 < 0.04)
+      {
+        const Eigen::Vector3d centre = Eigen::Vector3d(p.x(), p.y(), 0).normalized();
+        const double w = (1.0 - d2 / 0.04) * (1.0 - d2 / 0.04);
+        p += 0.04 * w * (centre - p).normalized();
+      }
+      p = R * p + Eigen::Vector3d(0.3, -0.2, 0.5);
+      for (int k = 0; k < 3; ++k)
+      {
+        tgt[3 * i + k] = p[k];
+      }
+    }
+  }
+  else if (name == "bar" || name == "torus" || name == "scale" || name == "sphere" || name == "strip")
   {
     const int nx = int(args.num("nx", 200)), ny = int(args.num("ny", 20));
     shapes::MorphCase c = name == "bar" ? shapes::barCase(nx, ny)

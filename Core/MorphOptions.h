@@ -44,8 +44,8 @@ struct GeometryOptions
   /// With NodePlacement::Need (NodeSampling.h, selectNodesByNeed): a cluster of m points has the need
   /// m (needFloor + its rigid-fit residual source -> target over its radius); clusters are split until
   /// numberOfNodes, or (numberOfNodes = 0) until every need is below needStop x the point count.
-  double needFloor = 0.1;
-  double needStop = 1e-3;
+  double needFloor = 1.0;
+  double needStop = 5e-3;
   int neighborhoodSize = 24; ///< K nearest nodes per surfel (the quadratic basis needs >= 6, at most 256)
   /// Quadrature points of the energy: 0 = automatic (every surfel when all points are nodes, else
   /// 2 per node chosen by clustering, weighted by the area they stand for).

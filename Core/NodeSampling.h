@@ -25,7 +25,7 @@ struct NeedClustering
   /// A cluster's need is its point count m times (floor + its relative rigid-fit residual): with
   /// residual 0 (a part moving rigidly) the need is floor x m, so such parts are split by size, as the
   /// source's shape alone would split them, down to the density the floor buys.
-  double floor = 0.1;
+  double floor = 1.0;
   /// Stop once every cluster's need is below this (points); 0 or less: stop at maxCount only.
   double stopBelow = 0.0;
   std::size_t minCount = 0; ///< split at least this many clusters whatever their need

@@ -274,14 +274,10 @@ Status MorphPlanImpl::chooseQuadrature(const ProgressCallback& progress)
   }
   else
   {
-    // With nodes by need the quadrature follows the same need (twice as many clusters), so that a
-    // region rich in nodes is rich in quadrature points too.
-    NeedClustering rule;
-    rule.floor = plan.geometry.needFloor;
-    rule.minCount = rule.maxCount = wanted;
-    const bool byNeed = plan.geometry.placement == NodePlacement::Need;
-    for (std::size_t q : byNeed ? selectNodesByNeed(plan.source, target.points, rule)
-                                : selectNodesByClustering(plan.source, wanted))
+    // By the source's shape also with nodes by need: quadrature that followed the need as well was no
+    // better on the partial bend (arc error 1.090e-4 against 1.086e-4) and worse on horse-01 at 1024
+    // nodes (edge distortion 0.0069 against 0.0059), the parts with few nodes being under-integrated.
+    for (std::size_t q : selectNodesByClustering(plan.source, wanted))
     {
       if (plan.surfels[q].valid)
       {
