@@ -276,6 +276,19 @@ Status checkGeometryOptions(const GeometryOptions& options, std::size_t numberOf
   {
     return s;
   }
+  if (options.placement == NodePlacement::Need)
+  {
+    // Core only (nodes by need, experimental): the floor weighs a cluster's size, so it must be
+    // positive (0 would leave rigid parts with a single node); the stop is a share of the points.
+    if (!(options.needFloor > 0.0) || !std::isfinite(options.needFloor))
+    {
+      return Status::invalid("the need floor must be a positive number (1 is the default)");
+    }
+    if (!(options.needStop >= 0.0 && options.needStop <= 1.0))
+    {
+      return Status::invalid("the need stop must be in [0, 1] (a share of the points; 5e-3 is the default)");
+    }
+  }
   if (!options.areas.empty())
   {
     if (options.areas.size() != numberOfPoints)

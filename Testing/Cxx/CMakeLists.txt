@@ -12,6 +12,7 @@ set(core_tests
   TestInvalidation
   TestAdaptiveContinuation
   TestNodeSampling
+  TestNodesByNeed
   TestRigidModes
   TestMorphBar
   TestMorphStretch
