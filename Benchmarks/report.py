@@ -552,6 +552,11 @@ w("")
 notes = os.path.join(bench, "NOTES.md")
 if os.path.exists(notes):
     w(open(notes).read())
+# Issue 10's section (written by hand from Benchmarks/nodes_by_need.py's table; that script's runs are
+# not part of run.sh: they take about ten minutes).
+need = os.path.join(bench, "NODES_BY_NEED.md")
+if os.path.exists(need):
+    w(open(need).read())
 
 open(os.path.join(bench, "REPORT.md"), "w").write("\n".join(md) + "\n")
 print("wrote", os.path.join(bench, "REPORT.md"))
