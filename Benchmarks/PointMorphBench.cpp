@@ -449,6 +449,7 @@ int main(int argc, char** argv)
     if (ref && ref->setSolverOptions(ro) && ref->setTarget(tgt))
     {
       double worst = 0.0, estAtWorst = 0.0, estMax = 0.0, ratioMin = INFINITY, ratioMax = 0.0;
+      std::vector<double> errors, estimates;
       for (int i = 0; i < 10; ++i)
       {
         const double t = 0.05 + 0.1 * i;
@@ -465,6 +466,8 @@ int main(int argc, char** argv)
         }
         d /= diag;
         const double e = a.diagnostics.estimatedError;
+        errors.push_back(d);
+        estimates.push_back(e);
         estMax = std::max(estMax, e);
         if (d > worst)
         {
@@ -477,6 +480,8 @@ int main(int argc, char** argv)
           ratioMax = std::max(ratioMax, e / d);
         }
       }
+      js.addList("path_errors", errors); // at t = 0.05, 0.15, ..., 0.95
+      js.addList("path_estimates", estimates);
       js.add("path_error_max", worst);
       js.add("estimated_at_worst", estAtWorst);
       js.add("estimated_max", estMax);
@@ -486,9 +491,9 @@ int main(int argc, char** argv)
   }
   if (const std::string dump = args.get("dump", ""); !dump.empty())
   {
-    // the frame at t = 0.5 (untimed), raw little-endian doubles, for comparison with a reference run
+    // the frame at t = dumpT (0.5; untimed), raw little-endian doubles, for comparison with a reference run
     Frame mid;
-    plan->frame(0.5, mid);
+    plan->frame(args.real("dumpT", 0.5), mid);
     if (FILE* fp = std::fopen(dump.c_str(), "wb"))
     {
       std::fwrite(mid.positions.data(), sizeof(double), mid.positions.size(), fp);
