@@ -233,6 +233,12 @@ const std::vector<std::size_t>& MorphPlan::nodeIndices() const
 void MorphPlan::denseStiffnessAtSource(std::vector<double>& K, std::vector<double>& rigidModes) const
 {
   MorphPlanImpl& p = *Impl;
+  K.clear();
+  rigidModes.clear();
+  if (!p.modelBuilt())
+  {
+    return; // nodes by need: no model before the target
+  }
   if (p.target.gT.empty())
   {
     p.target.gT.assign(p.plan.surfels.size(), Eigen::Matrix2d::Identity());
