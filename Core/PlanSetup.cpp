@@ -80,6 +80,10 @@ Status MorphPlanImpl::placeNodesByNeed(const ProgressCallback& progress)
   }
   if (Status s = buildModel(std::move(nodes), progress); !s)
   {
+    // A model left half built (cancelled, or degenerate) must not pass for one the next target keeps.
+    plan.surfels.clear();
+    plan.nodeIndex.clear();
+    plan.nodes0.clear();
     return s;
   }
   prepareMaterial();

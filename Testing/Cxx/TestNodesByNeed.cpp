@@ -12,6 +12,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <string>
 
 using namespace pointmorph;
 
@@ -155,6 +156,31 @@ TEST(NodesByNeed, PartialBendMorph)
   EXPECT_NE(plan->nodeIndices(), nodes);
   ASSERT_TRUE(plan->frame(1.0, end));
   EXPECT_LT(shapes::inPlaceRms(end.positions, moved) / diag, morphtesting::ConvergedEndpoint);
+}
+
+// Cancelled while the model is built at setTarget: the next setTarget builds it whole, as a fresh plan.
+TEST(NodesByNeed, CancelledModelIsRebuilt)
+{
+  const shapes::MorphCase c = shapes::partialBendCase(100, 10);
+  Status status;
+  auto fresh = MorphPlan::build(c.source.points, byNeed(), status);
+  ASSERT_TRUE(fresh) << status.message;
+  ASSERT_TRUE(fresh->setTarget(c.target));
+  Frame want;
+  ASSERT_TRUE(fresh->frame(0.37, want));
+
+  auto plan = MorphPlan::build(c.source.points, byNeed(), status);
+  ASSERT_TRUE(plan) << status.message;
+  const Status cancelled = plan->setTarget(
+    c.target, [](double, const char* stage) { return std::string(stage) != "shape functions"; });
+  EXPECT_FALSE(cancelled);
+  EXPECT_FALSE(plan->hasTarget());
+  EXPECT_TRUE(plan->nodeIndices().empty());
+  ASSERT_TRUE(plan->setTarget(c.target));
+  EXPECT_EQ(plan->nodeIndices(), fresh->nodeIndices());
+  Frame f;
+  ASSERT_TRUE(plan->frame(0.37, f));
+  EXPECT_EQ(f.positions, want.positions);
 }
 
 TEST(NodesByNeed, SameFramesOnAnyThreadCount)
