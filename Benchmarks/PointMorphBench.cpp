@@ -9,6 +9,7 @@
 // each further frame t_i = i / (frames - 1); the linear blend of the same frames is timed and measured
 // in the same process. Errors are measured outside the timed regions.
 #include "MorphPlan.h"
+#include <Eigen/Geometry>
 #include "Neighborhoods.h"
 #include "Shapes.h"
 #include "SparseSystem.h"
@@ -159,14 +160,46 @@ int main(int argc, char** argv)
   double barCurvature = 0.0;
   const auto tShape = Clock::now();
   // The synthetic cases are the shared test shapes (Testing/Cxx/Shapes.h), the real pairs OBJ files.
-  if (name == "bar" || name == "torus" || name == "scale" || name == "sphere")
+  double barStart = -1e300;
+  if (name == "dent" || name == "rigid")
   {
-    shapes::MorphCase c = name == "bar" ? shapes::barCase(int(args.num("nx", 200)), int(args.num("ny", 20)))
+    // Issue 10's "rigid motion plus a small local dent": the benchmark torus (12000 points) turned by 40
+    // degrees about (1, 2, 3) and moved; with case=dent the points within 0.2 of the outer equator's
+    // (1.4, 0, 0) are first pushed towards the tube's centre circle by up to 0.04 (a smooth bump
+    // (1 - d^2 / 0.04)^2); case=rigid is the same motion without the dent (the rigid shortcut).
+    shapes::MorphCase c = shapes::torusCase(args.num("n", 12000));
+    src = std::move(c.source);
+    tgt = src.points;
+    const Eigen::Matrix3d R =
+      Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
+    for (std::size_t i = 0; i < tgt.size() / 3; ++i)
+    {
+      Eigen::Vector3d p(tgt[3 * i], tgt[3 * i + 1], tgt[3 * i + 2]);
+      const double d2 = (p - Eigen::Vector3d(1.4, 0, 0)).squaredNorm();
+      if (name == "dent" && d2 < 0.04)
+      {
+        const Eigen::Vector3d centre = Eigen::Vector3d(p.x(), p.y(), 0).normalized();
+        const double w = (1.0 - d2 / 0.04) * (1.0 - d2 / 0.04);
+        p += 0.04 * w * (centre - p).normalized();
+      }
+      p = R * p + Eigen::Vector3d(0.3, -0.2, 0.5);
+      for (int k = 0; k < 3; ++k)
+      {
+        tgt[3 * i + k] = p[k];
+      }
+    }
+  }
+  else if (name == "bar" || name == "torus" || name == "scale" || name == "sphere" || name == "strip")
+  {
+    const int nx = int(args.num("nx", 200)), ny = int(args.num("ny", 20));
+    shapes::MorphCase c = name == "bar" ? shapes::barCase(nx, ny)
+      : name == "strip"                 ? shapes::partialBendCase(nx, ny)
       : name == "sphere"                ? shapes::sphereCase(int(args.num("m", 41)))
                                         : shapes::torusCase(args.num("n", name == "torus" ? 12000 : 100000));
     src = std::move(c.source);
     tgt = std::move(c.target);
     barCurvature = c.barCurvature;
+    barStart = c.barBendStart;
     if (barCurvature != 0.0)
     {
       flat = src.points;
@@ -174,9 +207,11 @@ int main(int argc, char** argv)
   }
   else
   {
+    // pose=NN picks another pose of the horse or cat (issue 10 measures horse-01 and cat-01).
+    const std::string pose = args.get("pose", "");
     const std::map<std::string, std::pair<std::string, std::string>> real = {
-      { "horse", { "horse/horse_ref.obj", "horse/horse-03.obj" } },
-      { "cat", { "cat/cat-reference.obj", "cat/cat-05.obj" } },
+      { "horse", { "horse/horse_ref.obj", "horse/horse-" + (pose.empty() ? "03" : pose) + ".obj" } },
+      { "cat", { "cat/cat-reference.obj", "cat/cat-" + (pose.empty() ? "05" : pose) + ".obj" } },
       { "human", { "human/human_man.obj", "human/human_woman.obj" } },
     };
     auto it = real.find(name);
@@ -216,7 +251,9 @@ int main(int argc, char** argv)
     }
     if (barCurvature != 0.0)
     {
-      m.arc.push_back(shapes::rmsAfterAlignment(p, shapes::bendBar(flat, t * barCurvature)) / diag);
+      const shapes::Points exact = barStart > -1e300 ? shapes::bendBarEnd(flat, barStart, t * barCurvature)
+                                                     : shapes::bendBar(flat, t * barCurvature);
+      m.arc.push_back(shapes::rmsAfterAlignment(p, exact) / diag);
     }
     if (!src.edges.empty())
     {
@@ -278,6 +315,9 @@ int main(int argc, char** argv)
   // ---- options
   GeometryOptions geo;
   geo.numberOfNodes = std::size_t(args.num("nodes", 0));
+  geo.placement = args.get("placement", "shape") == "need" ? NodePlacement::Need : NodePlacement::Shape;
+  geo.needFloor = args.real("floor", geo.needFloor);
+  geo.needStop = args.real("stop", geo.needStop);
   geo.neighborhoodSize = int(args.num("K", geo.neighborhoodSize));
   geo.numberOfQuadraturePoints = std::size_t(args.num("quad", 0));
   geo.basis = args.get("basis", "quadratic") == "linear" ? Basis::Linear : Basis::Quadratic;
@@ -301,6 +341,10 @@ int main(int argc, char** argv)
     js.add(std::string("opt_") + k, double(args.num(k, k[0] == 'K' ? geo.neighborhoodSize : 0)));
   }
   js.add("opt_basis", args.get("basis", "quadratic"));
+  js.add("opt_placement", args.get("placement", "shape"));
+  js.add("opt_floor", geo.needFloor);
+  js.add("opt_stop", geo.needStop);
+  js.add("opt_pose", args.get("pose", ""));
   js.add("opt_update", args.get("update", "residual"));
   js.add("opt_frameCache", double(so.frameCache ? 1 : 0));
   js.add("opt_solver", solver);
@@ -405,6 +449,7 @@ int main(int argc, char** argv)
     if (ref && ref->setSolverOptions(ro) && ref->setTarget(tgt))
     {
       double worst = 0.0, estAtWorst = 0.0, estMax = 0.0, ratioMin = INFINITY, ratioMax = 0.0;
+      std::vector<double> errors, estimates;
       for (int i = 0; i < 10; ++i)
       {
         const double t = 0.05 + 0.1 * i;
@@ -421,6 +466,8 @@ int main(int argc, char** argv)
         }
         d /= diag;
         const double e = a.diagnostics.estimatedError;
+        errors.push_back(d);
+        estimates.push_back(e);
         estMax = std::max(estMax, e);
         if (d > worst)
         {
@@ -433,6 +480,8 @@ int main(int argc, char** argv)
           ratioMax = std::max(ratioMax, e / d);
         }
       }
+      js.addList("path_errors", errors); // at t = 0.05, 0.15, ..., 0.95
+      js.addList("path_estimates", estimates);
       js.add("path_error_max", worst);
       js.add("estimated_at_worst", estAtWorst);
       js.add("estimated_max", estMax);
@@ -442,9 +491,9 @@ int main(int argc, char** argv)
   }
   if (const std::string dump = args.get("dump", ""); !dump.empty())
   {
-    // the frame at t = 0.5 (untimed), raw little-endian doubles, for comparison with a reference run
+    // the frame at t = dumpT (0.5; untimed), raw little-endian doubles, for comparison with a reference run
     Frame mid;
-    plan->frame(0.5, mid);
+    plan->frame(args.real("dumpT", 0.5), mid);
     if (FILE* fp = std::fopen(dump.c_str(), "wb"))
     {
       std::fwrite(mid.positions.data(), sizeof(double), mid.positions.size(), fp);

@@ -150,7 +150,8 @@ struct PathData
   std::shared_ptr<const Factorization> scratchFactor; // reused for factors that are not cached
 };
 
-/// The frames' normals, set once per plan by setReferenceNormals(); does not touch the path.
+/// The frames' normals, set by orient() from the caller's directions (setReferenceNormals) whenever the
+/// model is built; does not touch the path.
 /// sign: +1 or -1 per surfel, so that its chart normal agrees with the caller's reference at t = 0 (the
 /// chart's own sign is arbitrary per surfel); empty: every sign +1.
 /// reference: the caller's unit normals (zero where unusable). A frame's normal is the reference turned
@@ -161,6 +162,8 @@ struct PathData
 /// mesh's normals, 24 backwards. Without a reference: the signed chart normal.
 struct OrientationData
 {
+  std::vector<double> given; // the caller's directions, 3n (kept: a plan rebuilt by need re-orients)
+  bool estimated = false;    // given are estimates (MorphPlan::setReferenceNormals)
   std::vector<double> sign;
   std::vector<Eigen::Vector3d> reference;
   double at(std::size_t q) const { return sign.empty() ? 1.0 : sign[q]; }
@@ -187,7 +190,12 @@ public:
   PlanStatistics stats;
 
   // PlanSetup.cpp
+  /// Nodes by shape and the model on them; with NodePlacement::Need only the diagonal (nodes at target).
   Status buildPlan(const ProgressCallback& progress);
+  Status buildModel(std::vector<std::size_t> nodes, const ProgressCallback& progress);
+  Status placeNodesByNeed(const ProgressCallback& progress);
+  void orient();
+  bool modelBuilt() const { return !plan.surfels.empty(); }
   Status chooseQuadrature(const ProgressCallback& progress);
   Status setPattern();
 

@@ -20,6 +20,8 @@ namespace pointmorph
 namespace
 {
 constexpr std::size_t AutomaticNodeLimit = 2048;
+// Nodes by need never go below this many (a well-posed shell with K = 24 neighbours per surfel).
+constexpr std::size_t MinimumNeedNodes = 64;
 // Surfels per chunk of the plan's shape-function loop (progress and abort are polled between chunks).
 constexpr std::size_t PlanChunk = 1024;
 // Quadrature points per node when the nodes are a subset: 2 is the knee (measured: bar 4000/512 same arc
@@ -41,13 +43,88 @@ Status MorphPlanImpl::buildPlan(const ProgressCallback& progress)
   }
   stats.diagonal = (hi - lo).norm();
   stats.surfels = n;
-
+  if (plan.geometry.placement == NodePlacement::Need)
+  {
+    return Status::success(); // the nodes follow the deformation: chosen by setTarget (placeNodesByNeed)
+  }
   std::size_t wanted = plan.geometry.numberOfNodes;
   if (wanted == 0)
   {
     wanted = std::min(n, AutomaticNodeLimit);
   }
-  plan.nodeIndex = selectNodesByClustering(plan.source, wanted);
+  return buildModel(selectNodesByClustering(plan.source, wanted), progress);
+}
+
+// Nodes by need: the target is known, so each cluster's rigid-fit residual says how far it is from
+// moving rigidly. Rebuilds the model only when the nodes differ from the current ones (a new target
+// that asks for the same nodes keeps the shape functions, quadrature and symbolic analysis).
+Status MorphPlanImpl::placeNodesByNeed(const ProgressCallback& progress)
+{
+  const std::size_t n = plan.source.size();
+  NeedClustering rule;
+  rule.floor = plan.geometry.needFloor;
+  if (plan.geometry.numberOfNodes > 0)
+  {
+    rule.minCount = rule.maxCount = plan.geometry.numberOfNodes;
+  }
+  else
+  {
+    rule.maxCount = std::min(n, AutomaticNodeLimit);
+    rule.minCount = std::min(n, MinimumNeedNodes);
+    rule.stopBelow = plan.geometry.needStop * double(n);
+  }
+  std::vector<std::size_t> nodes = selectNodesByNeed(plan.source, target.points, rule);
+  if (!plan.surfels.empty() && nodes == plan.nodeIndex)
+  {
+    return Status::success();
+  }
+  if (Status s = buildModel(std::move(nodes), progress); !s)
+  {
+    // A model left half built (cancelled, or degenerate) must not pass for one the next target keeps.
+    plan.surfels.clear();
+    plan.nodeIndex.clear();
+    plan.nodes0.clear();
+    return s;
+  }
+  prepareMaterial();
+  orient();
+  return Status::success();
+}
+
+void MorphPlanImpl::orient()
+{
+  const std::size_t n = plan.surfels.size();
+  orientation.sign.clear();
+  orientation.reference.clear();
+  const std::vector<double>& given = orientation.given;
+  if (given.size() != 3 * n || n == 0)
+  {
+    return;
+  }
+  std::vector<double> sign(n, 1.0);
+  std::vector<Eigen::Vector3d> reference(n, Eigen::Vector3d::Zero());
+  const double trust = std::cos(MorphPlan::EstimatedNormalTrust);
+  for (std::size_t q = 0; q < n; ++q)
+  {
+    const Eigen::Vector3d r(given[3 * q], given[3 * q + 1], given[3 * q + 2]);
+    const double d = r.dot(plan.surfels[q].normal0);
+    sign[q] = std::isfinite(d) && d < 0.0 ? -1.0 : 1.0;
+    const double length = r.norm();
+    // An estimate is used only where the chart disagrees with it (MorphPlan::EstimatedNormalTrust).
+    if (std::isfinite(length) && length > 0.0 && (!orientation.estimated || std::abs(d) / length < trust))
+    {
+      reference[q] = r / length;
+    }
+  }
+  orientation.sign = std::move(sign);
+  orientation.reference = std::move(reference);
+}
+
+// The model on given nodes: neighbourhoods, charts, shape functions, source forms, quadrature, pattern.
+Status MorphPlanImpl::buildModel(std::vector<std::size_t> nodes, const ProgressCallback& progress)
+{
+  const std::size_t n = plan.source.size();
+  plan.nodeIndex = std::move(nodes);
   plan.nodes0.resize(plan.nodeIndex.size());
   for (std::size_t i = 0; i < plan.nodeIndex.size(); ++i)
   {
@@ -172,7 +249,11 @@ Status MorphPlanImpl::buildPlan(const ProgressCallback& progress)
       " points (nearly coincident or collinear neighbourhoods): raise NeighborhoodSize "
       "or remove duplicate points");
   }
-  return Status::success();
+  if (Status s = chooseQuadrature(progress); !s)
+  {
+    return s;
+  }
+  return setPattern();
 }
 
 // Quadrature points: every surfel while the nodes are all the points; with fewer nodes, a clustered
@@ -207,6 +288,9 @@ Status MorphPlanImpl::chooseQuadrature(const ProgressCallback& progress)
   }
   else
   {
+    // By the source's shape also with nodes by need: quadrature that followed the need as well was no
+    // better on the partial bend (arc error 1.090e-4 against 1.086e-4) and worse on horse-01 at 1024
+    // nodes (edge distortion 0.0069 against 0.0059), the parts with few nodes being under-integrated.
     for (std::size_t q : selectNodesByClustering(plan.source, wanted))
     {
       if (plan.surfels[q].valid)
