@@ -19,7 +19,11 @@ add_library(PointMorphCore STATIC
   StepControl.cpp
   PathCaches.cpp
   FrameEvaluation.cpp
-  MorphPlan.cpp)
+  MorphPlan.cpp
+  Registration.cpp
+  RegistrationTarget.cpp
+  RegistrationRigid.cpp
+  RegistrationNonrigid.cpp)
 target_include_directories(PointMorphCore
   PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
   PRIVATE ${CHOLMOD_INCLUDE_DIR} ${NANOFLANN_INCLUDE_DIR})

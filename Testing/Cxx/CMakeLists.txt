@@ -22,7 +22,8 @@ set(core_tests
   TestHardSampling
   TestHardRealMeshes
   TestCorrespondence
-  TestParameterDomains)
+  TestParameterDomains
+  TestRegistration)
 foreach (t IN LISTS core_tests)
   add_executable(${t} ${t}.cpp)
   target_link_libraries(${t} PRIVATE PointMorphCore PointMorphTestShapes GTest::gtest_main)

@@ -1,6 +1,7 @@
 #include "Shapes.h"
 
 #include <Eigen/Dense>
+#include <Eigen/Geometry>
 
 #include <algorithm>
 #include <cmath>
@@ -454,6 +455,119 @@ std::string dataDirectory()
 std::string dataPath(const std::string& relative)
 {
   return dataDirectory() + "/" + relative;
+}
+
+Resampling resampleSurface(const Mesh& mesh, std::size_t count, unsigned seed)
+{
+  std::vector<double> cumulative;
+  double total = 0.0;
+  for (const auto& t : mesh.triangles)
+  {
+    const Eigen::Vector3d a(&mesh.points[3 * std::size_t(t[0])]), b(&mesh.points[3 * std::size_t(t[1])]),
+      c(&mesh.points[3 * std::size_t(t[2])]);
+    total += 0.5 * (b - a).cross(c - a).norm();
+    cumulative.push_back(total);
+  }
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> U(0.0, 1.0);
+  Resampling out;
+  for (std::size_t k = 0; k < count; ++k)
+  {
+    const std::size_t f = std::size_t(
+      std::lower_bound(cumulative.begin(), cumulative.end(), U(rng) * total) - cumulative.begin());
+    const auto& t = mesh.triangles[std::min(f, mesh.triangles.size() - 1)];
+    const Eigen::Vector3d a(&mesh.points[3 * std::size_t(t[0])]), b(&mesh.points[3 * std::size_t(t[1])]),
+      c(&mesh.points[3 * std::size_t(t[2])]);
+    double u = U(rng), v = U(rng);
+    if (u + v > 1.0) // fold the square onto the triangle: uniform in area
+    {
+      u = 1.0 - u;
+      v = 1.0 - v;
+    }
+    const Eigen::Vector3d p = a + u * (b - a) + v * (c - a), n = (b - a).cross(c - a).normalized();
+    for (int i = 0; i < 3; ++i)
+    {
+      out.points.push_back(p[i]);
+      out.normals.push_back(n[i]);
+    }
+  }
+  // Drawn triangle by triangle the points would still be in a random order; shuffle anyway so that no
+  // order of the draw survives.
+  std::vector<std::size_t> order(count);
+  for (std::size_t i = 0; i < count; ++i)
+  {
+    order[i] = i;
+  }
+  std::shuffle(order.begin(), order.end(), rng);
+  Resampling shuffled;
+  for (std::size_t i : order)
+  {
+    for (int c = 0; c < 3; ++c)
+    {
+      shuffled.points.push_back(out.points[3 * i + std::size_t(c)]);
+      shuffled.normals.push_back(out.normals[3 * i + std::size_t(c)]);
+    }
+  }
+  return shuffled;
+}
+
+Points rotateAndMove(const Points& p, unsigned seed, const Eigen::Vector3d& shift, Eigen::Matrix3d* rotation)
+{
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> N(0.0, 1.0);
+  Eigen::Quaterniond q(N(rng), N(rng), N(rng), N(rng)); // uniform on SO(3) once normalised
+  q.normalize();
+  const Eigen::Matrix3d R = q.toRotationMatrix();
+  if (rotation)
+  {
+    *rotation = R;
+  }
+  Points out(p.size());
+  for (std::size_t i = 0; i + 2 < p.size(); i += 3)
+  {
+    const Eigen::Vector3d x = R * Eigen::Vector3d(&p[i]) + shift;
+    out[i] = x.x();
+    out[i + 1] = x.y();
+    out[i + 2] = x.z();
+  }
+  return out;
+}
+
+Points vertexNormals(const Mesh& mesh)
+{
+  Points n(mesh.points.size(), 0.0);
+  for (const auto& t : mesh.triangles)
+  {
+    const Eigen::Vector3d a(&mesh.points[3 * std::size_t(t[0])]), b(&mesh.points[3 * std::size_t(t[1])]),
+      c(&mesh.points[3 * std::size_t(t[2])]);
+    const Eigen::Vector3d w = (b - a).cross(c - a);
+    for (int v : t)
+    {
+      for (int i = 0; i < 3; ++i)
+      {
+        n[3 * std::size_t(v) + std::size_t(i)] += w[i];
+      }
+    }
+  }
+  for (std::size_t i = 0; i + 2 < n.size(); i += 3)
+  {
+    const double len = std::sqrt(n[i] * n[i] + n[i + 1] * n[i + 1] + n[i + 2] * n[i + 2]);
+    for (int c = 0; c < 3; ++c)
+    {
+      n[i + std::size_t(c)] = len > 0 ? n[i + std::size_t(c)] / len : 0.0;
+    }
+  }
+  return n;
+}
+
+double meanPointError(const Points& a, const Points& b)
+{
+  double s = 0.0;
+  for (std::size_t i = 0; i + 2 < a.size(); i += 3)
+  {
+    s += (Eigen::Vector3d(&a[i]) - Eigen::Vector3d(&b[i])).norm();
+  }
+  return s / double(a.size() / 3) / diagonal(b);
 }
 
 } // namespace shapes

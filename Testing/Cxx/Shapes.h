@@ -107,4 +107,24 @@ std::string dataDirectory();
 /// dataDirectory() + "/" + relative.
 std::string dataPath(const std::string& relative);
 
+/// An independent sampling of a mesh's surface (issue 11's ground truth): `count` points drawn on its
+/// triangles with probability proportional to area (fixed seed), in random order, each with the unit
+/// normal of its triangle. Shares no vertex with the mesh and no order.
+struct Resampling
+{
+  Points points;
+  Points normals;
+};
+Resampling resampleSurface(const Mesh& mesh, std::size_t count, unsigned seed);
+
+/// A random proper rotation (fixed seed) applied to the points, then the translation `shift` added.
+Points rotateAndMove(
+  const Points& p, unsigned seed, const Eigen::Vector3d& shift, Eigen::Matrix3d* rotation = nullptr);
+
+/// Vertex normals of a triangle mesh (area-weighted sums of the triangle normals, unit).
+Points vertexNormals(const Mesh& mesh);
+
+/// Mean distance |a_i - b_i| over the diagonal of b (the correspondence error against the true places).
+double meanPointError(const Points& a, const Points& b);
+
 } // namespace shapes

@@ -1,0 +1,90 @@
+// PointMorph Core: registration of a source surface onto a target sampled independently (issue 11), so
+// that the morph can run between two surfaces that share no vertex order.
+//
+// Stages, one file each:
+//   Registration.cpp          validation, the orchestration, the result's measures (distance, coverage)
+//   RegistrationRigid.cpp     the rigid start: principal-axis candidates + similarity scale + rigid ICP
+//   RegistrationNonrigid.cpp  thin-shell regularised non-rigid ICP (stiffness annealed, Gauss-Newton)
+//   RegistrationTarget.h/.cpp the target surface: kd-tree, normals, closest points
+#pragma once
+
+#include "MorphPlan.h"
+#include "Status.h"
+
+#include <Eigen/Core>
+
+#include <cstddef>
+#include <utility>
+#include <vector>
+
+namespace pointmorph
+{
+
+/// Parameters of registerSurfaces. The defaults are the ones the tests and the benchmark measure.
+struct RegistrationOptions
+{
+  /// Pairs (source point id, target point id) that must land on each other: strong point-to-point
+  /// terms, and (three or more) a rigid-start candidate of their own. Ids unique on each side.
+  std::vector<std::pair<long long, long long>> landmarks;
+  /// Simulation nodes of the shell regulariser (0 = all points up to 1024, else 1024 clustered).
+  std::size_t numberOfNodes = 0;
+  /// Stiffness annealing (Amberg et al. 2007): the shell's weight goes geometrically from
+  /// stiffnessStart to stiffnessEnd over stiffnessStages stages (membrane alpha = stiffness x diagonal^2
+  /// against a data term of area x distance^2), each with iterationsPerStage Gauss-Newton iterations.
+  double stiffnessStart = 1.0;
+  double stiffnessEnd = 1e-4;
+  int stiffnessStages = 7;
+  int iterationsPerStage = 3;
+  /// Shell thickness over the diagonal: sets bending against membrane (beta = alpha h^2 / 12).
+  double thickness = 0.05;
+  /// Weight of the point-to-point part of the data term against its point-to-plane part.
+  double pointToPoint = 0.1;
+  /// Weight of the symmetric term (each target point pulls its nearest output point) against the data term.
+  double symmetricWeight = 0.5;
+  /// Weight of each landmark pair (in units of the source's total area).
+  double landmarkWeight = 0.05;
+  /// Matches whose normals differ by more than this angle (degrees) are rejected.
+  double rejectAngle = 60.0;
+  /// Matches farther than this many times the median match distance are rejected (and at least
+  /// 1% of the diagonal is always kept).
+  double rejectDistance = 3.0;
+  /// Rigid point-to-plane ICP iterations per rigid-start candidate.
+  int rigidIterations = 8;
+  /// Skip the rigid start (the source is already placed roughly on the target).
+  bool skipRigidStart = false;
+  /// Radius (over the target's diagonal) within which a target point counts as covered.
+  double coverageRadius = 0.02;
+};
+
+/// What registerSurfaces measured on the way.
+struct RegistrationResult
+{
+  std::vector<double> positions;          ///< 3n: where each source point lands on the target
+  std::vector<double> targetDistance;     ///< n: distance of each output point to the target surface
+  std::vector<long long> nearestTargetId; ///< n: the target point nearest each output point
+  double meanResidual = 0.0;              ///< mean targetDistance over the target's diagonal
+  double targetCoverage = 0.0;            ///< fraction of target points within coverageRadius of the output
+  double meanTargetToOutput = 0.0;        ///< mean distance target point -> output over the target diagonal
+  Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity(); ///< the rigid start: x -> scale R (x - c) + t
+  double scale = 1.0;
+  Eigen::Vector3d sourceCentre = Eigen::Vector3d::Zero(), translation = Eigen::Vector3d::Zero();
+  double rigidResidual = 0.0; ///< robust residual of the chosen rigid candidate (over the diagonal)
+  int rigidCandidates = 0;    ///< rigid-start candidates tried
+  std::size_t nodes = 0;      ///< simulation nodes of the shell regulariser
+  int factorizations = 0;     ///< Gauss-Newton factorisations of the non-rigid stage
+};
+
+/**
+ * Register the source (3n doubles) onto the target (3m doubles, any count and order): a rigid start
+ * that survives any rotation, then a non-rigid registration regularised by the morph's thin-shell energy
+ * with the (rigidly placed) source as rest shape, then each point projected onto the target's tangent
+ * plane. Normals (3n / 3m, need not be unit, may be empty) sharpen the normal-angle rejection; without
+ * them the test is unsigned. Returns an error Status (result left empty) on bad input: empty or
+ * non-finite points, fewer target points than needed, normals of the wrong length, landmark ids out of
+ * range or repeated. Honours progress (fraction, stage) and its abort.
+ */
+Status registerSurfaces(const std::vector<double>& source, const std::vector<double>& sourceNormals,
+  const std::vector<double>& target, const std::vector<double>& targetNormals,
+  const RegistrationOptions& options, RegistrationResult& result, const ProgressCallback& progress = {});
+
+} // namespace pointmorph
