@@ -40,7 +40,7 @@ struct RegistrationOptions
   /// Weight of the point-to-point part of the data term against its point-to-plane part.
   double pointToPoint = 0.1;
   /// Weight of the symmetric term (each target point pulls its nearest output point) against the data term.
-  double symmetricWeight = 0.5;
+  double symmetricWeight = 2.0;
   /// Weight of each landmark pair (in units of the source's total area).
   double landmarkWeight = 0.05;
   /// Matches whose normals differ by more than this angle (degrees) are rejected.

@@ -6,12 +6,14 @@
 //   E(x) = s E_shell(x) + sum_q w_q [ (n_q . r_q)^2 + mu |r_q|^2 ] + symmetric + landmarks,
 // r_q = X_q - y_q with y_q the target point nearest X_q and n_q its normal (point-to-plane with a small
 // point-to-point part); the symmetric term lets each target point pull the output point nearest it
-// (point-to-point), so that no target region stays uncovered; landmarks pull their surfel onto their
-// target point. Matches farther than a multiple of the median distance, or whose normals differ by more
-// than an angle, are dropped. The shell's weight s is annealed from stiff to soft (Amberg, Romdhani,
-// Vetter 2007, "Optimal step nonrigid ICP"): a stiff shell first moves the source as a whole, a soft one
-// last fits the details. Each iteration is one Gauss-Newton step: the shell's K(x) and f(x) from the
-// morph's own assembly (Assembly.cpp, ShellEnergyKernel), the data term's blocks added into the same
+// (point-to-point), so that no target region stays uncovered: it has no distance limit, since an
+// uncovered region is by definition far from the output (cat-reference -> cat-01: a 3 x median limit
+// left 44% of the target covered and a 7.3% error; no limit with weight 2: 97% and 3.9%); landmarks pull
+// their surfel onto their target point. Matches farther than a multiple of the median distance, or whose
+// normals differ by more than an angle, are dropped. The shell's weight s is annealed from stiff to soft
+// (Amberg, Romdhani, Vetter 2007, "Optimal step nonrigid ICP"): a stiff shell first moves the source as a
+// whole, a soft one last fits the details. Each iteration is one Gauss-Newton step: the shell's K(x) and f(x)
+// from the morph's own assembly (Assembly.cpp, ShellEnergyKernel), the data term's blocks added into the same
 // CHOLMOD pattern (every term couples only the nodes of one quadrature surfel), one factorisation.
 // The data term fixes the rigid modes, so no rigid projection is needed.
 #include "MorphPlanImpl.h"
@@ -21,6 +23,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <string>
 
 namespace pointmorph
@@ -195,6 +199,13 @@ Status nonrigidRegistration(const Points& placed, const Points& placedNormals, c
         }
       };
       const Eigen::Matrix3d I3 = Eigen::Matrix3d::Identity();
+      // Signed when both sides' normals are oriented, unsigned otherwise.
+      auto normalsAgree = [&](std::size_t j, const Eigen::Vector3d& nt) {
+        const double sq = sign[quad[j]];
+        const bool signedTest = sq != 0.0 && target.oriented;
+        const double cosine = nrm[j].dot(nt) * (signedTest ? sq : 1.0);
+        return (signedTest ? cosine : std::abs(cosine)) >= cosLimit;
+      };
       for (std::size_t j = 0; j < nq; ++j)
       {
         const std::size_t q = quad[j];
@@ -203,8 +214,7 @@ Status nonrigidRegistration(const Points& placed, const Points& placedNormals, c
           continue;
         }
         const Eigen::Vector3d& nt = target.normals[match[j]];
-        const double cosine = nrm[j].dot(nt) * (sign[q] == 0.0 || !target.oriented ? 1.0 : sign[q]);
-        if ((sign[q] == 0.0 || !target.oriented ? std::abs(cosine) : cosine) < cosLimit)
+        if (!normalsAgree(j, nt))
         {
           continue;
         }
@@ -220,17 +230,27 @@ Status nonrigidRegistration(const Points& placed, const Points& placedNormals, c
         for (std::size_t t : targetSamples)
         {
           outputIndex.nearest(target.points[t], 1, idx, d2);
-          if (std::sqrt(d2[0]) > limit)
+          if (normalsAgree(idx[0], target.normals[t]))
           {
-            continue;
+            addTerm(idx[0], sampleWeight * I3, pos[idx[0]] - target.points[t]);
           }
-          addTerm(idx[0], sampleWeight * I3, pos[idx[0]] - target.points[t]);
         }
       }
       for (std::size_t k = 0; k < landmarks.size(); ++k)
       {
         const std::size_t j = landmarkQuad[k];
         addTerm(j, options.landmarkWeight * totalArea * I3, pos[j] - target.points[landmarks[k].target]);
+      }
+      if (std::getenv("POINTMORPH_REGISTRATION_DEBUG"))
+      {
+        double lm = 0.0;
+        for (std::size_t k = 0; k < landmarks.size(); ++k)
+        {
+          lm += (pos[landmarkQuad[k]] - target.points[landmarks[k].target]).norm();
+        }
+        std::fprintf(stderr, "stage %d it %d s %.3g median %.4g limit %.4g landmark misfit %.4g\n", stage, it,
+          s, sorted[nq / 2] / diag, limit / diag,
+          landmarks.empty() ? 0.0 : lm / double(landmarks.size()) / diag);
       }
       if (Status st = impl.plan.system.factorize(factor); !st)
       {

@@ -3,5 +3,5 @@
 # forward-declares the Core state.
 vtk_module_add_module(PointMorph::Filters
   FORCE_STATIC
-  CLASSES vtkPointMorphFilter)
+  CLASSES vtkPointMorphFilter vtkPointCorrespondenceFilter)
 vtk_module_link(PointMorph::Filters PRIVATE PointMorphCore)

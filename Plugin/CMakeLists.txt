@@ -4,5 +4,5 @@ paraview_add_plugin(PointMorph
   VERSION "${PROJECT_VERSION}"
   MODULES PointMorph::Filters
   MODULE_FILES "${CMAKE_CURRENT_SOURCE_DIR}/../Filters/vtk.module"
-  SERVER_MANAGER_XML PointMorph.xml
+  SERVER_MANAGER_XML PointMorph.xml PointCorrespondence.xml
   XML_DOCUMENTATION ON) # unless the top-level CMakeLists.txt found no Qt help tools

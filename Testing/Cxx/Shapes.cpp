@@ -560,6 +560,38 @@ Points vertexNormals(const Mesh& mesh)
   return n;
 }
 
+std::vector<std::pair<long long, long long>> extremeLandmarks(
+  const Points& source, const Points& truth, const Points& samples)
+{
+  std::vector<std::pair<long long, long long>> pairs;
+  const std::size_t n = source.size() / 3, m = samples.size() / 3;
+  for (std::size_t axis = 0; axis < 3; ++axis)
+  {
+    for (int side = 0; side < 2; ++side)
+    {
+      std::size_t best = 0;
+      for (std::size_t i = 0; i < n; ++i)
+      {
+        const double v = source[3 * i + axis], b = source[3 * best + axis];
+        best = (side ? v > b : v < b) ? i : best;
+      }
+      std::size_t nearest = 0;
+      double dmin = 1e300;
+      for (std::size_t j = 0; j < m; ++j)
+      {
+        const double d = (Eigen::Vector3d(&samples[3 * j]) - Eigen::Vector3d(&truth[3 * best])).norm();
+        if (d < dmin)
+        {
+          dmin = d;
+          nearest = j;
+        }
+      }
+      pairs.emplace_back((long long)best, (long long)nearest);
+    }
+  }
+  return pairs;
+}
+
 double meanPointError(const Points& a, const Points& b)
 {
   double s = 0.0;

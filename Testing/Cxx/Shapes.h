@@ -124,6 +124,11 @@ Points rotateAndMove(
 /// Vertex normals of a triangle mesh (area-weighted sums of the triangle normals, unit).
 Points vertexNormals(const Mesh& mesh);
 
+/// Six landmark pairs (source id, sample id) as a user would click them: the source's extreme points
+/// along x, y and z (tips of paws, tail, ears), each with the sample nearest its true place truth[i].
+std::vector<std::pair<long long, long long>> extremeLandmarks(
+  const Points& source, const Points& truth, const Points& samples);
+
 /// Mean distance |a_i - b_i| over the diagonal of b (the correspondence error against the true places).
 double meanPointError(const Points& a, const Points& b);
 

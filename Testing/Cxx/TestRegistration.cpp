@@ -67,3 +67,35 @@ TEST(Registration, HumanManToWomanResampled)
   ASSERT_TRUE(o.status) << o.status.message;
   EXPECT_LE(o.error, 0.005);
 }
+
+TEST(Registration, HumanTurnedAndMoved)
+{
+  shapes::Mesh man, woman;
+  POINTMORPH_REQUIRE_DATA(shapes::readObj(shapes::dataPath("human/human_man.obj"), man) &&
+      shapes::readObj(shapes::dataPath("human/human_woman.obj"), woman),
+    "human/human_man.obj and human/human_woman.obj");
+  const Outcome o = registerResampled(man, woman, 8000, 11, RegistrationOptions(), true, "human");
+  ASSERT_TRUE(o.status) << o.status.message;
+  EXPECT_LE(o.error, 0.005);
+}
+
+TEST(Registration, CatReferenceToPose01)
+{
+  shapes::Mesh ref, pose;
+  POINTMORPH_REQUIRE_DATA(shapes::readObj(shapes::dataPath("cat/cat-reference.obj"), ref) &&
+      shapes::readObj(shapes::dataPath("cat/cat-01.obj"), pose),
+    "cat/cat-reference.obj and cat/cat-01.obj");
+  for (bool turn : { false, true })
+  {
+    const Outcome plain = registerResampled(ref, pose, 9000, 21, RegistrationOptions(), turn, "cat");
+    ASSERT_TRUE(plain.status) << plain.status.message;
+    EXPECT_LE(plain.error, 0.02);
+    // The landmarks' target ids are ids of the (turned) resampled target: the same draw as above.
+    const shapes::Resampling sampled = shapes::resampleSurface(pose, 9000, 21);
+    RegistrationOptions withLandmarks;
+    withLandmarks.landmarks = shapes::extremeLandmarks(ref.points, pose.points, sampled.points);
+    const Outcome marked = registerResampled(ref, pose, 9000, 21, withLandmarks, turn, "cat, six landmarks");
+    ASSERT_TRUE(marked.status) << marked.status.message;
+    EXPECT_LE(marked.error, 0.01);
+  }
+}

@@ -79,6 +79,7 @@ pointmorph_python_test(PointMorph.Python.Linear "${_dir}/TestPointMorphLinear.py
 pointmorph_python_test(PointMorph.Python.BadInput "${_dir}/TestPointMorphBadInput.py")
 pointmorph_python_test(PointMorph.Python.Caching "${_dir}/TestPointMorphCaching.py")
 pointmorph_python_test(PointMorph.Python.Human "${_dir}/TestPointMorphHuman.py" TIMEOUT 600)
+pointmorph_python_test(PointMorph.Python.Correspondence "${_dir}/TestPointCorrespondence.py" TIMEOUT 600)
 
 # Image regression (pvbatch under xvfb-run) and proof that a wrong image fails the comparison.
 pointmorph_python_test(PointMorph.Render.Image "${_dir}/TestPointMorphImage.py" RENDER)

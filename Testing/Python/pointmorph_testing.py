@@ -237,3 +237,36 @@ class Checker:
         sys.stdout.flush()
         if self.failures or not clean:
             sys.exit(1 if self.failures else 0)
+
+
+def resample_surface(data, count, seed):
+    """An independent sampling of a triangle mesh (issue 11's ground truth, as Shapes::resampleSurface
+    in the C++ tests): count points drawn on its triangles with probability proportional to area
+    (fixed seed), in random order, as a vtkPolyData point cloud (vertex cells) whose point normals are
+    those of the triangles. Shares no vertex with the mesh and no order."""
+    xyz = points_of(data)
+    polys = numpy_support.vtk_to_numpy(data.GetPolys().GetConnectivityArray()).reshape(-1, 3)
+    a, b, c = xyz[polys[:, 0]], xyz[polys[:, 1]], xyz[polys[:, 2]]
+    cross = np.cross(b - a, c - a)
+    area = 0.5 * np.linalg.norm(cross, axis=1)
+    rng = np.random.default_rng(seed)
+    face = rng.choice(len(polys), size=count, p=area / area.sum())
+    u, v = rng.random(count), rng.random(count)
+    fold = u + v > 1.0  # fold the square onto the triangle: uniform in area
+    u[fold], v[fold] = 1.0 - u[fold], 1.0 - v[fold]
+    p = a[face] + u[:, None] * (b - a)[face] + v[:, None] * (c - a)[face]
+    n = cross[face] / np.linalg.norm(cross[face], axis=1)[:, None]
+    order = rng.permutation(count)
+    pd = vtkPolyData()
+    pts = vtkPoints()
+    pts.SetDataTypeToDouble()
+    pts.SetData(numpy_support.numpy_to_vtk(np.ascontiguousarray(p[order]), deep=1))
+    pd.SetPoints(pts)
+    verts = vtkCellArray()
+    for i in range(count):
+        verts.InsertNextCell(1, (i,))
+    pd.SetVerts(verts)
+    normals = numpy_support.numpy_to_vtk(np.ascontiguousarray(n[order]), deep=1)
+    normals.SetName("Normals")
+    pd.GetPointData().SetNormals(normals)
+    return pd

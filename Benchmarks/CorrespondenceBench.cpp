@@ -1,0 +1,125 @@
+// Speed against error of the point correspondence (issue 11): one case per run, one line of
+// key=value results. Usage: CorrespondenceBench case=human|cat|cat05|spot [turn=1] [landmarks=1]
+// [count=N] [nodes=N] [stages=N] [iterations=N] [stiff=S] [soft=S] [thickness=H] [symmetric=W]
+// [landmarkWeight=W] [reject=R] [angle=A] [rigidOnly=1]. Ground truth as in TestRegistration: the
+// target resampled independently, the true place of source vertex i is target vertex i.
+#include "Registration.h"
+#include "Shapes.h"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <map>
+#include <string>
+
+using namespace pointmorph;
+
+int main(int argc, char** argv)
+{
+  std::map<std::string, std::string> args;
+  for (int i = 1; i < argc; ++i)
+  {
+    const std::string a = argv[i];
+    const auto eq = a.find('=');
+    args[a.substr(0, eq)] = eq == std::string::npos ? "1" : a.substr(eq + 1);
+  }
+  auto num = [&](const char* key, double fallback) {
+    return args.count(key) ? std::atof(args[key].c_str()) : fallback;
+  };
+  const std::string name = args.count("case") ? args["case"] : "human";
+  shapes::Mesh src, tgt;
+  bool truthKnown = true;
+  if (name == "human")
+  {
+    shapes::readObj(shapes::dataPath("human/human_man.obj"), src);
+    shapes::readObj(shapes::dataPath("human/human_woman.obj"), tgt);
+  }
+  else if (name == "cat" || name == "cat05")
+  {
+    shapes::readObj(shapes::dataPath("cat/cat-reference.obj"), src);
+    shapes::readObj(shapes::dataPath(name == "cat" ? "cat/cat-01.obj" : "cat/cat-05.obj"), tgt);
+  }
+  else if (name == "spot")
+  {
+    src = shapes::cubeSphere(int(num("m", 30)));
+    shapes::readObj(shapes::dataPath("single/spot.obj"), tgt);
+    truthKnown = false;
+  }
+  if (src.points.empty() || tgt.points.empty())
+  {
+    std::fprintf(stderr, "case %s: data not found in %s\n", name.c_str(), shapes::dataDirectory().c_str());
+    return 1;
+  }
+  const std::size_t count = std::size_t(num("count", 9000));
+  const unsigned seed = unsigned(num("seed", 21));
+  const shapes::Resampling sampled = shapes::resampleSurface(tgt, count, seed);
+  shapes::Points targetPoints = sampled.points, targetNormals = sampled.normals, truth = tgt.points;
+  if (num("turn", 0) != 0)
+  {
+    const Eigen::Vector3d shift = shapes::diagonal(tgt.points) * Eigen::Vector3d(0.7, -1.3, 2.1);
+    targetPoints = shapes::rotateAndMove(sampled.points, seed + 1, shift);
+    targetNormals = shapes::rotateAndMove(sampled.normals, seed + 1, Eigen::Vector3d::Zero());
+    truth = shapes::rotateAndMove(tgt.points, seed + 1, shift);
+  }
+  RegistrationOptions o;
+  if (num("landmarks", 0) != 0 && truthKnown)
+  {
+    o.landmarks = shapes::extremeLandmarks(src.points, tgt.points, sampled.points);
+  }
+  o.numberOfNodes = std::size_t(num("nodes", 0));
+  o.stiffnessStages = int(num("stages", o.stiffnessStages));
+  o.iterationsPerStage = int(num("iterations", o.iterationsPerStage));
+  o.stiffnessStart = num("stiff", o.stiffnessStart);
+  o.stiffnessEnd = num("soft", o.stiffnessEnd);
+  o.thickness = num("thickness", o.thickness);
+  o.symmetricWeight = num("symmetric", o.symmetricWeight);
+  o.landmarkWeight = num("landmarkWeight", o.landmarkWeight);
+  o.rejectDistance = num("reject", o.rejectDistance);
+  o.rejectAngle = num("angle", o.rejectAngle);
+  o.pointToPoint = num("p2p", o.pointToPoint);
+  RegistrationResult r;
+  const auto t0 = std::chrono::steady_clock::now();
+  const Status st =
+    registerSurfaces(src.points, shapes::vertexNormals(src), targetPoints, targetNormals, o, r);
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (!st)
+  {
+    std::printf("case=%s error=\"%s\"\n", name.c_str(), st.message.c_str());
+    return 1;
+  }
+  // The rigid start alone, against the truth: what the non-rigid stage starts from.
+  shapes::Points placed(src.points.size());
+  for (std::size_t i = 0; i < placed.size(); i += 3)
+  {
+    const Eigen::Vector3d x =
+      r.scale * (r.rotation * (Eigen::Vector3d(&src.points[i]) - r.sourceCentre)) + r.translation;
+    placed[i] = x.x();
+    placed[i + 1] = x.y();
+    placed[i + 2] = x.z();
+  }
+  const double rigidError = truthKnown ? shapes::meanPointError(placed, truth) : -1.0;
+  // Normals of the output mesh against the target's at the nearest target sample (folds flip them).
+  const shapes::Mesh out{ r.positions, src.triangles, {} };
+  const shapes::Points outNormals = shapes::vertexNormals(out);
+  std::size_t agree = 0;
+  for (std::size_t i = 0; i < r.nearestTargetId.size(); ++i)
+  {
+    const std::size_t j = std::size_t(r.nearestTargetId[i]);
+    double dot = 0;
+    for (int c = 0; c < 3; ++c)
+    {
+      dot += outNormals[3 * i + std::size_t(c)] * targetNormals[3 * j + std::size_t(c)];
+    }
+    agree += dot > 0 ? 1 : 0;
+  }
+  std::printf("case=%s points=%zu targetPoints=%zu turn=%d landmarks=%zu nodes=%zu stages=%d iterations=%d "
+              "seconds=%.3f error=%.5f residual=%.2e coverage=%.4f targetToOutput=%.2e normalsAgree=%.4f "
+              "rigidResidual=%.4f rigidError=%.4f candidates=%d factorizations=%d\n",
+    name.c_str(), src.points.size() / 3, count, int(num("turn", 0)), o.landmarks.size(), r.nodes,
+    o.stiffnessStages, o.iterationsPerStage, seconds,
+    truthKnown ? shapes::meanPointError(r.positions, truth) : -1.0, r.meanResidual, r.targetCoverage,
+    r.meanTargetToOutput, double(agree) / double(r.nearestTargetId.size()), r.rigidResidual, rigidError,
+    r.rigidCandidates, r.factorizations);
+  return 0;
+}

@@ -1,0 +1,91 @@
+<ServerManagerConfiguration>
+  <ProxyGroup name="filters">
+    <SourceProxy name="PointCorrespondence" class="vtkPointCorrespondenceFilter" label="Point Correspondence">
+      <Documentation
+        short_help="Registers the Input surface onto a Target sampled differently, for Point Morph."
+        long_help="Moves every Input point onto the Target surface (any point count and order) by a rigid start and a thin-shell regularised non-rigid registration, so that the output corresponds to the Input by index.">
+        Point Correspondence registers the Input surface onto the Target, which may have any number
+        of points in any order (two scans, or two meshes made apart). The output has the Input's
+        points and cells, point i being where Input point i lands on the Target surface, so that
+        Point Morph can take it as its Target: PointMorph(Input=src,
+        Target=PointCorrespondence(Input=src, Target=tgt)).
+
+        Method: a rigid start that survives any rotation of the Target (candidate orientations
+        from the principal axes, a scale from the second moments, each refined by rigid
+        point-to-plane ICP, the lowest symmetric residual kept), then a non-rigid registration
+        regularised by the same thin-shell energy the morph uses, with the placed Input as rest
+        shape, the stiffness annealed from stiff to soft (Amberg et al. 2007, optimal step
+        non-rigid ICP), solved by Gauss-Newton with CHOLMOD on the simulation nodes; each point
+        is finally projected onto the Target's tangent plane.
+
+        Point arrays: TargetDistance (distance of each output point to the Target surface),
+        NearestTargetId (the Target point nearest it). Field data: MeanResidual (mean
+        TargetDistance over the Target's bounding-box diagonal), TargetCoverage (fraction of
+        Target points within CoverageRadius of the output) and MeanTargetToOutput (mean distance
+        of the Target points to the output, over the diagonal). A coverage below 95% is reported
+        as a warning: a region of the Target was not reached.
+      </Documentation>
+
+      <InputProperty name="Input" command="SetInputConnection" port_index="0">
+        <ProxyGroupDomain name="groups">
+          <Group name="sources"/>
+          <Group name="filters"/>
+        </ProxyGroupDomain>
+        <DataTypeDomain name="input_type">
+          <DataType value="vtkPointSet"/>
+        </DataTypeDomain>
+        <Documentation short_help="The source surface (the Input of Point Morph).">
+          The source point set: a triangle mesh or a point cloud. Its cells are passed to the output.
+        </Documentation>
+      </InputProperty>
+
+      <InputProperty name="Target" command="SetInputConnection" port_index="1">
+        <ProxyGroupDomain name="groups">
+          <Group name="sources"/>
+          <Group name="filters"/>
+        </ProxyGroupDomain>
+        <DataTypeDomain name="input_type">
+          <DataType value="vtkPointSet"/>
+        </DataTypeDomain>
+        <Documentation short_help="The surface to register onto (any point count and order).">
+          The target point set or mesh, of any point count and order.
+        </Documentation>
+      </InputProperty>
+
+      <IntVectorProperty name="LandmarkPairs" command="AddLandmarkPair" clean_command="RemoveAllLandmarkPairs"
+        number_of_elements_per_command="2" repeat_command="1" number_of_elements="0">
+        <IntRangeDomain name="range" min="0 0"/>
+        <Documentation
+          short_help="Pairs (Input point id, Target point id) that must land on each other."
+          long_help="Optional landmark pairs, two ids each: an Input point id and the Target point id it must land on (ids from the spreadsheet view or hover). For symmetric shapes and large pose changes.">
+          Optional landmark pairs: each row an Input point id and the Target point id it must land
+          on (ParaView shows point ids in the spreadsheet view and on hover). Each id may be used
+          once per side. Three or more pairs also give the rigid start a candidate of their own.
+        </Documentation>
+      </IntVectorProperty>
+
+      <IntVectorProperty name="NumberOfNodes" command="SetNumberOfNodes" number_of_elements="1"
+        default_values="0" panel_visibility="advanced">
+        <IntRangeDomain name="range" min="0"/>
+        <Documentation short_help="Simulation nodes of the shell regulariser; 0 = automatic.">
+          Simulation nodes of the shell regulariser. 0 (default) uses every point up to 1024 and
+          1024 nodes chosen by hierarchical clustering above that; otherwise at least 25.
+        </Documentation>
+      </IntVectorProperty>
+
+      <DoubleVectorProperty name="CoverageRadius" command="SetCoverageRadius" number_of_elements="1"
+        default_values="0.02" panel_visibility="advanced">
+        <DoubleRangeDomain name="range" min="1e-6" max="1"/>
+        <Documentation short_help="Radius (fraction of the Target's diagonal) of a covered Target point.">
+          A Target point counts as covered (TargetCoverage) when an output point lies within this
+          fraction of the Target's bounding-box diagonal.
+        </Documentation>
+      </DoubleVectorProperty>
+
+      <Hints>
+        <ShowInMenu category="PointMorph"/>
+        <Visibility replace_input="0"/>
+      </Hints>
+    </SourceProxy>
+  </ProxyGroup>
+</ServerManagerConfiguration>
