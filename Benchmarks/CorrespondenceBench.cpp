@@ -85,6 +85,25 @@ int main(int argc, char** argv)
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (!st)
   {
+    std::size_t far = 0;
+    for (std::size_t i = 0; truthKnown && i < r.positions.size(); i += 3)
+    {
+      far += (Eigen::Vector3d(&r.positions[i]) - Eigen::Vector3d(&truth[i])).norm() >
+        0.1 * shapes::diagonal(truth);
+    }
+    if (args.count("out"))
+    {
+      FILE* f = std::fopen(args["out"].c_str(), "w");
+      for (std::size_t i = 0; i < r.positions.size(); i += 3)
+      {
+        std::fprintf(f, "v %.9g %.9g %.9g\n", r.positions[i], r.positions[i + 1], r.positions[i + 2]);
+      }
+      for (const auto& t : src.triangles)
+      {
+        std::fprintf(f, "f %d %d %d\n", t[0] + 1, t[1] + 1, t[2] + 1);
+      }
+      std::fclose(f);
+    }
     std::printf("case=%s error=\"%s\"\n", name.c_str(), st.message.c_str());
     return 1;
   }
@@ -113,13 +132,33 @@ int main(int argc, char** argv)
     }
     agree += dot > 0 ? 1 : 0;
   }
+  std::size_t far = 0;
+  for (std::size_t i = 0; truthKnown && i < r.positions.size(); i += 3)
+  {
+    far +=
+      (Eigen::Vector3d(&r.positions[i]) - Eigen::Vector3d(&truth[i])).norm() > 0.1 * shapes::diagonal(truth);
+  }
+  if (args.count("out"))
+  {
+    FILE* f = std::fopen(args["out"].c_str(), "w");
+    for (std::size_t i = 0; i < r.positions.size(); i += 3)
+    {
+      std::fprintf(f, "v %.9g %.9g %.9g\n", r.positions[i], r.positions[i + 1], r.positions[i + 2]);
+    }
+    for (const auto& t : src.triangles)
+    {
+      std::fprintf(f, "f %d %d %d\n", t[0] + 1, t[1] + 1, t[2] + 1);
+    }
+    std::fclose(f);
+  }
   std::printf("case=%s points=%zu targetPoints=%zu turn=%d landmarks=%zu nodes=%zu stages=%d iterations=%d "
               "seconds=%.3f error=%.5f residual=%.2e coverage=%.4f targetToOutput=%.2e normalsAgree=%.4f "
-              "rigidResidual=%.4f rigidError=%.4f candidates=%d factorizations=%d\n",
+              "far=%.4f rigidResidual=%.4f rigidError=%.4f candidates=%d factorizations=%d\n",
     name.c_str(), src.points.size() / 3, count, int(num("turn", 0)), o.landmarks.size(), r.nodes,
     o.stiffnessStages, o.iterationsPerStage, seconds,
     truthKnown ? shapes::meanPointError(r.positions, truth) : -1.0, r.meanResidual, r.targetCoverage,
-    r.meanTargetToOutput, double(agree) / double(r.nearestTargetId.size()), r.rigidResidual, rigidError,
-    r.rigidCandidates, r.factorizations);
+    r.meanTargetToOutput, double(agree) / double(r.nearestTargetId.size()),
+    double(far) / double(r.nearestTargetId.size()), r.rigidResidual, rigidError, r.rigidCandidates,
+    r.factorizations);
   return 0;
 }

@@ -23,8 +23,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 #include <string>
 
 namespace pointmorph
@@ -230,27 +228,15 @@ Status nonrigidRegistration(const Points& placed, const Points& placedNormals, c
         for (std::size_t t : targetSamples)
         {
           outputIndex.nearest(target.points[t], 1, idx, d2);
-          if (normalsAgree(idx[0], target.normals[t]))
-          {
-            addTerm(idx[0], sampleWeight * I3, pos[idx[0]] - target.points[t]);
-          }
+          // No normal test here: it rejected the pulls that bring a turned limb over (cat-01: 3.9% ->
+          // 7.4% mean error with it).
+          addTerm(idx[0], sampleWeight * I3, pos[idx[0]] - target.points[t]);
         }
       }
       for (std::size_t k = 0; k < landmarks.size(); ++k)
       {
         const std::size_t j = landmarkQuad[k];
         addTerm(j, options.landmarkWeight * totalArea * I3, pos[j] - target.points[landmarks[k].target]);
-      }
-      if (std::getenv("POINTMORPH_REGISTRATION_DEBUG"))
-      {
-        double lm = 0.0;
-        for (std::size_t k = 0; k < landmarks.size(); ++k)
-        {
-          lm += (pos[landmarkQuad[k]] - target.points[landmarks[k].target]).norm();
-        }
-        std::fprintf(stderr, "stage %d it %d s %.3g median %.4g limit %.4g landmark misfit %.4g\n", stage, it,
-          s, sorted[nq / 2] / diag, limit / diag,
-          landmarks.empty() ? 0.0 : lm / double(landmarks.size()) / diag);
       }
       if (Status st = impl.plan.system.factorize(factor); !st)
       {
@@ -279,7 +265,7 @@ Status nonrigidRegistration(const Points& placed, const Points& placedNormals, c
   {
     SurfaceGeometry geo;
     impl.plan.geometryAt(q, x, geo);
-    Eigen::Vector3d p = geo.position + detailFrame(geo) * impl.plan.surfels[q].detail0;
+    const Eigen::Vector3d p = geo.position + detailFrame(geo) * impl.plan.surfels[q].detail0;
     double d2;
     const std::size_t k = target.nearest(p, d2);
     const Eigen::Vector3d& nt = target.normals[k];

@@ -563,31 +563,41 @@ Points vertexNormals(const Mesh& mesh)
 std::vector<std::pair<long long, long long>> extremeLandmarks(
   const Points& source, const Points& truth, const Points& samples)
 {
-  std::vector<std::pair<long long, long long>> pairs;
+  // Farthest-point sampling from the point farthest from the centroid: on an animal the tips of the
+  // paws, the tail and the head, the points a user would click.
   const std::size_t n = source.size() / 3, m = samples.size() / 3;
-  for (std::size_t axis = 0; axis < 3; ++axis)
+  Eigen::Vector3d c = Eigen::Vector3d::Zero();
+  for (std::size_t i = 0; i < n; ++i)
   {
-    for (int side = 0; side < 2; ++side)
+    c += Eigen::Vector3d(&source[3 * i]);
+  }
+  c /= double(n);
+  std::vector<double> dist(n);
+  for (std::size_t i = 0; i < n; ++i)
+  {
+    dist[i] = (Eigen::Vector3d(&source[3 * i]) - c).norm();
+  }
+  std::vector<std::pair<long long, long long>> pairs;
+  for (int k = 0; k < 6; ++k)
+  {
+    const std::size_t best = std::size_t(std::max_element(dist.begin(), dist.end()) - dist.begin());
+    for (std::size_t i = 0; i < n; ++i)
     {
-      std::size_t best = 0;
-      for (std::size_t i = 0; i < n; ++i)
-      {
-        const double v = source[3 * i + axis], b = source[3 * best + axis];
-        best = (side ? v > b : v < b) ? i : best;
-      }
-      std::size_t nearest = 0;
-      double dmin = 1e300;
-      for (std::size_t j = 0; j < m; ++j)
-      {
-        const double d = (Eigen::Vector3d(&samples[3 * j]) - Eigen::Vector3d(&truth[3 * best])).norm();
-        if (d < dmin)
-        {
-          dmin = d;
-          nearest = j;
-        }
-      }
-      pairs.emplace_back((long long)best, (long long)nearest);
+      const double d = (Eigen::Vector3d(&source[3 * i]) - Eigen::Vector3d(&source[3 * best])).norm();
+      dist[i] = k == 0 ? d : std::min(dist[i], d);
     }
+    std::size_t nearest = 0;
+    double dmin = 1e300;
+    for (std::size_t j = 0; j < m; ++j)
+    {
+      const double d = (Eigen::Vector3d(&samples[3 * j]) - Eigen::Vector3d(&truth[3 * best])).norm();
+      if (d < dmin)
+      {
+        dmin = d;
+        nearest = j;
+      }
+    }
+    pairs.emplace_back((long long)best, (long long)nearest);
   }
   return pairs;
 }

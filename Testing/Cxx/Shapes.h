@@ -124,8 +124,8 @@ Points rotateAndMove(
 /// Vertex normals of a triangle mesh (area-weighted sums of the triangle normals, unit).
 Points vertexNormals(const Mesh& mesh);
 
-/// Six landmark pairs (source id, sample id) as a user would click them: the source's extreme points
-/// along x, y and z (tips of paws, tail, ears), each with the sample nearest its true place truth[i].
+/// Six landmark pairs (source id, sample id) as a user would click them: six extremities of the source
+/// (farthest-point sampling: tips of paws, tail, head), each with the sample nearest its true place.
 std::vector<std::pair<long long, long long>> extremeLandmarks(
   const Points& source, const Points& truth, const Points& samples);
 
