@@ -74,6 +74,7 @@ int main(int argc, char** argv)
   o.stiffnessEnd = num("soft", o.stiffnessEnd);
   o.thickness = num("thickness", o.thickness);
   o.symmetricWeight = num("symmetric", o.symmetricWeight);
+  o.symmetricWeightEnd = num("symmetricEnd", o.symmetricWeightEnd);
   o.landmarkWeight = num("landmarkWeight", o.landmarkWeight);
   o.rejectDistance = num("reject", o.rejectDistance);
   o.rejectAngle = num("angle", o.rejectAngle);

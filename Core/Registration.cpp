@@ -32,7 +32,8 @@ Status checkOptions(const RegistrationOptions& o)
     return bad("stiffnessStages and iterationsPerStage must be at least 1, rigidIterations at least 0");
   }
   if (!(o.thickness > 0.0) || !(o.pointToPoint >= 0.0) || !(o.symmetricWeight >= 0.0) ||
-    !(o.landmarkWeight >= 0.0) || !(o.rejectDistance > 0.0) || !(o.coverageRadius > 0.0))
+    !(o.symmetricWeightEnd >= 0.0) || !(o.landmarkWeight >= 0.0) || !(o.rejectDistance > 0.0) ||
+    !(o.coverageRadius > 0.0))
   {
     return bad("thickness, rejectDistance and coverageRadius must be positive, the weights non-negative");
   }

@@ -41,6 +41,8 @@ struct RegistrationOptions
   double pointToPoint = 0.1;
   /// Weight of the symmetric term (each target point pulls its nearest output point) against the data term.
   double symmetricWeight = 2.0;
+  /// Its weight at the last stage (geometric in between, as the stiffness).
+  double symmetricWeightEnd = 0.5;
   /// Weight of each landmark pair (in units of the source's total area).
   double landmarkWeight = 0.05;
   /// Matches whose normals differ by more than this angle (degrees) are rejected.

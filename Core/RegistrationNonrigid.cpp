@@ -129,7 +129,7 @@ Status nonrigidRegistration(const Points& placed, const Points& placedNormals, c
   {
     targetSamples.push_back(i * m / wanted);
   }
-  const double sampleWeight = options.symmetricWeight * totalArea / double(targetSamples.size());
+  const double sampleArea = totalArea / double(targetSamples.size());
 
   std::vector<Eigen::Vector3d> x = impl.plan.nodes0;
   Points pos(nq), nrm(nq);
@@ -150,6 +150,11 @@ Status nonrigidRegistration(const Points& placed, const Points& placedNormals, c
       impl.material.alpha[q] = s * diag * diag * alpha0[q];
       impl.material.beta[q] = s * diag * diag * beta0[q];
     }
+    const double sampleWeight = sampleArea *
+      (stages == 1 ? options.symmetricWeightEnd
+                   : options.symmetricWeight *
+            std::pow(options.symmetricWeightEnd / std::max(options.symmetricWeight, 1e-300),
+              double(stage) / double(stages - 1)));
     for (int it = 0; it < options.iterationsPerStage; ++it)
     {
       const int done = stage * options.iterationsPerStage + it;

@@ -36,7 +36,7 @@ error = float(np.mean(np.linalg.norm(p - truth, axis=1))) / diag
 residual = pmt.field_value(out, "MeanResidual")
 coverage = pmt.field_value(out, "TargetCoverage")
 print("mean error %.4g of the diagonal, MeanResidual %s, TargetCoverage %s" % (error, residual, coverage))
-# Measured: 0.0032 (the Core test's human case); 0.005 is the bound.
+# 0.005 is the bound (the Core test measures 0.0027 on the same draw size).
 ok.check(error <= 0.005, "mean error to the true places at most 0.5%% of the diagonal (%.4g)" % error)
 ok.check(coverage is not None and coverage > 0.99, "TargetCoverage above 0.99 (%s)" % coverage)
 ok.check(residual is not None and residual < 1e-3, "MeanResidual below 1e-3 (%s)" % residual)

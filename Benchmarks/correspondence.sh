@@ -1,0 +1,39 @@
+#!/usr/bin/env bash
+# Point correspondence (issue 11): time against error per case, and what landmarks buy.
+#   bash Benchmarks/correspondence.sh            -> Benchmarks/out/correspondence.txt (one key=value line a run)
+# Cases (Benchmarks/CorrespondenceBench.cpp): the target resampled independently (points drawn on its
+# triangles, another count, shuffled); error = mean distance to the true places over the diagonal.
+# docs/Correspondence.md gives the table made from these lines.
+set -euo pipefail
+here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
+root="$(cd "$here/.." && pwd)"
+build="${BUILD_DIR:-$root/build}"
+out="$here/out"
+mkdir -p "$out"
+export POINTMORPH_THREADS="${POINTMORPH_THREADS:-$(nproc)}"
+if [ ! -f "$build/CMakeCache.txt" ]; then
+  cmake -S "$root" -B "$build"
+fi
+cmake --build "$build" --target CorrespondenceBench -j"$(nproc)" >/dev/null
+bench="$build/Benchmarks/CorrespondenceBench"
+runs=(
+  "case=human count=8000 seed=11"
+  "case=human count=8000 seed=11 turn=1"
+  "case=human count=8000 seed=11 nodes=512"
+  "case=human count=8000 seed=11 nodes=2048"
+  "case=human count=8000 seed=11 stages=4 iterations=2"
+  "case=cat"
+  "case=cat landmarks=1"
+  "case=cat turn=1"
+  "case=cat turn=1 landmarks=1"
+  "case=cat stages=4 iterations=2 landmarks=1"
+  "case=cat05"
+  "case=cat05 landmarks=1"
+  "case=spot m=30 count=9000"
+  "case=spot m=41 count=12000"
+)
+: >"$out/correspondence.txt"
+for r in "${runs[@]}"; do
+  # shellcheck disable=SC2086
+  "$bench" $r | tee -a "$out/correspondence.txt"
+done
