@@ -3,7 +3,7 @@
 #   bash Benchmarks/correspondence.sh            -> Benchmarks/out/correspondence.txt (one key=value line a run)
 # Cases (Benchmarks/CorrespondenceBench.cpp): the target resampled independently (points drawn on its
 # triangles, another count, shuffled); error = mean distance to the true places over the diagonal.
-# docs/Correspondence.md gives the table made from these lines.
+# docs/Correspondence.md gives the table made from these lines: /usr/bin/python3 Benchmarks/correspondence_table.py
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 root="$(cd "$here/.." && pwd)"

@@ -53,13 +53,11 @@ mid = pmt.points_of(pmt.fetch(morph, 0.5))
 landing = np.linalg.norm(end - p, axis=1) / diag
 print("PointMorph at t = 1: mean %.2e, max %.2e of the diagonal from the correspondence"
       % (landing.mean(), landing.max()))
-# Measured: mean 7.7e-6, max 2.9e-3 (903 of 6890 points above 1e-6): the morph does not land on this
-# target to round-off as it does on the woman's own vertices (1e-15); its last step stops after 20 extra
-# iterations where the registered surface has small-scale irregularities (the morph's business, not the
-# correspondence's). Bounds 10x and 3x above.
-ok.check(landing.mean() < 1e-4 and landing.max() < 1e-2,
-         "PointMorph(Input=man, Target=PointCorrespondence(...)) lands on it at t = 1 (mean %.2e, max %.2e)"
-         % (landing.mean(), landing.max()))
+# Round-off floor, as in TestPointMorphHuman (measured: max 2.6e-14). Not a formality: with the symmetric
+# term kept strong to the end the registered surface had small-scale irregularities the morph reached
+# only to 2.9e-3 (its last step stops after 20 extra iterations).
+ok.check(landing.max() < 1e-12,
+         "PointMorph(Input=man, Target=PointCorrespondence(...)) lands on it at t = 1 (max %.2e)" % landing.max())
 ok.check(np.isfinite(mid).all() and len(mid) == 6890, "the morph's t = 0.5 is finite")
 Delete(morph)
 

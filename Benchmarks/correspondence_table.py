@@ -1,0 +1,27 @@
+"""Markdown table of Benchmarks/out/correspondence.txt (the key=value lines of correspondence.sh)."""
+import shlex
+import sys
+
+path = sys.argv[1] if len(sys.argv) > 1 else "Benchmarks/out/correspondence.txt"
+cols = [("case", "case"), ("points", "points"), ("targetPoints", "target"), ("turn", "turned"),
+        ("landmarks", "landmarks"), ("nodes", "nodes"), ("factorizations", "factorisations"),
+        ("seconds", "s"), ("rigidError", "rigid start error"), ("error", "error"), ("far", "far"),
+        ("residual", "distance to target"), ("targetToOutput", "target to output"),
+        ("coverage", "coverage"), ("normalsAgree", "normals agree")]
+print("| " + " | ".join(c[1] for c in cols) + " |")
+print("|" + " --- |" * len(cols))
+for line in (l for l in open(path) if l.startswith("case=") and "seconds=" in l):
+    kv = dict(t.split("=", 1) for t in shlex.split(line) if "=" in t)
+    row = []
+    for key, _ in cols:
+        v = kv.get(key, "")
+        if key in ("error", "rigidError", "far") and v.startswith("-"):
+            v = "-"
+        elif key in ("error", "rigidError", "far"):
+            v = "%.2f%%" % (100 * float(v))
+        elif key == "turn":
+            v = "yes" if v == "1" else ""
+        elif key == "seconds":
+            v = "%.1f" % float(v)
+        row.append(v)
+    print("| " + " | ".join(row) + " |")
