@@ -1,5 +1,5 @@
 // Speed against error of the point correspondence (issue 11): one case per run, one line of
-// key=value results. Usage: CorrespondenceBench case=human|cat|cat05|spot [turn=1] [landmarks=1]
+// key=value results. Usage: CorrespondenceBench case=human|cat|cat05|spot|bunny [turn=1] [landmarks=1]
 // [count=N] [nodes=N] [stages=N] [iterations=N] [stiff=S] [soft=S] [thickness=H] [symmetric=W]
 // [landmarkWeight=W] [reject=R] [angle=A] [rigidOnly=1]. Ground truth as in TestRegistration: the
 // target resampled independently, the true place of source vertex i is target vertex i.
@@ -40,10 +40,10 @@ int main(int argc, char** argv)
     shapes::readObj(shapes::dataPath("cat/cat-reference.obj"), src);
     shapes::readObj(shapes::dataPath(name == "cat" ? "cat/cat-01.obj" : "cat/cat-05.obj"), tgt);
   }
-  else if (name == "spot")
+  else if (name == "spot" || name == "bunny")
   {
     src = shapes::cubeSphere(int(num("m", 30)));
-    shapes::readObj(shapes::dataPath("single/spot.obj"), tgt);
+    shapes::readObj(shapes::dataPath("single/" + name + ".obj"), tgt);
     truthKnown = false;
   }
   if (src.points.empty() || tgt.points.empty())

@@ -31,6 +31,7 @@ runs=(
   "case=cat05 landmarks=1"
   "case=spot m=30 count=9000"
   "case=spot m=41 count=12000"
+  "case=bunny m=30 count=9000"
 )
 : >"$out/correspondence.txt"
 for r in "${runs[@]}"; do

@@ -15,7 +15,7 @@ for line in (l for l in open(path) if l.startswith("case=") and "seconds=" in l)
     row = []
     for key, _ in cols:
         v = kv.get(key, "")
-        if key in ("error", "rigidError", "far") and v.startswith("-"):
+        if key in ("error", "rigidError", "far") and kv.get("error", "").startswith("-"):
             v = "-"
         elif key in ("error", "rigidError", "far"):
             v = "%.2f%%" % (100 * float(v))
