@@ -86,25 +86,6 @@ int main(int argc, char** argv)
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (!st)
   {
-    std::size_t far = 0;
-    for (std::size_t i = 0; truthKnown && i < r.positions.size(); i += 3)
-    {
-      far += (Eigen::Vector3d(&r.positions[i]) - Eigen::Vector3d(&truth[i])).norm() >
-        0.1 * shapes::diagonal(truth);
-    }
-    if (args.count("out"))
-    {
-      FILE* f = std::fopen(args["out"].c_str(), "w");
-      for (std::size_t i = 0; i < r.positions.size(); i += 3)
-      {
-        std::fprintf(f, "v %.9g %.9g %.9g\n", r.positions[i], r.positions[i + 1], r.positions[i + 2]);
-      }
-      for (const auto& t : src.triangles)
-      {
-        std::fprintf(f, "f %d %d %d\n", t[0] + 1, t[1] + 1, t[2] + 1);
-      }
-      std::fclose(f);
-    }
     std::printf("case=%s error=\"%s\"\n", name.c_str(), st.message.c_str());
     return 1;
   }

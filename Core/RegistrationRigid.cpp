@@ -247,34 +247,48 @@ Status rigidStart(const Points& source, const TargetSurface& target,
   const Points targetSamples = subsample(target.points, RigidSamples);
   residual = std::numeric_limits<double>::infinity();
   candidates = int(starts.size());
-  for (std::size_t k = 0; k < starts.size(); ++k)
+  // Candidates are independent: refined in parallel, a batch of one per thread at a time so that progress
+  // and abort are polled on the calling thread between batches; the winner is chosen in candidate order
+  // (the lowest residual, the first on a tie), so the result does not depend on the thread count.
+  std::vector<double> residuals(starts.size());
+  const std::size_t batch = std::size_t(std::max(1, threadCount()));
+  for (std::size_t k0 = 0; k0 < starts.size(); k0 += batch)
   {
-    if (!report(progress, double(k) / double(starts.size() + 1), "rigid start"))
+    if (!report(progress, double(k0) / double(starts.size() + 1), "rigid start"))
     {
       return Status::cancelled();
     }
-    Similarity s = starts[k];
-    refine(s, samples, target, options.rigidIterations, options.pointToPoint);
-    Points placed(samples.size());
-    for (std::size_t i = 0; i < samples.size(); ++i)
-    {
-      placed[i] = s.apply(samples[i]);
-    }
-    double r = symmetricResidual(placed, target, targetSamples);
-    // With landmarks, a candidate must also agree with them: their mean misfit joins the residual.
-    if (!landmarks.empty())
-    {
-      double misfit = 0.0;
-      for (const auto& l : landmarks)
+    parallelFor(std::min(batch, starts.size() - k0), 1, [&](std::size_t begin, std::size_t end) {
+      for (std::size_t k = k0 + begin; k < k0 + end; ++k)
       {
-        misfit += (s.apply(source[l.source]) - target.points[l.target]).norm();
+        Similarity& s = starts[k];
+        refine(s, samples, target, options.rigidIterations, options.pointToPoint);
+        Points placed(samples.size());
+        for (std::size_t i = 0; i < samples.size(); ++i)
+        {
+          placed[i] = s.apply(samples[i]);
+        }
+        double r = symmetricResidual(placed, target, targetSamples);
+        // With landmarks, a candidate must also agree with them: their mean misfit joins the residual.
+        if (!landmarks.empty())
+        {
+          double misfit = 0.0;
+          for (const auto& l : landmarks)
+          {
+            misfit += (s.apply(source[l.source]) - target.points[l.target]).norm();
+          }
+          r += misfit / double(landmarks.size()) / target.diagonal;
+        }
+        residuals[k] = r;
       }
-      r += misfit / double(landmarks.size()) / target.diagonal;
-    }
-    if (r < residual)
+    });
+  }
+  for (std::size_t k = 0; k < starts.size(); ++k)
+  {
+    if (residuals[k] < residual)
     {
-      residual = r;
-      best = s;
+      residual = residuals[k];
+      best = starts[k];
     }
   }
   if (!std::isfinite(residual))

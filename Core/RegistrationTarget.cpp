@@ -2,9 +2,8 @@
 // distance to the surface).
 #include "RegistrationImpl.h"
 
+#include "Charts.h"
 #include "Parallel.h"
-
-#include <Eigen/Eigenvalues>
 
 #include <algorithm>
 #include <cmath>
@@ -37,19 +36,7 @@ Points estimateNormals(const Points& points, const PointIndex& index, int k)
     for (std::size_t i = begin; i < end; ++i)
     {
       index.nearest(points[i], k, idx, d2);
-      Eigen::Vector3d c = Eigen::Vector3d::Zero();
-      for (std::size_t j : idx)
-      {
-        c += points[j];
-      }
-      c /= double(idx.size());
-      Eigen::Matrix3d C = Eigen::Matrix3d::Zero();
-      for (std::size_t j : idx)
-      {
-        C += (points[j] - c) * (points[j] - c).transpose();
-      }
-      Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(C);
-      normals[i] = eig.eigenvectors().col(0); // smallest eigenvalue first
+      normals[i] = computeChart(points[i], points, idx).normal; // the morph's own PCA chart
     }
   });
   return normals;

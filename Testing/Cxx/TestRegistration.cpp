@@ -59,27 +59,20 @@ Outcome registerResampled(const shapes::Mesh& src, const shapes::Mesh& tgt, std:
 }
 } // namespace
 
-// Measured: 0.27% of the diagonal (the rigid start alone: 0.43%); the bound is 0.5%.
+// Measured: 0.27% of the diagonal (the rigid start alone: 0.43%), turned and moved 0.29%; the issue's
+// bound is 0.5% for both.
 TEST(Registration, HumanManToWomanResampled)
 {
   shapes::Mesh man, woman;
   POINTMORPH_REQUIRE_DATA(shapes::readObj(shapes::dataPath("human/human_man.obj"), man) &&
       shapes::readObj(shapes::dataPath("human/human_woman.obj"), woman),
     "human/human_man.obj and human/human_woman.obj");
-  const Outcome o = registerResampled(man, woman, 8000, 11, RegistrationOptions(), false, "human");
-  ASSERT_TRUE(o.status) << o.status.message;
-  EXPECT_LE(o.error, 0.005);
-}
-
-TEST(Registration, HumanTurnedAndMoved)
-{
-  shapes::Mesh man, woman;
-  POINTMORPH_REQUIRE_DATA(shapes::readObj(shapes::dataPath("human/human_man.obj"), man) &&
-      shapes::readObj(shapes::dataPath("human/human_woman.obj"), woman),
-    "human/human_man.obj and human/human_woman.obj");
-  const Outcome o = registerResampled(man, woman, 8000, 11, RegistrationOptions(), true, "human");
-  ASSERT_TRUE(o.status) << o.status.message;
-  EXPECT_LE(o.error, 0.005);
+  for (bool turn : { false, true })
+  {
+    const Outcome o = registerResampled(man, woman, 8000, 11, RegistrationOptions(), turn, "human");
+    ASSERT_TRUE(o.status) << o.status.message;
+    EXPECT_LE(o.error, 0.005);
+  }
 }
 
 // Measured (9000 samples, seed 21): 3.78% without landmarks (4.3% of the points more than 10% of the
