@@ -80,6 +80,8 @@ pointmorph_python_test(PointMorph.Python.BadInput "${_dir}/TestPointMorphBadInpu
 pointmorph_python_test(PointMorph.Python.Caching "${_dir}/TestPointMorphCaching.py")
 pointmorph_python_test(PointMorph.Python.Human "${_dir}/TestPointMorphHuman.py" TIMEOUT 600)
 pointmorph_python_test(PointMorph.Python.Correspondence "${_dir}/TestPointCorrespondence.py" TIMEOUT 600)
+pointmorph_python_test(PointMorph.Render.CorrespondenceFigure11 "${_dir}/TestCorrespondenceFigure11.py" RENDER
+  TIMEOUT 600 ARGS "${POINTMORPH_DATA_DIR}/single/spot.obj")
 
 # Image regression (pvbatch under xvfb-run) and proof that a wrong image fails the comparison.
 pointmorph_python_test(PointMorph.Render.Image "${_dir}/TestPointMorphImage.py" RENDER)
