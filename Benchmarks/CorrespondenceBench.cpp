@@ -1,8 +1,8 @@
 // Speed against error of the point correspondence (issue 11): one case per run, one line of
 // key=value results. Usage: CorrespondenceBench case=human|cat|cat05|spot|bunny [turn=1] [landmarks=1]
 // [count=N] [nodes=N] [stages=N] [iterations=N] [stiff=S] [soft=S] [thickness=H] [symmetric=W]
-// [landmarkWeight=W] [reject=R] [angle=A] [rigidOnly=1]. Ground truth as in TestRegistration: the
-// target resampled independently, the true place of source vertex i is target vertex i.
+// [landmarkWeight=W] [reject=R] [angle=A] [nonormals=1] [out=file.obj]. Ground truth as in TestRegistration:
+// the target resampled independently, the true place of source vertex i is target vertex i.
 #include "Registration.h"
 #include "Shapes.h"
 
@@ -81,8 +81,10 @@ int main(int argc, char** argv)
   o.pointToPoint = num("p2p", o.pointToPoint);
   RegistrationResult r;
   const auto t0 = std::chrono::steady_clock::now();
-  const Status st =
-    registerSurfaces(src.points, shapes::vertexNormals(src), targetPoints, targetNormals, o, r);
+  // nonormals=1: neither side's normals (a point cloud: Core estimates unoriented ones).
+  const bool normals = num("nonormals", 0) == 0;
+  const Status st = registerSurfaces(src.points, normals ? shapes::vertexNormals(src) : shapes::Points(),
+    targetPoints, normals ? targetNormals : shapes::Points(), o, r);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (!st)
   {

@@ -28,7 +28,7 @@ struct Outcome
 /// Register src onto a resampling (count points, seed) of tgt, optionally turned and moved, and measure
 /// against tgt's vertices (turned and moved alike).
 Outcome registerResampled(const shapes::Mesh& src, const shapes::Mesh& tgt, std::size_t count, unsigned seed,
-  const RegistrationOptions& options, bool turn, const char* name)
+  const RegistrationOptions& options, bool turn, const char* name, bool withNormals = true)
 {
   const shapes::Resampling sampled = shapes::resampleSurface(tgt, count, seed);
   shapes::Points targetPoints = sampled.points, targetNormals = sampled.normals, truth = tgt.points;
@@ -42,8 +42,9 @@ Outcome registerResampled(const shapes::Mesh& src, const shapes::Mesh& tgt, std:
   }
   Outcome o;
   const auto t0 = std::chrono::steady_clock::now();
-  o.status =
-    registerSurfaces(src.points, shapes::vertexNormals(src), targetPoints, targetNormals, options, o.result);
+  // Without normals (point clouds) Core estimates unoriented ones and the normal test is unsigned.
+  o.status = registerSurfaces(src.points, withNormals ? shapes::vertexNormals(src) : shapes::Points(),
+    targetPoints, withNormals ? targetNormals : shapes::Points(), options, o.result);
   o.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (o.status)
   {
@@ -73,6 +74,11 @@ TEST(Registration, HumanManToWomanResampled)
     ASSERT_TRUE(o.status) << o.status.message;
     EXPECT_LE(o.error, 0.005);
   }
+  // As point clouds, without normals on either side: measured 0.275%.
+  const Outcome clouds =
+    registerResampled(man, woman, 8000, 11, RegistrationOptions(), false, "human, no normals", false);
+  ASSERT_TRUE(clouds.status) << clouds.status.message;
+  EXPECT_LE(clouds.error, 0.005);
 }
 
 // Measured (9000 samples, seed 21): 3.78% without landmarks (4.3% of the points more than 10% of the
