@@ -52,6 +52,11 @@ struct RegistrationOptions
   double rejectDistance = 3.0;
   /// Rigid point-to-plane ICP iterations per rigid-start candidate.
   int rigidIterations = 8;
+  /// The two surfaces are poses of one shape (near-isometric): the rigid start's scale is the ratio of
+  /// the areas, held fixed, instead of ICP's (which shrinks an articulated source into the target:
+  /// cat-reference -> cat-01 0.63 against 0.97). For different shapes (a sphere onto a cow) leave it off:
+  /// there the spread-matching scale of the moments and ICP is the better start.
+  bool scaleFromArea = false;
   /// Skip the rigid start (the source is already placed roughly on the target).
   bool skipRigidStart = false;
   /// Radius (over the target's diagonal) within which a target point counts as covered.

@@ -43,8 +43,9 @@ Points subsample(const Points& p, std::size_t count)
   return out;
 }
 
-/// Area-weighted centroid and covariance (weights pi r^2 from the 8th neighbour's radius).
-void moments(const Points& p, Eigen::Vector3d& centroid, Eigen::Matrix3d& covariance)
+/// Area-weighted centroid and covariance (weights pi r^2 from the 8th neighbour's radius); returns the
+/// sum of the weights, proportional to the surface's area whatever its sampling.
+double moments(const Points& p, Eigen::Vector3d& centroid, Eigen::Matrix3d& covariance)
 {
   const PointIndex index(p);
   std::vector<double> w(p.size());
@@ -71,6 +72,7 @@ void moments(const Points& p, Eigen::Vector3d& centroid, Eigen::Matrix3d& covari
     covariance += w[i] * (p[i] - centroid) * (p[i] - centroid).transpose();
   }
   covariance /= total;
+  return total;
 }
 
 double trimmedMean(std::vector<double> d)
@@ -111,8 +113,8 @@ double symmetricResidual(const Points& placed, const TargetSurface& target, cons
 }
 
 /// Point-to-plane ICP on a similarity (rotation, translation, scale), robust rejection by distance.
-void refine(
-  Similarity& s, const Points& samples, const TargetSurface& target, int iterations, double pointToPoint)
+void refine(Similarity& s, const Points& samples, const TargetSurface& target, int iterations,
+  double pointToPoint, bool freeScale)
 {
   Points placed(samples.size());
   std::vector<std::size_t> match(samples.size());
@@ -151,7 +153,7 @@ void refine(
       Eigen::Matrix<double, 3, 7> J;
       J.block<3, 3>(0, 0) << 0, q.z(), -q.y(), -q.z(), 0, q.x(), q.y(), -q.x(), 0;
       J.block<3, 3>(0, 3).setIdentity();
-      J.col(6) = q;
+      J.col(6) = freeScale ? q : Eigen::Vector3d::Zero(); // fixed scale: the column drops out
       const Eigen::Matrix3d H = n * n.transpose() + pointToPoint * Eigen::Matrix3d::Identity();
       A += J.transpose() * H * J;
       b -= J.transpose() * H * r;
@@ -165,7 +167,7 @@ void refine(
     const Eigen::Vector3d w = u.head<3>();
     const Eigen::Matrix3d dR = w.norm() > 0 ? Eigen::AngleAxisd(w.norm(), w.normalized()).toRotationMatrix()
                                             : Eigen::Matrix3d::Identity();
-    const double ds = std::max(0.5, std::min(2.0, 1.0 + u(6)));
+    const double ds = freeScale ? std::max(0.5, std::min(2.0, 1.0 + u(6))) : 1.0;
     // q' = ds dR (q - c) + c + tau with q = s R (x - centre) + t.
     s.rotation = dR * s.rotation;
     s.scale *= ds;
@@ -180,11 +182,14 @@ Status rigidStart(const Points& source, const TargetSurface& target,
 {
   Eigen::Vector3d cs, ct;
   Eigen::Matrix3d Cs, Ct;
-  moments(source, cs, Cs);
-  moments(target.points, ct, Ct);
+  const double sourceArea = moments(source, cs, Cs);
+  const double targetArea = moments(target.points, ct, Ct);
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(Cs), et(Ct);
   const Eigen::Matrix3d Es = es.eigenvectors(), Et = et.eigenvectors();
   const Eigen::Vector3d ls = es.eigenvalues(), lt = et.eigenvalues(); // ascending
+  // The candidates start from the second moments' scale and ICP refines it; with scaleFromArea the
+  // winner then takes the ratio of the areas instead (see below).
+  const double areaScale = std::sqrt(targetArea / std::max(sourceArea, 1e-300));
   const double scale = std::sqrt(std::max(Ct.trace(), 1e-300) / std::max(Cs.trace(), 1e-300));
   auto close = [&](int i, int j) {
     auto ratio = [](double a, double b) { return std::min(a, b) / std::max(std::max(a, b), 1e-300); };
@@ -262,7 +267,7 @@ Status rigidStart(const Points& source, const TargetSurface& target,
       for (std::size_t k = k0 + begin; k < k0 + end; ++k)
       {
         Similarity& s = starts[k];
-        refine(s, samples, target, options.rigidIterations, options.pointToPoint);
+        refine(s, samples, target, options.rigidIterations, options.pointToPoint, true);
         Points placed(samples.size());
         for (std::size_t i = 0; i < samples.size(); ++i)
         {
@@ -296,7 +301,15 @@ Status rigidStart(const Points& source, const TargetSurface& target,
     return Status::numerical("the rigid start found no finite alignment: check the inputs for "
                              "degenerate (flat or collinear) point sets");
   }
-  refine(best, samples, target, 2 * options.rigidIterations, options.pointToPoint);
+  if (options.scaleFromArea)
+  {
+    // Poses of one shape keep their area, not their spread: the winner is scaled by the ratio of the
+    // areas about where its centre landed, and refined with that scale held (ICP's own scale shrank
+    // cat-reference into cat-01 to 0.63; the area ratio gives 0.97).
+    best.translation = best.apply(best.centre);
+    best.scale = areaScale;
+  }
+  refine(best, samples, target, 2 * options.rigidIterations, options.pointToPoint, !options.scaleFromArea);
   return report(progress, 1.0, "rigid start") ? Status::success() : Status::cancelled();
 }
 

@@ -211,6 +211,7 @@ int vtkPointCorrespondenceFilter::RequestData(
   pointmorph::RegistrationOptions options;
   options.numberOfNodes = static_cast<std::size_t>(this->NumberOfNodes);
   options.coverageRadius = this->CoverageRadius;
+  options.scaleFromArea = this->ScaleFromArea;
   for (std::size_t k = 0; k + 1 < this->Landmarks.size(); k += 2)
   {
     options.landmarks.emplace_back(this->Landmarks[k], this->Landmarks[k + 1]);
@@ -295,5 +296,6 @@ void vtkPointCorrespondenceFilter::PrintSelf(ostream& os, vtkIndent indent)
   this->Superclass::PrintSelf(os, indent);
   os << indent << "NumberOfNodes: " << this->NumberOfNodes << "\n";
   os << indent << "CoverageRadius: " << this->CoverageRadius << "\n";
+  os << indent << "ScaleFromArea: " << this->ScaleFromArea << "\n";
   os << indent << "LandmarkPairs: " << this->GetNumberOfLandmarkPairs() << "\n";
 }

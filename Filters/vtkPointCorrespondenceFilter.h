@@ -79,6 +79,17 @@ public:
   vtkGetMacro(CoverageRadius, double);
   ///@}
 
+  ///@{
+  /**
+   * The two surfaces are poses of one shape (near-isometric, e.g. an animal in two poses): the rigid
+   * start's scale is the ratio of their areas, held fixed (default off: for different shapes the scale
+   * that matches their spread is the better start).
+   */
+  vtkSetMacro(ScaleFromArea, bool);
+  vtkGetMacro(ScaleFromArea, bool);
+  vtkBooleanMacro(ScaleFromArea, bool);
+  ///@}
+
 protected:
   vtkPointCorrespondenceFilter();
   ~vtkPointCorrespondenceFilter() override;
@@ -88,6 +99,7 @@ protected:
 
   vtkIdType NumberOfNodes = 0;
   double CoverageRadius = 0.02;
+  bool ScaleFromArea = false;
   std::vector<int> Landmarks; // i0, j0, i1, j1, ...
 
 private:

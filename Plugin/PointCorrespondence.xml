@@ -64,6 +64,17 @@
         </Documentation>
       </IntVectorProperty>
 
+      <IntVectorProperty name="ScaleFromArea" command="SetScaleFromArea" number_of_elements="1"
+        default_values="0">
+        <BooleanDomain name="bool"/>
+        <Documentation short_help="The surfaces are poses of one shape: scale by the ratio of their areas.">
+          For two poses of one shape (an animal standing and sitting): the rigid start scales the
+          Input by the ratio of the areas and keeps that scale, instead of fitting it (which shrinks
+          an articulated Input into the Target). Leave off for different shapes (a sphere onto a
+          cow).
+        </Documentation>
+      </IntVectorProperty>
+
       <IntVectorProperty name="NumberOfNodes" command="SetNumberOfNodes" number_of_elements="1"
         default_values="0" panel_visibility="advanced">
         <IntRangeDomain name="range" min="0"/>

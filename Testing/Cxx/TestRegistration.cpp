@@ -115,6 +115,27 @@ TEST(Registration, CatReferenceToPose01)
   EXPECT_NEAR(markedError[1], markedError[0], 0.005);
 }
 
+// A larger pose change (not in the list): cat-reference -> cat-05. Measured: 10.8% without
+// landmarks, 6.5% with six; with six and scaleFromArea (the scale of two poses of one shape is the ratio
+// of their areas, 0.97, where ICP's own shrank the source to 0.62) 2.02%, and cat-01 2.51%.
+TEST(Registration, CatPose05WithLandmarksAndAreaScale)
+{
+  shapes::Mesh ref, pose;
+  POINTMORPH_REQUIRE_DATA(shapes::readObj(shapes::dataPath("cat/cat-reference.obj"), ref) &&
+      shapes::readObj(shapes::dataPath("cat/cat-05.obj"), pose),
+    "cat/cat-reference.obj and cat/cat-05.obj");
+  const shapes::Resampling sampled = shapes::resampleSurface(pose, 9000, 21);
+  RegistrationOptions o;
+  o.landmarks = shapes::extremeLandmarks(ref.points, pose.points, sampled.points);
+  const Outcome fitted = registerResampled(ref, pose, 9000, 21, o, false, "cat-05, six landmarks");
+  o.scaleFromArea = true;
+  const Outcome area = registerResampled(ref, pose, 9000, 21, o, false, "cat-05, six landmarks, area scale");
+  ASSERT_TRUE(fitted.status && area.status) << fitted.status.message << area.status.message;
+  EXPECT_NEAR(area.result.scale, 0.97, 0.03);
+  EXPECT_LE(area.error, 0.03);
+  EXPECT_LT(area.error, 0.5 * fitted.error);
+}
+
 // Different shapes of genus 0, no ground truth: a sphere onto spot the cow (the paper's Figure 11 needs
 // this). Measured (cube sphere 5402 points, spot resampled to 9000): mean distance to the target
 // 2.4e-4 of the diagonal, mean target-to-output 6.3e-3, normals agree at 99.67% (the misfits sit on the

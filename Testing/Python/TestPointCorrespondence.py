@@ -101,7 +101,12 @@ Delete(few_target)
 
 # A good input afterwards works again, with landmarks given through the repeatable property.
 corr.LandmarkPairs = [int(i) for pair in [(0, int(nearest[0])), (3000, int(nearest[3000]))] for i in pair]
+corr.ScaleFromArea = 1
 again = pmt.fetch(corr, 0.0)
+again_error = float(np.mean(np.linalg.norm(pmt.points_of(again) - truth, axis=1))) / diag
+print("two landmark pairs, ScaleFromArea: mean error %.4g" % again_error)
 ok.check(again.GetNumberOfPoints() == 6890, "a good input afterwards (two landmark pairs) works again")
+# Measured 0.0034 in the Core benchmark with the area scale; the bound.
+ok.check(again_error <= 0.005, "with ScaleFromArea and two landmarks: at most 0.5%% (%.4g)" % again_error)
 ok.check(np.array_equal(pmt.points_of(sampled_pd), sampled_before), "the Target is still untouched")
 ok.exit()
