@@ -81,6 +81,9 @@ pointmorph_python_test(PointMorph.Python.Caching "${_dir}/TestPointMorphCaching.
 pointmorph_python_test(PointMorph.Python.GlobalIds "${_dir}/TestPointMorphGlobalIds.py")
 pointmorph_python_test(PointMorph.Python.Human "${_dir}/TestPointMorphHuman.py" TIMEOUT 600)
 pointmorph_python_test(PointMorph.Python.SelfIntersections "${_dir}/TestPointMorphSelfIntersections.py")
+pointmorph_python_test(PointMorph.Python.Correspondence "${_dir}/TestPointCorrespondence.py" TIMEOUT 600)
+pointmorph_python_test(PointMorph.Render.CorrespondenceFigure11 "${_dir}/TestCorrespondenceFigure11.py" RENDER
+  TIMEOUT 600 ARGS "${POINTMORPH_DATA_DIR}/single/spot.obj")
 
 # Image regression (pvbatch under xvfb-run) and proof that a wrong image fails the comparison.
 # The main job's scene (the SMPL man raising his arm, Plugin/Scripts/render_morph.py's Scene).
