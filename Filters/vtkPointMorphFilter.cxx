@@ -673,7 +673,9 @@ bool vtkPointMorphFilter::TargetInSourceOrder(
                         "for example 3301 vertices read as 19794 points. Apply Clean (Merge Points on) to "
                         "such an input before Point Morph; Clean numbers the points in the order its cells "
                         "use them, so two inputs with the same cells, cleaned alike, still correspond by "
-                        "index.";
+                        "index. Two surfaces sampled differently (other counts or orders): put a Point "
+                        "Correspondence filter between, PointMorph(Input=src, "
+                        "Target=PointCorrespondence(Input=src, Target=tgt)).";
       return this->Succeeded(counts, stage);
     }
     xyz = PointsOf(target);

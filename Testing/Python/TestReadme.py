@@ -49,6 +49,29 @@ values = [bending.GetValue(i) for i in range(rows)]
 print("TotalBendingEnergy at t = 0, 0.5, 1: %.3g %.3g %.3g" % (values[0], values[50], values[100]))
 # 0 at the source (no strain), growing to the target's bending against the source
 ok.check(values[0] == 0.0 and 0.0 < values[50] < values[100], "TotalBendingEnergy 0 at t = 0, growing")
+# The Point Correspondence block, run after the first (it uses its src and tgt), as written.
+ok.check(len(blocks) >= 2, "README's Using the plugin has the Point Correspondence block")
+if len(blocks) >= 2:
+    code2 = "\n".join(line[2:] if line.startswith("  ") else line for line in blocks[1].splitlines())
+    print("---- README block 2\n%s\n----" % code2)
+    exec(compile(code2, "README.md", "exec"), ns)
+    import numpy as np  # noqa: E402
+
+    placed = servermanager.Fetch(ns["corr"])
+    woman = pmt.points_of(servermanager.Fetch(ns["tgt"]))
+    p = pmt.points_of(placed)
+    diag = pmt.diagonal(woman)
+    # The man registered onto the woman (same topology): his vertex i lands near her vertex i (measured
+    # 0.27% of the diagonal on the resampled woman in TestPointCorrespondence).
+    err = np.linalg.norm(p - woman, axis=1).mean() / diag
+    print("Point Correspondence: %d points, mean distance to the woman's vertex of the same id %.2e of the "
+          "diagonal" % (placed.GetNumberOfPoints(), err))
+    ok.check(placed.GetNumberOfPoints() == 6890 and err < 5e-3,
+             "Point Correspondence places the man's 6890 points on the woman (mean %.2e)" % err)
+    ns["morph"].UpdatePipeline(1.0)
+    end = pmt.points_of(servermanager.Fetch(ns["morph"]))
+    land = np.linalg.norm(end - p, axis=1).max() / diag
+    ok.check(land < 1e-6, "PointMorph onto it lands on it at t = 1 (max %.1e of the diagonal)" % land)
 simple_view = ns.get("view")
 if simple_view is not None:
     ns["Delete"](simple_view)  # pvbatch crashes at exit with live views
