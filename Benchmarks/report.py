@@ -557,6 +557,14 @@ if os.path.exists(notes):
 need = os.path.join(bench, "NODES_BY_NEED.md")
 if os.path.exists(need):
     w(open(need).read())
+# Issue 13's self-intersection table (Benchmarks/self_intersections.py writes it; pvbatch, not run.sh),
+# and issue 11's correspondence table (Benchmarks/correspondence.sh writes CORRESPONDENCE.md): kept in
+# their own files so that a run of run.sh does not drop them.
+for name in ("self_intersections.md",):
+    extra = os.path.join(bench, name)
+    if os.path.exists(extra):
+        w(open(extra).read())
+w("Point correspondence (issue 11): see [CORRESPONDENCE.md](CORRESPONDENCE.md).")
 
 open(os.path.join(bench, "REPORT.md"), "w").write("\n".join(md) + "\n")
 print("wrote", os.path.join(bench, "REPORT.md"))
