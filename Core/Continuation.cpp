@@ -233,6 +233,15 @@ Status MorphPlanImpl::computeStates(const ProgressCallback& progress)
     y[q] = Eigen::Vector3d(end.positions[3 * q], end.positions[3 * q + 1], end.positions[3 * q + 2]);
   }
   path.endAlignment = kabsch(y, target.points, plan.areaWeights);
+  // Whether the end landed: the target is exactly reachable, so anything above round-off means that
+  // Gauss-Newton stopped elsewhere (measured: a sphere whose cap is pushed through its lower half ends
+  // 0.46 diagonals off, with 5, 20 or 50 steps alike).
+  double endpoint = 0.0;
+  for (std::size_t q = 0; q < y.size(); ++q)
+  {
+    endpoint = std::max(endpoint, (path.endAlignment.apply(y[q]) - target.points[q]).norm());
+  }
+  stats.endpointError = endpoint / stats.diagonal;
   cacheStateJets();
   computeEnergyRanges();
   path.ready = true;

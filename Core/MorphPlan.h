@@ -66,8 +66,11 @@ struct PlanStatistics
   double diagonal = 0;           ///< bounding-box diagonal of the source
   double alphaOverBeta = 0;      ///< membrane to bending stiffness ratio (12 / h^2 for a uniform shell)
   std::size_t factorNonZeros = 0;
-  double factorFlops = 0;    ///< flops of one numeric factorisation
-  int iterationsAtEnd = 0;   ///< Gauss-Newton iterations the last step needed to converge
+  double factorFlops = 0;  ///< flops of one numeric factorisation
+  int iterationsAtEnd = 0; ///< Gauss-Newton iterations the last step needed to converge
+  /// How far the path's end (the t = 1 frame) is from the target: the largest point distance over the
+  /// diagonal, after the continuation (about 1e-15 when it converged; see MorphPlan::EndpointTolerance).
+  double endpointError = 0;
   int factorizations = 0;    ///< numeric factorisations of the continuation
   int continuationSteps = 0; ///< accepted continuation steps (with a tolerance: chosen by need)
   int rejectedSteps = 0;     ///< steps tried and rejected (with a tolerance)
@@ -119,6 +122,10 @@ public:
   /// against 3.5e-4); they then replace the chart normal only where the two differ by more than
   /// EstimatedNormalTrust (30 degrees), which is where the chart fit mixes both sides of a thin part.
   Status setReferenceNormals(const std::vector<double>& normals, bool estimated = false);
+  /// A path whose end is farther than this from the target (PlanStatistics::endpointError, over the
+  /// diagonal) did not converge there: Gauss-Newton stopped in another minimum of the shell energy (a
+  /// target that passes through itself, or a rotation too large for the steps). The filter warns.
+  static constexpr double EndpointTolerance = 1e-6;
   /// See setReferenceNormals: the angle (radians) beyond which an estimated reference overrules the chart.
   static constexpr double EstimatedNormalTrust = 0.5235987755982988; // 30 degrees
 

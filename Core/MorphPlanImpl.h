@@ -239,6 +239,7 @@ public:
     path.stateError.clear();
     path.stateJets.clear();
     stats.frameCacheBytes = 0;
+    stats.endpointError = 0;
   }
   // The continuation's progress callback, polled inside each Gauss-Newton iteration (between assembly,
   // factorisation and solve) so that an abort is honoured within one of those pieces.

@@ -750,6 +750,16 @@ bool vtkPointMorphFilter::PhysicalFrame(
     this->Succeeded(
       this->Internals->Plan->frame(t, frame, ProgressIn(this, 0.6, 1.0)), "Computing the frame");
   this->SetProgressText(nullptr);
+  const double endpoint = computed ? this->Internals->Plan->statistics().endpointError : 0.0;
+  if (computed && t == 1.0 && endpoint > pointmorph::MorphPlan::EndpointTolerance)
+  {
+    // Said at the last frame, where it shows: the frames are still the path's, but it ends elsewhere.
+    vtkWarningMacro("The morph did not reach the Target: at t = 1 a point is "
+      << endpoint << " of the bounding-box diagonal from its Target point (field data EndpointError). "
+      << "Gauss-Newton stopped in another minimum of the shell energy: a Target that passes through "
+         "itself, or a change too large for the continuation. Raise IncrementalSteps or "
+         "IterationsPerStep, or use a Target the surface can reach without passing through itself.");
+  }
   return computed;
 }
 
@@ -955,6 +965,10 @@ void vtkPointMorphFilter::FillOutput(
         AddFieldRange(fd, (std::string("Log") + name + "Range").c_str(),
           std::log10(std::max(range[0], floor)), std::log10(std::max(range[1], floor)));
       }
+    }
+    if (this->Internals->Plan)
+    {
+      AddFieldValue(fd, "EndpointError", this->Internals->Plan->statistics().endpointError);
     }
     auto solves = vtkSmartPointer<vtkIntArray>::New();
     solves->SetName("Solves");

@@ -36,7 +36,11 @@
         Solves, the number of linear solves spent on this frame: 0 when it is served from the
         cached continuation path (the default: every frame after the first), positive only when
         a frame is refined by Gauss-Newton iterations at t. The continuation itself runs once,
-        at the first request after a change of the inputs or parameters.
+        at the first request after a change of the inputs or parameters;
+        EndpointError, how far the path's end (the frame at t = 1) is from the Target: the largest
+        point distance over the bounding-box diagonal, about 1e-15 when the morph lands. Above 1e-6
+        the continuation stopped in another minimum of the shell energy (a Target that passes
+        through itself, or a change too large for the steps), and the frame at t = 1 warns.
 
         With Count Self Intersections on (both methods, meshes only): field data
         SelfIntersections, the number of intersecting pairs of triangles that share no point, and

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstring>
 #include <memory>
+#include <tuple>
 
 using namespace pointmorph;
 
@@ -299,4 +300,62 @@ TEST(HardCases, RepeatedRunsAreBitIdentical)
       0);
   }
   // (The inputs are passed by const reference: that they stay untouched is the compiler's check.)
+}
+
+TEST(HardCases, AnEndThatDoesNotLandIsReported)
+{
+  // A sphere whose cap (z > 0.5) is pushed down by 1.2, turned by 0.3 rad, through its lower half: the
+  // target is exactly reachable in the shell's discretisation, yet Gauss-Newton stops in another
+  // minimum (measured 0.46 diagonals off with 5 steps, 0.48 with 20 and 0.47 with 50). The status stays
+  // ok (the frames are the path's), and PlanStatistics::endpointError says how far the end is, as the
+  // t = 1 frame measures it. The bar into the half cylinder lands: its endpointError is at round-off.
+  shapes::Points sphere = shapes::sphere(1.0, 0.08);
+  shapes::Points pushed = sphere;
+  for (std::size_t p = 0; p < pushed.size(); p += 3)
+  {
+    if (pushed[p + 2] > 0.5)
+    {
+      const double c = std::cos(0.3), s = std::sin(0.3), x = pushed[p], y = pushed[p + 1];
+      pushed[p] = c * x - s * y;
+      pushed[p + 1] = s * x + c * y;
+      pushed[p + 2] -= 1.2;
+    }
+  }
+  const auto bar = shapes::barGrid(40, 8, 1.0, 0.2);
+  const auto bent = shapes::bendBar(bar.points, Pi);
+  for (const auto& [name, source, target, expectLanded] :
+    { std::tuple<const char*, const shapes::Points*, const shapes::Points*, bool>{
+        "sphere, cap through", &sphere, &pushed, false },
+      { "bar into half cylinder", &bar.points, &bent, true } })
+  {
+    Status status;
+    auto plan = MorphPlan::build(*source, GeometryOptions(), status);
+    ASSERT_TRUE(plan && status.ok()) << name;
+    ASSERT_TRUE(plan->setTarget(*target).ok()) << name;
+    Frame end;
+    ASSERT_TRUE(plan->frame(1.0, end).ok()) << name;
+    double worst = 0;
+    for (std::size_t i = 0; i < target->size(); i += 3)
+    {
+      worst = std::max(worst,
+        std::hypot(end.positions[i] - (*target)[i], end.positions[i + 1] - (*target)[i + 1],
+          end.positions[i + 2] - (*target)[i + 2]));
+    }
+    const double diag = shapes::diagonal(*source);
+    const double reported = plan->statistics().endpointError;
+    std::printf("%s: endpointError %.3e, the t = 1 frame's largest distance to the target %.3e of the "
+                "diagonal\n",
+      name, reported, worst / diag);
+    // The t = 1 frame is placed by the same end alignment: the two agree to round-off.
+    EXPECT_NEAR(reported, worst / diag, 1e-12) << name;
+    if (expectLanded)
+    {
+      EXPECT_LT(reported, 1e-12) << name; // measured at the round-off floor
+    }
+    else
+    {
+      EXPECT_GT(reported, 0.1) << name; // measured 0.46
+      EXPECT_GT(reported, MorphPlan::EndpointTolerance) << name;
+    }
+  }
 }

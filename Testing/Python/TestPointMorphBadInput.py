@@ -130,6 +130,33 @@ for prop, value, word in (("NeighborhoodSize", 3, "NeighborhoodSize"),
 # after all that, a good request works again (no stale state)
 d = pmt.fetch(m, 1.0)
 ok.check(d.GetNumberOfPoints() == 320, "a good request after errors works again")
+end = pmt.field_value(d, "EndpointError")
+ok.check(end is not None and end < 1e-12, "the bar lands: field data EndpointError %s (round-off)" % end)
+
+# A Target the shell does not reach: a sphere whose cap is pushed through its lower half (Core's
+# HardCases.AnEndThatDoesNotLandIsReported: 0.46 diagonals off). The frames still come (they are the
+# path's), and at t = 1 a warning says that the end is off and by how much.
+ball = Sphere(Radius=1.0, ThetaResolution=40, PhiResolution=40)
+ball_pd = servermanager.Fetch(ball)
+pushed = pmt.points_of(ball_pd).copy()
+cap = pushed[:, 2] > 0.5
+c, s_ = np.cos(0.3), np.sin(0.3)
+pushed[cap] = np.column_stack([c * pushed[cap, 0] - s_ * pushed[cap, 1], s_ * pushed[cap, 0] + c * pushed[cap, 1],
+                               pushed[cap, 2] - 1.2])
+m2 = PointMorph(Input=ball, Target=pmt.producer(cloud(pushed)))
+caught = pmt.ErrorCatcher(m2.GetClientSideObject())
+d = pmt.fetch(m2, 0.5)
+ok.check(d.GetNumberOfPoints() == pushed.shape[0] and not caught.warnings,
+         "unreachable target: t = 0.5 is a frame, without a warning (%d points)" % d.GetNumberOfPoints())
+d = pmt.fetch(m2, 1.0)
+end = pmt.field_value(d, "EndpointError")
+said = [w for w in caught.warnings if "did not reach the Target" in w]
+print("unreachable target: EndpointError %s; warning: %s" % (end, said[:1]))
+ok.check(end is not None and end > 1e-3, "unreachable target: EndpointError %s says the end is off" % end)
+ok.check(len(said) == 1 and "IncrementalSteps" in said[0],
+         "unreachable target: t = 1 warns once, naming the way out")
+ok.check(not caught.errors, "unreachable target: no error (%s)" % caught.errors)
+Delete(m2)
 ok.check(np.array_equal(pmt.points_of(src_pd), source), "source points unchanged")
 ok.check(np.array_equal(pmt.points_of(tgt_pd), target), "target points unchanged")
 ok.exit()
