@@ -1,11 +1,12 @@
 # vtkPointMorphFilter: converts vtkPointSet to plain arrays, calls PointMorph Core, converts back.
 # Static (folded into the plugin .so). Core, Eigen and CHOLMOD are private: the wrapped header only
 # forward-declares the Core state. vtkPointCorrespondenceFilter wraps Core's registerSurfaces the same
-# way. vtkPointMorphSelfIntersections (the self-intersection count) and PointMorphPieces (the whole of
-# an input distributed over MPI processes) are plain C++ helpers, not vtkObjects: private, not wrapped.
+# way. vtkPointMorphSelfIntersections (the self-intersection count), PointMorphMesh (points, cells, triangles,
+# normals of an input) and PointMorphPieces (the whole of an input distributed over MPI processes) are
+# plain C++ helpers, not vtkObjects: private, not wrapped.
 vtk_module_add_module(PointMorph::Filters
   FORCE_STATIC
   CLASSES vtkPointMorphFilter vtkPointCorrespondenceFilter
-  SOURCES PointMorphPieces.cxx vtkPointMorphSelfIntersections.cxx
-  PRIVATE_HEADERS PointMorphPieces.h vtkPointMorphSelfIntersections.h)
+  SOURCES PointMorphMesh.cxx PointMorphPieces.cxx vtkPointMorphSelfIntersections.cxx
+  PRIVATE_HEADERS PointMorphMesh.h PointMorphPieces.h vtkPointMorphSelfIntersections.h)
 vtk_module_link(PointMorph::Filters PRIVATE PointMorphCore)

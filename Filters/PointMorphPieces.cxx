@@ -1,5 +1,7 @@
 #include "PointMorphPieces.h"
 
+#include "PointMorphMesh.h"
+
 #include "vtkCellArray.h"
 #include "vtkCellData.h"
 #include "vtkCellType.h"
@@ -72,77 +74,6 @@ vtkMTimeType TimeOf(vtkPointSet* set)
   return time;
 }
 } // namespace
-
-//------------------------------------------------------------------------------
-PointMorphTopology PointMorphTopologyOf(vtkPointSet* source)
-{
-  PointMorphTopology topo;
-  const vtkIdType n = source->GetNumberOfPoints();
-  if (auto* pd = vtkPolyData::SafeDownCast(source))
-  {
-    topo.Verts = pd->GetVerts();
-    topo.Lines = pd->GetLines();
-    topo.Polys = pd->GetPolys();
-    topo.Strips = pd->GetStrips();
-    topo.PassCellData = true;
-  }
-  else if (source->GetNumberOfCells() > 0)
-  {
-    topo.Verts = vtkSmartPointer<vtkCellArray>::New();
-    topo.Lines = vtkSmartPointer<vtkCellArray>::New();
-    topo.Polys = vtkSmartPointer<vtkCellArray>::New();
-    topo.Strips = vtkSmartPointer<vtkCellArray>::New();
-    auto ids = vtkSmartPointer<vtkIdList>::New();
-    for (vtkIdType c = 0; c < source->GetNumberOfCells(); ++c)
-    {
-      source->GetCellPoints(c, ids);
-      switch (source->GetCellType(c))
-      {
-        case VTK_VERTEX:
-        case VTK_POLY_VERTEX:
-          topo.Verts->InsertNextCell(ids);
-          break;
-        case VTK_LINE:
-        case VTK_POLY_LINE:
-          topo.Lines->InsertNextCell(ids);
-          break;
-        case VTK_TRIANGLE:
-        case VTK_QUAD:
-        case VTK_POLYGON:
-          topo.Polys->InsertNextCell(ids);
-          break;
-        case VTK_PIXEL:
-        {
-          // pixel order 0 1 3 2 is not a polygon loop
-          const vtkIdType q[4] = { ids->GetId(0), ids->GetId(1), ids->GetId(3), ids->GetId(2) };
-          topo.Polys->InsertNextCell(4, q);
-          break;
-        }
-        case VTK_TRIANGLE_STRIP:
-          topo.Strips->InsertNextCell(ids);
-          break;
-        default: // 3-D and higher-order cells are not carried
-          break;
-      }
-    }
-  }
-  const bool noCells = (!topo.Verts || topo.Verts->GetNumberOfCells() == 0) &&
-    (!topo.Lines || topo.Lines->GetNumberOfCells() == 0) &&
-    (!topo.Polys || topo.Polys->GetNumberOfCells() == 0) &&
-    (!topo.Strips || topo.Strips->GetNumberOfCells() == 0);
-  if (noCells && n > 0)
-  {
-    // a point cloud: one vertex per point so that it renders
-    topo = PointMorphTopology();
-    topo.Verts = vtkSmartPointer<vtkCellArray>::New();
-    topo.Verts->AllocateExact(n, n);
-    for (vtkIdType i = 0; i < n; ++i)
-    {
-      topo.Verts->InsertNextCell(1, &i);
-    }
-  }
-  return topo;
-}
 
 //------------------------------------------------------------------------------
 void PointMorphWholeInput::Update(vtkMultiProcessController* controller, vtkPointSet* local)

@@ -1,6 +1,6 @@
 /**
  * @file   PointMorphPieces.h
- * @brief  The output's cells, and the whole of an input distributed over MPI processes.
+ * @brief  The whole of an input distributed over MPI processes, and each process's piece of a frame.
  *
  * Under pvbatch or a pvserver with several processes the pipeline gives every process its own piece
  * of each input (a partitioned reader, D3, Redistribute DataSet). The morph's simulation nodes,
@@ -24,24 +24,9 @@
 
 #include <vector>
 
-class vtkCellArray;
 class vtkMultiProcessController;
 class vtkPointSet;
 class vtkPolyData;
-
-/// The polygonal cells the output carries, derived from the source once per source change.
-struct PointMorphTopology
-{
-  vtkSmartPointer<vtkCellArray> Verts;
-  vtkSmartPointer<vtkCellArray> Lines;
-  vtkSmartPointer<vtkCellArray> Polys;
-  vtkSmartPointer<vtkCellArray> Strips;
-  bool PassCellData = false; ///< true when the cells are the source's own (vtkPolyData source)
-};
-
-/// A polydata's own cells, the 0/1/2-D cells of any other point set, or one vertex per point when
-/// there are no usable cells.
-PointMorphTopology PointMorphTopologyOf(vtkPointSet* source);
 
 /**
  * The whole of one input over all processes of a controller, the same on every process.

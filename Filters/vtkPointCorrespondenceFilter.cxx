@@ -16,6 +16,7 @@
 #include "vtkPolyData.h"
 #include "vtkSmartPointer.h"
 
+#include "PointMorphMesh.h"
 #include "Registration.h"
 
 #include <algorithm>
@@ -27,90 +28,18 @@ vtkStandardNewMacro(vtkPointCorrespondenceFilter);
 
 namespace
 {
-std::vector<double> PointsOf(vtkPointSet* data)
-{
-  const vtkIdType n = data->GetNumberOfPoints();
-  std::vector<double> xyz(3 * static_cast<std::size_t>(n));
-  for (vtkIdType i = 0; i < n; ++i)
-  {
-    data->GetPoint(i, &xyz[3 * static_cast<std::size_t>(i)]);
-  }
-  return xyz;
-}
-
-/// The data set's point normals if it has them, else the area-weighted normals of its polygons and
-/// strips (a vtkPolyData), else none (Core then estimates unoriented normals).
+/// The normals registerSurfaces takes: the data set's own, else the area-weighted normals of its
+/// triangles when every point has one (all or nothing is what Core takes), else none (Core then
+/// estimates unoriented normals).
 std::vector<double> NormalsOf(vtkPointSet* data, const std::vector<double>& xyz)
 {
-  const std::size_t n = xyz.size() / 3;
-  vtkDataArray* given = data->GetPointData()->GetNormals();
-  if (given && given->GetNumberOfComponents() == 3 &&
-    static_cast<std::size_t>(given->GetNumberOfTuples()) == n)
+  bool estimated = false;
+  std::vector<double> normals = PointMorphNormalsOf(data, PointMorphTopologyOf(data), xyz, estimated);
+  for (std::size_t i = 0; estimated && i < normals.size(); i += 3)
   {
-    std::vector<double> normals(3 * n);
-    for (std::size_t i = 0; i < n; ++i)
+    if (normals[i] == 0.0 && normals[i + 1] == 0.0 && normals[i + 2] == 0.0)
     {
-      given->GetTuple(static_cast<vtkIdType>(i), &normals[3 * i]);
-    }
-    return normals;
-  }
-  vtkPolyData* poly = vtkPolyData::SafeDownCast(data);
-  if (!poly)
-  {
-    return {};
-  }
-  std::vector<double> normals(3 * n, 0.0);
-  bool any = false;
-  auto add = [&](vtkIdType a, vtkIdType b, vtkIdType c, bool flip) {
-    if (a < 0 || b < 0 || c < 0 || static_cast<std::size_t>(std::max({ a, b, c })) >= n)
-    {
-      return;
-    }
-    const double* pa = &xyz[3 * a];
-    const double* pb = &xyz[3 * b];
-    const double* pc = &xyz[3 * c];
-    const double u[3] = { pb[0] - pa[0], pb[1] - pa[1], pb[2] - pa[2] };
-    const double v[3] = { pc[0] - pa[0], pc[1] - pa[1], pc[2] - pa[2] };
-    const double s = flip ? -1.0 : 1.0;
-    const double w[3] = { s * (u[1] * v[2] - u[2] * v[1]), s * (u[2] * v[0] - u[0] * v[2]),
-      s * (u[0] * v[1] - u[1] * v[0]) };
-    for (const vtkIdType p : { a, b, c })
-    {
-      for (int k = 0; k < 3; ++k)
-      {
-        normals[3 * p + k] += w[k];
-      }
-    }
-    any = true;
-  };
-  vtkIdType npts;
-  const vtkIdType* pts;
-  vtkCellArray* polys = poly->GetPolys();
-  for (polys->InitTraversal(); polys->GetNextCell(npts, pts);)
-  {
-    for (vtkIdType k = 1; k + 1 < npts; ++k)
-    {
-      add(pts[0], pts[k], pts[k + 1], false);
-    }
-  }
-  vtkCellArray* strips = poly->GetStrips();
-  for (strips->InitTraversal(); strips->GetNextCell(npts, pts);)
-  {
-    for (vtkIdType k = 0; k + 2 < npts; ++k)
-    {
-      add(pts[k], pts[k + 1], pts[k + 2], k % 2 == 1);
-    }
-  }
-  if (!any)
-  {
-    return {};
-  }
-  // A point no triangle touches gets no normal: then none at all (all or nothing is what Core takes).
-  for (std::size_t i = 0; i < n; ++i)
-  {
-    if (normals[3 * i] == 0.0 && normals[3 * i + 1] == 0.0 && normals[3 * i + 2] == 0.0)
-    {
-      return {};
+      return {}; // a point no triangle touches
     }
   }
   return normals;
@@ -207,7 +136,7 @@ int vtkPointCorrespondenceFilter::RequestData(
       << ": give a fraction of the Target's diagonal in (0, 1]. The output is empty.");
     return 1;
   }
-  const std::vector<double> sourceXyz = PointsOf(source), targetXyz = PointsOf(target);
+  const std::vector<double> sourceXyz = PointMorphPointsOf(source), targetXyz = PointMorphPointsOf(target);
   pointmorph::RegistrationOptions options;
   options.numberOfNodes = static_cast<std::size_t>(this->NumberOfNodes);
   options.coverageRadius = this->CoverageRadius;

@@ -23,6 +23,7 @@
 #include "vtkStreamingDemandDrivenPipeline.h"
 #include "vtkUnsignedCharArray.h"
 
+#include "PointMorphMesh.h"
 #include "PointMorphPieces.h"
 
 #include "Correspondence.h"
@@ -87,59 +88,12 @@ std::vector<double> ValuesOf(vtkDataArray* array)
   return values;
 }
 
-std::vector<double> PointsOf(vtkPointSet* input)
-{
-  const vtkIdType n = input->GetNumberOfPoints();
-  std::vector<double> xyz(static_cast<std::size_t>(3 * n));
-  for (vtkIdType i = 0; i < n; ++i)
-  {
-    input->GetPoint(i, &xyz[static_cast<std::size_t>(3 * i)]);
-  }
-  return xyz;
-}
-
 double TriangleArea(const double* a, const double* b, const double* c)
 {
   const double u[3] = { b[0] - a[0], b[1] - a[1], b[2] - a[2] };
   const double v[3] = { c[0] - a[0], c[1] - a[1], c[2] - a[2] };
   const double w[3] = { u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0] };
   return 0.5 * std::sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2]);
-}
-
-/// Every triangle of the output's polygons (fanned) and strips, as point ids a, b, c in the cell's
-/// orientation (flip: a strip triangle whose a, b, c order turns against the strip's), skipping any
-/// that names a point outside [0, n).
-template <class Body>
-void ForEachTriangle(const PointMorphTopology& topo, std::size_t n, Body&& body)
-{
-  auto visit = [&](vtkIdType a, vtkIdType b, vtkIdType c, bool flip) {
-    if (a >= 0 && b >= 0 && c >= 0 && static_cast<std::size_t>(std::max({ a, b, c })) < n)
-    {
-      body(a, b, c, flip);
-    }
-  };
-  vtkIdType npts;
-  const vtkIdType* pts;
-  if (topo.Polys)
-  {
-    for (topo.Polys->InitTraversal(); topo.Polys->GetNextCell(npts, pts);)
-    {
-      for (vtkIdType k = 1; k + 1 < npts; ++k)
-      {
-        visit(pts[0], pts[k], pts[k + 1], false);
-      }
-    }
-  }
-  if (topo.Strips)
-  {
-    for (topo.Strips->InitTraversal(); topo.Strips->GetNextCell(npts, pts);)
-    {
-      for (vtkIdType k = 0; k + 2 < npts; ++k)
-      {
-        visit(pts[k], pts[k + 1], pts[k + 2], k % 2 == 1); // every other strip triangle turns back
-      }
-    }
-  }
 }
 
 /// Per-point areas: one third of the area of every incident triangle (polygons fan-triangulated).
@@ -149,7 +103,7 @@ std::vector<double> AreasOf(const PointMorphTopology& topo, const std::vector<do
   const std::size_t n = xyz.size() / 3;
   std::vector<double> areas(n, 0.0);
   bool any = false;
-  ForEachTriangle(topo, n, [&](vtkIdType a, vtkIdType b, vtkIdType c, bool) {
+  PointMorphForEachTriangle(topo, n, [&](vtkIdType a, vtkIdType b, vtkIdType c, bool, vtkIdType) {
     const double third = TriangleArea(&xyz[3 * a], &xyz[3 * b], &xyz[3 * c]) / 3.0;
     areas[a] += third;
     areas[b] += third;
@@ -174,51 +128,6 @@ std::string PointArrayNames(vtkPointSet* data)
     names << (a ? ", " : "") << (name ? name : "(unnamed)");
   }
   return names.str().empty() ? std::string("none") : names.str();
-}
-
-/// The output's reference normals (MorphPlan::setReferenceNormals): the source's own point normals if
-/// it has them, else (estimated = true) the area-weighted normals of the triangles (polygons fanned,
-/// strips split) around each point, else none (a point cloud: Core's chart normals stay).
-std::vector<double> ReferenceNormalsOf(
-  vtkPointSet* source, const PointMorphTopology& topo, const std::vector<double>& xyz, bool& estimated)
-{
-  const std::size_t n = xyz.size() / 3;
-  estimated = false;
-  vtkDataArray* given = source->GetPointData()->GetNormals();
-  if (given && given->GetNumberOfComponents() == 3 &&
-    static_cast<std::size_t>(given->GetNumberOfTuples()) == n)
-  {
-    std::vector<double> normals(3 * n);
-    for (std::size_t i = 0; i < n; ++i)
-    {
-      given->GetTuple(static_cast<vtkIdType>(i), &normals[3 * i]);
-    }
-    return normals;
-  }
-  std::vector<double> normals(3 * n, 0.0);
-  bool any = false;
-  // (b - a) x (c - a) is twice the triangle's area times its unit normal: the sum weights by area.
-  auto addTriangle = [&](vtkIdType a, vtkIdType b, vtkIdType c, bool flip) {
-    const double* pa = &xyz[3 * a];
-    const double* pb = &xyz[3 * b];
-    const double* pc = &xyz[3 * c];
-    const double u[3] = { pb[0] - pa[0], pb[1] - pa[1], pb[2] - pa[2] };
-    const double v[3] = { pc[0] - pa[0], pc[1] - pa[1], pc[2] - pa[2] };
-    const double sign = flip ? -1.0 : 1.0;
-    const double w[3] = { sign * (u[1] * v[2] - u[2] * v[1]), sign * (u[2] * v[0] - u[0] * v[2]),
-      sign * (u[0] * v[1] - u[1] * v[0]) };
-    for (const vtkIdType p : { a, b, c })
-    {
-      for (int k = 0; k < 3; ++k)
-      {
-        normals[3 * p + k] += w[k];
-      }
-    }
-    any = true;
-  };
-  ForEachTriangle(topo, n, addTriangle);
-  estimated = any;
-  return any ? normals : std::vector<double>();
 }
 
 /// The Core buffers VTK arrays hold without a copy, keyed by their data pointer. A VTK free function
@@ -678,7 +587,7 @@ bool vtkPointMorphFilter::TargetInSourceOrder(
                         "Target=PointCorrespondence(Input=src, Target=tgt)).";
       return this->Succeeded(counts, stage);
     }
-    xyz = PointsOf(target);
+    xyz = PointMorphPointsOf(target);
     return true;
   }
   else
@@ -720,7 +629,7 @@ bool vtkPointMorphFilter::LinearFrame(
   vtkPointSet* source, vtkPointSet* target, double t, pointmorph::Frame& frame)
 {
   // The baseline: no cache, the points are read afresh (validated by Core like the physical ones).
-  const std::vector<double> s = PointsOf(source);
+  const std::vector<double> s = PointMorphPointsOf(source);
   std::vector<double> g;
   pointmorph::Points checked;
   if (!this->Succeeded(pointmorph::readPoints(s, "source", checked), "Reading the Input") ||
@@ -786,7 +695,7 @@ bool vtkPointMorphFilter::UpdatePlan(vtkPointSet* source)
   internals.NodeMask = nullptr;
   internals.PlanSourceStamp = InputStamp();
   internals.PlanTargetStamp = InputStamp();
-  const std::vector<double> xyz = PointsOf(source); // Core keeps its own copy; this one is dropped
+  const std::vector<double> xyz = PointMorphPointsOf(source); // Core keeps its own copy; this one is dropped
   geometry.areas = AreasOf(internals.TopologyFor(source), xyz);
   pointmorph::Status status;
   internals.Plan = pointmorph::MorphPlan::build(xyz, geometry, status, ProgressIn(this, 0.0, 0.5));
@@ -797,7 +706,7 @@ bool vtkPointMorphFilter::UpdatePlan(vtkPointSet* source)
   }
   bool estimated = false;
   const std::vector<double> reference =
-    ReferenceNormalsOf(source, internals.TopologyFor(source), xyz, estimated);
+    PointMorphNormalsOf(source, internals.TopologyFor(source), xyz, estimated);
   if (!this->Succeeded(internals.Plan->setReferenceNormals(reference, estimated), "Orienting the normals"))
   {
     internals.Plan.reset();
@@ -833,11 +742,7 @@ bool vtkPointMorphFilter::PerPointValues(
                   << " components; it must have one (a value per Input point). The output is empty.");
     return false;
   }
-  values.resize(static_cast<std::size_t>(array->GetNumberOfTuples()));
-  for (std::size_t i = 0; i < values.size(); ++i)
-  {
-    values[i] = array->GetComponent(static_cast<vtkIdType>(i), 0);
-  }
+  values = ValuesOf(array);
   return true;
 }
 

@@ -6,6 +6,8 @@
 #include "vtkPolyData.h"
 #include "vtkTriangle.h"
 
+#include "PointMorphMesh.h"
+
 #include "Parallel.h"
 
 #include <algorithm>
@@ -23,35 +25,14 @@ struct MeshTriangle
 };
 
 /// The triangles of the polygons (fanned) and strips, in cell order, skipping any naming a point
-/// outside [0, n).
+/// outside [0, n): the same walk as the morph's areas and normals (PointMorphMesh.h).
 std::vector<MeshTriangle> TrianglesOf(vtkPolyData* mesh, vtkIdType n)
 {
   std::vector<MeshTriangle> triangles;
-  auto add = [&](vtkIdType a, vtkIdType b, vtkIdType c, vtkIdType cell) {
-    if (std::min({ a, b, c }) >= 0 && std::max({ a, b, c }) < n)
-    {
+  PointMorphForEachTriangle(PointMorphTopologyOf(mesh), static_cast<std::size_t>(n),
+    [&](vtkIdType a, vtkIdType b, vtkIdType c, bool, vtkIdType cell) {
       triangles.push_back({ { a, b, c }, cell });
-    }
-  };
-  vtkIdType cell = mesh->GetNumberOfVerts() + mesh->GetNumberOfLines();
-  vtkIdType npts;
-  const vtkIdType* pts;
-  vtkCellArray* polys = mesh->GetPolys();
-  for (polys->InitTraversal(); polys->GetNextCell(npts, pts); ++cell)
-  {
-    for (vtkIdType k = 1; k + 1 < npts; ++k)
-    {
-      add(pts[0], pts[k], pts[k + 1], cell);
-    }
-  }
-  vtkCellArray* strips = mesh->GetStrips();
-  for (strips->InitTraversal(); strips->GetNextCell(npts, pts); ++cell)
-  {
-    for (vtkIdType k = 0; k + 2 < npts; ++k)
-    {
-      add(pts[k], pts[k + 1], pts[k + 2], cell);
-    }
-  }
+    });
   return triangles;
 }
 

@@ -1,0 +1,134 @@
+#include "PointMorphMesh.h"
+
+#include "vtkCellType.h"
+#include "vtkDataArray.h"
+#include "vtkIdList.h"
+#include "vtkPointData.h"
+#include "vtkPointSet.h"
+#include "vtkPolyData.h"
+
+//------------------------------------------------------------------------------
+PointMorphTopology PointMorphTopologyOf(vtkPointSet* source)
+{
+  PointMorphTopology topo;
+  const vtkIdType n = source->GetNumberOfPoints();
+  if (auto* pd = vtkPolyData::SafeDownCast(source))
+  {
+    topo.Verts = pd->GetVerts();
+    topo.Lines = pd->GetLines();
+    topo.Polys = pd->GetPolys();
+    topo.Strips = pd->GetStrips();
+    topo.PassCellData = true;
+  }
+  else if (source->GetNumberOfCells() > 0)
+  {
+    topo.Verts = vtkSmartPointer<vtkCellArray>::New();
+    topo.Lines = vtkSmartPointer<vtkCellArray>::New();
+    topo.Polys = vtkSmartPointer<vtkCellArray>::New();
+    topo.Strips = vtkSmartPointer<vtkCellArray>::New();
+    auto ids = vtkSmartPointer<vtkIdList>::New();
+    for (vtkIdType c = 0; c < source->GetNumberOfCells(); ++c)
+    {
+      source->GetCellPoints(c, ids);
+      switch (source->GetCellType(c))
+      {
+        case VTK_VERTEX:
+        case VTK_POLY_VERTEX:
+          topo.Verts->InsertNextCell(ids);
+          break;
+        case VTK_LINE:
+        case VTK_POLY_LINE:
+          topo.Lines->InsertNextCell(ids);
+          break;
+        case VTK_TRIANGLE:
+        case VTK_QUAD:
+        case VTK_POLYGON:
+          topo.Polys->InsertNextCell(ids);
+          break;
+        case VTK_PIXEL:
+        {
+          // pixel order 0 1 3 2 is not a polygon loop
+          const vtkIdType q[4] = { ids->GetId(0), ids->GetId(1), ids->GetId(3), ids->GetId(2) };
+          topo.Polys->InsertNextCell(4, q);
+          break;
+        }
+        case VTK_TRIANGLE_STRIP:
+          topo.Strips->InsertNextCell(ids);
+          break;
+        default: // 3-D and higher-order cells are not carried
+          break;
+      }
+    }
+  }
+  const bool noCells = (!topo.Verts || topo.Verts->GetNumberOfCells() == 0) &&
+    (!topo.Lines || topo.Lines->GetNumberOfCells() == 0) &&
+    (!topo.Polys || topo.Polys->GetNumberOfCells() == 0) &&
+    (!topo.Strips || topo.Strips->GetNumberOfCells() == 0);
+  if (noCells && n > 0)
+  {
+    // a point cloud: one vertex per point so that it renders
+    topo = PointMorphTopology();
+    topo.Verts = vtkSmartPointer<vtkCellArray>::New();
+    topo.Verts->AllocateExact(n, n);
+    for (vtkIdType i = 0; i < n; ++i)
+    {
+      topo.Verts->InsertNextCell(1, &i);
+    }
+  }
+  return topo;
+}
+
+//------------------------------------------------------------------------------
+std::vector<double> PointMorphPointsOf(vtkPointSet* input)
+{
+  const vtkIdType n = input->GetNumberOfPoints();
+  std::vector<double> xyz(static_cast<std::size_t>(3 * n));
+  for (vtkIdType i = 0; i < n; ++i)
+  {
+    input->GetPoint(i, &xyz[static_cast<std::size_t>(3 * i)]);
+  }
+  return xyz;
+}
+
+//------------------------------------------------------------------------------
+std::vector<double> PointMorphNormalsOf(
+  vtkPointSet* source, const PointMorphTopology& topo, const std::vector<double>& xyz, bool& estimated)
+{
+  const std::size_t n = xyz.size() / 3;
+  estimated = false;
+  vtkDataArray* given = source->GetPointData()->GetNormals();
+  if (given && given->GetNumberOfComponents() == 3 &&
+    static_cast<std::size_t>(given->GetNumberOfTuples()) == n)
+  {
+    std::vector<double> normals(3 * n);
+    for (std::size_t i = 0; i < n; ++i)
+    {
+      given->GetTuple(static_cast<vtkIdType>(i), &normals[3 * i]);
+    }
+    return normals;
+  }
+  std::vector<double> normals(3 * n, 0.0);
+  bool any = false;
+  // (b - a) x (c - a) is twice the triangle's area times its unit normal: the sum weights by area.
+  auto addTriangle = [&](vtkIdType a, vtkIdType b, vtkIdType c, bool flip, vtkIdType) {
+    const double* pa = &xyz[3 * a];
+    const double* pb = &xyz[3 * b];
+    const double* pc = &xyz[3 * c];
+    const double u[3] = { pb[0] - pa[0], pb[1] - pa[1], pb[2] - pa[2] };
+    const double v[3] = { pc[0] - pa[0], pc[1] - pa[1], pc[2] - pa[2] };
+    const double sign = flip ? -1.0 : 1.0;
+    const double w[3] = { sign * (u[1] * v[2] - u[2] * v[1]), sign * (u[2] * v[0] - u[0] * v[2]),
+      sign * (u[0] * v[1] - u[1] * v[0]) };
+    for (const vtkIdType p : { a, b, c })
+    {
+      for (int k = 0; k < 3; ++k)
+      {
+        normals[3 * p + k] += w[k];
+      }
+    }
+    any = true;
+  };
+  PointMorphForEachTriangle(topo, n, addTriangle);
+  estimated = any;
+  return any ? normals : std::vector<double>();
+}

@@ -1,0 +1,90 @@
+/**
+ * @file   PointMorphMesh.h
+ * @brief  What the filters read off an input point set: its points, its polygonal cells, its
+ *         triangles and its point normals.
+ *
+ * Shared by vtkPointMorphFilter, vtkPointCorrespondenceFilter and PointMorphPieces, so that every
+ * filter reads an input the same way (the same triangles, fanned and strip-split, and the same
+ * normals). Internal to the Filters module (not wrapped).
+ * @sa vtkPointMorphFilter vtkPointCorrespondenceFilter
+ */
+#ifndef PointMorphMesh_h
+#define PointMorphMesh_h
+
+#include "vtkCellArray.h"
+#include "vtkSmartPointer.h"
+#include "vtkType.h"
+
+#include <algorithm>
+#include <cstddef>
+#include <vector>
+
+class vtkPointSet;
+
+/// The polygonal cells the output carries, derived from the source once per source change.
+struct PointMorphTopology
+{
+  vtkSmartPointer<vtkCellArray> Verts;
+  vtkSmartPointer<vtkCellArray> Lines;
+  vtkSmartPointer<vtkCellArray> Polys;
+  vtkSmartPointer<vtkCellArray> Strips;
+  bool PassCellData = false; ///< true when the cells are the source's own (vtkPolyData source)
+};
+
+/// A polydata's own cells, the 0/1/2-D cells of any other point set, or one vertex per point when
+/// there are no usable cells.
+PointMorphTopology PointMorphTopologyOf(vtkPointSet* source);
+
+/// The points, 3n doubles.
+std::vector<double> PointMorphPointsOf(vtkPointSet* input);
+
+/// Every triangle of the polygons (fanned) and strips, as body(a, b, c, flip, cell): point ids in
+/// the cell's orientation (flip: a strip triangle whose a, b, c order turns against the strip's) and
+/// the cell's id in a polydata with these cells (verts, lines, polys, strips in that order), skipping
+/// any triangle that names a point outside [0, n).
+template <class Body>
+void PointMorphForEachTriangle(const PointMorphTopology& topo, std::size_t n, Body&& body)
+{
+  auto visit = [&](vtkIdType a, vtkIdType b, vtkIdType c, bool flip, vtkIdType cell) {
+    if (a >= 0 && b >= 0 && c >= 0 && static_cast<std::size_t>(std::max({ a, b, c })) < n)
+    {
+      body(a, b, c, flip, cell);
+    }
+  };
+  vtkIdType cell =
+    (topo.Verts ? topo.Verts->GetNumberOfCells() : 0) + (topo.Lines ? topo.Lines->GetNumberOfCells() : 0);
+  vtkIdType npts;
+  const vtkIdType* pts;
+  if (topo.Polys)
+  {
+    for (topo.Polys->InitTraversal(); topo.Polys->GetNextCell(npts, pts); ++cell)
+    {
+      for (vtkIdType k = 1; k + 1 < npts; ++k)
+      {
+        visit(pts[0], pts[k], pts[k + 1], false, cell);
+      }
+    }
+  }
+  if (topo.Strips)
+  {
+    for (topo.Strips->InitTraversal(); topo.Strips->GetNextCell(npts, pts); ++cell)
+    {
+      for (vtkIdType k = 0; k + 2 < npts; ++k)
+      {
+        // every other strip triangle turns back
+        visit(pts[k], pts[k + 1], pts[k + 2], k % 2 == 1, cell);
+      }
+    }
+  }
+}
+
+/**
+ * The input's point normals, 3n doubles (need not be unit): its own (estimated = false) if it has
+ * them, else (estimated = true) the area-weighted sums of the normals of the triangles around each
+ * point (zero where no triangle touches a point), else none (empty: a point cloud).
+ */
+std::vector<double> PointMorphNormalsOf(
+  vtkPointSet* input, const PointMorphTopology& topo, const std::vector<double>& xyz, bool& estimated);
+
+#endif
+// VTK-HeaderTest-Exclude: PointMorphMesh.h
