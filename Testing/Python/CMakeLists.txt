@@ -97,38 +97,29 @@ pointmorph_python_test(PointMorph.Render.Script "${_dir}/TestRenderScript.py" RE
 # README.md's pvpython block, run as written.
 pointmorph_python_test(PointMorph.Render.Readme "${_dir}/TestReadme.py" RENDER)
 
-# Parallel: mpiexec -n 2 pvbatch must give the serial frames (a serial run writes the reference).
-if (POINTMORPH_MPIEXEC)
-  pointmorph_python_test(PointMorph.Parallel.SerialReference "${_dir}/TestPointMorphParallel.py"
-    BATCH ARGS --write "${CMAKE_CURRENT_BINARY_DIR}/output/parallel-serial.npz")
-  add_test(NAME PointMorph.Parallel.EqualsSerial
+# Parallel: mpiexec -n 2 pvbatch must give the serial frames. pointmorph_mpi_test(<name> <script>):
+# <name>SerialReference runs <script> --write in one process (the fixture), <name>EqualSerial runs
+# <script> --compare under mpiexec on two.
+function (pointmorph_mpi_test name script)
+  set(_reference "${CMAKE_CURRENT_BINARY_DIR}/output/${name}-serial.npz")
+  pointmorph_python_test(PointMorph.Parallel.${name}SerialReference "${script}" BATCH ARGS --write "${_reference}")
+  add_test(NAME PointMorph.Parallel.${name}EqualSerial
     COMMAND "${POINTMORPH_MPIEXEC}" --allow-run-as-root --oversubscribe -n 2
-      "${POINTMORPH_PVBATCH}" "${_dir}/TestPointMorphParallel.py"
-      --compare "${CMAKE_CURRENT_BINARY_DIR}/output/parallel-serial.npz"
+      "${POINTMORPH_PVBATCH}" "${script}" --compare "${_reference}"
     WORKING_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}")
-  set_tests_properties(PointMorph.Parallel.EqualsSerial PROPERTIES
+  set_tests_properties(PointMorph.Parallel.${name}EqualSerial PROPERTIES
     ENVIRONMENT "${_pm_env};OMPI_MCA_rmaps_base_oversubscribe=1"
-    TIMEOUT 300 LABELS "PointMorph;Python;MPI")
-  set_tests_properties(PointMorph.Parallel.SerialReference PROPERTIES
-    FIXTURES_SETUP PointMorphParallelReference)
-  set_tests_properties(PointMorph.Parallel.EqualsSerial PROPERTIES
-    FIXTURES_REQUIRED PointMorphParallelReference)
+    TIMEOUT 300 LABELS "PointMorph;Python;MPI"
+    FIXTURES_REQUIRED PointMorph${name}Reference)
+  set_tests_properties(PointMorph.Parallel.${name}SerialReference PROPERTIES
+    FIXTURES_SETUP PointMorph${name}Reference)
+endfunction ()
+if (POINTMORPH_MPIEXEC)
+  # One-piece inputs: process 0 carries the whole frame.
+  pointmorph_mpi_test(Whole "${_dir}/TestPointMorphParallel.py")
   # Each process outputs its own piece of a two-piece .pvtp and of Redistribute DataSet's pieces; the
   # union equals the serial frame (issue 12).
-  pointmorph_python_test(PointMorph.Parallel.PiecesSerialReference "${_dir}/TestPointMorphPieces.py"
-    BATCH ARGS --write "${CMAKE_CURRENT_BINARY_DIR}/output/pieces-serial.npz")
-  add_test(NAME PointMorph.Parallel.PiecesEqualSerial
-    COMMAND "${POINTMORPH_MPIEXEC}" --allow-run-as-root --oversubscribe -n 2
-      "${POINTMORPH_PVBATCH}" "${_dir}/TestPointMorphPieces.py"
-      --compare "${CMAKE_CURRENT_BINARY_DIR}/output/pieces-serial.npz"
-    WORKING_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}")
-  set_tests_properties(PointMorph.Parallel.PiecesEqualSerial PROPERTIES
-    ENVIRONMENT "${_pm_env};OMPI_MCA_rmaps_base_oversubscribe=1"
-    TIMEOUT 300 LABELS "PointMorph;Python;MPI")
-  set_tests_properties(PointMorph.Parallel.PiecesSerialReference PROPERTIES
-    FIXTURES_SETUP PointMorphPiecesReference)
-  set_tests_properties(PointMorph.Parallel.PiecesEqualSerial PROPERTIES
-    FIXTURES_REQUIRED PointMorphPiecesReference)
+  pointmorph_mpi_test(Pieces "${_dir}/TestPointMorphPieces.py")
 endif ()
 
 # GUI smoke test: the paraview client under xvfb auto-loads the plugin from PV_PLUGIN_PATH and runs

@@ -12,9 +12,6 @@ import tempfile
 
 import numpy as np
 from paraview.simple import *  # noqa: F401,F403
-from vtkmodules.util import numpy_support
-from vtkmodules.vtkCommonCore import vtkPoints
-from vtkmodules.vtkCommonDataModel import vtkCellArray, vtkPolyData
 
 import pointmorph_testing as pmt
 
@@ -31,45 +28,15 @@ diag = pmt.diagonal(bar)
 
 def cloud(points, global_ids=None, extra=None):
     """Points with one vertex cell each, optional GlobalIds attribute and extra int arrays."""
-    pd = vtkPolyData()
-    pts = vtkPoints()
-    pts.SetDataTypeToDouble()
-    pts.SetData(numpy_support.numpy_to_vtk(np.ascontiguousarray(points), deep=1))
-    pd.SetPoints(pts)
-    verts = vtkCellArray()
-    for i in range(points.shape[0]):
-        verts.InsertNextCell(1, (i,))
-    pd.SetVerts(verts)
-    if global_ids is not None:
-        g = numpy_support.numpy_to_vtkIdTypeArray(np.ascontiguousarray(global_ids, dtype=np.int64), deep=1)
-        g.SetName("GlobalIds")
-        pd.GetPointData().SetGlobalIds(g)
-    for name, values in (extra or {}).items():
-        a = numpy_support.numpy_to_vtk(np.ascontiguousarray(values, dtype=np.int64), deep=1)
-        a.SetName(name)
-        pd.GetPointData().AddArray(a)
-    return pd
+    return pmt.point_set(points, global_ids=global_ids, arrays=extra)
 
 
 def write_pieces(points, perm, name):
     """Two .vtp pieces (perm's first and second part, with global id = original index) and the .pvtp
     that names them; returns the .pvtp path."""
     half = len(perm) // 2
-    sources = []
-    for k, ids in enumerate((perm[:half], perm[half:])):
-        path = os.path.join(workdir, "%s_%d.vtp" % (name, k))
-        pmt.write_vtp(cloud(points[ids], global_ids=ids), path)
-        sources.append(os.path.basename(path))
-    pvtp = os.path.join(workdir, name + ".pvtp")
-    with open(pvtp, "w") as f:
-        f.write('<?xml version="1.0"?>\n<VTKFile type="PPolyData" version="1.0" byte_order="LittleEndian">\n'
-                '  <PPolyData GhostLevel="0">\n    <PPointData GlobalIds="GlobalIds">\n'
-                '      <PDataArray type="Int64" Name="GlobalIds"/>\n    </PPointData>\n'
-                '    <PPoints>\n      <PDataArray type="Float64" NumberOfComponents="3"/>\n    </PPoints>\n')
-        for s in sources:
-            f.write('    <Piece Source="%s"/>\n' % s)
-        f.write("  </PPolyData>\n</VTKFile>\n")
-    return pvtp
+    return pmt.write_pvtp(os.path.join(workdir, name + ".pvtp"),
+                          [cloud(points[ids], global_ids=ids) for ids in (perm[:half], perm[half:])])
 
 
 rng = np.random.default_rng(5)

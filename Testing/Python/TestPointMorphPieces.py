@@ -20,9 +20,6 @@ import tempfile
 
 import numpy as np
 from paraview import servermanager, simple
-from vtkmodules.util import numpy_support
-from vtkmodules.vtkCommonCore import vtkPoints
-from vtkmodules.vtkCommonDataModel import vtkCellArray, vtkPolyData
 
 import pointmorph_testing as pmt
 
@@ -46,23 +43,7 @@ ARRAYS = ("StretchingEnergy", "BendingEnergy", "Normals")
 
 
 def polydata(points, ids, triangles, extra=None):
-    pd = vtkPolyData()
-    pts = vtkPoints()
-    pts.SetDataTypeToDouble()
-    pts.SetData(numpy_support.numpy_to_vtk(np.ascontiguousarray(points), deep=1))
-    pd.SetPoints(pts)
-    cells = vtkCellArray()
-    for tri in triangles:
-        cells.InsertNextCell(3, tri)
-    pd.SetPolys(cells)
-    g = numpy_support.numpy_to_vtkIdTypeArray(np.ascontiguousarray(ids, dtype=np.int64), deep=1)
-    g.SetName("GlobalIds")
-    pd.GetPointData().SetGlobalIds(g)
-    for name, values in (extra or {}).items():
-        a = numpy_support.numpy_to_vtk(np.ascontiguousarray(values, dtype=np.int64), deep=1)
-        a.SetName(name)
-        pd.GetPointData().AddArray(a)
-    return pd
+    return pmt.point_set(points, triangles, global_ids=ids, arrays=extra)
 
 
 def grid_triangles(columns):
@@ -121,21 +102,13 @@ if args.write:
     print("wrote", args.write, len(frames), "arrays")
 
 
-
 def compare_pieces():
     ok.check(ranks == 2, "running on 2 processes (%d)" % ranks)
     reference = np.load(args.compare)
     # Two pieces: columns 0-20 and 20-39 (column 20 in both).
-    names = []
-    for k, (columns, cells) in enumerate(((range(0, 21), range(0, 20)), (range(20, NU), range(20, NU - 1)))):
-        names.append(os.path.basename(pmt.write_vtp(piece(bar, columns, cells), os.path.join(workdir, "bar_%d.vtp" % k))))
-    pvtp = os.path.join(workdir, "bar.pvtp")
-    with open(pvtp, "w") as f:
-        f.write('<?xml version="1.0"?>\n<VTKFile type="PPolyData" version="1.0" byte_order="LittleEndian">\n'
-                '  <PPolyData GhostLevel="0">\n    <PPointData GlobalIds="GlobalIds">\n'
-                '      <PDataArray type="Int64" Name="GlobalIds"/>\n    </PPointData>\n'
-                '    <PPoints>\n      <PDataArray type="Float64" NumberOfComponents="3"/>\n    </PPoints>\n'
-                + "".join('    <Piece Source="%s"/>\n' % s for s in names) + "  </PPolyData>\n</VTKFile>\n")
+    pvtp = pmt.write_pvtp(os.path.join(workdir, "bar.pvtp"),
+                          [piece(bar, columns, cells)
+                           for columns, cells in ((range(0, 21), range(0, 20)), (range(20, NU), range(20, NU - 1)))])
 
     cases = {
         "pieces": (simple.XMLPartitionedPolydataReader(FileName=[pvtp]),

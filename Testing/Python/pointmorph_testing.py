@@ -126,6 +126,50 @@ def jittered_bar_pair(nu=40, nv=8, seed=3):
     return bar, cylinder
 
 
+def point_set(points, triangles=None, global_ids=None, arrays=None):
+    """A vtkPolyData of the points: the given triangles, or one vertex cell per point; optional
+    GlobalIds attribute (int64) and further int64 point arrays ({name: values})."""
+    pd = vtkPolyData()
+    pts = vtkPoints()
+    pts.SetDataTypeToDouble()
+    pts.SetData(numpy_support.numpy_to_vtk(np.ascontiguousarray(points, dtype=np.float64), deep=1))
+    pd.SetPoints(pts)
+    cells = vtkCellArray()
+    if triangles is None:
+        for i in range(len(points)):
+            cells.InsertNextCell(1, (i,))
+        pd.SetVerts(cells)
+    else:
+        for tri in triangles:
+            cells.InsertNextCell(3, tri)
+        pd.SetPolys(cells)
+    if global_ids is not None:
+        g = numpy_support.numpy_to_vtkIdTypeArray(np.ascontiguousarray(global_ids, dtype=np.int64), deep=1)
+        g.SetName("GlobalIds")
+        pd.GetPointData().SetGlobalIds(g)
+    for name, values in (arrays or {}).items():
+        a = numpy_support.numpy_to_vtk(np.ascontiguousarray(values, dtype=np.int64), deep=1)
+        a.SetName(name)
+        pd.GetPointData().AddArray(a)
+    return pd
+
+
+def write_pvtp(path, pieces):
+    """Write each polydata of pieces (with a GlobalIds attribute) as path's _<k>.vtp and the .pvtp at
+    path that names them, as a partitioned writer leaves them; returns path."""
+    base = os.path.splitext(path)[0]
+    sources = []
+    for k, pd in enumerate(pieces):
+        sources.append(os.path.basename(write_vtp(pd, "%s_%d.vtp" % (base, k))))
+    with open(path, "w") as f:
+        f.write('<?xml version="1.0"?>\n<VTKFile type="PPolyData" version="1.0" byte_order="LittleEndian">\n'
+                '  <PPolyData GhostLevel="0">\n    <PPointData GlobalIds="GlobalIds">\n'
+                '      <PDataArray type="Int64" Name="GlobalIds"/>\n    </PPointData>\n'
+                '    <PPoints>\n      <PDataArray type="Float64" NumberOfComponents="3"/>\n    </PPoints>\n'
+                + "".join('    <Piece Source="%s"/>\n' % s for s in sources) + "  </PPolyData>\n</VTKFile>\n")
+    return path
+
+
 def bar_pair_files(directory, nu=40, nv=8):
     """Write bar.vtp and half_cylinder.vtp into directory; return both paths."""
     os.makedirs(directory, exist_ok=True)
