@@ -119,10 +119,13 @@ try:
     print("t = 0.37: server against builtin: positions %.1e of the diagonal, BendingEnergy %.1e relative"
           % (err, err_bending))
     # Measured 0 (the Core is deterministic, whatever the thread count); 1e-12 is the round-off floor.
-    # Spread over processes: another order of sums; 1e-10 relative is the bound.
-    TOL = 1e-12 if ranks == 1 else 1e-10
+    # Spread over processes the whole comes in another point order, so the sums run in another order:
+    # measured 3.6e-14 (positions) and 1.2e-12 (BendingEnergy, which squares curvature differences);
+    # bounds at about 10x that, well inside the 1e-10.
+    TOL = 1e-12
+    TOL_BENDING = 1e-12 if ranks == 1 else 1e-11
     ok.check(err <= TOL, "t = 0.37 on the server equals the builtin run (max %.1e of the diagonal)" % err)
-    ok.check(err_bending <= TOL, "t = 0.37 BendingEnergy equals the builtin run (%.1e relative)"
+    ok.check(err_bending <= TOL_BENDING, "t = 0.37 BendingEnergy equals the builtin run (%.1e relative)"
              % err_bending)
 finally:
     server.terminate()

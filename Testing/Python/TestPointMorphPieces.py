@@ -11,7 +11,9 @@ the serial frame point by point through the GlobalIds (original point index) eve
 - pieces: a two-piece .pvtp (columns 0-20 and 20-39: the points of column 20 are in both pieces, as a
   partitioned writer leaves them), target a one-piece .vtp with a correspondence array of global ids;
 - redistributed: the one-piece .vtp through Redistribute DataSet (spatial pieces), target by GlobalIds.
-Bound: 1e-10 relative to the largest value (the issue's), measured in the output.
+Bounds, relative to the largest value, about 10x what the reordered sums reach (measured at most 3.8e-14
+for positions and 1.7e-13 for normals, 4.7e-12 for the energies, which square curvature and strain
+differences), inside the issue's 1e-10.
 """
 import argparse
 import os
@@ -132,7 +134,9 @@ def compare_pieces():
         for key, ref in reference.items():
             if ok.check(key in frames, "%s: %s computed" % (label, key)):
                 err = np.abs(frames[key] - ref).max() / max(1e-300, np.abs(ref).max())
-                ok.check(err <= 1e-10, "%s: %s equals serial (relative max difference %.1e)" % (label, key, err))
+                bound = 5e-11 if "Energy" in key else 1e-12
+                ok.check(err <= bound, "%s: %s equals serial (relative max difference %.1e, bound %.0e)"
+                         % (label, key, err, bound))
         simple.Delete(morph)
 
 

@@ -71,7 +71,8 @@ if len(blocks) >= 2:
     ns["morph"].UpdatePipeline(1.0)
     end = pmt.points_of(servermanager.Fetch(ns["morph"]))
     land = np.linalg.norm(end - p, axis=1).max() / diag
-    ok.check(land < 1e-6, "PointMorph onto it lands on it at t = 1 (max %.1e of the diagonal)" % land)
+    # Measured 5.7e-16: the endpoint's round-off floor, as TestPointMorphBar's 1e-12.
+    ok.check(land < 1e-12, "PointMorph onto it lands on it at t = 1 (max %.1e of the diagonal)" % land)
 simple_view = ns.get("view")
 if simple_view is not None:
     ns["Delete"](simple_view)  # pvbatch crashes at exit with live views
