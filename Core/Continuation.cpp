@@ -227,20 +227,22 @@ Status MorphPlanImpl::computeStates(const ProgressCallback& progress)
   // End alignment: the solved t = 1 shape onto the target (no anchors) - computed from surfel positions.
   Frame end;
   evaluateFrame(path.states.back().x, 1.0, end);
-  Points y(plan.source.size());
-  for (std::size_t q = 0; q < y.size(); ++q)
+  Points y(plan.output.size()), yT(plan.output.size());
+  for (std::size_t j = 0; j < y.size(); ++j)
   {
-    y[q] = Eigen::Vector3d(end.positions[3 * q], end.positions[3 * q + 1], end.positions[3 * q + 2]);
+    y[j] = Eigen::Vector3d(end.positions[3 * j], end.positions[3 * j + 1], end.positions[3 * j + 2]);
+    yT[j] = target.points[plan.outputPoint(j)];
   }
-  path.endAlignment = kabsch(y, target.points, plan.areaWeights);
+  path.endAlignment = outputKabsch(y, yT);
   // Whether the end landed: the target is exactly reachable, so anything above round-off means that
   // Gauss-Newton stopped elsewhere (measured: a sphere whose cap is pushed through its lower half ends
   // 0.46 diagonals off, with 5, 20 or 50 steps alike).
   double endpoint = 0.0;
-  for (std::size_t q = 0; q < y.size(); ++q)
+  for (std::size_t j = 0; j < y.size(); ++j)
   {
-    endpoint = std::max(endpoint, (path.endAlignment.apply(y[q]) - target.points[q]).norm());
+    endpoint = std::max(endpoint, (path.endAlignment.apply(y[j]) - yT[j]).norm());
   }
+  reduce(&endpoint, 1, ReduceOp::Max);
   stats.endpointError = endpoint / stats.diagonal;
   cacheStateJets();
   computeEnergyRanges();

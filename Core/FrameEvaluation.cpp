@@ -18,15 +18,17 @@ namespace pointmorph
 void MorphPlanImpl::evaluateFrame(const std::vector<Eigen::Vector3d>& x, double t, Frame& out) const
 {
   evaluateSurfels(
-    [&](std::size_t q, ApproximantJet& jet) { evaluateJet(plan.coeffs(q), plan.nodesOf(q), plan.K, x, jet); },
+    [&](std::size_t, std::size_t q, ApproximantJet& jet) {
+      evaluateJet(plan.coeffs(q), plan.nodesOf(q), plan.K, x, jet);
+    },
     t, out);
 }
 
-// The same from any source of per-surfel jets: jetAt(q, jet) fills surfel q's jet.
+// The same from any source of per-surfel jets: jetAt(j, q, jet) fills the jet of output point j, surfel q.
 template <class JetAt>
 void MorphPlanImpl::evaluateSurfels(const JetAt& jetAt, double t, Frame& out) const
 {
-  const std::size_t n = plan.surfels.size();
+  const std::size_t n = plan.output.size();
   out.positions.assign(3 * n, 0.0);
   out.normals.assign(3 * n, 0.0);
   const bool energies = solver.computeEnergies;
@@ -35,12 +37,12 @@ void MorphPlanImpl::evaluateSurfels(const JetAt& jetAt, double t, Frame& out) co
   out.residualEnergy.assign(energies ? n : 0, 0.0);
   parallelFor(
     n, ParallelWork / std::max<std::size_t>(plan.K, 1), [&](std::size_t chunkBegin, std::size_t chunkEnd) {
-      for (long long qq = (long long)chunkBegin; qq < (long long)chunkEnd; ++qq)
+      for (long long jj = (long long)chunkBegin; jj < (long long)chunkEnd; ++jj)
       {
-        const std::size_t q = std::size_t(qq);
+        const std::size_t j = std::size_t(jj), q = plan.output[j];
         const Surfel& s = plan.surfels[q];
         ApproximantJet jet;
-        jetAt(q, jet);
+        jetAt(j, q, jet);
         SurfaceGeometry geo;
         const bool defined = geometryFromJet(jet, geo, false); // position is set even where degenerate
         const bool ok = defined && s.valid;
@@ -52,7 +54,7 @@ void MorphPlanImpl::evaluateSurfels(const JetAt& jetAt, double t, Frame& out) co
           orientation.follow(q, defined ? orientation.at(q) * geo.normal : chart0, chart0);
         for (int c = 0; c < 3; ++c)
         {
-          out.normals[3 * q + c] = normal[c];
+          out.normals[3 * j + c] = normal[c];
         }
         Eigen::Vector3d y;
         if (solver.detailOffsets && ok)
@@ -61,11 +63,11 @@ void MorphPlanImpl::evaluateSurfels(const JetAt& jetAt, double t, Frame& out) co
         }
         else
         {
-          y = plan.source[q] + (geo.position - s.position0);
+          y = plan.source[plan.points[q]] + (geo.position - s.position0);
         }
-        out.positions[3 * q] = y.x();
-        out.positions[3 * q + 1] = y.y();
-        out.positions[3 * q + 2] = y.z();
+        out.positions[3 * j] = y.x();
+        out.positions[3 * j + 1] = y.y();
+        out.positions[3 * j + 2] = y.z();
         if (energies && ok)
         {
           // Densities per unit area (weight 1): against the source forms, and against the target forms
@@ -75,9 +77,9 @@ void MorphPlanImpl::evaluateSurfels(const JetAt& jetAt, double t, Frame& out) co
           const ShellEnergies residual =
             shellEnergies(residualStrains(geo.g, geo.b, s.g0, s.b0, target.gT[q], target.bT[q], t),
               material.D[q], material.alpha[q], material.beta[q]);
-          out.stretchingEnergy[q] = strain.membrane;
-          out.bendingEnergy[q] = strain.bending;
-          out.residualEnergy[q] = residual.total();
+          out.stretchingEnergy[j] = strain.membrane;
+          out.bendingEnergy[j] = strain.bending;
+          out.residualEnergy[j] = residual.total();
         }
       }
     });
@@ -123,19 +125,20 @@ Status MorphPlanImpl::frame(double t, Frame& out, const ProgressCallback& progre
 // A rigid motion of the source: no elastic solve at all, zero energies.
 void MorphPlanImpl::rigidFrame(double t, Frame& out) const
 {
-  const std::size_t n = plan.source.size();
+  const std::size_t n = plan.output.size();
   const RigidMotion m = interpolate(target.rigidMotion, t);
   out.positions.resize(3 * n);
   out.normals.resize(3 * n);
-  for (std::size_t q = 0; q < n; ++q)
+  for (std::size_t j = 0; j < n; ++j)
   {
-    const Eigen::Vector3d y = m.apply(plan.source[q]);
+    const std::size_t q = plan.output[j];
+    const Eigen::Vector3d y = m.apply(plan.source[plan.points[q]]);
     const Eigen::Vector3d chart0 = orientation.at(q) * plan.surfels[q].normal0;
     const Eigen::Vector3d normal = m.rotation * orientation.follow(q, chart0, chart0);
     for (int c = 0; c < 3; ++c)
     {
-      out.positions[3 * q + c] = y[c];
-      out.normals[3 * q + c] = normal[c];
+      out.positions[3 * j + c] = y[c];
+      out.normals[3 * j + c] = normal[c];
     }
   }
   const bool energies = solver.computeEnergies;
@@ -198,15 +201,15 @@ Status MorphPlanImpl::interpolatedFrame(double t, Frame& out, const ProgressCall
     if (between)
     {
       evaluateSurfels(
-        [&](std::size_t q, ApproximantJet& jet) {
-          jet.columns = h00 * JA[2 * q].columns + h01 * JB[2 * q].columns + h10 * JA[2 * q + 1].columns +
-            h11 * JB[2 * q + 1].columns;
+        [&](std::size_t j, std::size_t, ApproximantJet& jet) {
+          jet.columns = h00 * JA[2 * j].columns + h01 * JB[2 * j].columns + h10 * JA[2 * j + 1].columns +
+            h11 * JB[2 * j + 1].columns;
         },
         t, out);
     }
     else
     {
-      evaluateSurfels([&](std::size_t q, ApproximantJet& jet) { jet = JA[2 * q]; }, t, out);
+      evaluateSurfels([&](std::size_t j, std::size_t, ApproximantJet& jet) { jet = JA[2 * j]; }, t, out);
     }
   }
   else
@@ -244,17 +247,17 @@ Status MorphPlanImpl::interpolatedFrame(double t, Frame& out, const ProgressCall
 // interpolated rigid motion of its source and target positions.
 void MorphPlanImpl::placeRigidly(double t, Frame& out) const
 {
-  const std::size_t n = plan.source.size();
+  const std::size_t n = plan.output.size();
   Points y(n);
-  for (std::size_t q = 0; q < n; ++q)
+  for (std::size_t j = 0; j < n; ++j)
   {
-    y[q] = Eigen::Vector3d(out.positions[3 * q], out.positions[3 * q + 1], out.positions[3 * q + 2]);
+    y[j] = Eigen::Vector3d(out.positions[3 * j], out.positions[3 * j + 1], out.positions[3 * j + 2]);
   }
   RigidMotion place;
   if (solver.anchors.empty())
   {
     // R(t) = slerp(I, R1, t) about the frame's centroid; centroid moved linearly source -> target.
-    const Eigen::Vector3d cy = weightedCentroid(y, plan.areaWeights);
+    const Eigen::Vector3d cy = weightedCentroid(y, plan.outputWeight, &distribution.reduce);
     const RigidMotion r = interpolate(path.endAlignment, t);
     place.rotation = r.rotation;
     place.from = cy;
@@ -264,32 +267,37 @@ void MorphPlanImpl::placeRigidly(double t, Frame& out) const
   else
   {
     // The anchor region follows the interpolated rigid motion of source anchors -> target anchors.
+    // (Uniform weights over the anchors, each counted by one process.)
     Points a0, aT, ay;
-    for (std::size_t q = 0; q < n; ++q)
+    std::vector<double> w;
+    for (std::size_t j = 0; j < n; ++j)
     {
-      if (solver.anchors[q])
+      const std::size_t p = plan.outputPoint(j);
+      if (solver.anchors[p])
       {
-        a0.push_back(plan.source[q]);
-        aT.push_back(target.points[q]);
-        ay.push_back(y[q]);
+        a0.push_back(plan.source[p]);
+        aT.push_back(target.points[p]);
+        ay.push_back(y[j]);
+        w.push_back(distribution.counted.empty() || distribution.counted[j] ? 1.0 : 0.0);
       }
     }
-    const RigidMotion pt = interpolate(kabsch(a0, aT), t);
+    const ReduceCallback* all = &distribution.reduce;
+    const RigidMotion pt = interpolate(kabsch(a0, aT, w, all), t);
     for (auto& p : a0)
     {
       p = pt.apply(p);
     }
-    place = kabsch(ay, a0);
+    place = kabsch(ay, a0, w, all);
   }
-  for (std::size_t q = 0; q < n; ++q)
+  for (std::size_t j = 0; j < n; ++j)
   {
-    const Eigen::Vector3d p = place.apply(y[q]);
+    const Eigen::Vector3d p = place.apply(y[j]);
     const Eigen::Vector3d normal =
-      place.rotation * Eigen::Vector3d(out.normals[3 * q], out.normals[3 * q + 1], out.normals[3 * q + 2]);
+      place.rotation * Eigen::Vector3d(out.normals[3 * j], out.normals[3 * j + 1], out.normals[3 * j + 2]);
     for (int c = 0; c < 3; ++c)
     {
-      out.positions[3 * q + c] = p[c];
-      out.normals[3 * q + c] = normal[c];
+      out.positions[3 * j + c] = p[c];
+      out.normals[3 * j + c] = normal[c];
     }
   }
 }
@@ -297,29 +305,39 @@ void MorphPlanImpl::placeRigidly(double t, Frame& out) const
 // Displacement, area-weighted totals and the finiteness check of a frame.
 Status MorphPlanImpl::finishFrame(Frame& out) const
 {
-  const std::size_t n = plan.source.size();
+  const std::size_t n = plan.output.size();
   out.displacement.resize(3 * n);
-  for (std::size_t q = 0; q < n; ++q)
+  for (std::size_t j = 0; j < n; ++j)
   {
+    const Eigen::Vector3d& p = plan.source[plan.outputPoint(j)];
     for (int c = 0; c < 3; ++c)
     {
-      out.displacement[3 * q + c] = out.positions[3 * q + c] - plan.source[q][c];
+      out.displacement[3 * j + c] = out.positions[3 * j + c] - p[c];
     }
   }
-  double area = 0.0;
-  for (std::size_t q = 0; q < out.stretchingEnergy.size(); ++q)
+  // Totals over every point (each counted by one process), and whether every process's frame is finite.
+  double sums[5] = { 0.0, 0.0, 0.0, 0.0, 0.0 }; // stretching, bending, residual, area, not finite
+  for (std::size_t j = 0; j < out.stretchingEnergy.size(); ++j)
   {
-    out.totalStretchingEnergy += plan.areaWeights[q] * out.stretchingEnergy[q];
-    out.totalBendingEnergy += plan.areaWeights[q] * out.bendingEnergy[q];
-    out.totalResidualEnergy += plan.areaWeights[q] * out.residualEnergy[q];
-    area += plan.areaWeights[q];
+    const double w = plan.outputWeight[j];
+    sums[0] += w * out.stretchingEnergy[j];
+    sums[1] += w * out.bendingEnergy[j];
+    sums[2] += w * out.residualEnergy[j];
+    sums[3] += w;
   }
-  out.diagnostics.residualNorm = area > 0 ? std::sqrt(out.totalResidualEnergy / area) : 0.0;
   const auto finite = [](const std::vector<double>& v) {
     return std::all_of(v.begin(), v.end(), [](double d) { return std::isfinite(d); });
   };
-  if (!finite(out.positions) || !finite(out.normals) || !finite(out.stretchingEnergy) ||
-    !finite(out.bendingEnergy) || !std::isfinite(out.totalResidualEnergy))
+  sums[4] = !finite(out.positions) || !finite(out.normals) || !finite(out.stretchingEnergy) ||
+      !finite(out.bendingEnergy) || !std::isfinite(sums[2])
+    ? 1.0
+    : 0.0;
+  reduce(sums, 5, ReduceOp::Sum);
+  out.totalStretchingEnergy = sums[0];
+  out.totalBendingEnergy = sums[1];
+  out.totalResidualEnergy = sums[2];
+  out.diagnostics.residualNorm = sums[3] > 0 ? std::sqrt(out.totalResidualEnergy / sums[3]) : 0.0;
+  if (sums[4] > 0.0)
   {
     out = Frame();
     return Status::numerical("the frame is not finite (the solve broke down): raise IncrementalSteps or "

@@ -64,7 +64,7 @@ MorphPlan::MorphPlan(std::unique_ptr<MorphPlanImpl> impl)
 MorphPlan::~MorphPlan() = default;
 
 std::unique_ptr<MorphPlan> MorphPlan::build(const std::vector<double>& source, const GeometryOptions& options,
-  Status& status, const ProgressCallback& progress)
+  Status& status, const ProgressCallback& progress, Distribution distribution)
 {
   std::unique_ptr<MorphPlanImpl> impl;
   status = guarded("building the plan", [&]() -> Status {
@@ -74,6 +74,26 @@ std::unique_ptr<MorphPlan> MorphPlan::build(const std::vector<double>& source, c
     {
       return s;
     }
+    const std::size_t n = impl->plan.source.size();
+    if (n >= std::size_t(UINT32_MAX))
+    {
+      return Status::invalid("the source has " + std::to_string(n) + " points; at most " +
+        std::to_string(UINT32_MAX - 1) + " are supported: decimate it or split it over more processes");
+    }
+    for (std::size_t p : distribution.points)
+    {
+      if (p >= n)
+      {
+        return Status::invalid("a distributed output point index is " + std::to_string(p) +
+          " but the source has " + std::to_string(n) + " points");
+      }
+    }
+    if (!distribution.counted.empty() && distribution.counted.size() != distribution.points.size())
+    {
+      return Status::invalid("the distribution counts " + std::to_string(distribution.counted.size()) +
+        " points but outputs " + std::to_string(distribution.points.size()) + ": give one flag per output point");
+    }
+    impl->distribution = std::move(distribution);
     if (Status s = checkGeometryOptions(options, impl->plan.source.size()); !s)
     {
       return s;

@@ -5,6 +5,7 @@
 #pragma once
 
 #include "MorphOptions.h"
+#include "Reduction.h"
 #include "Status.h"
 
 #include <cstddef>
@@ -19,6 +20,27 @@ namespace pointmorph
 /// Return false to cancel; the plan then stops at the next check and returns a Status saying so.
 using ProgressCallback = std::function<bool(double fraction, const char* stage)>;
 
+/**
+ * How a plan is shared among processes (MorphPlan::build). Every process holds the whole source and
+ * target positions (24 bytes a point each) and the small global problem (nodes, quadrature points,
+ * continuation: replicated, the same arithmetic on every process); it builds and evaluates the surfels
+ * (charts, shape functions, forms, frames: most of the memory and of a frame's time) only for its own
+ * points and the quadrature points. Global sums (quadrature weights, node masses, rigid fits,
+ * totals, energy ranges) go through reduce. The default, one process and every point, is the serial
+ * plan: identical arithmetic, nothing reduced.
+ */
+struct Distribution
+{
+  /// The source points whose frames this process evaluates; a Frame's arrays follow this order. Empty:
+  /// every point, in order.
+  std::vector<std::size_t> points;
+  /// Per entry of points: 1 if this process counts the point in global sums (a point that two pieces
+  /// share is counted by one of them). Empty: every entry counts.
+  std::vector<unsigned char> counted;
+  /// The global reduction (vtkMultiProcessController::AllReduce in the filter). Empty: one process.
+  ReduceCallback reduce;
+};
+
 /// Solver diagnostics of one frame.
 struct FrameDiagnostics
 {
@@ -31,7 +53,8 @@ struct FrameDiagnostics
   double estimatedError = -1.0;
 };
 
-/// One in-between shape. Arrays are per surfel (per input point), 3 components where stated.
+/// One in-between shape. Arrays are per surfel (per input point; with a Distribution, per entry of its
+/// points), 3 components where stated. Totals and ranges are global.
 struct Frame
 {
   double t = 0.0;
@@ -98,8 +121,10 @@ public:
   /// Build the plan for a source point set (3n doubles, xyz interleaved).
   /// Returns nullptr and an error Status on bad input; the inputs are never modified. No call of this
   /// class throws: running out of memory, here or in a worker thread, comes back as an error Status.
+  /// distribution: this process's share of a plan spread over several processes (see Distribution);
+  /// every process then makes the same calls with the same whole source and target.
   static std::unique_ptr<MorphPlan> build(const std::vector<double>& source, const GeometryOptions& options,
-    Status& status, const ProgressCallback& progress = {});
+    Status& status, const ProgressCallback& progress = {}, Distribution distribution = {});
 
   ~MorphPlan();
   MorphPlan(const MorphPlan&) = delete;

@@ -65,11 +65,9 @@ inline Eigen::Matrix3d detailFrame(const SurfaceGeometry& g)
   return F;
 }
 
-/// Per surfel (one per input point).
+/// Per surfel: what a frame and an assembly read besides the packed shape functions (PlanData).
 struct Surfel
 {
-  std::vector<std::size_t> nodes; // sorted node indices
-  ShapeFunctions sf;              // emptied once packed into PlanData::packed (radius, condition stay)
   double area = 0.0;
   bool valid = true;         // source geometry well defined
   Eigen::Matrix2d g0, b0;    // source forms
@@ -81,13 +79,21 @@ struct Surfel
 
 /// What build() makes from the source and the GeometryOptions. Rebuilt only when those change (the
 /// sparsity pattern's symbolic analysis also when SolverOptions::solver changes).
+///
+/// Surfels are stored for the points this process outputs and for the quadrature points (serial: every
+/// point, surfel q is point q). Every per-surfel array (here, in TargetData, MaterialData,
+/// OrientationData) is indexed by the stored surfel q; points[q] is its source point; output[j] is the
+/// stored surfel of the j-th output point (Distribution::points).
 struct PlanData
 {
   GeometryOptions geometry;
-  Points source;
+  Points source;                      // the whole source, every point
   std::vector<std::size_t> nodeIndex; // simulation nodes, indices into source
   Points nodes0;                      // their positions
   std::vector<Surfel> surfels;
+  std::vector<std::uint32_t> points;      // per surfel: its source point
+  std::vector<std::uint32_t> output;      // per output point: its surfel
+  std::vector<double> outputWeight;       // per output point: its area in global sums (0: counted elsewhere)
   std::vector<double> areaWeights;        // per surfel
   std::size_t K = 0;                      // neighbours per surfel (the same for all)
   std::vector<double> packed;             // per surfel, per neighbour: phi, d1, d2, d11, d12, d22
@@ -106,6 +112,8 @@ struct PlanData
   {
     return evaluateGeometry(coeffs(q), nodesOf(q), K, x, g);
   }
+  /// The source point of output point j.
+  std::size_t outputPoint(std::size_t j) const { return points[output[j]]; }
 };
 
 /// The target and its forms in the source charts. Set by setTarget().
@@ -193,6 +201,7 @@ struct OrientationData
 class MorphPlanImpl
 {
 public:
+  Distribution distribution; // Distribution::points resolved into PlanData::output at build
   PlanData plan;
   OrientationData orientation;
   TargetData target;
@@ -201,6 +210,17 @@ public:
   PathData path;
   PlanStatistics stats;
 
+  /// A global reduction (Distribution::reduce); one process: nothing to combine.
+  void reduce(double* values, std::size_t count, ReduceOp op) const
+  {
+    reduceWith(&distribution.reduce, values, count, op);
+  }
+  /// The best rigid motion of the output points a -> b (weights PlanData::outputWeight), global.
+  RigidMotion outputKabsch(const Points& a, const Points& b) const
+  {
+    return kabsch(a, b, plan.outputWeight, &distribution.reduce);
+  }
+
   // PlanSetup.cpp
   /// Nodes by shape and the model on them; with NodePlacement::Need only the diagonal (nodes at target).
   Status buildPlan(const ProgressCallback& progress);
@@ -208,7 +228,9 @@ public:
   Status placeNodesByNeed(const ProgressCallback& progress);
   void orient();
   bool modelBuilt() const { return !plan.surfels.empty(); }
-  Status chooseQuadrature(const ProgressCallback& progress);
+  std::vector<std::uint32_t> storeSurfels(const std::vector<std::size_t>& candidates);
+  Status chooseQuadrature(const std::vector<std::size_t>& candidates, const std::vector<std::uint32_t>& surfelOf,
+    bool everyPoint, const ProgressCallback& progress);
   Status setPattern();
 
   // TargetForms.cpp

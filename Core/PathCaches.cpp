@@ -7,6 +7,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 
 namespace pointmorph
 {
@@ -21,7 +23,7 @@ void MorphPlanImpl::cacheStateJets()
 {
   path.stateJets.clear();
   stats.frameCacheBytes = 0;
-  const std::size_t n = plan.surfels.size();
+  const std::size_t n = plan.output.size(); // the output points' jets: a frame evaluates only those
   const std::size_t bytes = path.states.size() * 2 * n * sizeof(ApproximantJet);
   if (!solver.frameCache || target.rigid || double(bytes) > solver.frameCacheBudget * double(1 << 20))
   {
@@ -34,16 +36,17 @@ void MorphPlanImpl::cacheStateJets()
     std::vector<ApproximantJet>& jets = path.stateJets[k];
     jets.resize(2 * n);
     parallelFor(n, ParallelWork / std::max<std::size_t>(plan.K, 1), [&](std::size_t begin, std::size_t end) {
-      for (std::size_t q = begin; q < end; ++q)
+      for (std::size_t j = begin; j < end; ++j)
       {
-        evaluateJet(plan.coeffs(q), plan.nodesOf(q), plan.K, state.x, jets[2 * q]);
+        const std::size_t q = plan.output[j];
+        evaluateJet(plan.coeffs(q), plan.nodesOf(q), plan.K, state.x, jets[2 * j]);
         if (state.v.empty())
         {
-          jets[2 * q + 1].columns.setZero();
+          jets[2 * j + 1].columns.setZero();
         }
         else
         {
-          evaluateJet(plan.coeffs(q), plan.nodesOf(q), plan.K, state.v, jets[2 * q + 1]);
+          evaluateJet(plan.coeffs(q), plan.nodesOf(q), plan.K, state.v, jets[2 * j + 1]);
         }
       }
     });
@@ -53,18 +56,70 @@ void MorphPlanImpl::cacheStateJets()
 
 namespace
 {
-// The smallest value and the 99th percentile (nearest rank) of values; reorders them.
-void minAndPercentile(std::vector<double>& values, double range[2])
+// A double's bits as an unsigned key in the same order (negative values flipped), for radix selection.
+std::uint64_t orderedKey(double v)
+{
+  std::uint64_t bits;
+  std::memcpy(&bits, &v, sizeof bits);
+  return (bits >> 63) ? ~bits : bits | (std::uint64_t(1) << 63);
+}
+
+// The smallest value and the 99th percentile (nearest rank) of values; reorders them. With reduce, of
+// the values of all processes, exactly: the rank-th smallest key is found a byte at a time, each byte
+// by one reduced 256-bin histogram (8 reductions), so the range equals the one-process range.
+void minAndPercentile(std::vector<double>& values, double range[2], const ReduceCallback* reduce)
 {
   range[0] = range[1] = 0.0;
-  if (values.empty())
+  if (!(reduce && *reduce))
+  {
+    if (values.empty())
+    {
+      return;
+    }
+    range[0] = *std::min_element(values.begin(), values.end());
+    const auto rank = std::ptrdiff_t(std::ceil(0.99 * double(values.size()))) - 1;
+    std::nth_element(values.begin(), values.begin() + rank, values.end());
+    range[1] = values[std::size_t(rank)];
+    return;
+  }
+  double count = double(values.size()), smallest = HUGE_VAL;
+  for (double v : values)
+  {
+    smallest = std::min(smallest, v);
+  }
+  reduceWith(reduce, &count, 1, ReduceOp::Sum);
+  reduceWith(reduce, &smallest, 1, ReduceOp::Min);
+  if (count == 0.0)
   {
     return;
   }
-  range[0] = *std::min_element(values.begin(), values.end());
-  const auto rank = std::ptrdiff_t(std::ceil(0.99 * double(values.size()))) - 1;
-  std::nth_element(values.begin(), values.begin() + rank, values.end());
-  range[1] = values[std::size_t(rank)];
+  range[0] = smallest;
+  double rank = std::ceil(0.99 * count) - 1; // values below the wanted one
+  std::uint64_t prefix = 0;
+  std::vector<double> histogram(256);
+  for (int byte = 7; byte >= 0; --byte)
+  {
+    const int shift = 8 * byte;
+    const std::uint64_t high = byte == 7 ? 0 : ~std::uint64_t(0) << (shift + 8); // the bytes fixed so far
+    std::fill(histogram.begin(), histogram.end(), 0.0);
+    for (double v : values)
+    {
+      const std::uint64_t key = orderedKey(v);
+      if ((key & high) == prefix)
+      {
+        histogram[(key >> shift) & 255] += 1.0;
+      }
+    }
+    reduceWith(reduce, histogram.data(), histogram.size(), ReduceOp::Sum);
+    std::size_t b = 0;
+    while (b < 255 && rank >= histogram[b])
+    {
+      rank -= histogram[b++];
+    }
+    prefix |= std::uint64_t(b) << shift;
+  }
+  const std::uint64_t bits = (prefix >> 63) ? prefix & ~(std::uint64_t(1) << 63) : ~prefix;
+  std::memcpy(&range[1], &bits, sizeof bits);
 }
 } // namespace
 
@@ -85,11 +140,23 @@ void MorphPlanImpl::computeEnergyRanges()
   for (std::size_t k = 0; k < path.states.size(); ++k)
   {
     evaluateFrame(path.states[k].x, path.times[k], state);
-    stretching.insert(stretching.end(), state.stretchingEnergy.begin(), state.stretchingEnergy.end());
-    bending.insert(bending.end(), state.bendingEnergy.begin(), state.bendingEnergy.end());
+    if (distribution.counted.empty())
+    {
+      stretching.insert(stretching.end(), state.stretchingEnergy.begin(), state.stretchingEnergy.end());
+      bending.insert(bending.end(), state.bendingEnergy.begin(), state.bendingEnergy.end());
+      continue;
+    }
+    for (std::size_t j = 0; j < state.stretchingEnergy.size(); ++j)
+    {
+      if (distribution.counted[j]) // a point two pieces share is one value of the range
+      {
+        stretching.push_back(state.stretchingEnergy[j]);
+        bending.push_back(state.bendingEnergy[j]);
+      }
+    }
   }
-  minAndPercentile(stretching, path.stretchingRange);
-  minAndPercentile(bending, path.bendingRange);
+  minAndPercentile(stretching, path.stretchingRange, &distribution.reduce);
+  minAndPercentile(bending, path.bendingRange, &distribution.reduce);
 }
 
 } // namespace pointmorph

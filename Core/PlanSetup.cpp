@@ -12,6 +12,7 @@
 #include <Eigen/Dense>
 
 #include <cmath>
+#include <numeric>
 #include <string>
 
 namespace pointmorph
@@ -93,20 +94,21 @@ Status MorphPlanImpl::placeNodesByNeed(const ProgressCallback& progress)
 
 void MorphPlanImpl::orient()
 {
-  const std::size_t n = plan.surfels.size();
+  const std::size_t m = plan.surfels.size();
   orientation.sign.clear();
   orientation.reference.clear();
   const std::vector<double>& given = orientation.given;
-  if (given.size() != 3 * n || n == 0)
+  if (given.size() != 3 * plan.source.size() || m == 0)
   {
     return;
   }
-  std::vector<double> sign(n, 1.0);
-  std::vector<Eigen::Vector3d> reference(n, Eigen::Vector3d::Zero());
+  std::vector<double> sign(m, 1.0);
+  std::vector<Eigen::Vector3d> reference(m, Eigen::Vector3d::Zero());
   const double trust = std::cos(MorphPlan::EstimatedNormalTrust);
-  for (std::size_t q = 0; q < n; ++q)
+  for (std::size_t q = 0; q < m; ++q)
   {
-    const Eigen::Vector3d r(given[3 * q], given[3 * q + 1], given[3 * q + 2]);
+    const double* g = given.data() + 3 * plan.points[q];
+    const Eigen::Vector3d r(g[0], g[1], g[2]);
     const double d = r.dot(plan.surfels[q].normal0);
     sign[q] = std::isfinite(d) && d < 0.0 ? -1.0 : 1.0;
     const double length = r.norm();
@@ -118,6 +120,50 @@ void MorphPlanImpl::orient()
   }
   orientation.sign = std::move(sign);
   orientation.reference = std::move(reference);
+}
+
+// Which surfels this process stores: its output points and the quadrature candidates (serial: all, in
+// point order). Returns, per source point, its surfel (or NoSurfel).
+std::vector<std::uint32_t> MorphPlanImpl::storeSurfels(const std::vector<std::size_t>& candidates)
+{
+  const std::size_t n = plan.source.size();
+  constexpr std::uint32_t NoSurfel = UINT32_MAX;
+  std::vector<std::uint32_t> surfelOf(n, NoSurfel);
+  const std::vector<std::size_t>& outputs = distribution.points;
+  if (outputs.empty())
+  {
+    plan.points.resize(n);
+    for (std::size_t q = 0; q < n; ++q)
+    {
+      plan.points[q] = surfelOf[q] = std::uint32_t(q);
+    }
+    plan.output = plan.points;
+    return surfelOf;
+  }
+  std::vector<unsigned char> needed(n, 0);
+  for (std::size_t p : outputs)
+  {
+    needed[p] = 1;
+  }
+  for (std::size_t p : candidates)
+  {
+    needed[p] = 1;
+  }
+  plan.points.clear();
+  for (std::size_t p = 0; p < n; ++p)
+  {
+    if (needed[p])
+    {
+      surfelOf[p] = std::uint32_t(plan.points.size());
+      plan.points.push_back(std::uint32_t(p));
+    }
+  }
+  plan.output.resize(outputs.size());
+  for (std::size_t j = 0; j < outputs.size(); ++j)
+  {
+    plan.output[j] = surfelOf[outputs[j]];
+  }
+  return surfelOf;
 }
 
 // The model on given nodes: neighbourhoods, charts, shape functions, source forms, quadrature, pattern.
@@ -137,6 +183,30 @@ Status MorphPlanImpl::buildModel(std::vector<std::size_t> nodes, const ProgressC
   {
     return Status::cancelled();
   }
+  // Quadrature points: every point while the nodes are all the points; with fewer nodes, a clustered
+  // subset (QuadraturePerNode per node) chosen by the source's shape alone, so before the surfels: a
+  // process then stores only the surfels of its own points and of the quadrature points.
+  std::size_t wanted = plan.geometry.numberOfQuadraturePoints;
+  if (wanted == 0)
+  {
+    wanted = plan.nodes0.size() == n ? n : std::min(n, QuadraturePerNode * plan.nodes0.size());
+  }
+  wanted = std::min(wanted, n);
+  std::vector<std::size_t> candidates;
+  if (wanted == n)
+  {
+    candidates.resize(n);
+    std::iota(candidates.begin(), candidates.end(), std::size_t(0));
+  }
+  else
+  {
+    // By the source's shape also with nodes by need: quadrature that followed the need as well was no
+    // better on the partial bend (arc error 1.090e-4 against 1.086e-4) and worse on horse-01 at 1024
+    // nodes (edge distortion 0.0069 against 0.0059), the parts with few nodes being under-integrated.
+    candidates = selectNodesByClustering(plan.source, wanted);
+  }
+  const std::vector<std::uint32_t> surfelOf = storeSurfels(candidates);
+  const std::size_t m = plan.points.size();
 
   const PointIndex nodeTree(plan.nodes0);
   std::unique_ptr<PointIndex> surfelTree;
@@ -146,21 +216,30 @@ Status MorphPlanImpl::buildModel(std::vector<std::size_t> nodes, const ProgressC
     surfelTree = std::make_unique<PointIndex>(plan.source);
   }
 
-  plan.surfels.assign(n, Surfel());
-  std::vector<double> growth(n, 1.0);
-  for (std::size_t begin = 0; begin < n; begin += PlanChunk)
+  plan.K = std::size_t(K);
+  plan.surfels.assign(m, Surfel());
+  plan.packed.assign(6 * plan.K * m, 0.0);
+  plan.packedNodes.assign(plan.K * m, 0);
+  std::vector<double> growth(m, 1.0), condition(m, 0.0);
+  std::vector<unsigned char> pseudoInverse(m, 0);
+  for (std::size_t begin = 0; begin < m; begin += PlanChunk)
   {
-    const std::size_t end = std::min(n, begin + PlanChunk);
+    const std::size_t end = std::min(m, begin + PlanChunk);
     parallelFor(end - begin, 8, [&](std::size_t chunkBegin, std::size_t chunkEnd) {
+      // Scratch per worker and chunk, not per surfel: allocation was a third of the 1M set-up.
+      std::vector<std::size_t> idx, sidx;
+      std::vector<double> d2, sd2;
+      std::vector<Eigen::Vector2d> local;
+      ShapeFunctions sf;
       for (long long qq = (long long)(begin + chunkBegin); qq < (long long)(begin + chunkEnd); ++qq)
       {
         const std::size_t q = std::size_t(qq);
+        const Eigen::Vector3d& point = plan.source[plan.points[q]];
         Surfel& s = plan.surfels[q];
-        std::vector<std::size_t> idx;
-        std::vector<double> d2;
-        nodeTree.nearest(plan.source[q], K, idx, d2);
+        nodeTree.nearest(point, K, idx, d2);
         std::sort(idx.begin(), idx.end()); // ascending node index: a < b implies I_a < I_b in assembly
-        s.nodes = idx;
+        std::uint32_t* nodesOfQ = plan.packedNodes.data() + plan.K * q;
+        std::copy(idx.begin(), idx.end(), nodesOfQ);
         double rK = 0.0;
         for (double d : d2)
         {
@@ -168,12 +247,10 @@ Status MorphPlanImpl::buildModel(std::vector<std::size_t> nodes, const ProgressC
         }
         if (plan.geometry.areas.empty())
         {
-          std::vector<std::size_t> sidx;
-          std::vector<double> sd2;
           double rArea = rK;
           if (surfelTree)
           {
-            surfelTree->nearest(plan.source[q], K + 1, sidx, sd2);
+            surfelTree->nearest(point, K + 1, sidx, sd2);
             rArea = std::sqrt(sd2.back());
           }
           // K neighbours within rArea (plus the point itself when it is a node): area per point.
@@ -181,28 +258,32 @@ Status MorphPlanImpl::buildModel(std::vector<std::size_t> nodes, const ProgressC
         }
         else
         {
-          s.area = plan.geometry.areas[q];
+          s.area = plan.geometry.areas[plan.points[q]];
         }
-        const Chart chart = computeChart(plan.source[q], plan.nodes0, s.nodes);
-        std::vector<Eigen::Vector2d> local(s.nodes.size());
-        for (std::size_t a = 0; a < s.nodes.size(); ++a)
+        const Chart chart = computeChart(point, plan.nodes0, idx);
+        local.resize(idx.size());
+        for (std::size_t a = 0; a < idx.size(); ++a)
         {
-          local[a] = chart.local(plan.nodes0[s.nodes[a]]);
+          local[a] = chart.local(plan.nodes0[idx[a]]);
         }
         // 5% beyond the K-th neighbour so that it keeps a (small) weight.
         const double r0 = 1.05 * std::max(rK, 1e-300);
         shapeFunctionsWithSupportGuard(
-          local, r0, Eigen::Vector2d::Zero(), plan.geometry.basis, plan.geometry.conditionLimit, s.sf);
-        growth[q] = s.sf.radius / r0;
+          local, r0, Eigen::Vector2d::Zero(), plan.geometry.basis, plan.geometry.conditionLimit, sf);
+        growth[q] = sf.radius / r0;
+        condition[q] = sf.condition;
+        pseudoInverse[q] = sf.pseudoInverse ? 1 : 0;
+        // Packed straight into the plan's stream (the per-frame kernels' layout).
+        packShapeFunctions(sf, plan.packed.data() + 6 * plan.K * q);
         SurfaceGeometry geo;
-        s.valid = evaluateGeometry(s.sf, s.nodes, plan.nodes0, geo);
+        s.valid = plan.geometryAt(q, plan.nodes0, geo);
         s.g0 = geo.g;
         s.b0 = geo.b;
         s.position0 = geo.position;
         s.normal0 = geo.normal;
         if (s.valid)
         {
-          s.detail0 = detailFrame(geo).transpose() * (plan.source[q] - geo.position);
+          s.detail0 = detailFrame(geo).transpose() * (point - geo.position);
         }
         else
         {
@@ -211,37 +292,43 @@ Status MorphPlanImpl::buildModel(std::vector<std::size_t> nodes, const ProgressC
         }
       }
     });
-    if (!report(progress, 0.05 + 0.8 * double(end) / double(n), "shape functions"))
+    if (!report(progress, 0.05 + 0.8 * double(end) / double(m), "shape functions"))
     {
       return Status::cancelled();
     }
   }
-  // Pack shape functions and node lists contiguously for the per-frame kernels; drop the loose copies.
-  plan.K = std::size_t(K);
-  plan.packed.clear();
-  plan.packed.reserve(6 * plan.K * n);
-  plan.packedNodes.resize(plan.K * n);
-  for (std::size_t q = 0; q < n; ++q)
+  plan.areaWeights.resize(m);
+  for (std::size_t q = 0; q < m; ++q)
   {
-    Surfel& s = plan.surfels[q];
-    packShapeFunctions(s.sf, plan.packed);
-    std::copy(s.nodes.begin(), s.nodes.end(), plan.packedNodes.begin() + std::ptrdiff_t(plan.K * q));
-    s.sf.phi = std::vector<double>();
-    s.sf.d1 = s.sf.d2 = s.sf.d11 = s.sf.d12 = s.sf.d22 = std::vector<double>();
+    plan.areaWeights[q] = plan.surfels[q].area;
   }
-  std::size_t valid = 0;
-  double growthSum = 0.0;
-  plan.areaWeights.resize(n);
-  for (std::size_t q = 0; q < n; ++q)
+  const std::vector<unsigned char>& counted = distribution.counted;
+  plan.outputWeight.resize(plan.output.size());
+  for (std::size_t j = 0; j < plan.output.size(); ++j)
   {
-    const Surfel& s = plan.surfels[q];
-    stats.pseudoInverseCharts += s.sf.pseudoInverse ? 1 : 0;
-    stats.maxMomentCondition = std::max(stats.maxMomentCondition, s.sf.condition);
-    growthSum += growth[q];
-    valid += s.valid ? 1 : 0;
-    plan.areaWeights[q] = s.area;
+    plan.outputWeight[j] = counted.empty() || counted[j] ? plan.areaWeights[plan.output[j]] : 0.0;
   }
-  stats.meanSupportGrowth = growthSum / double(n);
+  // Statistics over the points (each counted by one process).
+  double sums[4] = { 0.0, 0.0, 0.0, 0.0 }; // valid, pseudo-inverse charts, support growth, points
+  double maxCondition = 0.0;
+  for (std::size_t j = 0; j < plan.output.size(); ++j)
+  {
+    if (counted.empty() || counted[j])
+    {
+      const std::size_t q = plan.output[j];
+      sums[0] += plan.surfels[q].valid ? 1 : 0;
+      sums[1] += pseudoInverse[q];
+      sums[2] += growth[q];
+      sums[3] += 1;
+      maxCondition = std::max(maxCondition, condition[q]);
+    }
+  }
+  reduce(sums, 4, ReduceOp::Sum);
+  reduce(&maxCondition, 1, ReduceOp::Max);
+  const std::size_t valid = std::size_t(sums[0]);
+  stats.pseudoInverseCharts = int(sums[1]);
+  stats.maxMomentCondition = maxCondition;
+  stats.meanSupportGrowth = sums[2] / double(n);
   if (valid < n / 2 + 1)
   {
     return Status::invalid("the surface approximant is degenerate at " + std::to_string(n - valid) + " of " +
@@ -249,37 +336,30 @@ Status MorphPlanImpl::buildModel(std::vector<std::size_t> nodes, const ProgressC
       " points (nearly coincident or collinear neighbourhoods): raise NeighborhoodSize "
       "or remove duplicate points");
   }
-  if (Status s = chooseQuadrature(progress); !s)
+  if (Status s = chooseQuadrature(candidates, surfelOf, wanted == n, progress); !s)
   {
     return s;
   }
   return setPattern();
 }
 
-// Quadrature points: every surfel while the nodes are all the points; with fewer nodes, a clustered
-// subset (QuadraturePerNode per node) whose weights are the areas of the surfels nearest to each.
+// Quadrature points: the valid candidates. Every surfel weighs its own area when all points are
+// quadrature points; with a subset, each weighs the areas of the points nearest to it (a global sum).
 // The energy then costs O(nodes), not O(surfels), per assembly: the nodes' approximant cannot resolve
 // more than a few quadrature points per node anyway.
-Status MorphPlanImpl::chooseQuadrature(const ProgressCallback& progress)
+Status MorphPlanImpl::chooseQuadrature(const std::vector<std::size_t>& candidates,
+  const std::vector<std::uint32_t>& surfelOf, bool everyPoint, const ProgressCallback& progress)
 {
-  const std::size_t n = plan.surfels.size();
-  std::size_t wanted = plan.geometry.numberOfQuadraturePoints;
-  if (wanted == 0)
-  {
-    wanted = plan.nodes0.size() == n ? n : std::min(n, QuadraturePerNode * plan.nodes0.size());
-  }
-  wanted = std::min(wanted, n);
-  std::vector<std::size_t> candidates;
   plan.quadrature.clear();
-  if (wanted == n)
+  for (std::size_t p : candidates)
   {
-    for (std::size_t q = 0; q < n; ++q)
+    if (plan.surfels[surfelOf[p]].valid)
     {
-      if (plan.surfels[q].valid)
-      {
-        plan.quadrature.push_back(q);
-      }
+      plan.quadrature.push_back(surfelOf[p]);
     }
+  }
+  if (everyPoint)
+  {
     plan.quadratureWeight.resize(plan.quadrature.size());
     for (std::size_t j = 0; j < plan.quadrature.size(); ++j)
     {
@@ -288,46 +368,45 @@ Status MorphPlanImpl::chooseQuadrature(const ProgressCallback& progress)
   }
   else
   {
-    // By the source's shape also with nodes by need: quadrature that followed the need as well was no
-    // better on the partial bend (arc error 1.090e-4 against 1.086e-4) and worse on horse-01 at 1024
-    // nodes (edge distortion 0.0069 against 0.0059), the parts with few nodes being under-integrated.
-    for (std::size_t q : selectNodesByClustering(plan.source, wanted))
-    {
-      if (plan.surfels[q].valid)
-      {
-        plan.quadrature.push_back(q);
-      }
-    }
     Points reps(plan.quadrature.size());
     for (std::size_t j = 0; j < reps.size(); ++j)
     {
-      reps[j] = plan.source[plan.quadrature[j]];
+      reps[j] = plan.source[plan.points[plan.quadrature[j]]];
     }
     const PointIndex index(reps);
     plan.quadratureWeight.assign(plan.quadrature.size(), 0.0);
     std::vector<std::size_t> idx;
     std::vector<double> d2;
-    for (std::size_t q = 0; q < n; ++q)
+    for (std::size_t j = 0; j < plan.output.size(); ++j)
     {
-      index.nearest(plan.source[q], 1, idx, d2);
-      plan.quadratureWeight[idx[0]] += plan.surfels[q].area;
+      if (distribution.counted.empty() || distribution.counted[j])
+      {
+        index.nearest(plan.source[plan.outputPoint(j)], 1, idx, d2);
+        plan.quadratureWeight[idx[0]] += plan.areaWeights[plan.output[j]];
+      }
     }
+    reduce(plan.quadratureWeight.data(), plan.quadratureWeight.size(), ReduceOp::Sum);
   }
   if (!report(progress, 0.9, "quadrature"))
   {
     return Status::cancelled();
   }
-  // Lumped node masses for the rigid-mode constraint.
+  // Lumped node masses for the rigid-mode constraint: a sum over every point.
   plan.nodeMass.assign(plan.nodes0.size(), 0.0);
-  for (std::size_t q = 0; q < n; ++q)
+  for (std::size_t j = 0; j < plan.output.size(); ++j)
   {
-    const double* c = plan.coeffs(q);
-    const std::uint32_t* nodes = plan.nodesOf(q);
-    for (std::size_t a = 0; a < plan.K; ++a)
+    if (distribution.counted.empty() || distribution.counted[j])
     {
-      plan.nodeMass[nodes[a]] += plan.surfels[q].area * c[6 * a];
+      const std::size_t q = plan.output[j];
+      const double* c = plan.coeffs(q);
+      const std::uint32_t* nodes = plan.nodesOf(q);
+      for (std::size_t a = 0; a < plan.K; ++a)
+      {
+        plan.nodeMass[nodes[a]] += plan.surfels[q].area * c[6 * a];
+      }
     }
   }
+  reduce(plan.nodeMass.data(), plan.nodeMass.size(), ReduceOp::Sum);
   double mean = 0.0;
   for (double m : plan.nodeMass)
   {
@@ -346,7 +425,8 @@ Status MorphPlanImpl::setPattern()
   std::vector<std::vector<std::size_t>> lists(plan.quadrature.size());
   for (std::size_t j = 0; j < plan.quadrature.size(); ++j)
   {
-    lists[j] = plan.surfels[plan.quadrature[j]].nodes;
+    const std::uint32_t* nodes = plan.nodesOf(plan.quadrature[j]);
+    lists[j].assign(nodes, nodes + plan.K);
   }
   if (Status s = plan.system.setPattern(plan.nodes0.size(), lists, solver.solver); !s)
   {

@@ -58,15 +58,7 @@ Status nonrigidRegistration(const Points& placed, const Points& placedNormals, c
   {
     return s;
   }
-  if (Status s = impl.buildPlan(buildProgress); !s)
-  {
-    return s;
-  }
-  if (Status s = impl.chooseQuadrature(buildProgress); !s)
-  {
-    return s;
-  }
-  if (Status s = impl.setPattern(); !s)
+  if (Status s = impl.buildPlan(buildProgress); !s) // with the quadrature and the pattern
   {
     return s;
   }

@@ -7,31 +7,35 @@
 namespace pointmorph
 {
 
-Eigen::Vector3d weightedCentroid(const std::vector<Eigen::Vector3d>& points, const std::vector<double>& w)
+Eigen::Vector3d weightedCentroid(
+  const std::vector<Eigen::Vector3d>& points, const std::vector<double>& w, const ReduceCallback* reduce)
 {
-  Eigen::Vector3d c = Eigen::Vector3d::Zero();
-  double total = 0.0;
+  Eigen::Vector4d sums = Eigen::Vector4d::Zero(); // c, total
   for (std::size_t i = 0; i < points.size(); ++i)
   {
     const double wi = w.empty() ? 1.0 : w[i];
-    c += wi * points[i];
-    total += wi;
+    sums.head<3>() += wi * points[i];
+    sums[3] += wi;
   }
-  return total > 0.0 ? Eigen::Vector3d(c / total) : c;
+  reduceWith(reduce, sums.data(), 4, ReduceOp::Sum);
+  const Eigen::Vector3d c = sums.head<3>();
+  return sums[3] > 0.0 ? Eigen::Vector3d(c / sums[3]) : c;
 }
 
-RigidMotion kabsch(
-  const std::vector<Eigen::Vector3d>& a, const std::vector<Eigen::Vector3d>& b, const std::vector<double>& w)
+RigidMotion kabsch(const std::vector<Eigen::Vector3d>& a, const std::vector<Eigen::Vector3d>& b,
+  const std::vector<double>& w, const ReduceCallback* reduce)
 {
-  Eigen::Vector3d ca = Eigen::Vector3d::Zero(), cb = Eigen::Vector3d::Zero();
-  double total = 0.0;
+  Eigen::Matrix<double, 7, 1> sums = Eigen::Matrix<double, 7, 1>::Zero(); // ca, cb, total
   for (std::size_t i = 0; i < a.size(); ++i)
   {
     const double wi = w.empty() ? 1.0 : w[i];
-    ca += wi * a[i];
-    cb += wi * b[i];
-    total += wi;
+    sums.segment<3>(0) += wi * a[i];
+    sums.segment<3>(3) += wi * b[i];
+    sums[6] += wi;
   }
+  reduceWith(reduce, sums.data(), 7, ReduceOp::Sum);
+  Eigen::Vector3d ca = sums.segment<3>(0), cb = sums.segment<3>(3);
+  const double total = sums[6];
   RigidMotion m;
   if (!(total > 0.0))
   {
@@ -45,6 +49,7 @@ RigidMotion kabsch(
     const double wi = w.empty() ? 1.0 : w[i];
     H += wi * (a[i] - ca) * (b[i] - cb).transpose();
   }
+  reduceWith(reduce, H.data(), 9, ReduceOp::Sum);
   Eigen::JacobiSVD<Eigen::Matrix3d> svd(H, Eigen::ComputeFullU | Eigen::ComputeFullV);
   Eigen::Matrix3d V = svd.matrixV();
   const Eigen::Matrix3d U = svd.matrixU();
@@ -69,16 +74,17 @@ RigidMotion interpolate(const RigidMotion& m, double t)
 }
 
 double rmsAfter(const RigidMotion& m, const std::vector<Eigen::Vector3d>& a,
-  const std::vector<Eigen::Vector3d>& b, const std::vector<double>& w)
+  const std::vector<Eigen::Vector3d>& b, const std::vector<double>& w, const ReduceCallback* reduce)
 {
-  double sum = 0.0, total = 0.0;
+  double sums[2] = { 0.0, 0.0 }; // sum, total
   for (std::size_t i = 0; i < a.size(); ++i)
   {
     const double wi = w.empty() ? 1.0 : w[i];
-    sum += wi * (m.apply(a[i]) - b[i]).squaredNorm();
-    total += wi;
+    sums[0] += wi * (m.apply(a[i]) - b[i]).squaredNorm();
+    sums[1] += wi;
   }
-  return total > 0.0 ? std::sqrt(sum / total) : 0.0;
+  reduceWith(reduce, sums, 2, ReduceOp::Sum);
+  return sums[1] > 0.0 ? std::sqrt(sums[0] / sums[1]) : 0.0;
 }
 
 } // namespace pointmorph

@@ -1,6 +1,8 @@
 // PointMorph Core: rigid alignment (Kabsch) and interpolation of rigid motions (slerp).
 #pragma once
 
+#include "Reduction.h"
+
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
@@ -18,20 +20,24 @@ struct RigidMotion
   Eigen::Vector3d apply(const Eigen::Vector3d& x) const { return rotation * (x - from) + to; }
 };
 
-/// Weighted centroid (empty weights = uniform).
-Eigen::Vector3d weightedCentroid(
-  const std::vector<Eigen::Vector3d>& points, const std::vector<double>& weights = {});
+/// Weighted centroid (empty weights = uniform). With reduce, of the points of all processes (each
+/// process passes its own; the sums are reduced).
+Eigen::Vector3d weightedCentroid(const std::vector<Eigen::Vector3d>& points,
+  const std::vector<double>& weights = {}, const ReduceCallback* reduce = nullptr);
 
 /// Weighted Kabsch: the proper rotation and translation that best map a onto b (points with zero
-/// weight ignored; empty weights = uniform). Reflections are excluded.
+/// weight ignored; empty weights = uniform). Reflections are excluded. With reduce, of the points of all
+/// processes: two reductions (the centroids, then the covariance about them), so that the result is
+/// the one-process result up to the order of the sums.
 RigidMotion kabsch(const std::vector<Eigen::Vector3d>& a, const std::vector<Eigen::Vector3d>& b,
-  const std::vector<double>& weights = {});
+  const std::vector<double>& weights = {}, const ReduceCallback* reduce = nullptr);
 
 /// Interpolate the identity (t = 0) and `m` (t = 1): rotation by quaternion slerp, centre linearly.
 RigidMotion interpolate(const RigidMotion& m, double t);
 
 /// Weighted RMS of |R a + c - b| after the motion.
 double rmsAfter(const RigidMotion& m, const std::vector<Eigen::Vector3d>& a,
-  const std::vector<Eigen::Vector3d>& b, const std::vector<double>& weights = {});
+  const std::vector<Eigen::Vector3d>& b, const std::vector<double>& weights = {},
+  const ReduceCallback* reduce = nullptr);
 
 } // namespace pointmorph

@@ -74,20 +74,24 @@ bool evaluateGeometry(const double* packed, const std::uint32_t* nodes, std::siz
   return geometryFromJet(jet, out);
 }
 
-void packShapeFunctions(const ShapeFunctions& sf, std::vector<double>& packed)
+void packShapeFunctions(const ShapeFunctions& sf, double* packed)
 {
-  for (std::size_t a = 0; a < sf.size(); ++a)
+  for (std::size_t a = 0; a < sf.size(); ++a, packed += 6)
   {
-    packed.insert(packed.end(), { sf.phi[a], sf.d1[a], sf.d2[a], sf.d11[a], sf.d12[a], sf.d22[a] });
+    packed[0] = sf.phi[a];
+    packed[1] = sf.d1[a];
+    packed[2] = sf.d2[a];
+    packed[3] = sf.d11[a];
+    packed[4] = sf.d12[a];
+    packed[5] = sf.d22[a];
   }
 }
 
 bool evaluateGeometry(const ShapeFunctions& sf, const std::vector<std::size_t>& neighbors,
   const std::vector<Eigen::Vector3d>& x, SurfaceGeometry& out)
 {
-  std::vector<double> packed;
-  packed.reserve(6 * sf.size());
-  packShapeFunctions(sf, packed);
+  std::vector<double> packed(6 * sf.size());
+  packShapeFunctions(sf, packed.data());
   std::vector<std::uint32_t> nodes(neighbors.begin(), neighbors.end());
   return evaluateGeometry(packed.data(), nodes.data(), nodes.size(), x, out);
 }

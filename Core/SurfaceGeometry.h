@@ -55,8 +55,8 @@ bool evaluateGeometry(const ShapeFunctions& sf, const std::vector<std::size_t>& 
 bool evaluateGeometry(const double* packed, const std::uint32_t* nodes, std::size_t K,
   const std::vector<Eigen::Vector3d>& x, SurfaceGeometry& out);
 
-/// Pack shape functions in the layout above (appends 6 K values to `packed`).
-void packShapeFunctions(const ShapeFunctions& sf, std::vector<double>& packed);
+/// Pack shape functions in the layout above (writes 6 K values from `packed` on).
+void packShapeFunctions(const ShapeFunctions& sf, double* packed);
 
 /// Mean curvature H = (1/2) g^ij b_ij (sign follows the chart normal).
 double meanCurvature(const SurfaceGeometry& geometry);

@@ -16,7 +16,7 @@ namespace pointmorph
 // Target forms in the SOURCE charts: same shape functions, target node positions.
 Status MorphPlanImpl::prepareTarget(const ProgressCallback& progress)
 {
-  const std::size_t n = plan.source.size();
+  const std::size_t m = plan.surfels.size();
   Points targetNodes(plan.nodes0.size());
   for (std::size_t i = 0; i < plan.nodeIndex.size(); ++i)
   {
@@ -31,14 +31,23 @@ Status MorphPlanImpl::prepareTarget(const ProgressCallback& progress)
     }
     target.diagonal = (hi - lo).norm();
   }
-  target.rigidMotion = kabsch(plan.source, target.points, plan.areaWeights);
-  target.rigid =
-    rmsAfter(target.rigidMotion, plan.source, target.points, plan.areaWeights) <= 1e-9 * stats.diagonal;
-  target.gT.assign(n, Eigen::Matrix2d::Identity());
-  target.bT.assign(n, Eigen::Matrix2d::Zero());
-  target.detailT.assign(n, Eigen::Vector3d::Zero());
-  std::vector<unsigned char> bad(n, 0);
-  parallelFor(n, 256, [&](std::size_t chunkBegin, std::size_t chunkEnd) {
+  {
+    // The best rigid fit over every point (each counted by one process).
+    Points a(plan.output.size()), b(plan.output.size());
+    for (std::size_t j = 0; j < a.size(); ++j)
+    {
+      a[j] = plan.source[plan.outputPoint(j)];
+      b[j] = target.points[plan.outputPoint(j)];
+    }
+    target.rigidMotion = outputKabsch(a, b);
+    target.rigid = rmsAfter(target.rigidMotion, a, b, plan.outputWeight, &distribution.reduce) <=
+      1e-9 * stats.diagonal;
+  }
+  target.gT.assign(m, Eigen::Matrix2d::Identity());
+  target.bT.assign(m, Eigen::Matrix2d::Zero());
+  target.detailT.assign(m, Eigen::Vector3d::Zero());
+  std::vector<unsigned char> bad(m, 0);
+  parallelFor(m, 256, [&](std::size_t chunkBegin, std::size_t chunkEnd) {
     for (long long qq = (long long)chunkBegin; qq < (long long)chunkEnd; ++qq)
     {
       const std::size_t q = std::size_t(qq);
@@ -53,13 +62,19 @@ Status MorphPlanImpl::prepareTarget(const ProgressCallback& progress)
       }
       target.gT[q] = geo.g;
       target.bT[q] = geo.b;
-      target.detailT[q] = detailFrame(geo).transpose() * (target.points[q] - geo.position);
+      target.detailT[q] = detailFrame(geo).transpose() * (target.points[plan.points[q]] - geo.position);
     }
   });
-  const std::size_t nbad = std::size_t(std::count(bad.begin(), bad.end(), 1));
-  if (nbad > n / 2)
+  const std::size_t n = plan.source.size();
+  double nbad = 0.0; // over every point
+  for (std::size_t j = 0; j < plan.output.size(); ++j)
   {
-    return Status::invalid("the target collapses the surface at " + std::to_string(nbad) +
+    nbad += (distribution.counted.empty() || distribution.counted[j]) && bad[plan.output[j]] ? 1 : 0;
+  }
+  reduce(&nbad, 1, ReduceOp::Sum);
+  if (nbad > double(n / 2))
+  {
+    return Status::invalid("the target collapses the surface at " + std::to_string(std::size_t(nbad)) +
       " points (the correspondence may be wrong): check that target point i matches source point i");
   }
   if (!report(progress, 1.0, "target forms"))
@@ -87,8 +102,9 @@ void MorphPlanImpl::prepareMaterial()
     }
     else
     {
-      const double E = m.youngsModulus * (m.youngsModulusScale.empty() ? 1.0 : m.youngsModulusScale[q]);
-      const double h = m.thicknessPerPoint.empty() ? hAuto : m.thicknessPerPoint[q];
+      const std::size_t p = plan.points[q];
+      const double E = m.youngsModulus * (m.youngsModulusScale.empty() ? 1.0 : m.youngsModulusScale[p]);
+      const double h = m.thicknessPerPoint.empty() ? hAuto : m.thicknessPerPoint[p];
       material.alpha[q] = E * h / (1.0 - nu * nu);
       material.beta[q] = E * h * h * h / (12.0 * (1.0 - nu * nu));
     }

@@ -53,7 +53,8 @@ Patch curvedPatch(unsigned seed)
     p.ids.push_back(i);
   }
   evaluateShapeFunctions(p.local, 0.13, Eigen::Vector2d::Zero(), Basis::Quadratic, 1e12, p.sf);
-  packShapeFunctions(p.sf, p.packed);
+  p.packed.resize(6 * p.sf.size());
+  packShapeFunctions(p.sf, p.packed.data());
   return p;
 }
 
