@@ -278,7 +278,7 @@ void MorphPlanImpl::placeRigidly(double t, Frame& out) const
         a0.push_back(plan.source[p]);
         aT.push_back(target.points[p]);
         ay.push_back(y[j]);
-        w.push_back(distribution.counted.empty() || distribution.counted[j] ? 1.0 : 0.0);
+        w.push_back(counts(j) ? 1.0 : 0.0);
       }
     }
     const ReduceCallback* all = &distribution.reduce;

@@ -80,6 +80,11 @@ std::unique_ptr<MorphPlan> MorphPlan::build(const std::vector<double>& source, c
       return Status::invalid("the source has " + std::to_string(n) + " points; at most " +
         std::to_string(UINT32_MAX - 1) + " are supported: decimate it or split it over more processes");
     }
+    if (!distribution.reduce && !distribution.points.empty())
+    {
+      return Status::invalid("a distribution names its points but has no reduce callback: without one "
+                             "(one process) every point is output");
+    }
     for (std::size_t p : distribution.points)
     {
       if (p >= n)

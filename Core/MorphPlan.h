@@ -31,8 +31,8 @@ using ProgressCallback = std::function<bool(double fraction, const char* stage)>
  */
 struct Distribution
 {
-  /// The source points whose frames this process evaluates; a Frame's arrays follow this order. Empty:
-  /// every point, in order.
+  /// The source points whose frames this process evaluates; a Frame's arrays follow this order (may be
+  /// empty: a process with no piece). Without reduce (one process) it must be empty: every point, in order.
   std::vector<std::size_t> points;
   /// Per entry of points: 1 if this process counts the point in global sums (a point that two pieces
   /// share is counted by one of them). Empty: every entry counts.

@@ -215,6 +215,8 @@ public:
   {
     reduceWith(&distribution.reduce, values, count, op);
   }
+  /// Whether output point j is counted in global sums here (Distribution::counted).
+  bool counts(std::size_t j) const { return distribution.counted.empty() || distribution.counted[j] != 0; }
   /// The best rigid motion of the output points a -> b (weights PlanData::outputWeight), global.
   RigidMotion outputKabsch(const Points& a, const Points& b) const
   {

@@ -130,7 +130,7 @@ std::vector<std::uint32_t> MorphPlanImpl::storeSurfels(const std::vector<std::si
   constexpr std::uint32_t NoSurfel = UINT32_MAX;
   std::vector<std::uint32_t> surfelOf(n, NoSurfel);
   const std::vector<std::size_t>& outputs = distribution.points;
-  if (outputs.empty())
+  if (!distribution.reduce)
   {
     plan.points.resize(n);
     for (std::size_t q = 0; q < n; ++q)
@@ -302,18 +302,17 @@ Status MorphPlanImpl::buildModel(std::vector<std::size_t> nodes, const ProgressC
   {
     plan.areaWeights[q] = plan.surfels[q].area;
   }
-  const std::vector<unsigned char>& counted = distribution.counted;
   plan.outputWeight.resize(plan.output.size());
   for (std::size_t j = 0; j < plan.output.size(); ++j)
   {
-    plan.outputWeight[j] = counted.empty() || counted[j] ? plan.areaWeights[plan.output[j]] : 0.0;
+    plan.outputWeight[j] = counts(j) ? plan.areaWeights[plan.output[j]] : 0.0;
   }
   // Statistics over the points (each counted by one process).
   double sums[4] = { 0.0, 0.0, 0.0, 0.0 }; // valid, pseudo-inverse charts, support growth, points
   double maxCondition = 0.0;
   for (std::size_t j = 0; j < plan.output.size(); ++j)
   {
-    if (counted.empty() || counted[j])
+    if (counts(j))
     {
       const std::size_t q = plan.output[j];
       sums[0] += plan.surfels[q].valid ? 1 : 0;
@@ -379,7 +378,7 @@ Status MorphPlanImpl::chooseQuadrature(const std::vector<std::size_t>& candidate
     std::vector<double> d2;
     for (std::size_t j = 0; j < plan.output.size(); ++j)
     {
-      if (distribution.counted.empty() || distribution.counted[j])
+      if (counts(j))
       {
         index.nearest(plan.source[plan.outputPoint(j)], 1, idx, d2);
         plan.quadratureWeight[idx[0]] += plan.areaWeights[plan.output[j]];
@@ -395,7 +394,7 @@ Status MorphPlanImpl::chooseQuadrature(const std::vector<std::size_t>& candidate
   plan.nodeMass.assign(plan.nodes0.size(), 0.0);
   for (std::size_t j = 0; j < plan.output.size(); ++j)
   {
-    if (distribution.counted.empty() || distribution.counted[j])
+    if (counts(j))
     {
       const std::size_t q = plan.output[j];
       const double* c = plan.coeffs(q);

@@ -69,7 +69,7 @@ Status MorphPlanImpl::prepareTarget(const ProgressCallback& progress)
   double nbad = 0.0; // over every point
   for (std::size_t j = 0; j < plan.output.size(); ++j)
   {
-    nbad += (distribution.counted.empty() || distribution.counted[j]) && bad[plan.output[j]] ? 1 : 0;
+    nbad += counts(j) && bad[plan.output[j]] ? 1 : 0;
   }
   reduce(&nbad, 1, ReduceOp::Sum);
   if (nbad > double(n / 2))
