@@ -200,7 +200,14 @@ void PointMorphWholeInput::Update(vtkMultiProcessController* controller, vtkPoin
     whole->GetFieldData()->ShallowCopy(nonEmpty.front()->GetFieldData());
   }
   this->WholeData = whole; // a new object: the filter's caches see a new input
-  this->LocalIndex = std::move(map[controller->GetLocalProcessId()]);
+  const int me = controller->GetLocalProcessId();
+  this->LocalIndex = std::move(map[static_cast<std::size_t>(me)]);
+  this->LocalFirst.assign(this->LocalIndex.size(), 0);
+  for (std::size_t k = 0; k < this->LocalIndex.size(); ++k)
+  {
+    const auto& first = firstOf[static_cast<std::size_t>(this->LocalIndex[k])];
+    this->LocalFirst[k] = first.first == me && first.second == static_cast<vtkIdType>(k) ? 1 : 0;
+  }
 }
 
 //------------------------------------------------------------------------------

@@ -10,8 +10,9 @@
  * PointMorphExtractPiece hands each process back its own points of a whole frame, with its own cells.
  * Every process then outputs a piece, and the pieces together are the whole frame.
  *
- * Not yet (issue 12): the whole is replicated, so every process holds and solves the whole problem;
- * memory and time per process do not fall with the number of processes.
+ * The whole positions are small (24 bytes a point); what each process builds and evaluates of them
+ * is its own piece (vtkPointMorphFilter passes LocalToWhole and LocalCounted to Core as a
+ * pointmorph::Distribution).
  *
  * Internal to the Filters module (not wrapped).
  * @sa vtkPointMorphFilter
@@ -47,9 +48,14 @@ public:
   /// Where each point of this process's piece sits in Whole().
   const std::vector<vtkIdType>& LocalToWhole() const { return this->LocalIndex; }
 
+  /// Per point of this process's piece: 1 if the whole point was taken from it (the first piece, in
+  /// rank order, that holds a point shared by several), so that a global sum counts every point once.
+  const std::vector<unsigned char>& LocalCounted() const { return this->LocalFirst; }
+
 private:
   vtkSmartPointer<vtkPolyData> WholeData;
   std::vector<vtkIdType> LocalIndex;
+  std::vector<unsigned char> LocalFirst;
   const void* LocalObject = nullptr;
   vtkMTimeType LocalTime = 0;
 };

@@ -225,13 +225,15 @@ void AddFieldValue(vtkFieldData* fd, const char* name, double value)
 }
 
 /// Core's progress mapped into [lo, hi] of the filter's (build 0-0.5, target 0.5-0.6, frame 0.6-1); an
-/// abort request cancels Core at its next check.
-pointmorph::ProgressCallback ProgressIn(vtkAlgorithm* self, double lo, double hi)
+/// abort request cancels Core at its next check. collective: a plan spread over processes, whose stages
+/// meet in reductions; one process that stopped alone would leave the others waiting there, so an abort
+/// is not taken mid-stage (progress is still reported).
+pointmorph::ProgressCallback ProgressIn(vtkAlgorithm* self, double lo, double hi, bool collective)
 {
-  return [self, lo, hi](double fraction, const char* stage) -> bool {
+  return [self, lo, hi, collective](double fraction, const char* stage) -> bool {
     self->SetProgressText(stage);
     self->UpdateProgress(lo + (hi - lo) * std::min(1.0, std::max(0.0, fraction)));
-    return !self->GetAbortExecute();
+    return collective || !self->GetAbortExecute();
   };
 }
 } // namespace
@@ -266,22 +268,49 @@ public:
   InputStamp PlanSourceStamp;
   InputStamp PlanTargetStamp;
 
+  // With several processes (DistributedFrame): this process's points of the whole source, whether it
+  // counts each, and the reduction over the processes; the plan then evaluates only those points.
+  // Spread.reduce is empty when the plan is not spread (one process, or a whole frame on every process).
+  pointmorph::Distribution Spread;
+  bool PlanSpread = false;
+
+  void SpreadOver(vtkMultiProcessController* controller, const PointMorphWholeInput& whole)
+  {
+    this->Spread.points.assign(whole.LocalToWhole().begin(), whole.LocalToWhole().end());
+    this->Spread.counted = whole.LocalCounted();
+    this->Spread.reduce = [controller](double* values, std::size_t count, pointmorph::ReduceOp op) {
+      const std::vector<double> mine(values, values + count);
+      const int operation = op == pointmorph::ReduceOp::Sum ? vtkCommunicator::SUM_OP
+        : op == pointmorph::ReduceOp::Min                   ? vtkCommunicator::MIN_OP
+                                                            : vtkCommunicator::MAX_OP;
+      controller->AllReduce(mine.data(), values, static_cast<vtkIdType>(count), operation);
+    };
+  }
+  void Unspread() { this->Spread = pointmorph::Distribution(); }
+  bool Spreading() const { return static_cast<bool>(this->Spread.reduce); }
+
   // 1 at the points the plan chose as simulation nodes, 0 elsewhere (the paper's Figure 6: where the
-  // model spent its nodes); made once per plan (UpdatePlan drops it with the plan), shared by every
-  // frame's output.
+  // model spent its nodes), at the output's points; made once per plan (UpdatePlan drops it with the
+  // plan), shared by every frame's output.
   vtkSmartPointer<vtkUnsignedCharArray> NodeMask;
 
   vtkUnsignedCharArray* NodeMaskFor(const pointmorph::MorphPlan& plan, vtkIdType n)
   {
     if (!this->NodeMask)
     {
+      std::vector<unsigned char> isNode(plan.statistics().surfels, 0);
+      for (std::size_t i : plan.nodeIndices())
+      {
+        isNode[i] = 1;
+      }
       this->NodeMask = vtkSmartPointer<vtkUnsignedCharArray>::New();
       this->NodeMask->SetName("SimulationNode");
       this->NodeMask->SetNumberOfTuples(n);
-      this->NodeMask->Fill(0);
-      for (std::size_t i : plan.nodeIndices())
+      for (vtkIdType k = 0; k < n; ++k)
       {
-        this->NodeMask->SetValue(static_cast<vtkIdType>(i), 1);
+        const std::size_t p =
+          this->Spreading() ? this->Spread.points[static_cast<std::size_t>(k)] : static_cast<std::size_t>(k);
+        this->NodeMask->SetValue(k, isNode[p]);
       }
     }
     return this->NodeMask;
@@ -458,6 +487,20 @@ void vtkPointMorphFilter::DistributedFrame(vtkMultiProcessController* controller
     return;
   }
   pointmorph::Frame frame;
+  if (this->Method == PHYSICAL && !this->CountSelfIntersections)
+  {
+    // The plan spread over the processes: each builds and evaluates only its own points (and the
+    // quadrature points), the global sums are reduced; the frame's arrays are this piece's.
+    internals.SpreadOver(controller, internals.WholeSource);
+    if (this->PhysicalFrame(wholeSource, wholeTarget, t, frame) && source->GetNumberOfPoints() > 0)
+    {
+      this->FillOutput(source, t, frame, output);
+    }
+    return;
+  }
+  // The self-intersection count needs every triangle of the frame (and the linear blend is one line a
+  // point): the whole frame on every process, each outputting its own points of it.
+  internals.Unspread();
   const bool computed = this->Method == LINEAR ? this->LinearFrame(wholeSource, wholeTarget, t, frame)
                                                : this->PhysicalFrame(wholeSource, wholeTarget, t, frame);
   if (computed)
@@ -657,7 +700,8 @@ bool vtkPointMorphFilter::PhysicalFrame(
   const bool computed = this->UpdatePlan(source) && this->UpdateSolverOptions(source) &&
     this->UpdateTarget(source, target) &&
     this->Succeeded(
-      this->Internals->Plan->frame(t, frame, ProgressIn(this, 0.6, 1.0)), "Computing the frame");
+      this->Internals->Plan->frame(t, frame, ProgressIn(this, 0.6, 1.0, this->Internals->Spreading())),
+      "Computing the frame");
   this->SetProgressText(nullptr);
   const double endpoint = computed ? this->Internals->Plan->statistics().endpointError : 0.0;
   if (computed && t == 1.0 && endpoint > pointmorph::MorphPlan::EndpointTolerance)
@@ -681,7 +725,7 @@ bool vtkPointMorphFilter::UpdatePlan(vtkPointSet* source)
   geometry.neighborhoodSize = this->NeighborhoodSize;
   geometry.basis = this->Basis == LINEAR_PAPER ? pointmorph::Basis::Linear : pointmorph::Basis::Quadratic;
   const InputStamp stamp = StampOf(source, std::string());
-  if (internals.Plan && stamp == internals.PlanSourceStamp)
+  if (internals.Plan && stamp == internals.PlanSourceStamp && internals.PlanSpread == internals.Spreading())
   {
     // the areas follow the source, so the stamp covers them
     const pointmorph::GeometryOptions& built = internals.Plan->geometryOptions();
@@ -698,7 +742,9 @@ bool vtkPointMorphFilter::UpdatePlan(vtkPointSet* source)
   const std::vector<double> xyz = PointMorphPointsOf(source); // Core keeps its own copy; this one is dropped
   geometry.areas = AreasOf(internals.TopologyFor(source), xyz);
   pointmorph::Status status;
-  internals.Plan = pointmorph::MorphPlan::build(xyz, geometry, status, ProgressIn(this, 0.0, 0.5));
+  internals.Plan = pointmorph::MorphPlan::build(
+    xyz, geometry, status, ProgressIn(this, 0.0, 0.5, internals.Spreading()), internals.Spread);
+  internals.PlanSpread = internals.Spreading();
   if (!internals.Plan || !status.ok())
   {
     internals.Plan.reset();
@@ -792,7 +838,7 @@ bool vtkPointMorphFilter::UpdateTarget(vtkPointSet* source, vtkPointSet* target)
   internals.PlanTargetStamp = InputStamp();
   std::vector<double> xyz; // Core keeps its own copy; this one is dropped
   if (!this->TargetInSourceOrder(source, target, xyz) ||
-    !this->Succeeded(internals.Plan->setTarget(xyz, ProgressIn(this, 0.5, 0.6)), "Setting the target"))
+    !this->Succeeded(internals.Plan->setTarget(xyz, ProgressIn(this, 0.5, 0.6, internals.Spreading())), "Setting the target"))
   {
     return false;
   }
