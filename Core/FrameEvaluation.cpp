@@ -19,7 +19,7 @@ void MorphPlanImpl::evaluateFrame(const std::vector<Eigen::Vector3d>& x, double 
 {
   evaluateSurfels(
     [&](std::size_t, std::size_t q, ApproximantJet& jet) {
-      evaluateJet(plan.coeffs(q), plan.nodesOf(q), plan.K, x, jet);
+      plan.jetAt(q, x, jet);
     },
     t, out);
 }

@@ -55,6 +55,12 @@ struct GeometryOptions
   /// Optional per-point area weights (n values, e.g. one third of the incident triangle areas).
   /// Empty: estimated from the K-nearest-neighbour radius.
   std::vector<double> areas;
+  /// Keep the shape functions of the surfels that are not quadrature points (those a frame reads and no
+  /// solve does) in single precision: 576 instead of 1152 bytes a surfel at K = 24, half of a plan's
+  /// memory at 1M surfels. The rest forms, detail offsets and target forms are computed from the rounded
+  /// values, so that the approximant is consistent and t = 0 and t = 1 stay exact; the solve is untouched.
+  /// What it costs is measured in docs/Design.md ("Memory per surfel").
+  bool singlePrecisionSurfels = true;
 };
 
 /// Shell material. alpha = E h / (1 - nu^2), beta = E h^3 / (12 (1 - nu^2)), or given directly.
@@ -119,7 +125,8 @@ inline bool operator==(const GeometryOptions& a, const GeometryOptions& b)
   return a.numberOfNodes == b.numberOfNodes && a.placement == b.placement && a.needFloor == b.needFloor &&
     a.needStop == b.needStop && a.neighborhoodSize == b.neighborhoodSize &&
     a.numberOfQuadraturePoints == b.numberOfQuadraturePoints && a.basis == b.basis &&
-    a.conditionLimit == b.conditionLimit && a.areas == b.areas;
+    a.conditionLimit == b.conditionLimit && a.areas == b.areas &&
+    a.singlePrecisionSurfels == b.singlePrecisionSurfels;
 }
 inline bool operator==(const Material& a, const Material& b)
 {

@@ -96,7 +96,12 @@ struct PlanData
   std::vector<double> outputWeight;       // per output point: its area in global sums (0: counted elsewhere)
   std::vector<double> areaWeights;        // per surfel
   std::size_t K = 0;                      // neighbours per surfel (the same for all)
-  std::vector<double> packed;             // per surfel, per neighbour: phi, d1, d2, d11, d12, d22
+  // Shape functions per neighbour (phi, d1, d2, d11, d12, d22): in packed for the surfels a solve reads
+  // (the quadrature points), in packedSingle for the others (GeometryOptions::singlePrecisionSurfels).
+  std::vector<double> packed;
+  std::vector<float> packedSingle;
+  std::vector<std::uint32_t> slot;        // per surfel: its place in packed, or Single | its place in packedSingle
+  static constexpr std::uint32_t Single = 0x80000000u;
   std::vector<std::uint32_t> packedNodes; // per surfel: its K node indices (ascending)
   std::vector<std::size_t> quadrature;    // surfels that are quadrature points
   std::vector<double> quadratureWeight;   // their areas (cluster sums when subsampled)
@@ -106,11 +111,33 @@ struct PlanData
   std::vector<std::size_t> blockOffsetStart;
   std::vector<double> columnWork; // per node column: stiffness blocks added per assembly
 
-  const double* coeffs(std::size_t q) const { return packed.data() + 6 * K * q; }
+  bool single(std::size_t q) const { return (slot[q] & Single) != 0; }
+  /// The double-precision shape functions of surfel q (a quadrature point, or every surfel without
+  /// singlePrecisionSurfels).
+  const double* coeffs(std::size_t q) const { return packed.data() + 6 * K * slot[q]; }
+  const float* singleCoeffs(std::size_t q) const { return packedSingle.data() + 6 * K * (slot[q] & ~Single); }
   const std::uint32_t* nodesOf(std::size_t q) const { return packedNodes.data() + K * q; }
+  /// phi_a of surfel q.
+  double phi(std::size_t q, std::size_t a) const
+  {
+    return single(q) ? double(singleCoeffs(q)[6 * a]) : coeffs(q)[6 * a];
+  }
+  void jetAt(std::size_t q, const std::vector<Eigen::Vector3d>& x, ApproximantJet& jet) const
+  {
+    if (single(q))
+    {
+      evaluateJet(singleCoeffs(q), nodesOf(q), K, x, jet);
+    }
+    else
+    {
+      evaluateJet(coeffs(q), nodesOf(q), K, x, jet);
+    }
+  }
   bool geometryAt(std::size_t q, const std::vector<Eigen::Vector3d>& x, SurfaceGeometry& g) const
   {
-    return evaluateGeometry(coeffs(q), nodesOf(q), K, x, g);
+    ApproximantJet jet;
+    jetAt(q, x, jet);
+    return geometryFromJet(jet, g);
   }
   /// The source point of output point j.
   std::size_t outputPoint(std::size_t j) const { return points[output[j]]; }

@@ -39,14 +39,14 @@ void MorphPlanImpl::cacheStateJets()
       for (std::size_t j = begin; j < end; ++j)
       {
         const std::size_t q = plan.output[j];
-        evaluateJet(plan.coeffs(q), plan.nodesOf(q), plan.K, state.x, jets[2 * j]);
+        plan.jetAt(q, state.x, jets[2 * j]);
         if (state.v.empty())
         {
           jets[2 * j + 1].columns.setZero();
         }
         else
         {
-          evaluateJet(plan.coeffs(q), plan.nodesOf(q), plan.K, state.v, jets[2 * j + 1]);
+          plan.jetAt(q, state.v, jets[2 * j + 1]);
         }
       }
     });

@@ -218,7 +218,22 @@ Status MorphPlanImpl::buildModel(std::vector<std::size_t> nodes, const ProgressC
 
   plan.K = std::size_t(K);
   plan.surfels.assign(m, Surfel());
-  plan.packed.assign(6 * plan.K * m, 0.0);
+  // Double precision for the quadrature candidates (what the solve reads), single for the rest.
+  plan.slot.assign(m, 0);
+  std::size_t full = 0, single = 0;
+  {
+    std::vector<unsigned char> quadrature(m, plan.geometry.singlePrecisionSurfels ? 0 : 1);
+    for (std::size_t p : candidates)
+    {
+      quadrature[surfelOf[p]] = 1;
+    }
+    for (std::size_t q = 0; q < m; ++q)
+    {
+      plan.slot[q] = quadrature[q] ? std::uint32_t(full++) : PlanData::Single | std::uint32_t(single++);
+    }
+  }
+  plan.packed.assign(6 * plan.K * full, 0.0);
+  plan.packedSingle.assign(6 * plan.K * single, 0.0f);
   plan.packedNodes.assign(plan.K * m, 0);
   std::vector<double> growth(m, 1.0), condition(m, 0.0);
   std::vector<unsigned char> pseudoInverse(m, 0);
@@ -230,6 +245,7 @@ Status MorphPlanImpl::buildModel(std::vector<std::size_t> nodes, const ProgressC
       std::vector<std::size_t> idx, sidx;
       std::vector<double> d2, sd2;
       std::vector<Eigen::Vector2d> local;
+      std::vector<double> rounded;
       ShapeFunctions sf;
       for (long long qq = (long long)(begin + chunkBegin); qq < (long long)(begin + chunkEnd); ++qq)
       {
@@ -273,8 +289,18 @@ Status MorphPlanImpl::buildModel(std::vector<std::size_t> nodes, const ProgressC
         growth[q] = sf.radius / r0;
         condition[q] = sf.condition;
         pseudoInverse[q] = sf.pseudoInverse ? 1 : 0;
-        // Packed straight into the plan's stream (the per-frame kernels' layout).
-        packShapeFunctions(sf, plan.packed.data() + 6 * plan.K * q);
+        // Packed straight into the plan's stream (the per-frame kernels' layout); the forms below come
+        // from the stored (possibly rounded) values.
+        if (plan.single(q))
+        {
+          rounded.resize(6 * plan.K);
+          packShapeFunctions(sf, rounded.data());
+          std::copy(rounded.begin(), rounded.end(), plan.packedSingle.begin() + std::ptrdiff_t(6 * plan.K * (plan.slot[q] & ~PlanData::Single)));
+        }
+        else
+        {
+          packShapeFunctions(sf, plan.packed.data() + 6 * plan.K * plan.slot[q]);
+        }
         SurfaceGeometry geo;
         s.valid = plan.geometryAt(q, plan.nodes0, geo);
         s.g0 = geo.g;
@@ -397,11 +423,10 @@ Status MorphPlanImpl::chooseQuadrature(const std::vector<std::size_t>& candidate
     if (counts(j))
     {
       const std::size_t q = plan.output[j];
-      const double* c = plan.coeffs(q);
       const std::uint32_t* nodes = plan.nodesOf(q);
       for (std::size_t a = 0; a < plan.K; ++a)
       {
-        plan.nodeMass[nodes[a]] += plan.surfels[q].area * c[6 * a];
+        plan.nodeMass[nodes[a]] += plan.surfels[q].area * plan.phi(q, a);
       }
     }
   }

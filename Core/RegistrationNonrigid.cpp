@@ -47,6 +47,7 @@ Status nonrigidRegistration(const Points& placed, const Points& placedNormals, c
     return report(progress, buildShare * f, "shell regulariser");
   };
   MorphPlanImpl impl;
+  impl.plan.geometry.singlePrecisionSurfels = false; // a registration's plan is small; keep it exact
   impl.plan.geometry.numberOfNodes =
     options.numberOfNodes > 0 ? std::min(options.numberOfNodes, n) : std::min(n, DefaultRegistrationNodes);
   impl.plan.source = placed;

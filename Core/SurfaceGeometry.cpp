@@ -45,8 +45,11 @@ bool geometryFromJet(const ApproximantJet& jet, SurfaceGeometry& out, bool withC
   return true;
 }
 
-void evaluateJet(const double* packed, const std::uint32_t* nodes, std::size_t K,
-  const std::vector<Eigen::Vector3d>& x, ApproximantJet& out)
+namespace
+{
+template <class Scalar>
+void jetOf(const Scalar* packed, const std::uint32_t* nodes, std::size_t K, const std::vector<Eigen::Vector3d>& x,
+  ApproximantJet& out)
 {
   // Sum relative to the first neighbour: the derivative weights sum to zero and the values to one, so this
   // is the same approximant, without the cancellation in sum_I phi_I,kl x_I when the surface lies far
@@ -56,14 +59,27 @@ void evaluateJet(const double* packed, const std::uint32_t* nodes, std::size_t K
   for (std::size_t a = 0; a < K; ++a, packed += 6)
   {
     const Eigen::Vector3d xi = x[nodes[a]] - reference;
-    p += packed[0] * xi;
-    a1 += packed[1] * xi;
-    a2 += packed[2] * xi;
-    x11 += packed[3] * xi;
-    x12 += packed[4] * xi;
-    x22 += packed[5] * xi;
+    p += double(packed[0]) * xi;
+    a1 += double(packed[1]) * xi;
+    a2 += double(packed[2]) * xi;
+    x11 += double(packed[3]) * xi;
+    x12 += double(packed[4]) * xi;
+    x22 += double(packed[5]) * xi;
   }
   out.columns << p + reference, a1, a2, x11, x12, x22;
+}
+} // namespace
+
+void evaluateJet(const double* packed, const std::uint32_t* nodes, std::size_t K,
+  const std::vector<Eigen::Vector3d>& x, ApproximantJet& out)
+{
+  jetOf(packed, nodes, K, x, out);
+}
+
+void evaluateJet(const float* packed, const std::uint32_t* nodes, std::size_t K,
+  const std::vector<Eigen::Vector3d>& x, ApproximantJet& out)
+{
+  jetOf(packed, nodes, K, x, out);
 }
 
 bool evaluateGeometry(const double* packed, const std::uint32_t* nodes, std::size_t K,

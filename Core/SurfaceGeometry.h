@@ -35,8 +35,11 @@ struct ApproximantJet
   Eigen::Matrix<double, 3, 6> columns;
 };
 
-/// The jet of node values x at one chart from packed coefficients (layout below).
+/// The jet of node values x at one chart from packed coefficients (layout below), in double or (for the
+/// surfels only frames read, GeometryOptions::singlePrecisionSurfels) single precision; summed in double.
 void evaluateJet(const double* packed, const std::uint32_t* nodes, std::size_t K,
+  const std::vector<Eigen::Vector3d>& x, ApproximantJet& out);
+void evaluateJet(const float* packed, const std::uint32_t* nodes, std::size_t K,
   const std::vector<Eigen::Vector3d>& x, ApproximantJet& out);
 
 /// Forms, normal and (unless withChristoffel is false: frames do not need them) Christoffel symbols from
