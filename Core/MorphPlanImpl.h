@@ -16,6 +16,7 @@
 #include "MorphPlan.h"
 #include "RigidPlacement.h"
 #include "ShapeFunctions.h"
+#include "ShellStrain.h"
 #include "SparseSystem.h"
 #include "SurfaceGeometry.h"
 #include "Validation.h"
@@ -155,11 +156,13 @@ struct TargetData
   RigidMotion rigidMotion; // best rigid fit source -> target
 };
 
-/// Stiffnesses per surfel. Set from SolverOptions::material.
+/// Stiffnesses per surfel. Set from SolverOptions::material. The constitutive matrix D of a surfel
+/// follows from its rest metric and nu (MorphPlanImpl::constitutive): computed where it is used, not
+/// kept (72 bytes a surfel, 7% of a plan at 1M surfels; a few dozen flops against the K-neighbour sums).
 struct MaterialData
 {
   std::vector<double> alpha, beta;
-  std::vector<Eigen::Matrix3d> D;
+  double nu = 0.0;
 };
 
 struct StepState
@@ -242,6 +245,8 @@ public:
   {
     reduceWith(&distribution.reduce, values, count, op);
   }
+  /// The constitutive matrix of surfel q (MaterialData).
+  Eigen::Matrix3d constitutive(std::size_t q) const { return constitutiveMatrix(plan.surfels[q].g0, material.nu); }
   /// Whether output point j is counted in global sums here (Distribution::counted).
   bool counts(std::size_t j) const { return distribution.counted.empty() || distribution.counted[j] != 0; }
   /// The best rigid motion of the output points a -> b (weights PlanData::outputWeight), global.

@@ -53,12 +53,16 @@ void PointIndex::nearest(const Eigen::Vector3d& q, int k, std::vector<std::size_
   const std::size_t kk = std::min<std::size_t>(std::size_t(std::max(k, 0)), n);
   // Ask for a few more than k so that ties at the k-th distance are resolved by index.
   const std::size_t ask = std::min<std::size_t>(n, kk + 4);
-  std::vector<std::size_t> idx(ask);
-  std::vector<double> d2(ask);
+  // Scratch per thread: a set-up asks millions of queries, and three allocations each were a fifth of
+  // the 1M set-up's time.
+  thread_local std::vector<std::size_t> idx, order;
+  thread_local std::vector<double> d2;
+  idx.resize(ask);
+  d2.resize(ask);
   const std::size_t found = Impl->tree.knnSearch(q.data(), ask, idx.data(), d2.data());
   idx.resize(found);
   d2.resize(found);
-  std::vector<std::size_t> order(found);
+  order.resize(found);
   std::iota(order.begin(), order.end(), std::size_t(0));
   std::sort(order.begin(), order.end(),
     [&](std::size_t a, std::size_t b) { return d2[a] != d2[b] ? d2[a] < d2[b] : idx[a] < idx[b]; });
