@@ -224,6 +224,10 @@ Status MorphPlanImpl::computeStates(const ProgressCallback& progress)
       path.states[std::size_t(k)].x = plan.nodes0;
     }
   }
+  // Frames need no factor (Hermite interpolation of the cached path): give its memory back before the
+  // surfel passes below, so that the factor and the per-surfel passes do not add up in the peak (1M
+  // surfels at 8192 nodes: the factor is about 0.3 GB).
+  path.scratchFactor.reset();
   // End alignment: the solved t = 1 shape onto the target (no anchors) - computed from surfel positions.
   Frame end;
   evaluateFrame(path.states.back().x, 1.0, end);
@@ -247,8 +251,6 @@ Status MorphPlanImpl::computeStates(const ProgressCallback& progress)
   cacheStateJets();
   computeEnergyRanges();
   path.ready = true;
-  // Frames need no factor (Hermite interpolation of the cached path): give its memory back.
-  path.scratchFactor.reset();
   return Status::success();
 }
 
