@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Point Morph on one process and on two MPI processes (issue 12): peak memory per process, the first
 # frame (gather, plan, target, continuation) and a new frame, on a torus of N points read in two pieces.
-# Writes Benchmarks/DISTRIBUTED.md (the table) and prints it.
+# Writes Benchmarks/distributed_mpi.md (the table, copied into DISTRIBUTED.md by hand) and prints it.
 #   bash Benchmarks/distributed.sh [N=1000000] [NODES=8192]
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -20,7 +20,7 @@ run() { # label, command...: each process's peak memory from /usr/bin/time, the 
 run serial /usr/bin/time -f "peak_kb %M" pvbatch "$here/Benchmarks/distributed.py" run "$work" "$nodes"
 run two mpiexec --allow-run-as-root --oversubscribe -n 2 /usr/bin/time -f "peak_kb %M" \
   pvbatch "$here/Benchmarks/distributed.py" run "$work" "$nodes"
-/usr/bin/python3 - "$work" "$here/Benchmarks/DISTRIBUTED.md" "$n" "$nodes" <<'EOF'
+/usr/bin/python3 - "$work" "$here/Benchmarks/distributed_mpi.md" "$n" "$nodes" <<'EOF'
 import json, os, re, sys, time
 work, out, n, nodes = sys.argv[1], sys.argv[2], int(sys.argv[3]), int(sys.argv[4])
 rows = {}

@@ -3,6 +3,7 @@
 #include <nanoflann.hpp>
 
 #include <algorithm>
+#include <cmath>
 #include <numeric>
 
 namespace pointmorph
@@ -74,6 +75,21 @@ void PointIndex::nearest(const Eigen::Vector3d& q, int k, std::vector<std::size_
     indices[i] = idx[order[i]];
     squaredDistances[i] = d2[order[i]];
   }
+}
+
+double PointIndex::kthDistance(const Eigen::Vector3d& q, int k) const
+{
+  const std::size_t kk = std::min<std::size_t>(std::size_t(std::max(k, 0)), Impl->points.size());
+  if (kk == 0)
+  {
+    return 0.0;
+  }
+  thread_local std::vector<std::size_t> idx;
+  thread_local std::vector<double> d2;
+  idx.resize(kk);
+  d2.resize(kk);
+  const std::size_t found = Impl->tree.knnSearch(q.data(), kk, idx.data(), d2.data());
+  return found > 0 ? std::sqrt(*std::max_element(d2.begin(), d2.begin() + std::ptrdiff_t(found))) : 0.0;
 }
 
 } // namespace pointmorph

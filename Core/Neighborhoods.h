@@ -28,6 +28,10 @@ public:
   void nearest(const Eigen::Vector3d& q, int k, std::vector<std::size_t>& indices,
     std::vector<double>& squaredDistances) const;
 
+  /// The distance to the k-th nearest point (k clamped to the point count; 0 for an empty set): no tie
+  /// to break, so no more than k are asked and nothing is sorted.
+  double kthDistance(const Eigen::Vector3d& q, int k) const;
+
 private:
   struct Tree;
   std::unique_ptr<Tree> Impl;

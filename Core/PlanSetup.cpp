@@ -242,8 +242,8 @@ Status MorphPlanImpl::buildModel(std::vector<std::size_t> nodes, const ProgressC
     const std::size_t end = std::min(m, begin + PlanChunk);
     parallelFor(end - begin, 8, [&](std::size_t chunkBegin, std::size_t chunkEnd) {
       // Scratch per worker and chunk, not per surfel: allocation was a third of the 1M set-up.
-      std::vector<std::size_t> idx, sidx;
-      std::vector<double> d2, sd2;
+      std::vector<std::size_t> idx;
+      std::vector<double> d2;
       std::vector<Eigen::Vector2d> local;
       std::vector<double> rounded;
       ShapeFunctions sf;
@@ -266,8 +266,7 @@ Status MorphPlanImpl::buildModel(std::vector<std::size_t> nodes, const ProgressC
           double rArea = rK;
           if (surfelTree)
           {
-            surfelTree->nearest(point, K + 1, sidx, sd2);
-            rArea = std::sqrt(sd2.back());
+            rArea = surfelTree->kthDistance(point, K + 1);
           }
           // K neighbours within rArea (plus the point itself when it is a node): area per point.
           s.area = Pi * rArea * rArea / double(K + (surfelTree ? 1 : 0));
@@ -400,14 +399,23 @@ Status MorphPlanImpl::chooseQuadrature(const std::vector<std::size_t>& candidate
     }
     const PointIndex index(reps);
     plan.quadratureWeight.assign(plan.quadrature.size(), 0.0);
-    std::vector<std::size_t> idx;
-    std::vector<double> d2;
+    // The nearest quadrature point of every output point in parallel, then the sums in point order
+    // (the same sums whatever the thread count).
+    std::vector<std::uint32_t> nearest(plan.output.size());
+    parallelFor(plan.output.size(), 1024, [&](std::size_t begin, std::size_t end) {
+      std::vector<std::size_t> idx;
+      std::vector<double> d2;
+      for (std::size_t j = begin; j < end; ++j)
+      {
+        index.nearest(plan.source[plan.outputPoint(j)], 1, idx, d2);
+        nearest[j] = std::uint32_t(idx[0]);
+      }
+    });
     for (std::size_t j = 0; j < plan.output.size(); ++j)
     {
       if (counts(j))
       {
-        index.nearest(plan.source[plan.outputPoint(j)], 1, idx, d2);
-        plan.quadratureWeight[idx[0]] += plan.areaWeights[plan.output[j]];
+        plan.quadratureWeight[nearest[j]] += plan.areaWeights[plan.output[j]];
       }
     }
     reduce(plan.quadratureWeight.data(), plan.quadratureWeight.size(), ReduceOp::Sum);
