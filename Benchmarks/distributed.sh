@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Point Morph on one process and on two MPI processes (issue 12): peak memory per process, the first
 # frame (gather, plan, target, continuation) and a new frame, on a torus of N points read in two pieces.
-# Writes Benchmarks/distributed_mpi.md (the table, copied into DISTRIBUTED.md by hand) and prints it.
+# Writes Benchmarks/distributed_mpi.md (the table; DISTRIBUTED.md quotes it) and prints it.
 #   bash Benchmarks/distributed.sh [N=1000000] [NODES=8192]
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"

@@ -565,6 +565,8 @@ for name in ("self_intersections.md",):
     if os.path.exists(extra):
         w(open(extra).read())
 w("Point correspondence (issue 11): see [CORRESPONDENCE.md](CORRESPONDENCE.md).")
+w("")
+w("Memory per surfel, set-up at 1M and 10M, and MPI processes (issue 12): see [DISTRIBUTED.md](DISTRIBUTED.md).")
 
 open(os.path.join(bench, "REPORT.md"), "w").write("\n".join(md) + "\n")
 print("wrote", os.path.join(bench, "REPORT.md"))
