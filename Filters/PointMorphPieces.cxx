@@ -131,33 +131,65 @@ void PointMorphWholeInput::Update(vtkMultiProcessController* controller, vtkPoin
   }
   std::vector<std::vector<vtkIdType>> map(static_cast<std::size_t>(processes));
   std::vector<std::pair<int, vtkIdType>> firstOf; // the piece and point each whole point comes from
-  std::unordered_map<vtkIdType, vtkIdType> wholeOfGlobalId;
-  for (int r = 0; r < processes; ++r)
+  if (byGlobalId)
   {
-    vtkPointSet* set = pieces[r];
-    if (!set)
+    // The whole in the order of the global ids, whatever the partition: the morph of a partitioned
+    // input is then the same problem on any number of processes (a serial input numbered like its
+    // global ids included), not one with its points permuted, which would change the node numbering
+    // and, through the single-precision shape functions, the energies at 1e-7.
+    std::unordered_map<vtkIdType, std::pair<int, vtkIdType>> firstOfId; // first piece, in rank order
+    std::vector<vtkIdType> order;
+    for (int r = 0; r < processes; ++r)
     {
-      continue;
-    }
-    vtkDataArray* ids = byGlobalId ? GlobalIdsOf(set) : nullptr;
-    const vtkIdType n = set->GetNumberOfPoints();
-    map[r].resize(static_cast<std::size_t>(n));
-    for (vtkIdType k = 0; k < n; ++k)
-    {
-      vtkIdType w = points->GetNumberOfPoints();
-      if (ids)
+      vtkPointSet* set = pieces[r];
+      vtkDataArray* ids = set ? GlobalIdsOf(set) : nullptr;
+      for (vtkIdType k = 0; ids && k < set->GetNumberOfPoints(); ++k)
       {
-        const auto inserted = wholeOfGlobalId.emplace(static_cast<vtkIdType>(ids->GetComponent(k, 0)), w);
-        w = inserted.first->second;
-        if (!inserted.second)
+        const auto id = static_cast<vtkIdType>(ids->GetComponent(k, 0));
+        if (firstOfId.emplace(id, std::make_pair(r, k)).second)
         {
-          map[r][k] = w; // the same point, already taken from an earlier piece
-          continue;
+          order.push_back(id);
         }
       }
-      map[r][k] = w;
-      points->InsertNextPoint(set->GetPoint(k));
+    }
+    std::sort(order.begin(), order.end());
+    std::unordered_map<vtkIdType, vtkIdType> wholeOfGlobalId;
+    wholeOfGlobalId.reserve(order.size());
+    for (std::size_t w = 0; w < order.size(); ++w)
+    {
+      wholeOfGlobalId.emplace(order[w], static_cast<vtkIdType>(w));
+      const auto [r, k] = firstOfId[order[w]];
+      points->InsertNextPoint(pieces[r]->GetPoint(k));
       firstOf.emplace_back(r, k);
+    }
+    for (int r = 0; r < processes; ++r)
+    {
+      vtkPointSet* set = pieces[r];
+      vtkDataArray* ids = set ? GlobalIdsOf(set) : nullptr;
+      map[r].resize(set ? static_cast<std::size_t>(set->GetNumberOfPoints()) : 0);
+      for (vtkIdType k = 0; ids && k < set->GetNumberOfPoints(); ++k)
+      {
+        map[r][k] = wholeOfGlobalId[static_cast<vtkIdType>(ids->GetComponent(k, 0))];
+      }
+    }
+  }
+  else
+  {
+    for (int r = 0; r < processes; ++r)
+    {
+      vtkPointSet* set = pieces[r];
+      if (!set)
+      {
+        continue;
+      }
+      const vtkIdType n = set->GetNumberOfPoints();
+      map[r].resize(static_cast<std::size_t>(n));
+      for (vtkIdType k = 0; k < n; ++k)
+      {
+        map[r][k] = points->GetNumberOfPoints();
+        points->InsertNextPoint(set->GetPoint(k));
+        firstOf.emplace_back(r, k);
+      }
     }
   }
   whole->SetPoints(points);

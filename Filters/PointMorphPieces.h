@@ -5,8 +5,9 @@
  * Under pvbatch or a pvserver with several processes the pipeline gives every process its own piece
  * of each input (a partitioned reader, D3, Redistribute DataSet). The morph's simulation nodes,
  * quadrature and continuation are global, so every process needs the whole source and target:
- * PointMorphWholeInput gathers them (pieces in rank order, points with equal GlobalIds merged into
- * one, so a point duplicated where two pieces meet is one point of the shell), and
+ * PointMorphWholeInput gathers them (with GlobalIds: points with equal ids merged into one, so a point
+ * duplicated where two pieces meet is one point of the shell, and the whole in the order of the ids,
+ * whatever the partition; without: pieces in rank order), and
  * PointMorphExtractPiece hands each process back its own points of a whole frame, with its own cells.
  * Every process then outputs a piece, and the pieces together are the whole frame.
  *
@@ -42,7 +43,7 @@ public:
    */
   void Update(vtkMultiProcessController* controller, vtkPointSet* local);
 
-  /// The whole input: a vtkPolyData, points of rank 0's piece first.
+  /// The whole input: a vtkPolyData, in the order of the global ids (without them: rank 0's piece first).
   vtkPolyData* Whole() const { return this->WholeData; }
 
   /// Where each point of this process's piece sits in Whole().

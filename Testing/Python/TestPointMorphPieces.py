@@ -1,6 +1,7 @@
 """Each MPI process outputs its own piece (issue 12): under `mpiexec -n 2 pvbatch` the morph gathers the
-pieces into the whole inputs, morphs the whole, and gives every process back its own points with its
-own cells. The union of the pieces must equal the serial frame.
+whole input positions, builds and evaluates only each process's own points (the node problem on every
+process alike, global sums reduced), and outputs them with the process's own cells. The union of the
+pieces must equal the serial frame, with every point a node and with 96 nodes.
 
     pvbatch TestPointMorphPieces.py --write serial.npz           (reference: one process, whole inputs)
     mpiexec -n 2 pvbatch TestPointMorphPieces.py --compare serial.npz
@@ -11,9 +12,11 @@ the serial frame point by point through the GlobalIds (original point index) eve
 - pieces: a two-piece .pvtp (columns 0-20 and 20-39: the points of column 20 are in both pieces, as a
   partitioned writer leaves them), target a one-piece .vtp with a correspondence array of global ids;
 - redistributed: the one-piece .vtp through Redistribute DataSet (spatial pieces), target by GlobalIds.
-Bounds, relative to the largest value, about 10x what the reordered sums reach (measured at most 3.8e-14
-for positions and 1.7e-13 for normals, 4.7e-12 for the energies, which square curvature and strain
-differences), inside the issue's 1e-10.
+Bounds, relative to the largest value, about 10x what the reordered sums reach (measured at most 4.2e-14
+for positions and 1.9e-13 for normals, 2.0e-12 for the energies, which square curvature and strain
+differences), inside the issue's 1e-10. With 96 nodes this needs the gathered whole in the order of the
+global ids (PointMorphWholeInput): in piece order the node numbering differs from the serial one, and the
+single-precision shape functions round differently (energies 2e-7 apart, measured before the fix).
 """
 import argparse
 import os
@@ -72,7 +75,13 @@ tgt_vtp = pmt.write_vtp(polydata(cyl, everything, whole_tris, {"SourceId": every
                         os.path.join(workdir, "half_cylinder.vtp"))
 
 
-def frames_of(morph):
+# Two models: every point a node (every surfel a quadrature point, so each process stores them all and
+# evaluates its own), and 96 nodes (192 quadrature points: each process builds only its own surfels and
+# the quadrature points, and the quadrature weights and node masses are sums over both processes).
+MODELS = {"all": 0, "n96": 96}
+
+
+def frames_of(morph, model):
     """{key: values in original point order} at every t; each point's values from any piece holding it
     (duplicates must agree, checked)."""
     out = {}
@@ -92,14 +101,16 @@ def frames_of(morph):
             spread = np.abs(ordered[gids] - values).max()
             ok.check(spread == 0.0, "t = %.2f %s: points in two pieces agree (%.1e)" % (t, name, spread))
             ok.check(not np.isnan(ordered).any(), "t = %.2f %s: every point is in some piece" % (t, name))
-            out["%s_%.2f" % (name, t)] = ordered
+            out["%s/%s_%.2f" % (model, name, t)] = ordered
     return out
 
 
 if args.write:
     src = simple.XMLPolyDataReader(FileName=[src_vtp])
     tgt = simple.XMLPolyDataReader(FileName=[tgt_vtp])
-    frames = frames_of(simple.PointMorph(Input=src, Target=tgt))
+    frames = {}
+    for model, nodes in MODELS.items():
+        frames.update(frames_of(simple.PointMorph(Input=src, Target=tgt, NumberOfNodes=nodes), model))
     np.savez(args.write, **frames)
     print("wrote", args.write, len(frames), "arrays")
 
@@ -118,8 +129,9 @@ def compare_pieces():
         "redistributed": (simple.RedistributeDataSet(Input=simple.XMLPolyDataReader(FileName=[src_vtp])),
                           simple.XMLPolyDataReader(FileName=[tgt_vtp]), "(by index)"),
     }
-    for label, (src, tgt, array) in cases.items():
-        morph = simple.PointMorph(Input=src, Target=tgt, CorrespondenceArrayName=array)
+    for (label, (src, tgt, array)), (model, nodes) in [(c, m) for c in cases.items() for m in MODELS.items()]:
+        morph = simple.PointMorph(Input=src, Target=tgt, CorrespondenceArrayName=array, NumberOfNodes=nodes)
+        label = "%s, %s" % (label, model)
         # Every process outputs a non-empty piece: count points per process.
         morph.UpdatePipeline(0.37)
         ids = simple.ProcessIdScalars(Input=morph)
@@ -130,8 +142,8 @@ def compare_pieces():
         ok.check(len(counts) == 2 and counts.min() > 0, "%s: both processes output a non-empty piece %s"
                  % (label, counts.tolist()))
         simple.Delete(ids)
-        frames = frames_of(morph)
-        for key, ref in reference.items():
+        frames = frames_of(morph, model)
+        for key, ref in [(k, r) for k, r in reference.items() if k.startswith(model + "/")]:
             if ok.check(key in frames, "%s: %s computed" % (label, key)):
                 err = np.abs(frames[key] - ref).max() / max(1e-300, np.abs(ref).max())
                 bound = 5e-11 if "Energy" in key else 1e-12
