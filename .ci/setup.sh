@@ -6,7 +6,7 @@ here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="${POINTMORPH_BUILD_DIR:-$here/build}"
 packages=(cmake g++ make pkg-config git ca-certificates
   paraview paraview-dev python3-paraview libopenmpi-dev openmpi-bin libdouble-conversion-dev
-  libeigen3-dev libsuitesparse-dev libnanoflann-dev libgtest-dev libopenblas0-pthread
+  libeigen3-dev libsuitesparse-dev libnanoflann-dev libspectra-dev libgtest-dev libopenblas0-pthread
   xvfb xauth python3-numpy python3-matplotlib
   qttools5-dev qtxmlpatterns5-dev-tools) # the last two: the filter's help for the GUI's "?" button
 missing=()

@@ -80,6 +80,14 @@ int main(int argc, char** argv)
   o.rejectAngle = num("angle", o.rejectAngle);
   o.pointToPoint = num("p2p", o.pointToPoint);
   o.scaleFromArea = num("area", 0) != 0;
+  o.spectralStart = num("spectral", 0) != 0;
+  o.isometric = num("isometric", 0) != 0;
+  o.spectralSize = int(num("k", o.spectralSize));
+  o.spectralStartSize = int(num("k0", o.spectralStartSize));
+  o.spectralStep = int(num("kstep", o.spectralStep));
+  o.spectralSamples = std::size_t(num("samples", double(o.spectralSamples)));
+  o.guideWeight = num("guide", o.guideWeight);
+  o.guideWeightEnd = num("guideEnd", o.guideWeightEnd);
   RegistrationResult r;
   const auto t0 = std::chrono::steady_clock::now();
   // nonormals=1: neither side's normals (a point cloud: Core estimates unoriented ones).
@@ -117,6 +125,17 @@ int main(int argc, char** argv)
     }
     agree += dot > 0 ? 1 : 0;
   }
+  // The spectral start's own pointwise map against the truth (mean over the diagonal).
+  double spectralError = -1.0;
+  if (truthKnown && !r.spectralMap.empty())
+  {
+    double sum = 0.0;
+    for (const auto& [i, j] : r.spectralMap)
+    {
+      sum += (Eigen::Vector3d(&targetPoints[3 * j]) - Eigen::Vector3d(&truth[3 * i])).norm();
+    }
+    spectralError = sum / double(r.spectralMap.size()) / shapes::diagonal(truth);
+  }
   std::size_t far = 0;
   for (std::size_t i = 0; truthKnown && i < r.positions.size(); i += 3)
   {
@@ -138,12 +157,13 @@ int main(int argc, char** argv)
   }
   std::printf("case=%s points=%zu targetPoints=%zu turn=%d landmarks=%zu nodes=%zu stages=%d iterations=%d "
               "seconds=%.3f error=%.5f residual=%.2e coverage=%.4f targetToOutput=%.2e normalsAgree=%.4f "
-              "far=%.4f rigidResidual=%.4f rigidError=%.4f scale=%.4f candidates=%d factorizations=%d\n",
+              "far=%.4f rigidResidual=%.4f rigidError=%.4f scale=%.4f candidates=%d factorizations=%d "
+              "spectral=%d isometric=%d spectralError=%.5f\n",
     name.c_str(), src.points.size() / 3, count, int(num("turn", 0)), o.landmarks.size(), r.nodes,
     o.stiffnessStages, o.iterationsPerStage, seconds,
     truthKnown ? shapes::meanPointError(r.positions, truth) : -1.0, r.meanResidual, r.targetCoverage,
     r.meanTargetToOutput, double(agree) / double(r.nearestTargetId.size()),
     double(far) / double(r.nearestTargetId.size()), r.rigidResidual, rigidError, r.scale, r.rigidCandidates,
-    r.factorizations);
+    r.factorizations, o.spectralStart ? 1 : 0, o.isometric ? 1 : 0, spectralError);
   return 0;
 }

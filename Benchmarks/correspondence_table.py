@@ -4,8 +4,10 @@ import sys
 
 path = sys.argv[1] if len(sys.argv) > 1 else "Benchmarks/out/correspondence.txt"
 cols = [("case", "case"), ("points", "points"), ("targetPoints", "target"), ("turn", "turned"),
-        ("landmarks", "landmarks"), ("nodes", "nodes"), ("factorizations", "factorisations"),
-        ("seconds", "s"), ("rigidError", "rigid start error"), ("error", "error"), ("far", "far"),
+        ("landmarks", "landmarks"), ("isometric", "poses of one shape"), ("spectral", "ZoomOut"),
+        ("nodes", "nodes"), ("factorizations", "factorisations"),
+        ("seconds", "s"), ("rigidError", "rigid start error"),
+        ("spectralError", "ZoomOut map error"), ("error", "error"), ("far", "far"),
         ("residual", "distance to target"), ("targetToOutput", "target to output"),
         ("coverage", "coverage"), ("normalsAgree", "normals agree")]
 print("| " + " | ".join(c[1] for c in cols) + " |")
@@ -15,10 +17,13 @@ for line in (l for l in open(path) if l.startswith("case=") and "seconds=" in l)
     row = []
     for key, _ in cols:
         v = kv.get(key, "")
-        if key in ("error", "rigidError", "far") and kv.get("error", "").startswith("-"):
+        if key in ("error", "rigidError", "far", "spectralError") and (
+                kv.get(key, "-").startswith("-") or kv.get("error", "").startswith("-")):
             v = "-"
-        elif key in ("error", "rigidError", "far"):
+        elif key in ("error", "rigidError", "far", "spectralError"):
             v = "%.2f%%" % (100 * float(v))
+        elif key in ("isometric", "spectral"):
+            v = "yes" if v == "1" else ""
         elif key == "turn":
             v = "yes" if v == "1" else ""
         elif key == "seconds":

@@ -23,10 +23,12 @@ add_library(PointMorphCore STATIC
   Registration.cpp
   RegistrationTarget.cpp
   RegistrationRigid.cpp
-  RegistrationNonrigid.cpp)
+  RegistrationNonrigid.cpp
+  RegistrationSpectral.cpp
+  Spectral.cpp)
 target_include_directories(PointMorphCore
   PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
-  PRIVATE ${CHOLMOD_INCLUDE_DIR} ${NANOFLANN_INCLUDE_DIR})
+  PRIVATE ${CHOLMOD_INCLUDE_DIR} ${NANOFLANN_INCLUDE_DIR} ${SPECTRA_INCLUDE_DIR})
 target_link_libraries(PointMorphCore
   PUBLIC Eigen3::Eigen Threads::Threads
   PRIVATE ${CHOLMOD_LIBRARY} ${SUITESPARSECONFIG_LIBRARY} ${CMAKE_DL_LIBS})

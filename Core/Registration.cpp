@@ -4,6 +4,8 @@
 
 #include "Parallel.h"
 
+#include <Eigen/Dense>
+
 #include <algorithm>
 #include <cmath>
 #include <exception>
@@ -36,6 +38,13 @@ Status checkOptions(const RegistrationOptions& o)
     !(o.coverageRadius > 0.0))
   {
     return bad("thickness, rejectDistance and coverageRadius must be positive, the weights non-negative");
+  }
+  if (o.spectralSize < 2 || o.spectralStartSize < 1 || o.spectralStep < 1 || o.spectralSamples < 16 ||
+    !(o.guideWeight >= 0.0) || !(o.guideWeightEnd >= 0.0) || !std::isfinite(o.guideWeight) ||
+    !std::isfinite(o.guideWeightEnd))
+  {
+    return bad("spectralSize must be at least 2, spectralStartSize and spectralStep at least 1, "
+               "spectralSamples at least 16, the guide weights non-negative and finite");
   }
   if (!(o.rejectAngle > 0.0 && o.rejectAngle <= 180.0))
   {
@@ -155,6 +164,7 @@ Status registerGuarded(const std::vector<double>& sourceXyz, const std::vector<d
       return s;
     }
   }
+  result.scale = start.scale;
   Points placed(source.size()), placedNormals;
   for (std::size_t i = 0; i < source.size(); ++i)
   {
@@ -170,11 +180,83 @@ Status registerGuarded(const std::vector<double>& sourceXyz, const std::vector<d
     }
   }
   Points registered;
-  if (Status s = nonrigidRegistration(placed, placedNormals, target, landmarks, options, registered,
-        result.nodes, result.factorizations, share(0.15, 0.95));
-      !s)
+  if (!options.isometric && !options.spectralStart)
   {
-    return s;
+    if (Status s = nonrigidRegistration(placed, placedNormals, target, landmarks, {}, options, registered,
+          result.nodes, result.factorizations, share(0.15, 0.95));
+        !s)
+    {
+      return s;
+    }
+  }
+  else
+  {
+    // A first pass from the rigid start; a second one guided by it (or by ZoomOut from it), whose rest
+    // shape is, for poses of one shape, the source at the scale of the areas placed onto the first pass.
+    Points first;
+    if (Status s = nonrigidRegistration(placed, placedNormals, target, landmarks, {}, options, first,
+          result.nodes, result.factorizations, share(0.15, 0.5));
+        !s)
+    {
+      return s;
+    }
+    Points rest = placed, restNormals = placedNormals;
+    if (options.isometric)
+    {
+      // Poses of one shape keep their area (ICP's scale shrank cat-reference into cat-01 to 0.63).
+      const double k = std::sqrt(sampledArea(target.points) / std::max(sampledArea(placed), 1e-300));
+      Eigen::Vector3d cp = Eigen::Vector3d::Zero(), cf = Eigen::Vector3d::Zero();
+      for (std::size_t i = 0; i < placed.size(); ++i)
+      {
+        cp += placed[i];
+        cf += first[i];
+      }
+      cp /= double(placed.size());
+      cf /= double(placed.size());
+      Eigen::Matrix3d H = Eigen::Matrix3d::Zero();
+      for (std::size_t i = 0; i < placed.size(); ++i)
+      {
+        H += (placed[i] - cp) * (first[i] - cf).transpose();
+      }
+      const Eigen::JacobiSVD<Eigen::Matrix3d> svd(H, Eigen::ComputeFullU | Eigen::ComputeFullV);
+      Eigen::Matrix3d D = Eigen::Matrix3d::Identity();
+      D(2, 2) = (svd.matrixV() * svd.matrixU().transpose()).determinant() < 0.0 ? -1.0 : 1.0;
+      const Eigen::Matrix3d R = svd.matrixV() * D * svd.matrixU().transpose();
+      for (std::size_t i = 0; i < placed.size(); ++i)
+      {
+        rest[i] = k * (R * (placed[i] - cp)) + cf;
+      }
+      for (Eigen::Vector3d& nrm : restNormals)
+      {
+        nrm = R * nrm;
+      }
+    }
+    std::vector<Guide> guides;
+    if (options.spectralStart)
+    {
+      if (Status s = spectralStart(
+            placed, placedNormals, first, target, options, guides, result.spectralMap, share(0.5, 0.6));
+          !s)
+      {
+        return s;
+      }
+    }
+    else
+    {
+      for (std::size_t i = 0; i < first.size(); ++i)
+      {
+        guides.push_back({ i, first[i] });
+      }
+    }
+    result.guides = guides.size();
+    int more = 0;
+    if (Status s = nonrigidRegistration(rest, restNormals, target, landmarks, guides, options, registered,
+          result.nodes, more, share(0.6, 0.95));
+        !s)
+    {
+      return s;
+    }
+    result.factorizations += more;
   }
 
   // Measures: distance of each output point to the target, nearest target id, coverage.
@@ -217,7 +299,6 @@ Status registerGuarded(const std::vector<double>& sourceXyz, const std::vector<d
   result.targetCoverage = double(covered) / double(m);
   result.meanTargetToOutput = backSum / double(m) / target.diagonal;
   result.rotation = start.rotation;
-  result.scale = start.scale;
   result.sourceCentre = start.centre;
   result.translation = start.translation;
   return report(progress, 1.0, "registration") ? Status::success() : Status::cancelled();

@@ -57,6 +57,21 @@ struct RegistrationOptions
   /// cat-reference -> cat-01 0.63 against 0.97). For different shapes (a sphere onto a cow) leave it off:
   /// there the spread-matching scale of the moments and ICP is the better start.
   bool scaleFromArea = false;
+  /// The two surfaces are poses of one shape (near-isometric): after the first non-rigid pass, a second
+  /// one whose rest shape is the source at the ratio of the areas (not ICP's scale, which shrinks an
+  /// articulated source), placed onto the first pass by Kabsch, with the first pass's points as guides.
+  bool isometric = false;
+  /// The spectral start (docs/Correspondence.md): Laplace-Beltrami eigenfunctions of both surfaces and a
+  /// ZoomOut functional map (Melzer et al. 2019) from the rigid start's closest-point map; its pointwise map
+  /// on spectralSamples source points guides the non-rigid stage. For poses of one shape (near-isometric).
+  bool spectralStart = false;
+  int spectralSize = 60;              ///< eigenfunctions per side (ZoomOut's last band)
+  int spectralStartSize = 20;         ///< ZoomOut's first band
+  int spectralStep = 2;               ///< ZoomOut's step between bands
+  std::size_t spectralSamples = 2000; ///< source points ZoomOut maps (1.5 x as many target points)
+  /// Weight of the spectral guides in all (units of the source's area), annealed to guideWeightEnd.
+  double guideWeight = 1.0;
+  double guideWeightEnd = 0.01;
   /// Skip the rigid start (the source is already placed roughly on the target).
   bool skipRigidStart = false;
   /// Radius (over the target's diagonal) within which a target point counts as covered.
@@ -79,6 +94,8 @@ struct RegistrationResult
   int rigidCandidates = 0;    ///< rigid-start candidates tried
   std::size_t nodes = 0;      ///< simulation nodes of the shell regulariser
   int factorizations = 0;     ///< Gauss-Newton factorisations of the non-rigid stage
+  std::size_t guides = 0;     ///< guides of the second non-rigid pass (0: one pass)
+  std::vector<std::pair<std::size_t, std::size_t>> spectralMap; ///< ZoomOut's pairs (source id, target id)
 };
 
 /**

@@ -63,6 +63,17 @@ struct LandmarkPair
   std::size_t target = 0;
 };
 
+/// A soft pull of a source point toward a place (the non-rigid stage's guides).
+struct Guide
+{
+  std::size_t source = 0;
+  Eigen::Vector3d place = Eigen::Vector3d::Zero();
+};
+
+/// A number proportional to the area of a point-sampled surface, whatever its sampling (the same
+/// constant for any two sets: their ratio is the ratio of the areas). RegistrationRigid.cpp.
+double sampledArea(const Points& points);
+
 /// The rigid start (RegistrationRigid.cpp): candidates from the principal axes (sign flips with det +1,
 /// permutations where eigenvalues are close), the landmarks' Kabsch fit (three or more), scale from the
 /// second moments, each refined by rigid point-to-plane ICP; the lowest symmetric trimmed residual wins.
@@ -70,11 +81,20 @@ Status rigidStart(const Points& source, const TargetSurface& target,
   const std::vector<LandmarkPair>& landmarks, const RegistrationOptions& options, Similarity& best,
   double& residual, int& candidates, const ProgressCallback& progress);
 
+/// The spectral start (RegistrationSpectral.cpp): Laplace-Beltrami eigenfunctions of both sides, ZoomOut
+/// from the closest-point map of the placed source, and its pointwise map on spectralSamples source
+/// points as guides (source point, target point) for the non-rigid stage.
+Status spectralStart(const Points& placed, const Points& placedNormals, const Points& initial,
+  const TargetSurface& target, const RegistrationOptions& options, std::vector<Guide>& guides,
+  std::vector<std::pair<std::size_t, std::size_t>>& pairs, const ProgressCallback& progress);
+
 /// The non-rigid stage (RegistrationNonrigid.cpp): moves `placed` (the rigidly placed source, also the
-/// shell's rest shape) onto the target; out gets every source point's registered position.
+/// shell's rest shape) onto the target; out gets every source point's registered position. Guides (may be
+/// empty) pull their source point toward their target point with the weight guideWeight .. guideWeightEnd.
 Status nonrigidRegistration(const Points& placed, const Points& placedNormals, const TargetSurface& target,
-  const std::vector<LandmarkPair>& landmarks, const RegistrationOptions& options, Points& out,
-  std::size_t& nodes, int& factorizations, const ProgressCallback& progress);
+  const std::vector<LandmarkPair>& landmarks, const std::vector<Guide>& guides,
+  const RegistrationOptions& options, Points& out, std::size_t& nodes, int& factorizations,
+  const ProgressCallback& progress);
 
 /// Bounding-box diagonal.
 double boundingDiagonal(const Points& points);

@@ -38,8 +38,9 @@ constexpr double MinimumRejectDistance = 0.01;
 } // namespace
 
 Status nonrigidRegistration(const Points& placed, const Points& placedNormals, const TargetSurface& target,
-  const std::vector<LandmarkPair>& landmarks, const RegistrationOptions& options, Points& out,
-  std::size_t& nodes, int& factorizations, const ProgressCallback& progress)
+  const std::vector<LandmarkPair>& landmarks, const std::vector<Guide>& guides,
+  const RegistrationOptions& options, Points& out, std::size_t& nodes, int& factorizations,
+  const ProgressCallback& progress)
 {
   const std::size_t n = placed.size();
   const double buildShare = 0.15;
@@ -110,7 +111,7 @@ Status nonrigidRegistration(const Points& placed, const Points& placedNormals, c
   {
     quadRest[j] = placed[quad[j]];
   }
-  std::vector<std::size_t> landmarkQuad(landmarks.size());
+  std::vector<std::size_t> landmarkQuad(landmarks.size()), guideQuad(guides.size());
   {
     const PointIndex index(quadRest);
     std::vector<std::size_t> idx;
@@ -119,6 +120,11 @@ Status nonrigidRegistration(const Points& placed, const Points& placedNormals, c
     {
       index.nearest(placed[landmarks[k].source], 1, idx, d2);
       landmarkQuad[k] = idx[0];
+    }
+    for (std::size_t k = 0; k < guides.size(); ++k)
+    {
+      index.nearest(placed[guides[k].source], 1, idx, d2);
+      guideQuad[k] = idx[0];
     }
   }
   // Target samples for the symmetric term: about two per quadrature surfel, each standing for its share
@@ -155,6 +161,12 @@ Status nonrigidRegistration(const Points& placed, const Points& placedNormals, c
                    : options.symmetricWeight *
             std::pow(options.symmetricWeightEnd / std::max(options.symmetricWeight, 1e-300),
               double(stage) / double(stages - 1)));
+    const double guideWeight = guides.empty() ? 0.0
+                                              : totalArea / double(guides.size()) *
+        (stages == 1 ? options.guideWeightEnd
+                     : options.guideWeight *
+              std::pow(options.guideWeightEnd / std::max(options.guideWeight, 1e-300),
+                double(stage) / double(stages - 1)));
     for (int it = 0; it < options.iterationsPerStage; ++it)
     {
       const int done = stage * options.iterationsPerStage + it;
@@ -237,6 +249,11 @@ Status nonrigidRegistration(const Points& placed, const Points& placedNormals, c
           // 7.4% mean error with it).
           addTerm(idx[0], sampleWeight * I3, pos[idx[0]] - target.points[t]);
         }
+      }
+      for (std::size_t k = 0; guideWeight > 0.0 && k < guides.size(); ++k)
+      {
+        const std::size_t j = guideQuad[k];
+        addTerm(j, guideWeight * I3, pos[j] - guides[k].place);
       }
       for (std::size_t k = 0; k < landmarks.size(); ++k)
       {

@@ -74,6 +74,17 @@ double moments(const Points& p, Eigen::Vector3d& centroid, Eigen::Matrix3d& cova
   covariance /= total;
   return total;
 }
+} // namespace
+
+double sampledArea(const Points& points)
+{
+  Eigen::Vector3d c;
+  Eigen::Matrix3d C;
+  return moments(points, c, C);
+}
+
+namespace
+{
 
 double trimmedMean(std::vector<double> d)
 {

@@ -141,6 +141,7 @@ int vtkPointCorrespondenceFilter::RequestData(
   options.numberOfNodes = static_cast<std::size_t>(this->NumberOfNodes);
   options.coverageRadius = this->CoverageRadius;
   options.scaleFromArea = this->ScaleFromArea;
+  options.isometric = this->PosesOfOneShape;
   for (std::size_t k = 0; k + 1 < this->Landmarks.size(); k += 2)
   {
     options.landmarks.emplace_back(this->Landmarks[k], this->Landmarks[k + 1]);
@@ -226,5 +227,6 @@ void vtkPointCorrespondenceFilter::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "NumberOfNodes: " << this->NumberOfNodes << "\n";
   os << indent << "CoverageRadius: " << this->CoverageRadius << "\n";
   os << indent << "ScaleFromArea: " << this->ScaleFromArea << "\n";
+  os << indent << "PosesOfOneShape: " << this->PosesOfOneShape << "\n";
   os << indent << "LandmarkPairs: " << this->GetNumberOfLandmarkPairs() << "\n";
 }

@@ -90,6 +90,18 @@ public:
   vtkBooleanMacro(ScaleFromArea, bool);
   ///@}
 
+  ///@{
+  /**
+   * The two surfaces are poses of one shape: after the first non-rigid pass, a second one whose rest
+   * shape is the Input at the ratio of the areas, placed onto the first pass and guided by it (cat-01:
+   * 3.8% -> 2.8% mean error, the points far off 4.3% -> 0.07%; about twice the time). Default off: for
+   * different shapes (a sphere onto a cow) the area says nothing about the scale.
+   */
+  vtkSetMacro(PosesOfOneShape, bool);
+  vtkGetMacro(PosesOfOneShape, bool);
+  vtkBooleanMacro(PosesOfOneShape, bool);
+  ///@}
+
 protected:
   vtkPointCorrespondenceFilter();
   ~vtkPointCorrespondenceFilter() override;
@@ -100,6 +112,7 @@ protected:
   vtkIdType NumberOfNodes = 0;
   double CoverageRadius = 0.02;
   bool ScaleFromArea = false;
+  bool PosesOfOneShape = false;
   std::vector<int> Landmarks; // i0, j0, i1, j1, ...
 
 private:

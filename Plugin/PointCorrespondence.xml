@@ -75,6 +75,17 @@
         </Documentation>
       </IntVectorProperty>
 
+      <IntVectorProperty name="PosesOfOneShape" command="SetPosesOfOneShape" number_of_elements="1"
+        default_values="0">
+        <BooleanDomain name="bool"/>
+        <Documentation short_help="The surfaces are poses of one shape: a second pass at the scale of the areas.">
+          For two poses of one shape: after the first non-rigid pass, a second one whose rest shape
+          is the Input scaled by the ratio of the areas and placed onto the first pass, pulled toward
+          it at first and then free (a limb that the first pass left on the wrong place comes off it).
+          About twice the time. Leave off for different shapes.
+        </Documentation>
+      </IntVectorProperty>
+
       <IntVectorProperty name="NumberOfNodes" command="SetNumberOfNodes" number_of_elements="1"
         default_values="0" panel_visibility="advanced">
         <IntRangeDomain name="range" min="0"/>

@@ -24,7 +24,8 @@ set(core_tests
   TestHardRealMeshes
   TestCorrespondence
   TestParameterDomains
-  TestRegistration)
+  TestRegistration
+  TestSpectral)
 foreach (t IN LISTS core_tests)
   add_executable(${t} ${t}.cpp)
   target_link_libraries(${t} PRIVATE PointMorphCore PointMorphTestShapes GTest::gtest_main)

@@ -11,6 +11,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <set>
 #include <string>
 
 using namespace pointmorph;
@@ -113,6 +114,33 @@ TEST(Registration, CatReferenceToPose01)
   // Any rotation of the target: the same answer.
   EXPECT_NEAR(plainError[1], plainError[0], 0.005);
   EXPECT_NEAR(markedError[1], markedError[0], 0.005);
+}
+
+// Poses of one shape (RegistrationOptions::isometric): a second non-rigid pass whose rest shape is the
+// source at the ratio of the areas, placed onto the first pass and guided by it. Measured on cat-01:
+// 3.78% -> 2.76% without landmarks (the points more than 10% of the diagonal off: 4.3% -> 0.07%), turned
+// 3.17%; with six landmarks 2.37% (turned 2.30%). The 2% and 1% are not reached (see
+// Benchmarks/CORRESPONDENCE.md: the true map stretches 5% of the triangles by more than 1.77x or 0.52x).
+TEST(Registration, CatReferenceToPose01PosesOfOneShape)
+{
+  shapes::Mesh ref, pose;
+  POINTMORPH_REQUIRE_DATA(shapes::readObj(shapes::dataPath("cat/cat-reference.obj"), ref) &&
+      shapes::readObj(shapes::dataPath("cat/cat-01.obj"), pose),
+    "cat/cat-reference.obj and cat/cat-01.obj");
+  RegistrationOptions poses;
+  poses.isometric = true;
+  const Outcome plain = registerResampled(ref, pose, 9000, 21, poses, false, "cat, poses of one shape");
+  ASSERT_TRUE(plain.status) << plain.status.message;
+  EXPECT_LE(plain.error, 0.03);
+  EXPECT_EQ(plain.result.guides, ref.points.size() / 3);
+  const Outcome turned = registerResampled(ref, pose, 9000, 21, poses, true, "cat, poses of one shape");
+  ASSERT_TRUE(turned.status) << turned.status.message;
+  EXPECT_LE(turned.error, 0.035);
+  const shapes::Resampling sampled = shapes::resampleSurface(pose, 9000, 21);
+  poses.landmarks = shapes::extremeLandmarks(ref.points, pose.points, sampled.points);
+  const Outcome marked = registerResampled(ref, pose, 9000, 21, poses, false, "cat, poses, six landmarks");
+  ASSERT_TRUE(marked.status) << marked.status.message;
+  EXPECT_LE(marked.error, 0.026);
 }
 
 // A larger pose change (not in the list): cat-reference -> cat-05. Measured: 10.8% without
@@ -230,6 +258,33 @@ TEST(Registration, ProgressAndAbort)
   {
     const Status st = registerSurfaces(
       sphere.points, {}, target, {}, {}, r, [&](double, const char* s) { return std::string(s) != stage; });
+    EXPECT_EQ(st.code, Status::Code::Cancelled) << stage;
+    EXPECT_TRUE(r.positions.empty()) << stage;
+  }
+  // The two-pass and spectral stages: progress still rises to 1, and an abort in each stops it.
+  RegistrationOptions spectral;
+  spectral.isometric = true;
+  spectral.spectralStart = true;
+  spectral.spectralSize = 20;
+  spectral.spectralStartSize = 6;
+  spectral.spectralSamples = 300;
+  fractions.clear();
+  std::set<std::string> stages;
+  const Status both =
+    registerSurfaces(sphere.points, {}, target, {}, spectral, r, [&](double f, const char* s) {
+      fractions.push_back(f);
+      stages.insert(s);
+      return true;
+    });
+  ASSERT_TRUE(both) << both.message;
+  EXPECT_TRUE(std::is_sorted(fractions.begin(), fractions.end()));
+  EXPECT_EQ(fractions.back(), 1.0);
+  EXPECT_EQ(r.spectralMap.size(), 300u);
+  for (const char* stage : { "eigenfunctions", "ZoomOut" })
+  {
+    EXPECT_EQ(stages.count(stage), 1u) << stage;
+    const Status st = registerSurfaces(sphere.points, {}, target, {}, spectral, r,
+      [&](double, const char* s) { return std::string(s) != stage; });
     EXPECT_EQ(st.code, Status::Code::Cancelled) << stage;
     EXPECT_TRUE(r.positions.empty()) << stage;
   }

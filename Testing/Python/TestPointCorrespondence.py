@@ -109,4 +109,13 @@ ok.check(again.GetNumberOfPoints() == 6890, "a good input afterwards (two landma
 # Measured 0.0034 in the Core benchmark with the area scale; the issue's bound.
 ok.check(again_error <= 0.005, "with ScaleFromArea and two landmarks: at most 0.5%% (%.4g)" % again_error)
 ok.check(np.array_equal(pmt.points_of(sampled_pd), sampled_before), "the Target is still untouched")
+
+# Poses of one shape: the second, guided pass at the scale of the areas (the Core benchmark: human
+# 0.27% with it as without; cat-01 3.8% -> 2.8%).
+corr.PosesOfOneShape = 1
+poses = pmt.fetch(corr, 0.0)
+poses_error = float(np.mean(np.linalg.norm(pmt.points_of(poses) - truth, axis=1))) / diag
+print("PosesOfOneShape: mean error %.4g" % poses_error)
+ok.check(poses.GetNumberOfPoints() == 6890, "PosesOfOneShape gives the Input's point count")
+ok.check(poses_error <= 0.005, "with PosesOfOneShape: at most 0.5%% (%.4g)" % poses_error)
 ok.exit()
