@@ -23,9 +23,9 @@ set(core_tests
   TestHardSampling
   TestHardRealMeshes
   TestCorrespondence
+  TestSpectral
   TestParameterDomains
-  TestRegistration
-  TestSpectral)
+  TestRegistration)
 foreach (t IN LISTS core_tests)
   add_executable(${t} ${t}.cpp)
   target_link_libraries(${t} PRIVATE PointMorphCore PointMorphTestShapes GTest::gtest_main)
