@@ -23,6 +23,7 @@ set(core_tests
   TestHardSampling
   TestHardRealMeshes
   TestCorrespondence
+  TestSpectral
   TestParameterDomains
   TestRegistration
   TestDistribution)
