@@ -295,8 +295,10 @@ private:
   double MorphTime(vtkInformation* outInfo, vtkDataObject* output);
   /// The global controller when there are several processes (each holding a piece), else nullptr.
   static vtkMultiProcessController* Distributed();
-  /// RequestData with several processes: gather the whole inputs (collective), morph the whole on every
-  /// process, output this process's own points with its own cells (PointMorphPieces.h).
+  /// RequestData with several processes: gather the whole input positions (collective), spread the plan
+  /// (each process builds and evaluates its own points; the node problem on every process alike; global
+  /// sums by AllReduce) and output this process's points with its own cells (docs/Distributed.md). With
+  /// CountSelfIntersections or the linear blend: the whole frame on every process, its own points output.
   void DistributedFrame(vtkMultiProcessController* controller, vtkPointSet* source, vtkPointSet* target,
     double t, vtkPolyData* output);
   bool CheckParameters();
