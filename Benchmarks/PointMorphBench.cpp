@@ -315,7 +315,10 @@ int main(int argc, char** argv)
   // ---- options
   GeometryOptions geo;
   geo.numberOfNodes = std::size_t(args.num("nodes", 0));
-  geo.placement = args.get("placement", "shape") == "need" ? NodePlacement::Need : NodePlacement::Shape;
+  const std::string placement = args.get("placement", "shape");
+  geo.placement = placement == "need" ? NodePlacement::Need
+    : placement == "auto"             ? NodePlacement::Automatic
+                                      : NodePlacement::Shape;
   geo.needFloor = args.real("floor", geo.needFloor);
   geo.needStop = args.real("stop", geo.needStop);
   geo.neighborhoodSize = int(args.num("K", geo.neighborhoodSize));
@@ -434,6 +437,12 @@ int main(int argc, char** argv)
   js.add("endpoint_residual_energy", f.totalResidualEnergy);
   js.add("endpoint_residual_norm", f.diagnostics.residualNorm);
   summarize("", m);
+  js.add("nodes_final", double(plan->statistics().nodes));
+  {
+    std::vector<double> levels(plan->statistics().modelLevels.begin(), plan->statistics().modelLevels.end());
+    js.addList("model_levels", levels);
+    js.add("model_error", plan->statistics().modelError);
+  }
   js.add("continuation_steps", double(plan->statistics().continuationSteps));
   js.add("rejected_steps", double(plan->statistics().rejectedSteps));
   if (args.num("pathcheck", 0) != 0)
@@ -442,11 +451,21 @@ int main(int argc, char** argv)
     // iterated to convergence at their own t (frameIterations), at t = 0.05, 0.15, ..., 0.95; with the
     // frames' EstimatedError beside it.
     Status rs;
-    auto ref = MorphPlan::build(src.points, geo, rs);
+    // refnodes=N: the reference on N nodes by shape (the automatic model against a finer model's
+    // converged path); else the same model (the automatic one: the model it kept).
+    GeometryOptions refGeo = geo;
+    if (geo.placement == NodePlacement::Automatic || args.num("refnodes", 0) > 0)
+    {
+      refGeo.placement = NodePlacement::Shape;
+      refGeo.numberOfNodes = std::size_t(args.num("refnodes", (long long)plan->statistics().nodes));
+    }
+    auto ref = args.get("pathref", "") == "exact" ? nullptr : MorphPlan::build(src.points, refGeo, rs);
     SolverOptions ro = so;
     ro.tolerance = 0.0;
     ro.frameIterations = int(args.num("pathIters", 6));
-    if (ref && ref->setSolverOptions(ro) && ref->setTarget(tgt))
+    // pathref=exact (the bar and the strip): the exact arcs instead, no reference plan.
+    const bool exactPath = args.get("pathref", "") == "exact" && barCurvature != 0.0;
+    if (exactPath || (ref && ref->setSolverOptions(ro) && ref->setTarget(tgt)))
     {
       double worst = 0.0, estAtWorst = 0.0, estMax = 0.0, ratioMin = INFINITY, ratioMax = 0.0;
       std::vector<double> errors, estimates;
@@ -455,8 +474,33 @@ int main(int argc, char** argv)
         const double t = 0.05 + 0.1 * i;
         Frame a, b;
         plan->frame(t, a);
-        ref->frame(t, b);
+        if (!exactPath)
+        {
+          ref->frame(t, b);
+        }
         double d = 0.0;
+        if (exactPath)
+        {
+          // against the exact arc at t (largest point distance after alignment)
+          const shapes::Points exact = barStart > -1e300
+            ? shapes::bendBarEnd(flat, barStart, t * barCurvature)
+            : shapes::bendBar(flat, t * barCurvature);
+          errors.push_back(shapes::maxAfterAlignment(a.positions, exact) / diag);
+          const double e = a.diagnostics.estimatedError;
+          estimates.push_back(e);
+          estMax = std::max(estMax, e);
+          if (errors.back() > worst)
+          {
+            worst = errors.back();
+            estAtWorst = e;
+          }
+          if (errors.back() > 0 && e > 0)
+          {
+            ratioMin = std::min(ratioMin, e / errors.back());
+            ratioMax = std::max(ratioMax, e / errors.back());
+          }
+          continue;
+        }
         for (std::size_t q = 0; q < n; ++q)
         {
           const double dx = a.positions[3 * q] - b.positions[3 * q],

@@ -17,6 +17,7 @@ add_library(PointMorphCore STATIC
   Assembly.cpp
   Continuation.cpp
   StepControl.cpp
+  ModelControl.cpp
   PathCaches.cpp
   FrameEvaluation.cpp
   MorphPlan.cpp

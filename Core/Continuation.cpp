@@ -119,6 +119,10 @@ Status MorphPlanImpl::computeStates(const ProgressCallback& progress)
   {
     return Status::success();
   }
+  if (plan.geometry.placement == NodePlacement::Automatic && !automatic.choosing)
+  {
+    return chooseModel(progress); // solves the path on the models it tries (ModelControl.cpp)
+  }
   const int N = solver.incrementalSteps;
   const bool naive = solver.update == UpdateRule::NaiveIncrement;
   path.states.assign(std::size_t(N) + 1, StepState());

@@ -174,7 +174,8 @@ Status MorphPlanImpl::interpolatedFrame(double t, Frame& out, const ProgressCall
     const double converged =
       (1.0 - s) * path.stateError[std::size_t(k)] + (between ? s * path.stateError[std::size_t(k) + 1] : 0.0);
     out.diagnostics.estimatedError =
-      ((between ? bubble * path.segmentError[std::size_t(k)] : 0.0) + converged) / stats.diagonal;
+      ((between ? bubble * path.segmentError[std::size_t(k)] : 0.0) + converged + automatic.errorAt(t)) /
+      stats.diagonal;
   }
   else
   {
@@ -184,6 +185,10 @@ Status MorphPlanImpl::interpolatedFrame(double t, Frame& out, const ProgressCall
     out.diagnostics.nearestCachedStep = int(std::lround(kt));
     between = k < N && kt - k > 1e-12;
     s = between ? kt - k : 0.0;
+    if (plan.geometry.placement == NodePlacement::Automatic)
+    {
+      out.diagnostics.estimatedError = automatic.errorAt(t) / stats.diagonal; // the node part only
+    }
   }
   const StepState& A = path.states[std::size_t(k)];
   const StepState& B = path.states[std::size_t(std::min(k + 1, N))];

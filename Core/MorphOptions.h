@@ -33,7 +33,13 @@ enum class LinearSolver
 enum class NodePlacement
 {
   Shape, ///< by the source's shape alone, chosen at build()
-  Need   ///< by the deformation's need, chosen at setTarget() (the rigid-fit residual of each cluster)
+  Need,  ///< by the deformation's need, chosen at setTarget() (the rigid-fit residual of each cluster)
+  /// The node count chosen for SolverOptions::tolerance (> 0) by an a posteriori loop (ModelControl.cpp),
+  /// at the first frame after setTarget or setSolverOptions: the path is solved (steps by need) on 128
+  /// nodes by shape, then on twice as many (started from the coarser path), until two successive
+  /// models' shapes agree to the tolerance at t = 0.25, 0.5, 0.75 (at most numberOfNodes, 0: 4096).
+  /// The filter's NumberOfNodes = 0. build() makes the 128-node model, so that setTarget can run.
+  Automatic
 };
 
 /// Everything the plan's geometry depends on: changing any of these rebuilds the plan.
@@ -82,11 +88,12 @@ struct SolverOptions
   /// iterated to convergence, the interpolation error of each Hermite segment is estimated at its
   /// midpoint, and the step grows or shrinks with (tolerance / estimate)^(1/4) (the cubic's error is
   /// fourth order in the step). Frames then carry FrameDiagnostics::estimatedError.
-  /// Experimental, not in the filter yet (issue 10): honoured, with the estimate within 0.9-1.0 of the
-  /// measured error, on the bar bent by 180 degrees (TestAdaptiveContinuation); not on articulated poses,
-  /// where Gauss-Newton converges slowly in the soft modes: horse_ref -> horse-03 at 1e-2 took 3 steps and
-  /// 69 factorisations (the fixed model 13) and stayed 2.0e-2 from the path; cat-reference -> cat-05 at
-  /// 1e-2 failed (steps below 1e-4 of the path).
+  /// On the bar bent by 180 degrees the worst frame is within the tolerance with the estimate 0.9-1.4x
+  /// the measured error (TestAdaptiveContinuation, Benchmarks/REPORT.md); on articulated poses
+  /// Gauss-Newton converges slowly in the soft modes and steps by need can fail (horse_ref -> horse-01 at
+  /// 1e-2: steps below 1e-4 of the path); the automatic model then falls back to the fixed steps.
+  /// Any value other than 0 must be in (0, 0.1] (the rule "Tolerance", Validation.cpp).
+  /// With NodePlacement::Automatic the node count is chosen for it too (the filter's Tolerance).
   double tolerance = 0.0;
   int iterationsPerStep = 2; ///< Gauss-Newton iterations per step
   /// Extra iterations at t = 1 beyond those the convergence test asks for (the last step iterates until

@@ -74,6 +74,10 @@ struct PlanStatistics
   int factorizations = 0;    ///< numeric factorisations of the continuation
   int continuationSteps = 0; ///< accepted continuation steps (with a tolerance: chosen by need)
   int rejectedSteps = 0;     ///< steps tried and rejected (with a tolerance)
+  /// The automatic model (NodePlacement::Automatic): the node counts it solved, the last one kept, and
+  /// the largest frame distance between the last two (over the diagonal; 0 with one model).
+  std::vector<std::size_t> modelLevels;
+  double modelError = 0;
   std::size_t frameCacheBytes =
     0; ///< memory of the frame cache (jets of the cached states), 0 if over budget
 };

@@ -7,7 +7,8 @@
 //   ShellEnergy.cpp     the energy of one quadrature point, its force and stiffness (the kernel)
 //   Assembly.cpp        PlanData + TargetData + MaterialData at node positions x -> K(x), f(x)
 //   Continuation.cpp    Gauss-Newton steps t_k = k/N, path tangents -> PathData
-//   StepControl.cpp     (experimental) steps by need for a path tolerance -> PathData
+//   StepControl.cpp     steps by need for a path tolerance -> PathData
+//   ModelControl.cpp    the automatic model: the node count chosen for the tolerance (a posteriori loop)
 //   PathCaches.cpp      the frame cache's jets and the energy ranges over the path
 //   FrameEvaluation.cpp PathData at any t -> Frame (Hermite interpolation, surfels, rigid placement)
 //   MorphPlan.cpp       the public API: validation, invalidation, exceptions
@@ -40,6 +41,9 @@ constexpr std::size_t ParallelWork = 100000;
 // MaxExtraFinalIterations more), so that t = 1 lands on the target (Continuation.cpp, StepControl.cpp).
 constexpr double FinalTolerance = 1e-6;
 constexpr int MaxExtraFinalIterations = 20;
+// The automatic model shares the tolerance: this part for the nodes (ModelControl.cpp), the rest for the
+// continuation steps (StepControl.cpp).
+constexpr double AutomaticNodeShare = 0.5;
 
 inline bool report(const ProgressCallback& cb, double fraction, const char* stage)
 {
@@ -190,6 +194,24 @@ struct OrientationData
   }
 };
 
+/// The automatic model (NodePlacement::Automatic, ModelControl.cpp): what the node loop found.
+struct AutomaticModelData
+{
+  bool choosing = false; // inside the loop: computeStates solves the current model only
+  // The last two models' largest frame distance (absolute) at t = 0, 0.25, 0.5, 0.75, 1 (0 at the ends,
+  // where every model is exact): the node part of a frame's EstimatedError, linear between.
+  double modelError[5] = { 0.0, 0.0, 0.0, 0.0, 0.0 };
+  double errorAt(double t) const;
+  std::vector<std::size_t> levels; // node counts solved, the last one kept
+  // The steps by need failed (Gauss-Newton too slow in a soft mode, articulated poses): the fixed
+  // continuation (SolverOptions::incrementalSteps) instead, and EstimatedError has the node part only.
+  bool fixedSteps = false;
+  // The last model's path as the next one's start: its step times and, per state, the node positions
+  // of the next model (its surfel positions at those points). Empty: steps chosen from scratch.
+  std::vector<double> seedTimes;
+  std::vector<std::vector<Eigen::Vector3d>> seedStates;
+};
+
 class MorphPlanImpl
 {
 public:
@@ -200,6 +222,7 @@ public:
   MaterialData material;
   PathData path;
   PlanStatistics stats;
+  AutomaticModelData automatic;
 
   // PlanSetup.cpp
   /// Nodes by shape and the model on them; with NodePlacement::Need only the diagonal (nodes at target).
@@ -235,10 +258,16 @@ public:
   /// times are path.times, not k / N.
   bool stepsByNeed() const
   {
-    return solver.tolerance > 0.0 && solver.update != UpdateRule::NaiveIncrement && !target.rigid;
+    return solver.tolerance > 0.0 && solver.update != UpdateRule::NaiveIncrement && !target.rigid &&
+      !automatic.fixedSteps;
   }
   Status computeAdaptiveStates(const ProgressCallback& progress);
   Status estimateSegmentError(const StepState& a, const StepState& b, double ta, double tb, double& error);
+  // ModelControl.cpp
+  /// The automatic model's first node count (build(): nodes by shape, so that setTarget can run).
+  std::size_t firstAutomaticNodes() const;
+  /// The node loop: solves the path on growing models until two agree to the tolerance.
+  Status chooseModel(const ProgressCallback& progress);
   // PathCaches.cpp
   void cacheStateJets();
   void computeEnergyRanges();

@@ -48,7 +48,11 @@ Status MorphPlanImpl::buildPlan(const ProgressCallback& progress)
     return Status::success(); // the nodes follow the deformation: chosen by setTarget (placeNodesByNeed)
   }
   std::size_t wanted = plan.geometry.numberOfNodes;
-  if (wanted == 0)
+  if (plan.geometry.placement == NodePlacement::Automatic)
+  {
+    wanted = firstAutomaticNodes(); // the node count follows the tolerance: ModelControl.cpp
+  }
+  else if (wanted == 0)
   {
     wanted = std::min(n, AutomaticNodeLimit);
   }

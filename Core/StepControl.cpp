@@ -44,7 +44,9 @@ Status MorphPlanImpl::estimateSegmentError(
 // takes one step.
 Status MorphPlanImpl::computeAdaptiveStates(const ProgressCallback& progress)
 {
-  const double tol = solver.tolerance * stats.diagonal;
+  // The automatic model leaves the steps their share of the tolerance (the nodes take the rest).
+  const double share = plan.geometry.placement == NodePlacement::Automatic ? 1.0 - AutomaticNodeShare : 1.0;
+  const double tol = share * solver.tolerance * stats.diagonal;
   const double converged = 0.1 * tol;
   path.states.assign(1, StepState());
   path.states[0].x = plan.nodes0;
@@ -54,15 +56,40 @@ Status MorphPlanImpl::computeAdaptiveStates(const ProgressCallback& progress)
   stats.continuationSteps = 0;
   stats.rejectedSteps = 0;
   double t = 0.0, dt = 1.0;
+  // The automatic model's finer models start from the coarser one's path (ModelControl.cpp): its step
+  // times and states, so that no step is rejected and each converges from close by; the first step that
+  // is rejected all the same ends that.
+  const std::vector<double>& seedTimes = automatic.seedTimes;
+  bool seeded = automatic.choosing && seedTimes.size() > 1 && automatic.seedStates.size() == seedTimes.size();
+  std::size_t seed = 1;
+  if (seeded)
+  {
+    // The first step's tangent needs a factor at x(0); a seeded step's first factor is at its seed.
+    std::vector<Eigen::Vector3d> x0 = plan.nodes0, at;
+    std::shared_ptr<const Factorization> factor;
+    double step0 = 0.0;
+    if (Status s = gaussNewtonStep(x0, 0.0, 0.0, false, &factor, &at, &step0); !s)
+    {
+      return s;
+    }
+    if (Status s = tangent(at, *factor, path.states[0].v); !s)
+    {
+      return s;
+    }
+  }
   while (t < 1.0)
   {
-    const double tn = t + dt >= 1.0 - 1e-12 ? 1.0 : t + dt;
+    const double tn = seeded ? seedTimes[seed] : t + dt >= 1.0 - 1e-12 ? 1.0 : t + dt;
+    if (seeded)
+    {
+      dt = tn - t;
+    }
     const bool finalStep = tn == 1.0;
     const double limit = finalStep ? std::min(converged, FinalTolerance * stats.diagonal) : converged;
     const int maxIterations = MaxStepIterations + (finalStep ? MaxExtraFinalIterations : 0);
     StepState& from = path.states.back();
     StepState next;
-    next.x = from.x;
+    next.x = seeded ? automatic.seedStates[seed] : from.x;
     double step = std::numeric_limits<double>::infinity(), error = 0.0;
     bool accepted = false;
     std::shared_ptr<const Factorization> factor;
@@ -117,6 +144,7 @@ Status MorphPlanImpl::computeAdaptiveStates(const ProgressCallback& progress)
     factor.reset();
     if (!accepted)
     {
+      seeded = false;
       ++stats.rejectedSteps;
       // Not converged: a quarter; converged but too coarse: from the error's fourth-order law.
       const bool converges = step <= limit;
@@ -134,6 +162,7 @@ Status MorphPlanImpl::computeAdaptiveStates(const ProgressCallback& progress)
     path.segmentError.push_back(error);
     path.stateError.push_back(step);
     ++stats.continuationSteps;
+    seed += seeded ? 1 : 0;
     dt *= error > 0.0 ? std::max(1.0, std::min(2.0, 0.9 * std::pow(tol / error, 0.25))) : 2.0;
     t = tn;
   }

@@ -81,9 +81,10 @@ std::string numberText(double v)
 // - IncrementalSteps [1, 1000], IterationsPerStep [1, 50], final and frame iterations [0, 50]: beyond
 //   these the run time grows with no measured gain (5 steps of 2 iterations land at round-off).
 // - FrameCacheBudget [0, 1e6] MiB: 0 = no frame cache; a terabyte is beyond any machine this runs on.
-// - path tolerance [0, 0.1] of the diagonal (SolverOptions::tolerance; Core only until it holds on real
-//   poses): 0 = the fixed continuation; above a tenth of the shape's size an
-//   in-between frame would carry no shape information.
+// - Tolerance (0, 0.1] of the diagonal (SolverOptions::tolerance, used by the automatic model,
+//   NumberOfNodes = 0): a distance of 0 cannot be met by any discretisation; above a tenth of the
+//   shape's size an in-between frame would carry no shape information. Core's SolverOptions::tolerance
+//   = 0 keeps the fixed continuation (the rule applies to any other value).
 const std::vector<ParameterRule>& parameterRules()
 {
   static const std::vector<ParameterRule> rules = {
@@ -99,8 +100,9 @@ const std::vector<ParameterRule>& parameterRules()
     { "IterationsPerStep", 1, 50, false, false, true, "2 is the default" },
     { "FrameCacheBudget", 0, 1e6, false, false, false,
       "in MiB; 256 is the default, 0 never keeps the frame cache" },
-    { "path tolerance", 0, 0.1, false, false, false,
-      "0 (the default) keeps the fixed IncrementalSteps; 1e-4 .. 1e-2 chooses the steps by need" },
+    { "Tolerance", 0, 0.1, true, false, false,
+      "the wanted distance of every frame to the converged path over the diagonal: 1e-3 is the default, "
+      "1e-4 .. 1e-2 is typical" },
     { "final iterations", 0, 50, false, false, true, "0 is the default" },
     { "frame iterations", 0, 50, false, false, true, "0 is the default: it interpolates the cached path" },
     { "condition limit", 1, Infinity, true, false, false, "1e6 is the default" },
@@ -369,11 +371,18 @@ Status checkSolverOptions(const SolverOptions& options, std::size_t numberOfPoin
   }
   for (const auto& [name, value] :
     { std::pair<const char*, double>{ "IncrementalSteps", options.incrementalSteps },
-      { "IterationsPerStep", options.iterationsPerStep }, { "path tolerance", options.tolerance },
-      { "final iterations", options.finalIterations }, { "frame iterations", options.frameIterations },
-      { "FrameCacheBudget", options.frameCacheBudget } })
+      { "IterationsPerStep", options.iterationsPerStep }, { "final iterations", options.finalIterations },
+      { "frame iterations", options.frameIterations }, { "FrameCacheBudget", options.frameCacheBudget } })
   {
     if (Status s = checkParameter(name, value); !s)
+    {
+      return s;
+    }
+  }
+  // 0 = the fixed continuation (Core only); any other value, NaN included, must meet the rule.
+  if (options.tolerance != 0.0)
+  {
+    if (Status s = checkParameter("Tolerance", options.tolerance); !s)
     {
       return s;
     }

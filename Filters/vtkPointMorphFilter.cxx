@@ -270,11 +270,14 @@ public:
   // model spent its nodes); made once per plan (UpdatePlan drops it with the plan), shared by every
   // frame's output.
   vtkSmartPointer<vtkUnsignedCharArray> NodeMask;
+  std::vector<std::size_t> MaskNodes; // the nodes NodeMask marks
 
   vtkUnsignedCharArray* NodeMaskFor(const pointmorph::MorphPlan& plan, vtkIdType n)
   {
-    if (!this->NodeMask)
+    // The automatic model may choose other nodes for a new target or tolerance: the mask follows them.
+    if (!this->NodeMask || this->MaskNodes != plan.nodeIndices())
     {
+      this->MaskNodes = plan.nodeIndices();
       this->NodeMask = vtkSmartPointer<vtkUnsignedCharArray>::New();
       this->NodeMask->SetName("SimulationNode");
       this->NodeMask->SetNumberOfTuples(n);
@@ -523,7 +526,7 @@ bool vtkPointMorphFilter::CheckParameters()
         { "NeighborhoodSize", this->NeighborhoodSize }, { "YoungsModulus", this->YoungsModulus },
         { "PoissonRatio", this->PoissonRatio }, { "Thickness", this->Thickness },
         { "IncrementalSteps", this->IncrementalSteps }, { "IterationsPerStep", this->IterationsPerStep },
-        { "FrameCacheBudget", this->FrameCacheBudget } });
+        { "FrameCacheBudget", this->FrameCacheBudget }, { "Tolerance", this->Tolerance } });
   }
   return this->Succeeded(pointmorph::checkParameters(values), "Checking the parameters");
 }
@@ -678,6 +681,9 @@ bool vtkPointMorphFilter::UpdatePlan(vtkPointSet* source)
   vtkInternals& internals = *this->Internals;
   pointmorph::GeometryOptions geometry;
   geometry.numberOfNodes = static_cast<std::size_t>(this->NumberOfNodes);
+  // NumberOfNodes = 0: the automatic model (Core's nodes for the tolerance; ModelControl.cpp).
+  geometry.placement =
+    this->NumberOfNodes == 0 ? pointmorph::NodePlacement::Automatic : pointmorph::NodePlacement::Shape;
   geometry.neighborhoodSize = this->NeighborhoodSize;
   geometry.basis = this->Basis == LINEAR_PAPER ? pointmorph::Basis::Linear : pointmorph::Basis::Quadratic;
   const InputStamp stamp = StampOf(source, std::string());
@@ -685,7 +691,7 @@ bool vtkPointMorphFilter::UpdatePlan(vtkPointSet* source)
   {
     // the areas follow the source, so the stamp covers them
     const pointmorph::GeometryOptions& built = internals.Plan->geometryOptions();
-    if (built.numberOfNodes == geometry.numberOfNodes &&
+    if (built.numberOfNodes == geometry.numberOfNodes && built.placement == geometry.placement &&
       built.neighborhoodSize == geometry.neighborhoodSize && built.basis == geometry.basis)
     {
       return true;
@@ -761,6 +767,7 @@ bool vtkPointMorphFilter::UpdateSolverOptions(vtkPointSet* source)
     return false;
   }
   solver.incrementalSteps = this->IncrementalSteps;
+  solver.tolerance = this->NumberOfNodes == 0 ? this->Tolerance : 0.0; // steps by need: the automatic model
   solver.iterationsPerStep = this->IterationsPerStep;
   solver.frameCacheBudget = this->FrameCacheBudget;
   solver.detailOffsets = this->DetailOffsets;
@@ -875,6 +882,11 @@ void vtkPointMorphFilter::FillOutput(
     {
       AddFieldValue(fd, "EndpointError", this->Internals->Plan->statistics().endpointError);
     }
+    if (frame.diagnostics.estimatedError >= 0.0)
+    {
+      // the automatic model: the frame's estimated distance to the converged path, as Tolerance
+      AddFieldValue(fd, "EstimatedError", frame.diagnostics.estimatedError);
+    }
     auto solves = vtkSmartPointer<vtkIntArray>::New();
     solves->SetName("Solves");
     solves->SetNumberOfTuples(1);
@@ -924,6 +936,7 @@ void vtkPointMorphFilter::PrintSelf(ostream& os, vtkIndent indent)
   this->Superclass::PrintSelf(os, indent);
   os << indent << "NumberOfFrames: " << this->NumberOfFrames << "\n";
   os << indent << "NumberOfNodes: " << this->NumberOfNodes << "\n";
+  os << indent << "Tolerance: " << this->Tolerance << "\n";
   os << indent << "NeighborhoodSize: " << this->NeighborhoodSize << "\n";
   os << indent << "YoungsModulus: " << this->YoungsModulus << "\n";
   os << indent << "PoissonRatio: " << this->PoissonRatio << "\n";

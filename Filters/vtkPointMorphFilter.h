@@ -42,10 +42,11 @@
  * char, Method Physical: 1 at the points the plan chose as simulation nodes). The points and the
  * Core arrays are Core's own buffers, handed to VTK without a copy. Field data: MorphTime (the t
  * used); with Method Physical also Solves (linear solves spent on this frame; 0 when it is
- * interpolated from the cached path) and, with ComputeEnergies, TotalStretchingEnergy,
- * TotalBendingEnergy and TotalResidualEnergy, and the path's ranges StretchingEnergyRange,
- * BendingEnergyRange (two components: the smallest value and the 99th percentile over all points
- * of the cached continuation states, the same in every frame: a colour range for the whole morph)
+ * interpolated from the cached path), EstimatedError (the automatic model, NumberOfNodes = 0: the
+ * frame's estimated distance to the converged path over the diagonal, as Tolerance) and, with
+ * ComputeEnergies, TotalStretchingEnergy, TotalBendingEnergy and TotalResidualEnergy, and the path's ranges
+ * StretchingEnergyRange, BendingEnergyRange (two components: the smallest value and the 99th percentile over
+ * all points of the cached continuation states, the same in every frame: a colour range for the whole morph)
  * and LogStretchingEnergyRange, LogBendingEnergyRange (the same for the log arrays).
  * With CountSelfIntersections (both methods, meshes only) also the field value SelfIntersections and
  * the cell array SelfIntersecting (see CountSelfIntersections).
@@ -121,11 +122,23 @@ public:
 
   ///@{
   /**
-   * Number of simulation nodes; 0 (default) chooses automatically (all points up to 2048, otherwise
-   * 2048 nodes by hierarchical clustering). Otherwise at least NeighborhoodSize + 1.
+   * Number of simulation nodes, chosen by hierarchical clustering (default 2048: every point up to
+   * 2048 points, 2048 nodes above; at least NeighborhoodSize + 1), with IncrementalSteps fixed steps.
+   * 0: the automatic model, whose nodes and continuation steps are chosen for Tolerance.
    */
   vtkSetMacro(NumberOfNodes, vtkIdType);
   vtkGetMacro(NumberOfNodes, vtkIdType);
+  ///@}
+
+  ///@{
+  /**
+   * With NumberOfNodes = 0 (the automatic model): the wanted distance of every frame to the converged
+   * path, relative to the Input's bounding-box diagonal (default 1e-3, in (0, 0.1]). The plan chooses
+   * the continuation steps and the node count to meet it; field data EstimatedError reports the
+   * estimate of each frame in the same units. Unused with NumberOfNodes > 0.
+   */
+  vtkSetMacro(Tolerance, double);
+  vtkGetMacro(Tolerance, double);
   ///@}
 
   ///@{
@@ -260,7 +273,8 @@ protected:
     vtkInformation* request, vtkInformationVector** inputVector, vtkInformationVector* outputVector) override;
 
   int NumberOfFrames = 101;
-  vtkIdType NumberOfNodes = 0;
+  vtkIdType NumberOfNodes = 2048;
+  double Tolerance = 1e-3;
   int NeighborhoodSize = 24;
   double YoungsModulus = 1.0;
   double PoissonRatio = 0.3;

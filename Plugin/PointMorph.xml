@@ -238,14 +238,18 @@
       </StringVectorProperty>
 
       <IntVectorProperty name="NumberOfNodes" command="SetNumberOfNodes" number_of_elements="1"
-        default_values="0" panel_visibility="advanced">
+        default_values="2048" panel_visibility="advanced">
         <IntRangeDomain name="range" min="0"/>
         <Documentation
-          short_help="Number of simulation nodes; 0 = automatic."
-          long_help="Number of simulation nodes; 0 chooses automatically (every point up to 2048, else 2048 nodes by hierarchical clustering).">
-          Number of simulation nodes. 0 (default) uses every point up to 2048 points and 2048
-          nodes chosen by hierarchical clustering above that. Fewer nodes are faster; every point
-          is still evaluated from the nodes. Other than 0, at least NeighborhoodSize + 1.
+          short_help="Number of simulation nodes; 0 = the automatic model (see Tolerance)."
+          long_help="Number of simulation nodes chosen by hierarchical clustering (default 2048: every point up to 2048 points); 0 = the automatic model, whose nodes and steps are chosen for Tolerance.">
+          Number of simulation nodes, chosen by hierarchical clustering of the Input (default 2048:
+          every point up to 2048 points, 2048 nodes above that), solved in IncrementalSteps steps.
+          Fewer nodes are faster; every point is still evaluated from the nodes. At least
+          NeighborhoodSize + 1. 0 chooses the automatic model: the plan picks the node count and the
+          continuation steps so that every frame is within Tolerance of the converged path (faster
+          where only part of the surface deforms; on articulated poses the default 2048 nodes are
+          more accurate for the time, Benchmarks/REPORT.md).
         </Documentation>
         <Hints>
           <!-- only the Physical method (0) uses it: hidden with Method Linear -->
@@ -268,6 +272,24 @@
           <PropertyWidgetDecorator type="GenericDecorator" mode="visibility" property="Method" value="0"/>
         </Hints>
       </IntVectorProperty>
+
+      <DoubleVectorProperty name="Tolerance" command="SetTolerance" number_of_elements="1"
+        default_values="0.001" panel_visibility="advanced">
+        <DoubleRangeDomain name="range" min="0" max="0.1"/>
+        <Documentation
+          short_help="The automatic model's tolerance: distance of every frame to the converged path, over the diagonal."
+          long_help="With NumberOfNodes = 0: the wanted distance of every frame to the converged path, relative to the Input's bounding-box diagonal (default 1e-3).">
+          With NumberOfNodes = 0 (the automatic model): the wanted distance of every frame to the
+          converged path, relative to the Input's bounding-box diagonal (default 1e-3, in (0, 0.1]).
+          The plan chooses the continuation steps and the number of nodes to meet it; the field data
+          EstimatedError of each frame is its estimate, in the same units. Unused with NumberOfNodes
+          greater than 0.
+        </Documentation>
+        <Hints>
+          <!-- only the automatic model (NumberOfNodes = 0) uses it -->
+          <PropertyWidgetDecorator type="GenericDecorator" mode="visibility" property="NumberOfNodes" value="0"/>
+        </Hints>
+      </DoubleVectorProperty>
 
       <IntVectorProperty name="IncrementalSteps" command="SetIncrementalSteps"
         number_of_elements="1" default_values="5" panel_visibility="advanced">
@@ -404,6 +426,7 @@
       </PropertyGroup>
       <PropertyGroup label="Discretisation">
         <Property name="NumberOfNodes"/>
+        <Property name="Tolerance"/>
         <Property name="NeighborhoodSize"/>
         <Property name="Basis"/>
         <Property name="DetailOffsets"/>

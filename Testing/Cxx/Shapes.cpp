@@ -410,6 +410,18 @@ double rmsAfterAlignment(const Points& a, const Points& b)
   return std::sqrt(sum / double(n));
 }
 
+double maxAfterAlignment(const Points& a, const Points& b)
+{
+  const std::size_t n = a.size() / 3;
+  const Alignment m = alignment(a, b);
+  double worst = 0.0;
+  for (std::size_t i = 0; i < n; ++i)
+  {
+    worst = std::max(worst, (m.rotation * (at(a, i) - m.ca) + m.cb - at(b, i)).norm());
+  }
+  return worst;
+}
+
 double edgeLengthRms(const Points& a, const Points& ref, const Edges& edges)
 {
   double sum = 0.0;

@@ -93,6 +93,8 @@ Eigen::Matrix3d bestRotation(const Points& a, const Points& b);
 
 /// RMS distance between a and b after the best rigid alignment of a onto b (Kabsch).
 double rmsAfterAlignment(const Points& a, const Points& b);
+/// The largest point distance after the same (least-squares) alignment.
+double maxAfterAlignment(const Points& a, const Points& b);
 
 /// RMS over edges of (|e|_a - |e|_ref) / |e|_ref.
 double edgeLengthRms(const Points& a, const Points& ref, const Edges& edges);

@@ -20,12 +20,16 @@ struct PathCheck
   double worstError = 0.0;      // max over frames of the largest point distance to the converged path
   double estimateAtWorst = 0.0; // EstimatedError of that frame
   int steps = 0;
+  int factorizations = 0;
+  std::size_t nodes = 0;
   double endpoint = 0.0;
 };
 
 // The bar 40 x 8 bent by `angle`, morphed with a tolerance, against frames iterated to convergence at
 // their own t (frameIterations), at t = 0.05, 0.15, ..., 0.95. Distances over the diagonal.
-PathCheck checkPath(double angle, double tolerance)
+// automatic: the automatic model (NodePlacement::Automatic) chooses the nodes as well; the reference is
+// then the finest model (every point a node) converged at each t.
+PathCheck checkPath(double angle, double tolerance, bool automatic = false)
 {
   const shapes::Mesh bar = shapes::barGrid(40, 8, 1.0, 0.2);
   const shapes::Points target = shapes::bendBar(bar.points, angle);
@@ -36,7 +40,12 @@ PathCheck checkPath(double angle, double tolerance)
   converged.frameIterations = 8;
   PathCheck c;
   Status st;
-  auto plan = MorphPlan::build(bar.points, GeometryOptions(), st);
+  GeometryOptions geometry;
+  if (automatic)
+  {
+    geometry.placement = NodePlacement::Automatic;
+  }
+  auto plan = MorphPlan::build(bar.points, geometry, st);
   auto ref = MorphPlan::build(bar.points, GeometryOptions(), st);
   EXPECT_TRUE(plan && ref) << st.message;
   EXPECT_TRUE(plan->setSolverOptions(adaptive) && ref->setSolverOptions(converged));
@@ -65,9 +74,12 @@ PathCheck checkPath(double angle, double tolerance)
   EXPECT_TRUE(plan->frame(1.0, end));
   c.endpoint = shapes::rmsAfterAlignment(end.positions, target) / diag;
   c.steps = plan->statistics().continuationSteps;
-  std::printf("angle %.3f tolerance %.0e: %d steps (%d rejected), worst path error %.2e, its estimate %.2e, "
-              "endpoint %.1e\n",
-    angle, tolerance, c.steps, plan->statistics().rejectedSteps, c.worstError, c.estimateAtWorst, c.endpoint);
+  c.factorizations = plan->statistics().factorizations;
+  c.nodes = plan->statistics().nodes;
+  std::printf("angle %.3f tolerance %.0e%s: %zu nodes, %d steps (%d rejected), %d factorisations, worst path "
+              "error %.2e, its estimate %.2e, endpoint %.1e\n",
+    angle, tolerance, automatic ? " (automatic model)" : "", c.nodes, c.steps,
+    plan->statistics().rejectedSteps, c.factorizations, c.worstError, c.estimateAtWorst, c.endpoint);
   return c;
 }
 } // namespace
@@ -77,7 +89,7 @@ TEST(AdaptiveContinuation, HonoursTheToleranceWithAnHonestEstimate)
   // The half cylinder (180 degrees). Measured: 1e-2: 1 step, error 1.6e-3; 1e-3: 2 steps, 7.9e-4; 1e-4:
   // 3 steps, 8.6e-5; estimates within 0.9-1.0 of the errors.
   int previousSteps = 0;
-  for (double tolerance : { 1e-2, 1e-3, 1e-4 })
+  for (double tolerance : { 1e-2, 1e-3, 1e-4, 1e-5 })
   {
     const PathCheck c = checkPath(3.14159265358979323846, tolerance);
     EXPECT_LE(c.worstError, tolerance);
@@ -85,6 +97,24 @@ TEST(AdaptiveContinuation, HonoursTheToleranceWithAnHonestEstimate)
     EXPECT_LT(c.estimateAtWorst, c.worstError * 3.0);
     EXPECT_GE(c.steps, previousSteps) << "a tighter tolerance took fewer steps";
     previousSteps = c.steps;
+    EXPECT_LT(c.endpoint, morphtesting::ConvergedEndpoint);
+  }
+}
+
+TEST(AdaptiveContinuation, AutomaticModelHonoursTheTolerance)
+{
+  // The automatic model on the half cylinder: nodes and steps chosen for the tolerance, every frame
+  // within it of the finest model's converged path, the estimate within 3x, fewer factorisations for
+  // a looser tolerance.
+  int previousFactorizations = 1 << 30;
+  for (double tolerance : { 1e-3, 1e-2 })
+  {
+    const PathCheck c = checkPath(3.14159265358979323846, tolerance, true);
+    EXPECT_LE(c.worstError, tolerance);
+    EXPECT_GT(c.estimateAtWorst, c.worstError / 3.0);
+    EXPECT_LT(c.estimateAtWorst, c.worstError * 3.0);
+    EXPECT_LT(c.factorizations, previousFactorizations) << "a looser tolerance cost more";
+    previousFactorizations = c.factorizations;
     EXPECT_LT(c.endpoint, morphtesting::ConvergedEndpoint);
   }
 }
@@ -109,6 +139,6 @@ TEST(AdaptiveContinuation, ToleranceOutOfRangeIsAnError)
     o.tolerance = bad;
     const Status s = plan->setSolverOptions(o);
     EXPECT_EQ(s.code, Status::Code::InvalidInput) << bad;
-    EXPECT_NE(s.message.find("path tolerance"), std::string::npos) << s.message;
+    EXPECT_NE(s.message.find("Tolerance is "), std::string::npos) << s.message;
   }
 }

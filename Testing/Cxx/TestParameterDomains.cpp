@@ -129,8 +129,8 @@ TEST(ParameterDomains, XmlMatchesCore)
     ++checked;
   }
   // NumberOfFrames, Method, Basis, NumberOfNodes, NeighborhoodSize, E, nu, h, steps, iterations, the
-  // frame cache's budget
-  EXPECT_EQ(checked, 11);
+  // frame cache's budget, the automatic model's tolerance
+  EXPECT_EQ(checked, 12);
   // The other way round: every rule named after a property has its domain in the XML.
   for (const ParameterRule& rule : parameterRules())
   {
@@ -189,6 +189,16 @@ TEST(ParameterDomains, CoreChecksUseTheTable)
   EXPECT_TRUE(checkSolverOptions(s, 100).ok());
   s.material.poissonRatio = 0.5;
   EXPECT_NE(checkSolverOptions(s, 100).message.find("PoissonRatio is 0.5"), std::string::npos);
+  // Tolerance: 0 keeps Core's fixed continuation; negative, NaN or above 0.1 is an error naming it.
+  s = SolverOptions();
+  s.tolerance = 0.1;
+  EXPECT_TRUE(checkSolverOptions(s, 100).ok());
+  for (double bad : { -1e-3, std::nan(""), 0.2 })
+  {
+    s.tolerance = bad;
+    EXPECT_NE(checkSolverOptions(s, 100).message.find("Tolerance is "), std::string::npos) << bad;
+  }
+  EXPECT_EQ(rangeText(*findParameterRule("Tolerance")), "(0, 0.1]");
   GeometryOptions g;
   g.neighborhoodSize = 256;
   EXPECT_TRUE(checkGeometryOptions(g, 300).ok());

@@ -121,6 +121,9 @@ for prop, value, word in (("NeighborhoodSize", 3, "NeighborhoodSize"),
                           ("IncrementalSteps", 0, "IncrementalSteps"),
                           ("IterationsPerStep", 0, "IterationsPerStep"),
                           ("NumberOfNodes", -5, "NumberOfNodes"),
+                          ("Tolerance", 0.0, "Tolerance"),
+                          ("Tolerance", -1e-3, "Tolerance"),
+                          ("Tolerance", float("nan"), "Tolerance"),
                           ("NumberOfFrames", 1, "NumberOfFrames")):
     good = m.GetPropertyValue(prop)
     m.SetPropertyWithName(prop, value)

@@ -124,7 +124,8 @@ for t in (0.0, 0.25, 0.5, 0.75, 1.0):
 print("path ranges: %s" % ranges)
 
 # Where the model spent its nodes: SimulationNode is 1 at the plan's nodes (all 320 points here, as
-# the automatic model takes every point up to 2048), and exactly NumberOfNodes of them when it is set.
+# the default 2048 nodes are every point up to 2048), and exactly NumberOfNodes of them when it is set.
+ok.check(pmt.field_value(again, "EstimatedError") is None, "the fixed model has no EstimatedError")
 mask = pmt.point_array(again, "SimulationNode")
 ok.check(mask is not None and int(mask.sum()) == n, "SimulationNode marks all %d points as nodes (%s)"
          % (n, None if mask is None else int(mask.sum())))
@@ -132,9 +133,22 @@ morph.NumberOfNodes = 64
 mask = pmt.point_array(pmt.fetch(morph, 0.37), "SimulationNode")
 ok.check(mask is not None and int(mask.sum()) == 64 and set(np.unique(mask)) == {0, 1},
          "NumberOfNodes 64: SimulationNode marks 64 points (%s)" % (None if mask is None else int(mask.sum())))
+# NumberOfNodes 0: the automatic model chooses the nodes for Tolerance (TestAdaptiveContinuation checks
+# the distances); here the plumbing: the mask marks the nodes it kept (128 to 320), EstimatedError is
+# in field data, positive and about the tolerance, and t = 1 still lands on the target.
 morph.NumberOfNodes = 0
+morph.Tolerance = 1e-2
+auto = pmt.fetch(morph, 0.37)
+mask = pmt.point_array(auto, "SimulationNode")
+kept = None if mask is None else int(mask.sum())
+ok.check(kept is not None and 128 <= kept <= n, "the automatic model keeps %s nodes" % kept)
+est = pmt.field_value(auto, "EstimatedError")
+ok.check(est is not None and 1e-5 < est < 3e-2, "the automatic model: EstimatedError %s at Tolerance 1e-2" % est)
+end = pmt.points_of(pmt.fetch(morph, 1.0))
+ok.check(np.linalg.norm(end - target, axis=1).max() / diag < 1e-6, "the automatic model lands on the target")
+morph.NumberOfNodes = 2048
 mask = pmt.point_array(pmt.fetch(morph, 0.37), "SimulationNode")
-ok.check(mask is not None and int(mask.sum()) == n, "back to the automatic model: the mask follows the new "
+ok.check(mask is not None and int(mask.sum()) == n, "back to the default model: the mask follows the new "
          "plan (%s)" % (None if mask is None else int(mask.sum())))
 morph.ComputeEnergies = 0
 d = pmt.fetch(morph, 0.37)

@@ -40,7 +40,8 @@ morph = PointMorph(Input=src, Target=tgt)
 
 expected = {
     "NumberOfFrames": 101,
-    "NumberOfNodes": 0,
+    "NumberOfNodes": 2048,
+    "Tolerance": 1e-3,
     "NeighborhoodSize": 24,
     "YoungsModulus": 1.0,
     "PoissonRatio": 0.3,
