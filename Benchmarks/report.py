@@ -557,6 +557,10 @@ if os.path.exists(notes):
 need = os.path.join(bench, "NODES_BY_NEED.md")
 if os.path.exists(need):
     w(open(need).read())
+# The automatic model (issue 10; Benchmarks/automatic_model.py's tables, written by hand around them).
+automatic = os.path.join(bench, "AUTOMATIC_MODEL.md")
+if os.path.exists(automatic):
+    w(open(automatic).read())
 # Issue 13's self-intersection table (Benchmarks/self_intersections.py writes it; pvbatch, not run.sh),
 # and issue 11's correspondence table (Benchmarks/correspondence.sh writes CORRESPONDENCE.md): kept in
 # their own files so that a run of run.sh does not drop them.
