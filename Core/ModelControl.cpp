@@ -21,9 +21,9 @@ namespace pointmorph
 
 namespace
 {
-// The first model: 128 nodes by shape (K = 24 neighbours per surfel need some 25 nodes at least; 128 is
-// the coarsest on which the bar and the strip bend without locking). Without GeometryOptions::numberOfNodes
-// the loop stops at 4096 nodes.
+// The first model: 128 nodes by shape (K = 24 neighbours per surfel need 25 at least; the bar, the strip
+// and the dented torus were met from 128 with 256 kept, one level above it). Without
+// GeometryOptions::numberOfNodes the loop stops at 4096 nodes (twice the fixed model's).
 constexpr std::size_t FirstNodes = 128;
 constexpr std::size_t MaxNodes = 4096;
 constexpr double CheckTimes[3] = { 0.25, 0.5, 0.75 };

@@ -40,7 +40,9 @@
         EndpointError, how far the path's end (the frame at t = 1) is from the Target: the largest
         point distance over the bounding-box diagonal, about 1e-15 when the morph lands. Above 1e-6
         the continuation stopped in another minimum of the shell energy (a Target that passes
-        through itself, or a change too large for the steps), and the frame at t = 1 warns.
+        through itself, or a change too large for the steps), and the frame at t = 1 warns;
+        with NumberOfNodes 0 (the automatic model) EstimatedError, the frame's estimated distance
+        to the converged path over the diagonal, in the units of Tolerance.
 
         With Count Self Intersections on (both methods, meshes only): field data
         SelfIntersections, the number of intersecting pairs of triangles that share no point, and

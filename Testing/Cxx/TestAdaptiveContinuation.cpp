@@ -3,6 +3,7 @@
 // deformation and more for a large one, and t = 1 still on the target.
 #include "MorphPlan.h"
 #include "MorphTesting.h"
+#include "Parallel.h"
 #include "Shapes.h"
 
 #include <gtest/gtest.h>
@@ -123,6 +124,51 @@ TEST(AdaptiveContinuation, AutomaticModelHonoursTheTolerance)
     previousFactorizations = c.factorizations;
     EXPECT_LT(c.endpoint, morphtesting::ConvergedEndpoint);
   }
+}
+
+// The automatic model's loop honours an abort (at any level: after the first model's path), and the next
+// frame runs it again from the start to the same frames; 1 and 2 threads give the same frames.
+TEST(AdaptiveContinuation, AutomaticModelAbortsAndRepeats)
+{
+  const shapes::Mesh bar = shapes::barGrid(40, 8, 1.0, 0.2);
+  const shapes::Points target = shapes::bendBar(bar.points, 3.14159265358979323846);
+  GeometryOptions geometry;
+  geometry.placement = NodePlacement::Automatic;
+  SolverOptions options;
+  options.tolerance = 1e-2;
+  std::vector<double> reference;
+  for (int threads : { 1, 2 })
+  {
+    setThreadCount(threads);
+    Status st;
+    auto plan = MorphPlan::build(bar.points, geometry, st);
+    ASSERT_TRUE(plan) << st.message;
+    ASSERT_TRUE(plan->setSolverOptions(options));
+    ASSERT_TRUE(plan->setTarget(target));
+    Frame f;
+    int calls = 0;
+    bool late = false;
+    const Status cancelled = plan->frame(0.37, f, [&](double fraction, const char*) {
+      ++calls;
+      late = late || fraction > 0.5; // the second model's part of the loop
+      return !late;
+    });
+    EXPECT_EQ(cancelled.code, Status::Code::Cancelled) << cancelled.message << " after " << calls << " calls";
+    ASSERT_TRUE(plan->frame(0.37, f));
+    EXPECT_GE(plan->statistics().modelLevels.size(), 2u);
+    if (reference.empty())
+    {
+      reference = f.positions;
+    }
+    EXPECT_EQ(f.positions, reference) << threads << " threads";
+  }
+  setThreadCount(0);
+  Status st;
+  auto fresh = MorphPlan::build(bar.points, geometry, st);
+  ASSERT_TRUE(fresh && fresh->setSolverOptions(options) && fresh->setTarget(target));
+  Frame f;
+  ASSERT_TRUE(fresh->frame(0.37, f));
+  EXPECT_EQ(f.positions, reference) << "a plan whose loop was aborted gives other frames";
 }
 
 TEST(AdaptiveContinuation, SmallDeformationTakesOneStep)
