@@ -98,6 +98,12 @@ std::unique_ptr<MorphPlan> MorphPlan::build(const std::vector<double>& source, c
       return Status::invalid("the distribution counts " + std::to_string(distribution.counted.size()) +
         " points but outputs " + std::to_string(distribution.points.size()) + ": give one flag per output point");
     }
+    if (distribution.reduce && options.placement != NodePlacement::Shape)
+    {
+      return Status::invalid("a plan spread over processes places its nodes by the source's shape: the "
+                             "automatic model and nodes by need compare or choose whole models (set "
+                             "NumberOfNodes > 0)");
+    }
     impl->distribution = std::move(distribution);
     if (Status s = checkGeometryOptions(options, impl->plan.source.size()); !s)
     {

@@ -293,11 +293,14 @@ public:
   // model spent its nodes), at the output's points; made once per plan (UpdatePlan drops it with the
   // plan), shared by every frame's output.
   vtkSmartPointer<vtkUnsignedCharArray> NodeMask;
+  std::vector<std::size_t> MaskNodes; // the nodes NodeMask marks
 
   vtkUnsignedCharArray* NodeMaskFor(const pointmorph::MorphPlan& plan, vtkIdType n)
   {
-    if (!this->NodeMask)
+    // The automatic model may choose other nodes for a new target or tolerance: the mask follows them.
+    if (!this->NodeMask || this->MaskNodes != plan.nodeIndices())
     {
+      this->MaskNodes = plan.nodeIndices();
       std::vector<unsigned char> isNode(plan.statistics().surfels, 0);
       for (std::size_t i : plan.nodeIndices())
       {
@@ -487,7 +490,7 @@ void vtkPointMorphFilter::DistributedFrame(vtkMultiProcessController* controller
     return;
   }
   pointmorph::Frame frame;
-  if (this->Method == PHYSICAL && !this->CountSelfIntersections)
+  if (this->Method == PHYSICAL && !this->CountSelfIntersections && this->NumberOfNodes > 0)
   {
     // The plan spread over the processes: each builds and evaluates only its own points (and the
     // quadrature points), the global sums are reduced; the frame's arrays are this piece's.
@@ -498,8 +501,9 @@ void vtkPointMorphFilter::DistributedFrame(vtkMultiProcessController* controller
     }
     return;
   }
-  // The self-intersection count needs every triangle of the frame (and the linear blend is one line a
-  // point): the whole frame on every process, each outputting its own points of it.
+  // The self-intersection count needs every triangle of the frame, the automatic model (NumberOfNodes
+  // 0) compares whole models of several sizes, and the linear blend is one line a point: the whole frame
+  // on every process, each outputting its own points of it.
   internals.Unspread();
   const bool computed = this->Method == LINEAR ? this->LinearFrame(wholeSource, wholeTarget, t, frame)
                                                : this->PhysicalFrame(wholeSource, wholeTarget, t, frame);
@@ -566,7 +570,7 @@ bool vtkPointMorphFilter::CheckParameters()
         { "NeighborhoodSize", this->NeighborhoodSize }, { "YoungsModulus", this->YoungsModulus },
         { "PoissonRatio", this->PoissonRatio }, { "Thickness", this->Thickness },
         { "IncrementalSteps", this->IncrementalSteps }, { "IterationsPerStep", this->IterationsPerStep },
-        { "FrameCacheBudget", this->FrameCacheBudget } });
+        { "FrameCacheBudget", this->FrameCacheBudget }, { "Tolerance", this->Tolerance } });
   }
   return this->Succeeded(pointmorph::checkParameters(values), "Checking the parameters");
 }
@@ -722,6 +726,9 @@ bool vtkPointMorphFilter::UpdatePlan(vtkPointSet* source)
   vtkInternals& internals = *this->Internals;
   pointmorph::GeometryOptions geometry;
   geometry.numberOfNodes = static_cast<std::size_t>(this->NumberOfNodes);
+  // NumberOfNodes = 0: the automatic model (Core's nodes for the tolerance; ModelControl.cpp).
+  geometry.placement =
+    this->NumberOfNodes == 0 ? pointmorph::NodePlacement::Automatic : pointmorph::NodePlacement::Shape;
   geometry.neighborhoodSize = this->NeighborhoodSize;
   geometry.basis = this->Basis == LINEAR_PAPER ? pointmorph::Basis::Linear : pointmorph::Basis::Quadratic;
   const InputStamp stamp = StampOf(source, std::string());
@@ -729,7 +736,7 @@ bool vtkPointMorphFilter::UpdatePlan(vtkPointSet* source)
   {
     // the areas follow the source, so the stamp covers them
     const pointmorph::GeometryOptions& built = internals.Plan->geometryOptions();
-    if (built.numberOfNodes == geometry.numberOfNodes &&
+    if (built.numberOfNodes == geometry.numberOfNodes && built.placement == geometry.placement &&
       built.neighborhoodSize == geometry.neighborhoodSize && built.basis == geometry.basis)
     {
       return true;
@@ -807,6 +814,7 @@ bool vtkPointMorphFilter::UpdateSolverOptions(vtkPointSet* source)
     return false;
   }
   solver.incrementalSteps = this->IncrementalSteps;
+  solver.tolerance = this->NumberOfNodes == 0 ? this->Tolerance : 0.0; // steps by need: the automatic model
   solver.iterationsPerStep = this->IterationsPerStep;
   solver.frameCacheBudget = this->FrameCacheBudget;
   solver.detailOffsets = this->DetailOffsets;
@@ -921,6 +929,11 @@ void vtkPointMorphFilter::FillOutput(
     {
       AddFieldValue(fd, "EndpointError", this->Internals->Plan->statistics().endpointError);
     }
+    if (frame.diagnostics.estimatedError >= 0.0)
+    {
+      // the automatic model: the frame's estimated distance to the converged path, as Tolerance
+      AddFieldValue(fd, "EstimatedError", frame.diagnostics.estimatedError);
+    }
     auto solves = vtkSmartPointer<vtkIntArray>::New();
     solves->SetName("Solves");
     solves->SetNumberOfTuples(1);
@@ -970,6 +983,7 @@ void vtkPointMorphFilter::PrintSelf(ostream& os, vtkIndent indent)
   this->Superclass::PrintSelf(os, indent);
   os << indent << "NumberOfFrames: " << this->NumberOfFrames << "\n";
   os << indent << "NumberOfNodes: " << this->NumberOfNodes << "\n";
+  os << indent << "Tolerance: " << this->Tolerance << "\n";
   os << indent << "NeighborhoodSize: " << this->NeighborhoodSize << "\n";
   os << indent << "YoungsModulus: " << this->YoungsModulus << "\n";
   os << indent << "PoissonRatio: " << this->PoissonRatio << "\n";

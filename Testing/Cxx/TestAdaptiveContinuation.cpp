@@ -3,6 +3,7 @@
 // deformation and more for a large one, and t = 1 still on the target.
 #include "MorphPlan.h"
 #include "MorphTesting.h"
+#include "Parallel.h"
 #include "Shapes.h"
 
 #include <gtest/gtest.h>
@@ -20,12 +21,16 @@ struct PathCheck
   double worstError = 0.0;      // max over frames of the largest point distance to the converged path
   double estimateAtWorst = 0.0; // EstimatedError of that frame
   int steps = 0;
+  int factorizations = 0;
+  std::size_t nodes = 0;
   double endpoint = 0.0;
 };
 
 // The bar 40 x 8 bent by `angle`, morphed with a tolerance, against frames iterated to convergence at
 // their own t (frameIterations), at t = 0.05, 0.15, ..., 0.95. Distances over the diagonal.
-PathCheck checkPath(double angle, double tolerance)
+// automatic: the automatic model (NodePlacement::Automatic) chooses the nodes as well; the reference is
+// then the finest model (every point a node) converged at each t.
+PathCheck checkPath(double angle, double tolerance, bool automatic = false)
 {
   const shapes::Mesh bar = shapes::barGrid(40, 8, 1.0, 0.2);
   const shapes::Points target = shapes::bendBar(bar.points, angle);
@@ -36,7 +41,12 @@ PathCheck checkPath(double angle, double tolerance)
   converged.frameIterations = 8;
   PathCheck c;
   Status st;
-  auto plan = MorphPlan::build(bar.points, GeometryOptions(), st);
+  GeometryOptions geometry;
+  if (automatic)
+  {
+    geometry.placement = NodePlacement::Automatic;
+  }
+  auto plan = MorphPlan::build(bar.points, geometry, st);
   auto ref = MorphPlan::build(bar.points, GeometryOptions(), st);
   EXPECT_TRUE(plan && ref) << st.message;
   EXPECT_TRUE(plan->setSolverOptions(adaptive) && ref->setSolverOptions(converged));
@@ -65,9 +75,12 @@ PathCheck checkPath(double angle, double tolerance)
   EXPECT_TRUE(plan->frame(1.0, end));
   c.endpoint = shapes::rmsAfterAlignment(end.positions, target) / diag;
   c.steps = plan->statistics().continuationSteps;
-  std::printf("angle %.3f tolerance %.0e: %d steps (%d rejected), worst path error %.2e, its estimate %.2e, "
-              "endpoint %.1e\n",
-    angle, tolerance, c.steps, plan->statistics().rejectedSteps, c.worstError, c.estimateAtWorst, c.endpoint);
+  c.factorizations = plan->statistics().factorizations;
+  c.nodes = plan->statistics().nodes;
+  std::printf("angle %.3f tolerance %.0e%s: %zu nodes, %d steps (%d rejected), %d factorisations, worst path "
+              "error %.2e, its estimate %.2e, endpoint %.1e\n",
+    angle, tolerance, automatic ? " (automatic model)" : "", c.nodes, c.steps,
+    plan->statistics().rejectedSteps, c.factorizations, c.worstError, c.estimateAtWorst, c.endpoint);
   return c;
 }
 } // namespace
@@ -77,7 +90,7 @@ TEST(AdaptiveContinuation, HonoursTheToleranceWithAnHonestEstimate)
   // The half cylinder (180 degrees). Measured: 1e-2: 1 step, error 1.6e-3; 1e-3: 2 steps, 7.9e-4; 1e-4:
   // 3 steps, 8.6e-5; estimates within 0.9-1.0 of the errors.
   int previousSteps = 0;
-  for (double tolerance : { 1e-2, 1e-3, 1e-4 })
+  for (double tolerance : { 1e-2, 1e-3, 1e-4, 1e-5 })
   {
     const PathCheck c = checkPath(3.14159265358979323846, tolerance);
     EXPECT_LE(c.worstError, tolerance);
@@ -87,6 +100,75 @@ TEST(AdaptiveContinuation, HonoursTheToleranceWithAnHonestEstimate)
     previousSteps = c.steps;
     EXPECT_LT(c.endpoint, morphtesting::ConvergedEndpoint);
   }
+}
+
+TEST(AdaptiveContinuation, AutomaticModelHonoursTheTolerance)
+{
+  // The automatic model on the half cylinder: nodes and steps chosen for the tolerance, every frame
+  // within it of the finest model's converged path, fewer factorisations for a looser tolerance.
+  // Measured: 1e-3: 320 nodes (every point), 5 steps, error 9.3e-5, estimate 0.8x; 1e-2: 256 nodes,
+  // error 1.2e-3, estimate 4.4x: on this 320-point bar 128 and 256 nodes differ by 1e-2, and with two
+  // models the node part is taken as half of that (the 200 x 20 bar of the benchmark: 0.98x).
+  int previousFactorizations = 1 << 30;
+  for (double tolerance : { 1e-3, 1e-2 })
+  {
+    const PathCheck c = checkPath(3.14159265358979323846, tolerance, true);
+    EXPECT_LE(c.worstError, tolerance);
+    EXPECT_GT(c.estimateAtWorst, c.worstError / 3.0) << "the estimate is low";
+    EXPECT_LE(c.estimateAtWorst, tolerance) << "the estimate exceeds the tolerance it claims to meet";
+    if (tolerance == 1e-3)
+    {
+      EXPECT_LT(c.estimateAtWorst, c.worstError * 3.0);
+    }
+    EXPECT_LT(c.factorizations, previousFactorizations) << "a looser tolerance cost more";
+    previousFactorizations = c.factorizations;
+    EXPECT_LT(c.endpoint, morphtesting::ConvergedEndpoint);
+  }
+}
+
+// The automatic model's loop honours an abort (at any level: after the first model's path), and the next
+// frame runs it again from the start to the same frames; 1 and 2 threads give the same frames.
+TEST(AdaptiveContinuation, AutomaticModelAbortsAndRepeats)
+{
+  const shapes::Mesh bar = shapes::barGrid(40, 8, 1.0, 0.2);
+  const shapes::Points target = shapes::bendBar(bar.points, 3.14159265358979323846);
+  GeometryOptions geometry;
+  geometry.placement = NodePlacement::Automatic;
+  SolverOptions options;
+  options.tolerance = 1e-2;
+  std::vector<double> reference;
+  for (int threads : { 1, 2 })
+  {
+    setThreadCount(threads);
+    Status st;
+    auto plan = MorphPlan::build(bar.points, geometry, st);
+    ASSERT_TRUE(plan) << st.message;
+    ASSERT_TRUE(plan->setSolverOptions(options));
+    ASSERT_TRUE(plan->setTarget(target));
+    Frame f;
+    int calls = 0;
+    bool late = false;
+    const Status cancelled = plan->frame(0.37, f, [&](double fraction, const char*) {
+      ++calls;
+      late = late || fraction > 0.5; // the second model's part of the loop
+      return !late;
+    });
+    EXPECT_EQ(cancelled.code, Status::Code::Cancelled) << cancelled.message << " after " << calls << " calls";
+    ASSERT_TRUE(plan->frame(0.37, f));
+    EXPECT_GE(plan->statistics().modelLevels.size(), 2u);
+    if (reference.empty())
+    {
+      reference = f.positions;
+    }
+    EXPECT_EQ(f.positions, reference) << threads << " threads";
+  }
+  setThreadCount(0);
+  Status st;
+  auto fresh = MorphPlan::build(bar.points, geometry, st);
+  ASSERT_TRUE(fresh && fresh->setSolverOptions(options) && fresh->setTarget(target));
+  Frame f;
+  ASSERT_TRUE(fresh->frame(0.37, f));
+  EXPECT_EQ(f.positions, reference) << "a plan whose loop was aborted gives other frames";
 }
 
 TEST(AdaptiveContinuation, SmallDeformationTakesOneStep)
@@ -109,6 +191,6 @@ TEST(AdaptiveContinuation, ToleranceOutOfRangeIsAnError)
     o.tolerance = bad;
     const Status s = plan->setSolverOptions(o);
     EXPECT_EQ(s.code, Status::Code::InvalidInput) << bad;
-    EXPECT_NE(s.message.find("path tolerance"), std::string::npos) << s.message;
+    EXPECT_NE(s.message.find("Tolerance is "), std::string::npos) << s.message;
   }
 }
