@@ -13,6 +13,7 @@ add_library(PointMorphCore STATIC
   Parallel.cpp
   ShellEnergy.cpp
   PlanSetup.cpp
+  Surfels.cpp
   TargetForms.cpp
   Assembly.cpp
   Continuation.cpp

@@ -2,7 +2,8 @@
 // of its data flow. Not installed, not included outside Core's MorphPlan*.cpp and stage files.
 //
 // Data flow, one file per stage:
-//   PlanSetup.cpp       source + GeometryOptions -> PlanData (nodes, shape functions, quadrature, pattern)
+//   PlanSetup.cpp       source + GeometryOptions -> PlanData (nodes, quadrature, stored surfels, pattern)
+//   Surfels.cpp         the stored surfels' neighbourhoods, charts, shape functions and source forms
 //   TargetForms.cpp     target -> TargetData (its forms in the source charts); material -> MaterialData
 //   ShellEnergy.cpp     the energy of one quadrature point, its force and stiffness (the kernel)
 //   Assembly.cpp        PlanData + TargetData + MaterialData at node positions x -> K(x), f(x)
@@ -96,16 +97,16 @@ struct PlanData
   std::vector<std::size_t> nodeIndex; // simulation nodes, indices into source
   Points nodes0;                      // their positions
   std::vector<Surfel> surfels;
-  std::vector<std::uint32_t> points;      // per surfel: its source point
-  std::vector<std::uint32_t> output;      // per output point: its surfel
-  std::vector<double> outputWeight;       // per output point: its area in global sums (0: counted elsewhere)
-  std::vector<double> areaWeights;        // per surfel
-  std::size_t K = 0;                      // neighbours per surfel (the same for all)
+  std::vector<std::uint32_t> points; // per surfel: its source point
+  std::vector<std::uint32_t> output; // per output point: its surfel
+  std::vector<double> outputWeight;  // per output point: its area in global sums (0: counted elsewhere)
+  std::vector<double> areaWeights;   // per surfel
+  std::size_t K = 0;                 // neighbours per surfel (the same for all)
   // Shape functions per neighbour (phi, d1, d2, d11, d12, d22): in packed for the surfels a solve reads
   // (the quadrature points), in packedSingle for the others (GeometryOptions::singlePrecisionSurfels).
   std::vector<double> packed;
   std::vector<float> packedSingle;
-  std::vector<std::uint32_t> slot;        // per surfel: its place in packed, or Single | its place in packedSingle
+  std::vector<std::uint32_t> slot; // per surfel: its place in packed, or Single | its place in packedSingle
   static constexpr std::uint32_t Single = 0x80000000u;
   std::vector<std::uint32_t> packedNodes; // per surfel: its K node indices (ascending)
   std::vector<std::size_t> quadrature;    // surfels that are quadrature points
@@ -269,7 +270,10 @@ public:
     reduceWith(&distribution.reduce, values, count, op);
   }
   /// The constitutive matrix of surfel q (MaterialData).
-  Eigen::Matrix3d constitutive(std::size_t q) const { return constitutiveMatrix(plan.surfels[q].g0, material.nu); }
+  Eigen::Matrix3d constitutive(std::size_t q) const
+  {
+    return constitutiveMatrix(plan.surfels[q].g0, material.nu);
+  }
   /// Whether output point j is counted in global sums here (Distribution::counted).
   bool counts(std::size_t j) const { return distribution.counted.empty() || distribution.counted[j] != 0; }
   /// The best rigid motion of the output points a -> b (weights PlanData::outputWeight), global.
@@ -286,8 +290,11 @@ public:
   void orient();
   bool modelBuilt() const { return !plan.surfels.empty(); }
   std::vector<std::uint32_t> storeSurfels(const std::vector<std::size_t>& candidates);
-  Status chooseQuadrature(const std::vector<std::size_t>& candidates, const std::vector<std::uint32_t>& surfelOf,
-    bool everyPoint, const ProgressCallback& progress);
+  // Surfels.cpp
+  Status buildSurfels(const std::vector<std::size_t>& candidates, const std::vector<std::uint32_t>& surfelOf,
+    int K, const ProgressCallback& progress);
+  Status chooseQuadrature(const std::vector<std::size_t>& candidates,
+    const std::vector<std::uint32_t>& surfelOf, bool everyPoint, const ProgressCallback& progress);
   Status setPattern();
 
   // TargetForms.cpp
