@@ -30,6 +30,8 @@
 #include <cstddef>
 #include <cstdint>
 #include <memory>
+#include <new>
+#include <utility>
 #include <vector>
 
 namespace pointmorph
@@ -71,6 +73,33 @@ inline Eigen::Matrix3d detailFrame(const SurfaceGeometry& g)
   return F;
 }
 
+/// An allocator whose resize() leaves new values uninitialised (new T, not new T()): for the plan's
+/// largest streams, which the surfel loop writes in full; zero-filling them first was 5% of the 1M set-up.
+template <class T>
+struct UninitializedAllocator : std::allocator<T>
+{
+  template <class U>
+  struct rebind
+  {
+    using other = UninitializedAllocator<U>;
+  };
+  UninitializedAllocator() = default;
+  template <class U>
+  UninitializedAllocator(const UninitializedAllocator<U>&) noexcept
+  {
+  }
+  template <class U>
+  void construct(U* p) noexcept
+  {
+    ::new (static_cast<void*>(p)) U;
+  }
+  template <class U, class... Args>
+  void construct(U* p, Args&&... args)
+  {
+    ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
+  }
+};
+
 /// Per surfel: what a frame and an assembly read besides the packed shape functions (PlanData).
 struct Surfel
 {
@@ -105,13 +134,14 @@ struct PlanData
   // Shape functions per neighbour (phi, d1, d2, d11, d12, d22): in packed for the surfels a solve reads
   // (the quadrature points), in packedSingle for the others (GeometryOptions::singlePrecisionSurfels).
   std::vector<double> packed;
-  std::vector<float> packedSingle;
+  std::vector<float, UninitializedAllocator<float>> packedSingle;
   std::vector<std::uint32_t> slot; // per surfel: its place in packed, or Single | its place in packedSingle
   static constexpr std::uint32_t Single = 0x80000000u;
-  std::vector<std::uint32_t> packedNodes; // per surfel: its K node indices (ascending)
-  std::vector<std::size_t> quadrature;    // surfels that are quadrature points
-  std::vector<double> quadratureWeight;   // their areas (cluster sums when subsampled)
-  std::vector<double> nodeMass;           // lumped: sum_q w_q phi_I(q), for the rigid-mode constraint
+  std::vector<std::uint32_t, UninitializedAllocator<std::uint32_t>>
+    packedNodes;                        // per surfel: its K node indices (ascending)
+  std::vector<std::size_t> quadrature;  // surfels that are quadrature points
+  std::vector<double> quadratureWeight; // their areas (cluster sums when subsampled)
+  std::vector<double> nodeMass;         // lumped: sum_q w_q phi_I(q), for the rigid-mode constraint
   SparseSystem system;
   std::vector<std::uint32_t> blockOffsets; // per quadrature point: value offset of each node pair
   std::vector<std::size_t> blockOffsetStart;

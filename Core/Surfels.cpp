@@ -55,8 +55,10 @@ Status MorphPlanImpl::buildSurfels(const std::vector<std::size_t>& candidates,
     }
   }
   plan.packed.assign(6 * plan.K * full, 0.0);
-  plan.packedSingle.assign(6 * plan.K * single, 0.0f);
-  plan.packedNodes.assign(plan.K * m, 0);
+  plan.packedSingle.clear(); // written in full below
+  plan.packedSingle.resize(6 * plan.K * single);
+  plan.packedNodes.clear();
+  plan.packedNodes.resize(plan.K * m);
   std::vector<double> growth(m, 1.0), condition(m, 0.0);
   std::vector<unsigned char> pseudoInverse(m, 0);
   for (std::size_t begin = 0; begin < m; begin += PlanChunk)
