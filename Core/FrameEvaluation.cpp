@@ -17,11 +17,7 @@ namespace pointmorph
 // Unplaced surfel positions and energies of node configuration x (positions written to out.positions).
 void MorphPlanImpl::evaluateFrame(const std::vector<Eigen::Vector3d>& x, double t, Frame& out) const
 {
-  evaluateSurfels(
-    [&](std::size_t, std::size_t q, ApproximantJet& jet) {
-      plan.jetAt(q, x, jet);
-    },
-    t, out);
+  evaluateSurfels([&](std::size_t, std::size_t q, ApproximantJet& jet) { plan.jetAt(q, x, jet); }, t, out);
 }
 
 // The same from any source of per-surfel jets: jetAt(j, q, jet) fills the jet of output point j, surfel q.
@@ -72,7 +68,7 @@ void MorphPlanImpl::evaluateSurfels(const JetAt& jetAt, double t, Frame& out) co
         {
           // Densities per unit area (weight 1): against the source forms, and against the target forms
           // interpolated to t (the energy the continuation minimised).
-          const Eigen::Matrix3d D = constitutive(q);
+          const Eigen::Matrix3d& D = material.D[q];
           const ShellEnergies strain =
             shellEnergies(strainsFromRest(geo.g, geo.b, s.g0, s.b0), D, material.alpha[q], material.beta[q]);
           const ShellEnergies residual =

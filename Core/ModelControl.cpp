@@ -162,7 +162,7 @@ Status MorphPlanImpl::chooseModel(const ProgressCallback& progress)
       double worst = 0.0, distance[3] = { 0.0, 0.0, 0.0 };
       for (int c = 0; c < 3; ++c)
       {
-        const RigidMotion fit = kabsch(previous[c], current[c], plan.areaWeights);
+        const RigidMotion fit = kabsch(previous[c], current[c], plan.outputWeight); // one process: the areas
         double d = 0.0;
         for (std::size_t q = 0; q < n; ++q)
         {

@@ -18,7 +18,6 @@
 #include "MorphPlan.h"
 #include "RigidPlacement.h"
 #include "ShapeFunctions.h"
-#include "ShellStrain.h"
 #include "SparseSystem.h"
 #include "SurfaceGeometry.h"
 #include "Validation.h"
@@ -129,7 +128,6 @@ struct PlanData
   std::vector<std::uint32_t> points; // per surfel: its source point
   std::vector<std::uint32_t> output; // per output point: its surfel
   std::vector<double> outputWeight;  // per output point: its area in global sums (0: counted elsewhere)
-  std::vector<double> areaWeights;   // per surfel
   std::size_t K = 0;                 // neighbours per surfel (the same for all)
   // Shape functions per neighbour (phi, d1, d2, d11, d12, d22): in packed for the surfels a solve reads
   // (the quadrature points), in packedSingle for the others (GeometryOptions::singlePrecisionSurfels).
@@ -191,13 +189,13 @@ struct TargetData
   RigidMotion rigidMotion; // best rigid fit source -> target
 };
 
-/// Stiffnesses per surfel. Set from SolverOptions::material. The constitutive matrix D of a surfel
-/// follows from its rest metric and nu (MorphPlanImpl::constitutive): computed where it is used, not
-/// kept (72 bytes a surfel, 7% of a plan at 1M surfels; a few dozen flops against the K-neighbour sums).
+/// Stiffnesses per surfel. Set from SolverOptions::material. D (from the rest metric and nu) is kept:
+/// computed per frame instead it saved 72 bytes a surfel but made every cached frame 20% slower (torus
+/// 12000: 0.78 against 0.64 ms, sphere 10088: 0.66 against 0.53 ms).
 struct MaterialData
 {
   std::vector<double> alpha, beta;
-  double nu = 0.0;
+  std::vector<Eigen::Matrix3d> D;
 };
 
 struct StepState
@@ -298,11 +296,6 @@ public:
   void reduce(double* values, std::size_t count, ReduceOp op) const
   {
     reduceWith(&distribution.reduce, values, count, op);
-  }
-  /// The constitutive matrix of surfel q (MaterialData).
-  Eigen::Matrix3d constitutive(std::size_t q) const
-  {
-    return constitutiveMatrix(plan.surfels[q].g0, material.nu);
   }
   /// Whether output point j is counted in global sums here (Distribution::counted).
   bool counts(std::size_t j) const { return distribution.counted.empty() || distribution.counted[j] != 0; }

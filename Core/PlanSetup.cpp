@@ -267,7 +267,7 @@ Status MorphPlanImpl::chooseQuadrature(const std::vector<std::size_t>& candidate
     {
       if (counts(j))
       {
-        plan.quadratureWeight[nearest[j]] += plan.areaWeights[plan.output[j]];
+        plan.quadratureWeight[nearest[j]] += plan.surfels[plan.output[j]].area;
       }
     }
     reduce(plan.quadratureWeight.data(), plan.quadratureWeight.size(), ReduceOp::Sum);

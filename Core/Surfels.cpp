@@ -147,15 +147,10 @@ Status MorphPlanImpl::buildSurfels(const std::vector<std::size_t>& candidates,
       return Status::cancelled();
     }
   }
-  plan.areaWeights.resize(m);
-  for (std::size_t q = 0; q < m; ++q)
-  {
-    plan.areaWeights[q] = plan.surfels[q].area;
-  }
   plan.outputWeight.resize(plan.output.size());
   for (std::size_t j = 0; j < plan.output.size(); ++j)
   {
-    plan.outputWeight[j] = counts(j) ? plan.areaWeights[plan.output[j]] : 0.0;
+    plan.outputWeight[j] = counts(j) ? plan.surfels[plan.output[j]].area : 0.0;
   }
   // Statistics over the points (each counted by one process).
   double sums[4] = { 0.0, 0.0, 0.0, 0.0 }; // valid, pseudo-inverse charts, support growth, points

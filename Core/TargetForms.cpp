@@ -40,8 +40,8 @@ Status MorphPlanImpl::prepareTarget(const ProgressCallback& progress)
       b[j] = target.points[plan.outputPoint(j)];
     }
     target.rigidMotion = outputKabsch(a, b);
-    target.rigid = rmsAfter(target.rigidMotion, a, b, plan.outputWeight, &distribution.reduce) <=
-      1e-9 * stats.diagonal;
+    target.rigid =
+      rmsAfter(target.rigidMotion, a, b, plan.outputWeight, &distribution.reduce) <= 1e-9 * stats.diagonal;
   }
   target.gT.assign(m, Eigen::Matrix2d::Identity());
   target.bT.assign(m, Eigen::Matrix2d::Zero());
@@ -92,7 +92,7 @@ void MorphPlanImpl::prepareMaterial()
   const double hAuto = m.thickness > 0.0 ? m.thickness : 0.01 * stats.diagonal;
   material.alpha.resize(n);
   material.beta.resize(n);
-  material.nu = nu;
+  material.D.resize(n);
   for (std::size_t q = 0; q < n; ++q)
   {
     if (m.direct)
@@ -108,6 +108,7 @@ void MorphPlanImpl::prepareMaterial()
       material.alpha[q] = E * h / (1.0 - nu * nu);
       material.beta[q] = E * h * h * h / (12.0 * (1.0 - nu * nu));
     }
+    material.D[q] = constitutiveMatrix(plan.surfels[q].g0, nu);
   }
   stats.alphaOverBeta = n > 0 ? material.alpha[0] / material.beta[0] : 0.0;
 }
