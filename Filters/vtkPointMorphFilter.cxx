@@ -273,9 +273,17 @@ public:
   // Spread.reduce is empty when the plan is not spread (one process, or a whole frame on every process).
   pointmorph::Distribution Spread;
   bool PlanSpread = false;
+  // The gathered whole Spread.points refers to: each gather makes its whole while the previous one is
+  // still held, so two successive wholes never share an address.
+  const void* SpreadWhole = nullptr;
 
   void SpreadOver(vtkMultiProcessController* controller, const PointMorphWholeInput& whole)
   {
+    if (this->Spreading() && this->SpreadWhole == whole.Whole())
+    {
+      return; // the same gather: the same points (not copied again on every frame)
+    }
+    this->SpreadWhole = whole.Whole();
     this->Spread.points.assign(whole.LocalToWhole().begin(), whole.LocalToWhole().end());
     this->Spread.counted = whole.LocalCounted();
     this->Spread.reduce = [controller](double* values, std::size_t count, pointmorph::ReduceOp op) {
@@ -286,7 +294,11 @@ public:
       controller->AllReduce(mine.data(), values, static_cast<vtkIdType>(count), operation);
     };
   }
-  void Unspread() { this->Spread = pointmorph::Distribution(); }
+  void Unspread()
+  {
+    this->Spread = pointmorph::Distribution();
+    this->SpreadWhole = nullptr;
+  }
   bool Spreading() const { return static_cast<bool>(this->Spread.reduce); }
 
   // 1 at the points the plan chose as simulation nodes, 0 elsewhere (the paper's Figure 6: where the
@@ -846,7 +858,8 @@ bool vtkPointMorphFilter::UpdateTarget(vtkPointSet* source, vtkPointSet* target)
   internals.PlanTargetStamp = InputStamp();
   std::vector<double> xyz; // Core keeps its own copy; this one is dropped
   if (!this->TargetInSourceOrder(source, target, xyz) ||
-    !this->Succeeded(internals.Plan->setTarget(xyz, ProgressIn(this, 0.5, 0.6, internals.Spreading())), "Setting the target"))
+    !this->Succeeded(internals.Plan->setTarget(xyz, ProgressIn(this, 0.5, 0.6, internals.Spreading())),
+      "Setting the target"))
   {
     return false;
   }
