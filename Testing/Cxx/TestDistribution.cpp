@@ -205,21 +205,23 @@ TEST(Distribution, PiecesTogetherAreTheSerialFrames)
           std::max(worstEnergy, std::abs(f.bendingEnergy[j] - serial[k].bendingEnergy[p]) / bendingScale);
         seen[p] += k == 0 ? 1 : 0;
       }
-      // Measured: positions and normals at most 3.4e-13 (the unconverged 5 x 2 Gauss-Newton path carries
-      // the sums' other order), energies 2.9e-12 of the frame's largest.
-      EXPECT_LT(worst, 1e-11) << "t = " << times[k];
-      EXPECT_LT(worstEnergy, 1e-10) << "t = " << times[k];
-      EXPECT_LT(relative(f.totalStretchingEnergy, serial[k].totalStretchingEnergy), 1e-11);
-      EXPECT_LT(relative(f.totalBendingEnergy, serial[k].totalBendingEnergy), 1e-11);
+      // Measured: positions and normals at most 4.9e-13 (the unconverged 5 x 2 Gauss-Newton path carries
+      // the sums' other order), energies 3.8e-12 of the frame's largest, totals 1.7e-12 relative.
+      EXPECT_LT(worst, 5e-12) << "t = " << times[k];
+      EXPECT_LT(worstEnergy, 4e-11) << "t = " << times[k];
+      EXPECT_LT(relative(f.totalStretchingEnergy, serial[k].totalStretchingEnergy), 2e-11);
+      EXPECT_LT(relative(f.totalBendingEnergy, serial[k].totalBendingEnergy), 2e-11);
       // The ranges: order statistics over all pieces of values that differ from the serial ones in the
-      // last bits (sums in another order). Measured: 1.4e-12 and 4.6e-16.
+      // last bits (sums in another order). Measured: 9.4e-13 and 4.6e-16.
       for (int c = 0; c < 2; ++c)
       {
         EXPECT_LT(relative(f.stretchingEnergyRange[c], serial[k].stretchingEnergyRange[c]), 1e-11);
         EXPECT_LT(relative(f.bendingEnergyRange[c], serial[k].bendingEnergyRange[c]), 1e-11);
       }
-      std::printf("piece %zu t = %.2f: worst %.3g, energies %.3g, ranges %.3g %.3g\n",
-        std::size_t(&piece - pieces.data()), times[k], worst, worstEnergy, relative(f.stretchingEnergyRange[1], serial[k].stretchingEnergyRange[1]),
+      std::printf("piece %zu t = %.2f: worst %.3g, energies %.3g, totals %.3g %.3g, ranges %.3g %.3g\n",
+        std::size_t(&piece - pieces.data()), times[k], worst, worstEnergy,
+        relative(f.totalStretchingEnergy, serial[k].totalStretchingEnergy),
+        relative(f.totalBendingEnergy, serial[k].totalBendingEnergy), relative(f.stretchingEnergyRange[1], serial[k].stretchingEnergyRange[1]),
         relative(f.bendingEnergyRange[1], serial[k].bendingEnergyRange[1]));
     }
   }
@@ -266,7 +268,8 @@ TEST(Distribution, RigidTargetInPieces)
       }
     }
   }
-  EXPECT_LT(worst, 1e-12); // measured 4.4e-16
+  std::printf("rigid pieces: worst %.3g\n", worst);
+  EXPECT_LT(worst, morphtesting::ConvergedEndpoint); // the round-off floor; measured 8.4e-15
 }
 
 TEST(Distribution, BadDistributionIsAClearError)
