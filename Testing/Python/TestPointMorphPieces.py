@@ -12,7 +12,7 @@ the serial frame point by point through the GlobalIds (original point index) eve
 - pieces: a two-piece .pvtp (columns 0-20 and 20-39: the points of column 20 are in both pieces, as a
   partitioned writer leaves them), target a one-piece .vtp with a correspondence array of global ids;
 - redistributed: the one-piece .vtp through Redistribute DataSet (spatial pieces), target by GlobalIds.
-Bounds, relative to the largest value: positions 5e-13 and normals 2e-12, about 10x what the reordered
+Bounds, relative to the largest value: positions 5e-13 and normals 1e-12, 5-12x what the reordered
 sums reach (measured at most 4.2e-14 and 1.9e-13); energies 5e-11, 1.6x the 3.1e-11 measured (stretching at
 t = 0.37 with every point a node: the unconverged 5 x 2 Gauss-Newton path amplifies the reductions'
 other order of sums, and energies square strain differences; the issue's ceiling is 1e-10). With 96
@@ -147,7 +147,7 @@ def compare_pieces():
         for key, ref in [(k, r) for k, r in reference.items() if k.startswith(model + "/")]:
             if ok.check(key in frames, "%s: %s computed" % (label, key)):
                 err = np.abs(frames[key] - ref).max() / max(1e-300, np.abs(ref).max())
-                bound = 5e-11 if "Energy" in key else (2e-12 if "Normals" in key else 5e-13)
+                bound = 5e-11 if "Energy" in key else (1e-12 if "Normals" in key else 5e-13)
                 ok.check(err <= bound, "%s: %s equals serial (relative max difference %.1e, bound %.0e)"
                          % (label, key, err, bound))
         simple.Delete(morph)
