@@ -7,6 +7,9 @@
 #include "vtkPointSet.h"
 #include "vtkPolyData.h"
 
+#include <cmath>
+#include <utility>
+
 //------------------------------------------------------------------------------
 PointMorphTopology PointMorphTopologyOf(vtkPointSet* source)
 {
@@ -91,24 +94,12 @@ std::vector<double> PointMorphPointsOf(vtkPointSet* input)
 }
 
 //------------------------------------------------------------------------------
-std::vector<double> PointMorphNormalsOf(
-  vtkPointSet* source, const PointMorphTopology& topo, const std::vector<double>& xyz, bool& estimated)
+std::vector<double> PointMorphNormalSums(
+  const PointMorphTopology& topo, const std::vector<double>& xyz, bool& any)
 {
   const std::size_t n = xyz.size() / 3;
-  estimated = false;
-  vtkDataArray* given = source->GetPointData()->GetNormals();
-  if (given && given->GetNumberOfComponents() == 3 &&
-    static_cast<std::size_t>(given->GetNumberOfTuples()) == n)
-  {
-    std::vector<double> normals(3 * n);
-    for (std::size_t i = 0; i < n; ++i)
-    {
-      given->GetTuple(static_cast<vtkIdType>(i), &normals[3 * i]);
-    }
-    return normals;
-  }
   std::vector<double> normals(3 * n, 0.0);
-  bool any = false;
+  any = false;
   // (b - a) x (c - a) is twice the triangle's area times its unit normal: the sum weights by area.
   auto addTriangle = [&](vtkIdType a, vtkIdType b, vtkIdType c, bool flip, vtkIdType) {
     const double* pa = &xyz[3 * a];
@@ -129,6 +120,77 @@ std::vector<double> PointMorphNormalsOf(
     any = true;
   };
   PointMorphForEachTriangle(topo, n, addTriangle);
+  return normals;
+}
+
+//------------------------------------------------------------------------------
+vtkDataArray* PointMorphGivenNormals(vtkPointSet* input)
+{
+  vtkDataArray* given = input->GetPointData()->GetNormals();
+  return given && given->GetNumberOfComponents() == 3 &&
+      given->GetNumberOfTuples() == input->GetNumberOfPoints()
+    ? given
+    : nullptr;
+}
+
+//------------------------------------------------------------------------------
+std::vector<double> PointMorphNormalsOf(
+  vtkPointSet* source, const PointMorphTopology& topo, const std::vector<double>& xyz, bool& estimated)
+{
+  const std::size_t n = xyz.size() / 3;
+  estimated = false;
+  if (vtkDataArray* given = PointMorphGivenNormals(source))
+  {
+    std::vector<double> normals(3 * n);
+    for (std::size_t i = 0; i < n; ++i)
+    {
+      given->GetTuple(static_cast<vtkIdType>(i), &normals[3 * i]);
+    }
+    return normals;
+  }
+  bool any = false;
+  std::vector<double> normals = PointMorphNormalSums(topo, xyz, any);
   estimated = any;
   return any ? normals : std::vector<double>();
+}
+
+//------------------------------------------------------------------------------
+std::vector<double> PointMorphAreaSums(
+  const PointMorphTopology& topo, const std::vector<double>& xyz, bool& any)
+{
+  const std::size_t n = xyz.size() / 3;
+  std::vector<double> areas(n, 0.0);
+  any = false;
+  PointMorphForEachTriangle(topo, n, [&](vtkIdType a, vtkIdType b, vtkIdType c, bool, vtkIdType) {
+    const double* pa = &xyz[3 * a];
+    const double* pb = &xyz[3 * b];
+    const double* pc = &xyz[3 * c];
+    const double u[3] = { pb[0] - pa[0], pb[1] - pa[1], pb[2] - pa[2] };
+    const double v[3] = { pc[0] - pa[0], pc[1] - pa[1], pc[2] - pa[2] };
+    const double w[3] = { u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0] };
+    const double third = 0.5 * std::sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2]) / 3.0;
+    areas[a] += third;
+    areas[b] += third;
+    areas[c] += third;
+    any = true;
+  });
+  return areas;
+}
+
+//------------------------------------------------------------------------------
+std::vector<double> PointMorphAreasOf(const PointMorphTopology& topo, const std::vector<double>& xyz)
+{
+  bool any = false;
+  std::vector<double> areas = PointMorphAreaSums(topo, xyz, any);
+  return PointMorphUsableAreas(any, std::move(areas));
+}
+
+//------------------------------------------------------------------------------
+std::vector<double> PointMorphUsableAreas(bool any, std::vector<double> areas)
+{
+  if (!any || std::any_of(areas.begin(), areas.end(), [](double a) { return !(a > 0.0); }))
+  {
+    return {};
+  }
+  return areas;
 }

@@ -19,6 +19,7 @@
 #include <cstddef>
 #include <vector>
 
+class vtkDataArray;
 class vtkPointSet;
 
 /// The polygonal cells the output carries, derived from the source once per source change.
@@ -77,6 +78,26 @@ void PointMorphForEachTriangle(const PointMorphTopology& topo, std::size_t n, Bo
     }
   }
 }
+
+/// The sums over the triangles around each point of (b - a) x (c - a) (twice the area times the unit
+/// normal), 3n doubles; any says whether there was a triangle. Sums, so that pieces of one surface add up.
+std::vector<double> PointMorphNormalSums(
+  const PointMorphTopology& topo, const std::vector<double>& xyz, bool& any);
+
+/// The input's own point normals (three components, one tuple a point), or nullptr.
+vtkDataArray* PointMorphGivenNormals(vtkPointSet* input);
+
+/// Per point: one third of the area of every incident triangle (polygons fanned); any says whether
+/// there was a triangle. Sums, so that pieces of one surface add up.
+std::vector<double> PointMorphAreaSums(
+  const PointMorphTopology& topo, const std::vector<double>& xyz, bool& any);
+
+/// The areas Core takes: the sums, or none (Core then estimates areas from the neighbourhoods) when
+/// there is no triangle or some point touches none.
+std::vector<double> PointMorphUsableAreas(bool any, std::vector<double> areas);
+
+/// PointMorphUsableAreas of PointMorphAreaSums.
+std::vector<double> PointMorphAreasOf(const PointMorphTopology& topo, const std::vector<double>& xyz);
 
 /**
  * The input's point normals, 3n doubles (need not be unit): its own (estimated = false) if it has

@@ -8,8 +8,10 @@
 #include "vtkCommunicator.h"
 #include "vtkDataArray.h"
 #include "vtkDataSetAttributes.h"
+#include "vtkDoubleArray.h"
 #include "vtkFieldData.h"
 #include "vtkIdList.h"
+#include "vtkIdTypeArray.h"
 #include "vtkMultiProcessController.h"
 #include "vtkPointData.h"
 #include "vtkPointSet.h"
@@ -76,11 +78,14 @@ vtkMTimeType TimeOf(vtkPointSet* set)
 } // namespace
 
 //------------------------------------------------------------------------------
-void PointMorphWholeInput::Update(vtkMultiProcessController* controller, vtkPointSet* local)
+void PointMorphWholeInput::Update(
+  vtkMultiProcessController* controller, vtkPointSet* local, const PointMorphGather& what)
 {
   // Gather again only if some process's piece changed: one integer reduced over the processes.
   const vtkMTimeType time = TimeOf(local);
-  int changed = !this->WholeData || local != this->LocalObject || time != this->LocalTime ? 1 : 0;
+  int changed =
+    !this->WholeData || local != this->LocalObject || time != this->LocalTime || !(what == this->What) ? 1
+                                                                                                       : 0;
   int anyChanged = 0;
   controller->AllReduce(&changed, &anyChanged, 1, vtkCommunicator::MAX_OP);
   if (!anyChanged)
@@ -89,7 +94,23 @@ void PointMorphWholeInput::Update(vtkMultiProcessController* controller, vtkPoin
   }
   this->LocalObject = local;
   this->LocalTime = time;
+  this->What = what;
+  this->WholeAreas.clear();
+  this->WholeNormals.clear();
+  this->NormalsEstimated = false;
+  if (what.Cells)
+  {
+    this->GatherWhole(controller, local);
+  }
+  else
+  {
+    this->GatherPoints(controller, local);
+  }
+}
 
+//------------------------------------------------------------------------------
+void PointMorphWholeInput::GatherWhole(vtkMultiProcessController* controller, vtkPointSet* local)
+{
   vtkSmartPointer<vtkDataObject> mine = local;
   if (!mine)
   {
@@ -240,6 +261,238 @@ void PointMorphWholeInput::Update(vtkMultiProcessController* controller, vtkPoin
     const auto& first = firstOf[static_cast<std::size_t>(this->LocalIndex[k])];
     this->LocalFirst[k] = first.first == me && first.second == static_cast<vtkIdType>(k) ? 1 : 0;
   }
+}
+
+//------------------------------------------------------------------------------
+void PointMorphWholeInput::GatherPoints(vtkMultiProcessController* controller, vtkPointSet* local)
+{
+  const PointMorphGather& what = this->What;
+  const int processes = controller->GetNumberOfProcesses();
+  const int me = controller->GetLocalProcessId();
+  const vtkIdType n = local ? local->GetNumberOfPoints() : 0;
+  const std::size_t arrays = what.Arrays.size();
+
+  // Decided together, so that every process packs the same columns: global ids and given normals
+  // when every non-empty piece has them, each named array when every non-empty piece has it with one
+  // number of components (an empty piece agrees with anything); a triangle anywhere.
+  vtkPointData* pd = n > 0 ? local->GetPointData() : nullptr;
+  std::vector<vtkDataArray*> mineArrays(arrays, nullptr);
+  std::vector<int> has(2 + arrays, 1), compsMin(arrays, VTK_INT_MAX), compsMax(arrays, 0);
+  if (n > 0)
+  {
+    has[0] = GlobalIdsOf(local) != nullptr;
+    has[1] = what.Surface && PointMorphGivenNormals(local) != nullptr;
+    for (std::size_t a = 0; a < arrays; ++a)
+    {
+      mineArrays[a] = pd->GetArray(what.Arrays[a].c_str());
+      has[2 + a] = mineArrays[a] != nullptr;
+      compsMin[a] = compsMax[a] = mineArrays[a] ? mineArrays[a]->GetNumberOfComponents() : 0;
+    }
+  }
+  const PointMorphTopology topo = n > 0 && what.Surface ? PointMorphTopologyOf(local) : PointMorphTopology();
+  const std::vector<double> xyz = n > 0 ? PointMorphPointsOf(local) : std::vector<double>();
+  bool anyLocal = false;
+  std::vector<double> areaSums, normalSums;
+  if (what.Surface && n > 0)
+  {
+    areaSums = PointMorphAreaSums(topo, xyz, anyLocal);
+    normalSums = PointMorphNormalSums(topo, xyz, anyLocal);
+  }
+  std::vector<int> all(has.size()), allMin(arrays), allMax(arrays);
+  int anyTriangle = anyLocal ? 1 : 0;
+  int triangles = 0;
+  controller->AllReduce(has.data(), all.data(), static_cast<vtkIdType>(has.size()), vtkCommunicator::MIN_OP);
+  if (arrays > 0)
+  {
+    controller->AllReduce(
+      compsMin.data(), allMin.data(), static_cast<vtkIdType>(arrays), vtkCommunicator::MIN_OP);
+    controller->AllReduce(
+      compsMax.data(), allMax.data(), static_cast<vtkIdType>(arrays), vtkCommunicator::MAX_OP);
+  }
+  controller->AllReduce(&anyTriangle, &triangles, 1, vtkCommunicator::MAX_OP);
+  const long long count = n;
+  std::vector<long long> pointsOf(static_cast<std::size_t>(processes));
+  controller->AllGather(&count, pointsOf.data(), 1);
+  const bool byGlobalId =
+    all[0] == 1 && std::any_of(pointsOf.begin(), pointsOf.end(), [](long long c) { return c > 0; });
+  const bool givenNormals = what.Surface && all[1] == 1;
+  std::vector<int> columns; // per named array: its components, 0 when left out
+  for (std::size_t a = 0; a < arrays; ++a)
+  {
+    columns.push_back(all[2 + a] == 1 && allMin[a] == allMax[a] ? allMin[a] : 0);
+  }
+
+  // One row per local point: global id, x y z, [area, normal x y z], named arrays' components.
+  // Doubles throughout: global ids are exact up to 2^53.
+  std::size_t stride = 4 + (what.Surface ? 4 : 0);
+  for (int c : columns)
+  {
+    stride += static_cast<std::size_t>(c);
+  }
+  vtkDataArray* localIds = n > 0 ? GlobalIdsOf(local) : nullptr;
+  vtkDataArray* given = givenNormals && n > 0 ? PointMorphGivenNormals(local) : nullptr;
+  std::vector<double> rows(static_cast<std::size_t>(n) * stride);
+  for (vtkIdType k = 0; k < n; ++k)
+  {
+    double* row = &rows[static_cast<std::size_t>(k) * stride];
+    *row++ = byGlobalId ? localIds->GetComponent(k, 0) : static_cast<double>(k);
+    for (int c = 0; c < 3; ++c)
+    {
+      *row++ = xyz[3 * static_cast<std::size_t>(k) + c];
+    }
+    if (what.Surface)
+    {
+      *row++ = areaSums[static_cast<std::size_t>(k)];
+      for (int c = 0; c < 3; ++c)
+      {
+        *row++ = given ? given->GetComponent(k, c) : normalSums[3 * static_cast<std::size_t>(k) + c];
+      }
+    }
+    for (std::size_t a = 0; a < arrays; ++a)
+    {
+      for (int c = 0; c < columns[a]; ++c)
+      {
+        *row++ = mineArrays[a]->GetComponent(k, c);
+      }
+    }
+  }
+  std::vector<vtkIdType> lengths(static_cast<std::size_t>(processes)), offsets(lengths.size());
+  vtkIdType total = 0;
+  for (int r = 0; r < processes; ++r)
+  {
+    lengths[r] = static_cast<vtkIdType>(pointsOf[r]) * static_cast<vtkIdType>(stride);
+    offsets[r] = total;
+    total += lengths[r];
+  }
+  std::vector<double> received(static_cast<std::size_t>(total));
+  controller->AllGatherV(
+    rows.data(), received.data(), static_cast<vtkIdType>(rows.size()), lengths.data(), offsets.data());
+  std::vector<double>().swap(rows);
+
+  // The whole: one point per global id in the order of the ids (as GatherWhole), its values from the
+  // first piece in rank order that holds it, its area and normal sums added over every piece.
+  struct Occurrence
+  {
+    double id;
+    int rank;
+    vtkIdType k;
+  };
+  std::vector<Occurrence> occurrences;
+  occurrences.reserve(static_cast<std::size_t>(total / static_cast<vtkIdType>(stride)));
+  for (int r = 0; r < processes; ++r)
+  {
+    for (vtkIdType k = 0; k < pointsOf[r]; ++k)
+    {
+      occurrences.push_back({ received[static_cast<std::size_t>(offsets[r]) + k * stride], r, k });
+    }
+  }
+  if (byGlobalId)
+  {
+    std::sort(occurrences.begin(), occurrences.end(), [](const Occurrence& a, const Occurrence& b) {
+      return a.id < b.id || (a.id == b.id && (a.rank < b.rank || (a.rank == b.rank && a.k < b.k)));
+    });
+  }
+  std::vector<vtkIdType> wholeOf(occurrences.size()); // per occurrence, its whole point
+  vtkIdType m = 0;
+  for (std::size_t o = 0; o < occurrences.size(); ++o)
+  {
+    if (!byGlobalId || o == 0 || occurrences[o].id != occurrences[o - 1].id)
+    {
+      ++m;
+    }
+    wholeOf[o] = m - 1;
+  }
+  auto rowOf = [&](const Occurrence& o) {
+    return &received[static_cast<std::size_t>(offsets[o.rank]) + static_cast<std::size_t>(o.k) * stride];
+  };
+  auto points = vtkSmartPointer<vtkPoints>::New();
+  points->SetDataTypeToDouble();
+  points->SetNumberOfPoints(m);
+  auto ids = vtkSmartPointer<vtkIdTypeArray>::New();
+  ids->SetName("GlobalIds");
+  std::vector<vtkSmartPointer<vtkDoubleArray>> named(arrays);
+  for (std::size_t a = 0; a < arrays; ++a)
+  {
+    if (columns[a] > 0)
+    {
+      named[a] = vtkSmartPointer<vtkDoubleArray>::New();
+      named[a]->SetName(what.Arrays[a].c_str());
+      named[a]->SetNumberOfComponents(columns[a]);
+      named[a]->SetNumberOfTuples(m);
+    }
+  }
+  if (byGlobalId)
+  {
+    ids->SetNumberOfTuples(m);
+  }
+  if (what.Surface)
+  {
+    this->WholeAreas.assign(static_cast<std::size_t>(m), 0.0);
+    this->WholeNormals.assign(3 * static_cast<std::size_t>(m), 0.0);
+  }
+  this->LocalIndex.assign(static_cast<std::size_t>(n), 0);
+  this->LocalFirst.assign(static_cast<std::size_t>(n), 0);
+  for (std::size_t o = 0; o < occurrences.size(); ++o)
+  {
+    const double* row = rowOf(occurrences[o]);
+    const vtkIdType w = wholeOf[o];
+    const bool first = o == 0 || wholeOf[o - 1] != w;
+    if (occurrences[o].rank == me)
+    {
+      this->LocalIndex[static_cast<std::size_t>(occurrences[o].k)] = w;
+      this->LocalFirst[static_cast<std::size_t>(occurrences[o].k)] = first ? 1 : 0;
+    }
+    if (first)
+    {
+      points->SetPoint(w, row + 1);
+      if (byGlobalId)
+      {
+        ids->SetValue(w, static_cast<vtkIdType>(row[0]));
+      }
+    }
+    std::size_t column = 4;
+    if (what.Surface)
+    {
+      this->WholeAreas[static_cast<std::size_t>(w)] += row[4];
+      for (int c = 0; c < 3; ++c)
+      {
+        double& normal = this->WholeNormals[3 * static_cast<std::size_t>(w) + c];
+        normal = givenNormals ? (first ? row[5 + c] : normal) : normal + row[5 + c];
+      }
+      column = 8;
+    }
+    for (std::size_t a = 0; a < arrays; ++a)
+    {
+      if (first && columns[a] > 0)
+      {
+        named[a]->SetTuple(w, row + column);
+      }
+      column += static_cast<std::size_t>(columns[a]);
+    }
+  }
+  if (what.Surface)
+  {
+    this->WholeAreas = PointMorphUsableAreas(triangles == 1, std::move(this->WholeAreas));
+    this->NormalsEstimated = !givenNormals && triangles == 1;
+    if (!givenNormals && triangles == 0)
+    {
+      this->WholeNormals.clear();
+    }
+  }
+  auto whole = vtkSmartPointer<vtkPolyData>::New();
+  whole->SetPoints(points);
+  if (byGlobalId)
+  {
+    whole->GetPointData()->SetGlobalIds(ids);
+  }
+  for (const auto& array : named)
+  {
+    if (array)
+    {
+      whole->GetPointData()->AddArray(array);
+    }
+  }
+  this->WholeData = whole; // a new object: the filter's caches see a new input
 }
 
 //------------------------------------------------------------------------------

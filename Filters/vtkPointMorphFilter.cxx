@@ -88,35 +88,6 @@ std::vector<double> ValuesOf(vtkDataArray* array)
   return values;
 }
 
-double TriangleArea(const double* a, const double* b, const double* c)
-{
-  const double u[3] = { b[0] - a[0], b[1] - a[1], b[2] - a[2] };
-  const double v[3] = { c[0] - a[0], c[1] - a[1], c[2] - a[2] };
-  const double w[3] = { u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0] };
-  return 0.5 * std::sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2]);
-}
-
-/// Per-point areas: one third of the area of every incident triangle (polygons fan-triangulated).
-/// Empty when some point touches no triangle (then Core estimates areas from the neighbourhoods).
-std::vector<double> AreasOf(const PointMorphTopology& topo, const std::vector<double>& xyz)
-{
-  const std::size_t n = xyz.size() / 3;
-  std::vector<double> areas(n, 0.0);
-  bool any = false;
-  PointMorphForEachTriangle(topo, n, [&](vtkIdType a, vtkIdType b, vtkIdType c, bool, vtkIdType) {
-    const double third = TriangleArea(&xyz[3 * a], &xyz[3 * b], &xyz[3 * c]) / 3.0;
-    areas[a] += third;
-    areas[b] += third;
-    areas[c] += third;
-    any = true;
-  });
-  if (!any || std::any_of(areas.begin(), areas.end(), [](double a) { return !(a > 0.0); }))
-  {
-    return {};
-  }
-  return areas;
-}
-
 /// The names of a data set's point arrays, for messages: "a, b, c", or "none".
 std::string PointArrayNames(vtkPointSet* data)
 {
@@ -492,8 +463,25 @@ void vtkPointMorphFilter::DistributedFrame(vtkMultiProcessController* controller
     return;
   }
   vtkInternals& internals = *this->Internals;
-  internals.WholeSource.Update(controller, source);
-  internals.WholeTarget.Update(controller, target);
+  // The plan spread over the processes reads only points, ids, named arrays, areas and normals of the
+  // whole inputs; the whole-frame paths (below) need the whole data sets with their cells.
+  const bool spread = this->Method == PHYSICAL && !this->CountSelfIntersections && this->NumberOfNodes > 0;
+  PointMorphGather sourceGather, targetGather;
+  sourceGather.Cells = targetGather.Cells = !spread;
+  sourceGather.Surface = true;
+  for (const char* name : { this->YoungsModulusScaleArrayName, this->ThicknessArrayName })
+  {
+    if (name && *name && std::string(name) != NoArrayName)
+    {
+      sourceGather.Arrays.emplace_back(name);
+    }
+  }
+  if (!this->IdArrayName().empty())
+  {
+    targetGather.Arrays.push_back(this->IdArrayName());
+  }
+  internals.WholeSource.Update(controller, source, sourceGather);
+  internals.WholeTarget.Update(controller, target, targetGather);
   vtkPointSet* wholeSource = internals.WholeSource.Whole();
   vtkPointSet* wholeTarget = internals.WholeTarget.Whole();
   // From here on every process has the same whole inputs and takes the same decisions.
@@ -502,7 +490,7 @@ void vtkPointMorphFilter::DistributedFrame(vtkMultiProcessController* controller
     return;
   }
   pointmorph::Frame frame;
-  if (this->Method == PHYSICAL && !this->CountSelfIntersections && this->NumberOfNodes > 0)
+  if (spread)
   {
     // The plan spread over the processes: each builds and evaluates only its own points (and the
     // quadrature points), the global sums are reduced; the frame's arrays are this piece's.
@@ -759,7 +747,10 @@ bool vtkPointMorphFilter::UpdatePlan(vtkPointSet* source)
   internals.PlanSourceStamp = InputStamp();
   internals.PlanTargetStamp = InputStamp();
   const std::vector<double> xyz = PointMorphPointsOf(source); // Core keeps its own copy; this one is dropped
-  geometry.areas = AreasOf(internals.TopologyFor(source), xyz);
+  // A whole gathered without cells brings the areas and normals its pieces' triangles add up to.
+  const bool gathered = source == internals.WholeSource.Whole() && !internals.WholeSource.HasCells();
+  geometry.areas =
+    gathered ? internals.WholeSource.Areas() : PointMorphAreasOf(internals.TopologyFor(source), xyz);
   pointmorph::Status status;
   internals.Plan = pointmorph::MorphPlan::build(
     xyz, geometry, status, ProgressIn(this, 0.0, 0.5, internals.Spreading()), internals.Spread);
@@ -770,8 +761,9 @@ bool vtkPointMorphFilter::UpdatePlan(vtkPointSet* source)
     return this->Succeeded(status, "Building the morph plan");
   }
   bool estimated = false;
-  const std::vector<double> reference =
-    PointMorphNormalsOf(source, internals.TopologyFor(source), xyz, estimated);
+  const std::vector<double> reference = gathered
+    ? internals.WholeSource.Normals(estimated)
+    : PointMorphNormalsOf(source, internals.TopologyFor(source), xyz, estimated);
   if (!this->Succeeded(internals.Plan->setReferenceNormals(reference, estimated), "Orienting the normals"))
   {
     internals.Plan.reset();

@@ -12,12 +12,16 @@ the serial frame point by point through the GlobalIds (original point index) eve
 - pieces: a two-piece .pvtp (columns 0-20 and 20-39: the points of column 20 are in both pieces, as a
   partitioned writer leaves them), target a one-piece .vtp with a correspondence array of global ids;
 - redistributed: the one-piece .vtp through Redistribute DataSet (spatial pieces), target by GlobalIds.
-Bounds, relative to the largest value: positions 5e-13 and normals 1e-12, 5-12x what the reordered
-sums reach (measured at most 4.2e-14 and 1.9e-13); energies 5e-11, 1.6x the 3.1e-11 measured (stretching at
-t = 0.37 with every point a node: the unconverged 5 x 2 Gauss-Newton path amplifies the reductions'
-other order of sums, and energies square strain differences; the issue's ceiling is 1e-10). With 96
-nodes this needs the gathered whole in the order of the global ids (PointMorphWholeInput): in piece order the node numbering differs from the serial one, and the
-single-precision shape functions round differently (energies 2e-7 apart, measured before the fix).
+The spread plan (NumberOfNodes > 0) gathers only points, global ids, named arrays and the pieces'
+area and normal sums (PointMorphGather without cells); the automatic model gathers the whole data sets.
+Bounds, relative to the largest value: positions 5e-13 and normals 1e-12, 5-14x what the reordered
+sums reach (measured at most 3.6e-14 and 1.6e-13); energies 5e-11, 1.6x the 3.1e-11 measured (stretching at
+t = 0.37 with the automatic model; every point a node: 4.6e-12, 96 nodes: 7.0e-13). The unconverged
+Gauss-Newton path amplifies the reductions' other order of sums, and energies square strain
+differences; the issue's ceiling is 1e-10. With 96 nodes this needs the gathered whole in the order of
+the global ids (PointMorphWholeInput): in piece order the node numbering differs from the serial one,
+and the single-precision shape functions round differently (energies 2e-7 apart, measured before the
+fix).
 """
 import argparse
 import os
@@ -62,24 +66,31 @@ def grid_triangles(columns):
     return tris
 
 
+everything = np.arange(NU * NV)
+# A per-point material (YoungsModulusScaleArrayName), so that the gather of named arrays is compared too.
+STIFFNESS = 1.0 + 0.5 * np.sin(0.3 * everything)
+
+
 def piece(points, columns, cell_columns):
     ids = np.array([j * NU + i for j in range(NV) for i in columns])
     local = {g: k for k, g in enumerate(ids)}
     tris = [tuple(local[g] for g in t) for t in grid_triangles(cell_columns)]
-    return polydata(points[ids], ids, tris)
+    return polydata(points[ids], ids, tris, {"Stiffness": STIFFNESS[ids]})
 
 
-everything = np.arange(NU * NV)
 whole_tris = grid_triangles(range(NU - 1))
-src_vtp = pmt.write_vtp(polydata(bar, everything, whole_tris), os.path.join(workdir, "bar.vtp"))
+src_vtp = pmt.write_vtp(polydata(bar, everything, whole_tris, {"Stiffness": STIFFNESS}),
+                        os.path.join(workdir, "bar.vtp"))
 tgt_vtp = pmt.write_vtp(polydata(cyl, everything, whole_tris, {"SourceId": everything}),
                         os.path.join(workdir, "half_cylinder.vtp"))
 
 
-# Two models: every point a node (every surfel a quadrature point, so each process stores them all and
-# evaluates its own), and 96 nodes (192 quadrature points: each process builds only its own surfels and
-# the quadrature points, and the quadrature weights and node masses are sums over both processes).
-MODELS = {"all": 0, "n96": 96}
+# Three models, as (NumberOfNodes, YoungsModulusScaleArrayName): every point a node (2048 > 320 points:
+# every surfel a quadrature point, so each process stores them all and evaluates its own), 96 nodes with
+# a per-point stiffness (192 quadrature points: each process builds only its own surfels and the
+# quadrature points, and the quadrature weights and node masses are sums over both processes), and the
+# automatic model (NumberOfNodes 0), which computes the whole frame on every process.
+MODELS = {"all": (2048, "(none)"), "n96": (96, "Stiffness"), "auto": (0, "(none)")}
 
 
 def frames_of(morph, model):
@@ -110,8 +121,9 @@ if args.write:
     src = simple.XMLPolyDataReader(FileName=[src_vtp])
     tgt = simple.XMLPolyDataReader(FileName=[tgt_vtp])
     frames = {}
-    for model, nodes in MODELS.items():
-        frames.update(frames_of(simple.PointMorph(Input=src, Target=tgt, NumberOfNodes=nodes), model))
+    for model, (nodes, stiffness) in MODELS.items():
+        frames.update(frames_of(simple.PointMorph(Input=src, Target=tgt, NumberOfNodes=nodes,
+                                                  YoungsModulusScaleArrayName=stiffness), model))
     np.savez(args.write, **frames)
     print("wrote", args.write, len(frames), "arrays")
 
@@ -130,8 +142,10 @@ def compare_pieces():
         "redistributed": (simple.RedistributeDataSet(Input=simple.XMLPolyDataReader(FileName=[src_vtp])),
                           simple.XMLPolyDataReader(FileName=[tgt_vtp]), "(by index)"),
     }
-    for (label, (src, tgt, array)), (model, nodes) in [(c, m) for c in cases.items() for m in MODELS.items()]:
-        morph = simple.PointMorph(Input=src, Target=tgt, CorrespondenceArrayName=array, NumberOfNodes=nodes)
+    for (label, (src, tgt, array)), (model, (nodes, stiffness)) in [(c, m) for c in cases.items()
+                                                                     for m in MODELS.items()]:
+        morph = simple.PointMorph(Input=src, Target=tgt, CorrespondenceArrayName=array, NumberOfNodes=nodes,
+                                  YoungsModulusScaleArrayName=stiffness)
         label = "%s, %s" % (label, model)
         # Every process outputs a non-empty piece: count points per process.
         morph.UpdatePipeline(0.37)

@@ -128,7 +128,8 @@ def jittered_bar_pair(nu=40, nv=8, seed=3):
 
 def point_set(points, triangles=None, global_ids=None, arrays=None):
     """A vtkPolyData of the points: the given triangles, or one vertex cell per point; optional
-    GlobalIds attribute (int64) and further int64 point arrays ({name: values})."""
+    GlobalIds attribute (int64) and further point arrays ({name: values}: int64, or float64 for
+    floating-point values)."""
     pd = vtkPolyData()
     pts = vtkPoints()
     pts.SetDataTypeToDouble()
@@ -148,7 +149,9 @@ def point_set(points, triangles=None, global_ids=None, arrays=None):
         g.SetName("GlobalIds")
         pd.GetPointData().SetGlobalIds(g)
     for name, values in (arrays or {}).items():
-        a = numpy_support.numpy_to_vtk(np.ascontiguousarray(values, dtype=np.int64), deep=1)
+        values = np.asarray(values)
+        kind = np.float64 if np.issubdtype(values.dtype, np.floating) else np.int64
+        a = numpy_support.numpy_to_vtk(np.ascontiguousarray(values, dtype=kind), deep=1)
         a.SetName(name)
         pd.GetPointData().AddArray(a)
     return pd
@@ -156,15 +159,24 @@ def point_set(points, triangles=None, global_ids=None, arrays=None):
 
 def write_pvtp(path, pieces):
     """Write each polydata of pieces (with a GlobalIds attribute) as path's _<k>.vtp and the .pvtp at
-    path that names them, as a partitioned writer leaves them; returns path."""
+    path that names them and declares the first piece's point arrays, as a partitioned writer leaves
+    them; returns path."""
     base = os.path.splitext(path)[0]
     sources = []
     for k, pd in enumerate(pieces):
         sources.append(os.path.basename(write_vtp(pd, "%s_%d.vtp" % (base, k))))
+    xml_types = {"double": "Float64", "float": "Float32", "long long": "Int64", "vtkIdType": "Int64", "idtype": "Int64",
+                 "long": "Int64", "int": "Int32", "unsigned char": "UInt8"}
+    point_data = pieces[0].GetPointData()
+    arrays = "".join(
+        '      <PDataArray type="%s" Name="%s" NumberOfComponents="%d"/>\n'
+        % (xml_types[point_data.GetArray(a).GetDataTypeAsString()], point_data.GetArrayName(a),
+           point_data.GetArray(a).GetNumberOfComponents())
+        for a in range(point_data.GetNumberOfArrays()))
     with open(path, "w") as f:
         f.write('<?xml version="1.0"?>\n<VTKFile type="PPolyData" version="1.0" byte_order="LittleEndian">\n'
-                '  <PPolyData GhostLevel="0">\n    <PPointData GlobalIds="GlobalIds">\n'
-                '      <PDataArray type="Int64" Name="GlobalIds"/>\n    </PPointData>\n'
+                '  <PPolyData GhostLevel="0">\n    <PPointData GlobalIds="GlobalIds">\n' + arrays +
+                '    </PPointData>\n'
                 '    <PPoints>\n      <PDataArray type="Float64" NumberOfComponents="3"/>\n    </PPoints>\n'
                 + "".join('    <Piece Source="%s"/>\n' % s for s in sources) + "  </PPolyData>\n</VTKFile>\n")
     return path
