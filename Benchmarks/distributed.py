@@ -2,13 +2,16 @@
 read in two pieces (issue 12). Driven by Benchmarks/distributed.sh, which runs it under
 `/usr/bin/time` (peak memory per process) on one process and under `mpiexec -n 2`.
 
-    pvbatch Benchmarks/distributed.py make DIR N     # DIR/source.pvtp (2 pieces, GlobalIds), DIR/target.vtp
+    pvbatch Benchmarks/distributed.py make DIR N     # DIR/source.pvtp, DIR/target.pvtp (2 pieces each, GlobalIds)
     pvbatch Benchmarks/distributed.py run DIR [NODES] # prints one JSON line (rank 0)
 
 The torus (R = 1, r = 0.4) is an nu x nv grid triangulated with wrap-around in u; the target is the same
 torus squeezed to half its height (the paper's Figure 7). The source is split into two pieces of nv / 2
 rows each, with disjoint points (the triangles between the two boundary rows are left out, on one process
-and on two alike), so that the same files are read whole by one process and piecewise by two.
+and on two alike), so that the same files are read whole by one process and piecewise by two. The
+target is split across the other direction (the even and the odd points), so that its pieces do not
+match the source's: every process's target points come from both target pieces, by global id. A target
+read whole by one process (a single .vtp under two processes) would put all of it on rank 0.
 """
 import json
 import math
@@ -77,9 +80,13 @@ def make(directory, n):
     pmt.write_pvtp(os.path.join(directory, "source.pvtp"), pieces)
     target = points.copy()
     target[:, 2] *= 0.5
-    all_ids = np.arange(len(points))
-    triangles = np.concatenate([band_triangles(nu, half), band_triangles(nu, nv - half) + half * nu])
-    pmt.write_vtp(polydata(target, triangles, all_ids), os.path.join(directory, "target.vtp"))
+    # Target pieces: the even and the odd points, as vertex-free point sets (correspondence by global id
+    # needs no cells).
+    target_pieces = []
+    for parity in (0, 1):
+        ids = np.arange(parity, len(points), 2)
+        target_pieces.append(polydata(target[ids], np.zeros((0, 3), dtype=np.int64), ids))
+    pmt.write_pvtp(os.path.join(directory, "target.pvtp"), target_pieces)
     print("wrote %d points (%d x %d) into %s" % (len(points), nu, nv, directory))
 
 
@@ -90,7 +97,7 @@ def run(directory, nodes):
     controller = servermanager.vtkProcessModule.GetProcessModule().GetGlobalController()
     ranks = controller.GetNumberOfProcesses() if controller else 1
     src = simple.XMLPartitionedPolydataReader(FileName=[os.path.join(directory, "source.pvtp")])
-    tgt = simple.XMLPolyDataReader(FileName=[os.path.join(directory, "target.vtp")])
+    tgt = simple.XMLPartitionedPolydataReader(FileName=[os.path.join(directory, "target.pvtp")])
     src.UpdatePipeline()
     tgt.UpdatePipeline()
     morph = simple.PointMorph(Input=src, Target=tgt, NumberOfNodes=nodes)
