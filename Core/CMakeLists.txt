@@ -7,7 +7,6 @@ add_library(PointMorphCore STATIC
   Charts.cpp
   ShapeFunctions.cpp
   SurfaceGeometry.cpp
-  ShellStrain.cpp
   SparseSystem.cpp
   RigidPlacement.cpp
   Parallel.cpp

@@ -68,7 +68,7 @@ void MorphPlanImpl::evaluateSurfels(const JetAt& jetAt, double t, Frame& out) co
         {
           // Densities per unit area (weight 1): against the source forms, and against the target forms
           // interpolated to t (the energy the continuation minimised).
-          const Eigen::Matrix3d& D = material.D[q];
+          const Eigen::Matrix3d D = constitutiveMatrix(s.g0, material.nu);
           const ShellEnergies strain =
             shellEnergies(strainsFromRest(geo.g, geo.b, s.g0, s.b0), D, material.alpha[q], material.beta[q]);
           const ShellEnergies residual =

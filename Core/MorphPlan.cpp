@@ -179,6 +179,12 @@ Status MorphPlan::setReferenceNormals(const std::vector<double>& normals, bool e
     p.orientation.given = normals;
     p.orientation.estimated = estimated;
     p.orient(); // again whenever nodes by need rebuild the model
+    if (p.plan.geometry.placement == NodePlacement::Shape)
+    {
+      // Nodes by shape are never rebuilt for a target: the directions are not needed again (24 bytes
+      // a point of the whole source).
+      std::vector<double>().swap(p.orientation.given);
+    }
     return Status::success();
   });
 }

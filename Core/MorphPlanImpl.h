@@ -195,7 +195,9 @@ struct TargetData
 struct MaterialData
 {
   std::vector<double> alpha, beta;
-  std::vector<Eigen::Matrix3d> D;
+  /// The Poisson ratio of D (0 with Material::direct). D itself, constitutiveMatrix(surfel g0, nu), is
+  /// computed where it is used: storing it cost 72 bytes a surfel, computing it costs about 20 flops.
+  double nu = 0.0;
 };
 
 struct StepState
@@ -233,9 +235,9 @@ struct PathData
 /// mesh's normals, 24 backwards. Without a reference: the signed chart normal.
 struct OrientationData
 {
-  std::vector<double> given; // the caller's directions, 3n (kept: a plan rebuilt by need re-orients)
+  std::vector<double> given; // the caller's directions, 3n (kept only where a plan rebuilt by need re-orients)
   bool estimated = false;    // given are estimates (MorphPlan::setReferenceNormals)
-  std::vector<double> sign;
+  std::vector<std::int8_t> sign; // +1 or -1 per surfel
   std::vector<Eigen::Vector3d> reference;
   double at(std::size_t q) const { return sign.empty() ? 1.0 : sign[q]; }
   /// The normal of surfel q whose signed (unit) chart normal is chart now and was chart0 at t = 0: the

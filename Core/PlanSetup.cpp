@@ -103,7 +103,7 @@ void MorphPlanImpl::orient()
   {
     return;
   }
-  std::vector<double> sign(m, 1.0);
+  std::vector<std::int8_t> sign(m, 1);
   std::vector<Eigen::Vector3d> reference(m, Eigen::Vector3d::Zero());
   const double trust = std::cos(MorphPlan::EstimatedNormalTrust);
   for (std::size_t q = 0; q < m; ++q)
@@ -111,7 +111,7 @@ void MorphPlanImpl::orient()
     const double* g = given.data() + 3 * plan.points[q];
     const Eigen::Vector3d r(g[0], g[1], g[2]);
     const double d = r.dot(plan.surfels[q].normal0);
-    sign[q] = std::isfinite(d) && d < 0.0 ? -1.0 : 1.0;
+    sign[q] = std::isfinite(d) && d < 0.0 ? -1 : 1;
     const double length = r.norm();
     // An estimate is used only where the chart disagrees with it (MorphPlan::EstimatedNormalTrust).
     if (std::isfinite(length) && length > 0.0 && (!orientation.estimated || std::abs(d) / length < trust))

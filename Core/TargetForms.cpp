@@ -92,7 +92,7 @@ void MorphPlanImpl::prepareMaterial()
   const double hAuto = m.thickness > 0.0 ? m.thickness : 0.01 * stats.diagonal;
   material.alpha.resize(n);
   material.beta.resize(n);
-  material.D.resize(n);
+  material.nu = nu;
   for (std::size_t q = 0; q < n; ++q)
   {
     if (m.direct)
@@ -108,7 +108,6 @@ void MorphPlanImpl::prepareMaterial()
       material.alpha[q] = E * h / (1.0 - nu * nu);
       material.beta[q] = E * h * h * h / (12.0 * (1.0 - nu * nu));
     }
-    material.D[q] = constitutiveMatrix(plan.surfels[q].g0, nu);
   }
   stats.alphaOverBeta = n > 0 ? material.alpha[0] / material.beta[0] : 0.0;
 }

@@ -363,6 +363,40 @@ TEST(ShellEnergy, AssembledSystemMatchesFiniteDifferences)
   }
 }
 
+TEST(ShellEnergy, ConstitutiveMatrixIsTheOrthonormalFrameLaw)
+{
+  // The definition: D = Q^T D0 Q, Q taking covariant Voigt strains to those in an orthonormal frame of
+  // g0 (g0 = L L^T, eps_hat = L^-1 eps L^-T), D0 the isotropic plane-stress law. constitutiveMatrix is a
+  // closed form of it; they must agree to round-off on skewed, stretched metrics.
+  const Eigen::Matrix2d metrics[] = { (Eigen::Matrix2d() << 1.0, 0.0, 0.0, 1.0).finished(),
+    (Eigen::Matrix2d() << 2.3, 0.7, 0.7, 0.9).finished(),
+    (Eigen::Matrix2d() << 0.04, -0.03, -0.03, 5.0).finished(),
+    (Eigen::Matrix2d() << 1e-4, 2e-5, 2e-5, 3e-4).finished() };
+  for (const Eigen::Matrix2d& g0 : metrics)
+  {
+    for (double nu : { 0.0, 0.3, 0.49, -0.5 })
+    {
+      Eigen::Matrix3d D0;
+      D0 << 1.0, nu, 0.0, nu, 1.0, 0.0, 0.0, 0.0, 0.5 * (1.0 - nu);
+      const Eigen::Matrix2d Li = Eigen::Matrix2d(g0.llt().matrixL()).inverse();
+      // the strain tensors of the Voigt unit vectors (the third is an engineering shear)
+      const Eigen::Matrix2d unit[3] = { (Eigen::Matrix2d() << 1.0, 0.0, 0.0, 0.0).finished(),
+        (Eigen::Matrix2d() << 0.0, 0.0, 0.0, 1.0).finished(),
+        (Eigen::Matrix2d() << 0.0, 0.5, 0.5, 0.0).finished() };
+      Eigen::Matrix3d Q;
+      for (int c = 0; c < 3; ++c)
+      {
+        Q.col(c) = toVoigt(Li * unit[c] * Li.transpose());
+      }
+      const Eigen::Matrix3d reference = Q.transpose() * D0 * Q;
+      const Eigen::Matrix3d D = constitutiveMatrix(g0, nu);
+      EXPECT_LE((D - reference).cwiseAbs().maxCoeff(), 1e-14 * reference.cwiseAbs().maxCoeff())
+        << "g0 = " << g0 << ", nu = " << nu;
+      EXPECT_EQ((D - D.transpose()).cwiseAbs().maxCoeff(), 0.0);
+    }
+  }
+}
+
 TEST(ShellEnergy, ConstitutiveMatrixIsFrameIndependent)
 {
   // A strain given in an orthonormal frame, re-expressed in a sheared, stretched parameterisation:
