@@ -73,8 +73,8 @@ Status MorphPlanImpl::assemble(const std::vector<Eigen::Vector3d>& x, double t, 
         ? incrementStrains(s.g0, s.b0, target.gT[q], target.bT[q], t - tPrevious)
         : residualStrains(geo.g, geo.b, s.g0, s.b0, target.gT[q], target.bT[q], t);
       const double w = plan.quadratureWeight[j];
-      kernel.setPoint(geo, plan.coeffs(q), b1, constitutiveMatrix(s.g0, material.nu), w * material.alpha[q],
-        w * material.beta[q], residual);
+      kernel.setPoint(geo, plan.coeffs(q), b1, constitutiveMatrix(s.g0, material.nu), w * material.alphaAt(q),
+        w * material.betaAt(q), residual);
       for (std::size_t a = b0; a < b1; ++a)
       {
         f.segment<3>(Eigen::Index(3 * nodes[a])) += kernel.force(a);
@@ -167,7 +167,7 @@ double MorphPlanImpl::energy(const std::vector<Eigen::Vector3d>& x, double t) co
     }
     const double w = plan.quadratureWeight[j];
     total += shellEnergies(residualStrains(geo.g, geo.b, s.g0, s.b0, target.gT[q], target.bT[q], t),
-      constitutiveMatrix(s.g0, material.nu), w * material.alpha[q], w * material.beta[q])
+      constitutiveMatrix(s.g0, material.nu), w * material.alphaAt(q), w * material.betaAt(q))
                .total();
   }
   return total;

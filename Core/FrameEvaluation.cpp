@@ -69,11 +69,11 @@ void MorphPlanImpl::evaluateSurfels(const JetAt& jetAt, double t, Frame& out) co
           // Densities per unit area (weight 1): against the source forms, and against the target forms
           // interpolated to t (the energy the continuation minimised).
           const Eigen::Matrix3d D = constitutiveMatrix(s.g0, material.nu);
-          const ShellEnergies strain =
-            shellEnergies(strainsFromRest(geo.g, geo.b, s.g0, s.b0), D, material.alpha[q], material.beta[q]);
+          const ShellEnergies strain = shellEnergies(
+            strainsFromRest(geo.g, geo.b, s.g0, s.b0), D, material.alphaAt(q), material.betaAt(q));
           const ShellEnergies residual =
             shellEnergies(residualStrains(geo.g, geo.b, s.g0, s.b0, target.gT[q], target.bT[q], t), D,
-              material.alpha[q], material.beta[q]);
+              material.alphaAt(q), material.betaAt(q));
           out.stretchingEnergy[j] = strain.membrane;
           out.bendingEnergy[j] = strain.bending;
           out.residualEnergy[j] = residual.total();

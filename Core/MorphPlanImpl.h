@@ -194,7 +194,11 @@ struct TargetData
 /// 12000: 0.78 against 0.64 ms, sphere 10088: 0.66 against 0.53 ms).
 struct MaterialData
 {
+  /// Membrane and bending stiffness per surfel, or one value each for a uniform material (no per-point
+  /// scale or thickness: 16 bytes a surfel saved); read them through alphaAt and betaAt.
   std::vector<double> alpha, beta;
+  double alphaAt(std::size_t q) const { return alpha.size() == 1 ? alpha[0] : alpha[q]; }
+  double betaAt(std::size_t q) const { return beta.size() == 1 ? beta[0] : beta[q]; }
   /// The Poisson ratio of D (0 with Material::direct). D itself, constitutiveMatrix(surfel g0, nu), is
   /// computed where it is used: storing it cost 72 bytes a surfel, computing it costs about 20 flops.
   double nu = 0.0;
@@ -235,8 +239,9 @@ struct PathData
 /// mesh's normals, 24 backwards. Without a reference: the signed chart normal.
 struct OrientationData
 {
-  std::vector<double> given; // the caller's directions, 3n (kept only where a plan rebuilt by need re-orients)
-  bool estimated = false;    // given are estimates (MorphPlan::setReferenceNormals)
+  std::vector<double>
+    given;                // the caller's directions, 3n (kept only where a plan rebuilt by need re-orients)
+  bool estimated = false; // given are estimates (MorphPlan::setReferenceNormals)
   std::vector<std::int8_t> sign; // +1 or -1 per surfel
   std::vector<Eigen::Vector3d> reference;
   double at(std::size_t q) const { return sign.empty() ? 1.0 : sign[q]; }

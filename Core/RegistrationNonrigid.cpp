@@ -144,7 +144,7 @@ Status nonrigidRegistration(const Points& placed, const Points& placedNormals, c
     const double s = stages == 1 ? options.stiffnessEnd
                                  : options.stiffnessStart *
         std::pow(options.stiffnessEnd / options.stiffnessStart, double(stage) / double(stages - 1));
-    for (std::size_t q = 0; q < n; ++q)
+    for (std::size_t q = 0; q < alpha0.size(); ++q) // one value for a uniform material
     {
       impl.material.alpha[q] = s * diag * diag * alpha0[q];
       impl.material.beta[q] = s * diag * diag * beta0[q];

@@ -90,10 +90,13 @@ void MorphPlanImpl::prepareMaterial()
   const Material& m = solver.material;
   const double nu = m.direct ? 0.0 : m.poissonRatio;
   const double hAuto = m.thickness > 0.0 ? m.thickness : 0.01 * stats.diagonal;
-  material.alpha.resize(n);
-  material.beta.resize(n);
+  // One value each unless the material varies from point to point.
+  const bool uniform = m.direct || (m.youngsModulusScale.empty() && m.thicknessPerPoint.empty());
+  const std::size_t values = n == 0 ? 0 : (uniform ? 1 : n);
+  material.alpha.resize(values);
+  material.beta.resize(values);
   material.nu = nu;
-  for (std::size_t q = 0; q < n; ++q)
+  for (std::size_t q = 0; q < values; ++q)
   {
     if (m.direct)
     {
@@ -109,7 +112,7 @@ void MorphPlanImpl::prepareMaterial()
       material.beta[q] = E * h * h * h / (12.0 * (1.0 - nu * nu));
     }
   }
-  stats.alphaOverBeta = n > 0 ? material.alpha[0] / material.beta[0] : 0.0;
+  stats.alphaOverBeta = values > 0 ? material.alpha[0] / material.beta[0] : 0.0;
 }
 
 } // namespace pointmorph

@@ -14,14 +14,15 @@ the serial frame point by point through the GlobalIds (original point index) eve
 - redistributed: the one-piece .vtp through Redistribute DataSet (spatial pieces), target by GlobalIds.
 The spread plan (NumberOfNodes > 0) gathers only points, global ids, named arrays and the pieces'
 area and normal sums (PointMorphGather without cells); the automatic model gathers the whole data sets.
-Bounds, relative to the largest value: positions 5e-13 and normals 1e-12, 5-14x what the reordered
-sums reach (measured at most 3.6e-14 and 1.6e-13); energies 5e-11, 1.6x the 3.1e-11 measured (stretching at
-t = 0.37 with the automatic model; every point a node: 4.6e-12, 96 nodes: 7.0e-13). The unconverged
-Gauss-Newton path amplifies the reductions' other order of sums, and energies square strain
-differences; the issue's ceiling is 1e-10. With 96 nodes this needs the gathered whole in the order of
-the global ids (PointMorphWholeInput): in piece order the node numbering differs from the serial one,
-and the single-precision shape functions round differently (energies 2e-7 apart, measured before the
-fix).
+Bounds, relative to the largest value: positions 5e-13 and normals 1e-12, 7x and 3x what the reordered
+sums reach (measured at most 6.6e-14 and 3.0e-13). Energies: 2e-11 for the spread plan (measured 3.8e-12
+with every point a node, 2.0e-12 with 96 nodes and the per-point stiffness), and the issue's ceiling 1e-10 for the automatic model,
+whose whole frame amplifies the other order of sums most (stretching at t = 0.37: 3.1e-11, and 5.2e-11
+once D was computed in closed form: its round-off moved, as the frames did by 1e-12). Energies square
+strain differences, and an unconverged Gauss-Newton path carries the difference along. With 96 nodes
+the comparison needs the gathered whole in the order of the global ids (PointMorphWholeInput): in piece
+order the node numbering differs from the serial one, and the single-precision shape functions round
+differently (energies 2e-7 apart, measured before the fix).
 """
 import argparse
 import os
@@ -161,7 +162,8 @@ def compare_pieces():
         for key, ref in [(k, r) for k, r in reference.items() if k.startswith(model + "/")]:
             if ok.check(key in frames, "%s: %s computed" % (label, key)):
                 err = np.abs(frames[key] - ref).max() / max(1e-300, np.abs(ref).max())
-                bound = 5e-11 if "Energy" in key else (1e-12 if "Normals" in key else 5e-13)
+                energy_bound = 1e-10 if model == "auto" else 2e-11
+                bound = energy_bound if "Energy" in key else (1e-12 if "Normals" in key else 5e-13)
                 ok.check(err <= bound, "%s: %s equals serial (relative max difference %.1e, bound %.0e)"
                          % (label, key, err, bound))
         simple.Delete(morph)
