@@ -1,5 +1,9 @@
 #include "SparseSystem.h"
 
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
+
 #include <Eigen/IterativeLinearSolvers>
 #include <Eigen/SparseCore>
 
@@ -310,6 +314,12 @@ Status SparseSystem::factorize(std::shared_ptr<const Factorization>& out)
   cholmod_common& c = Context->common;
   if (!f->factor)
   {
+#if defined(__GLIBC__)
+    // The factor is the largest allocation of a morph (0.3 GB at 8192 nodes) and goes to fresh pages
+    // (mmap): heap memory that set-up freed cannot serve it. Hand that memory back first, so that the
+    // peak is the live data plus the factor, not plus set-up's freed scratch.
+    malloc_trim(0);
+#endif
     f->factor = cholmod_copy_factor(Context->symbolic, &c);
   }
   cholmod_sparse A = upperView(Dim, ColumnStart, RowIndex, f->values);
