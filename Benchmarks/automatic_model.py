@@ -32,8 +32,10 @@ CASES = [
      [FIXED, ("placement=auto", "tol=1e-3"), ("placement=auto", "tol=2e-3"), ("placement=auto", "tol=3e-3")]),
     ("torus 12000 rigid + dent", ["case=dent"], "edge_mean", [FIXED, ("placement=auto", "tol=1e-3")]),
     ("torus 12000 rigid (shortcut)", ["case=rigid"], "edge_mean", [FIXED, ("placement=auto", "tol=1e-3")]),
-    ("horse_ref -> horse-01", ["case=horse", "pose=01"], "edge_mean", [FIXED, ("placement=auto", "tol=1e-2")]),
-    ("cat-reference -> cat-01", ["case=cat", "pose=01"], "edge_mean", [FIXED, ("placement=auto", "tol=1e-2")]),
+    ("horse_ref -> horse-01", ["case=horse", "pose=01"], "edge_mean",
+     [FIXED, ("placement=auto", "tol=1e-2"), ("placement=auto", "tol=1e-3")]),
+    ("cat-reference -> cat-01", ["case=cat", "pose=01"], "edge_mean",
+     [FIXED, ("placement=auto", "tol=1e-2"), ("placement=auto", "tol=1e-3")]),
 ]
 
 

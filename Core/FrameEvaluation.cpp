@@ -185,7 +185,7 @@ Status MorphPlanImpl::interpolatedFrame(double t, Frame& out, const ProgressCall
     out.diagnostics.nearestCachedStep = int(std::lround(kt));
     between = k < N && kt - k > 1e-12;
     s = between ? kt - k : 0.0;
-    if (plan.geometry.placement == NodePlacement::Automatic)
+    if (plan.geometry.placement == NodePlacement::Automatic && !automatic.fixedSteps)
     {
       out.diagnostics.estimatedError = automatic.errorAt(t) / stats.diagonal; // the node part only
     }

@@ -6,7 +6,8 @@
 // times and states (no step rejected on the bar and the strip). The finer of the two is kept; their
 // distance times the ratio of the last two distances (at least 1/2) is the node part of each frame's
 // EstimatedError, and the loop stops when that is below half the tolerance (the steps get the other half).
-// Where steps by need fail (articulated poses), the fixed continuation is used from that model on.
+// Where steps by need stall (articulated poses: AutomaticStalls tries that do not converge), the loop
+// stops with the fixed model (AutomaticNodeLimit nodes, the fixed continuation) and no estimate.
 // docs/Design.md section 2 says what it reaches (Benchmarks/REPORT.md, "The automatic model").
 #include "MorphPlanImpl.h"
 
@@ -121,18 +122,43 @@ Status MorphPlanImpl::chooseModel(const ProgressCallback& progress)
     Status solved = computeStates(scaled);
     if (solved.code == Status::Code::NumericalFailure && !automatic.fixedSteps)
     {
-      // Steps by need could not meet the tolerance (Gauss-Newton converges too slowly along a soft mode,
-      // as on articulated poses): this model and the finer ones take the fixed continuation.
+      // Steps by need stall (Gauss-Newton creeps along a soft, nearly isometric mode, as on articulated
+      // poses): no model's path converges to the tolerance in positions there, and finer ones do not
+      // help (horse-01 and cat-01 ran to 4096 nodes, 5x the fixed model's time). The loop stops with the
+      // fixed model: AutomaticNodeLimit nodes by shape (at most numberOfNodes) and the fixed
+      // continuation, the frames of NumberOfNodes 2048, with no EstimatedError.
       automatic.fixedSteps = true;
       automatic.seedTimes.clear();
       automatic.seedStates.clear();
-      if (level > 0)
+      std::fill(std::begin(automatic.modelError), std::end(automatic.modelError), 0.0);
+      const std::size_t fixedNodes = std::min(n,
+        plan.geometry.numberOfNodes > 0 ? std::min(plan.geometry.numberOfNodes, AutomaticNodeLimit)
+                                        : AutomaticNodeLimit);
+      if (plan.nodes0.size() != fixedNodes)
       {
-        // the coarser model's frames came from steps by need: compare like with like
-        previous.clear();
-        lastWorst = 0.0;
+        clearStates();
+        if (Status s = buildModel(selectNodesByClustering(plan.source, fixedNodes), scaled); !s)
+        {
+          plan.surfels.clear();
+          plan.nodeIndex.clear();
+          plan.nodes0.clear();
+          return s;
+        }
+        prepareMaterial();
+        orient();
+        if (Status s = prepareTarget(scaled); !s)
+        {
+          return s;
+        }
+        automatic.levels.push_back(fixedNodes);
       }
-      solved = computeStates(scaled);
+      if (Status s = computeStates(scaled); !s)
+      {
+        return s;
+      }
+      stats.modelLevels = automatic.levels;
+      stats.modelError = -1.0; // not estimated
+      return Status::success();
     }
     if (!solved)
     {

@@ -47,6 +47,14 @@ constexpr int MaxExtraFinalIterations = 20;
 // The automatic model shares the tolerance: this part for the nodes (ModelControl.cpp), the rest for the
 // continuation steps (StepControl.cpp).
 constexpr double AutomaticNodeShare = 0.5;
+// The fixed model's node count (numberOfNodes = 0 in Core, the filter's NumberOfNodes 2048): every point
+// up to this many, else this many nodes by shape; also the automatic model's fallback (ModelControl.cpp).
+constexpr std::size_t AutomaticNodeLimit = 2048;
+// The automatic model gives up the steps by need at this many Gauss-Newton tries that did not converge
+// (StepControl.cpp): the bar, the strip and the dented torus have none at any tolerance; horse-01 and
+// cat-01 stall there at an update of about the convergence limit however short the step (9 and 11 such
+// tries before the 1e-4 floor of the step, 130-190 factorisations).
+constexpr int AutomaticStalls = 2;
 
 inline bool report(const ProgressCallback& cb, double fraction, const char* stage)
 {
@@ -270,8 +278,9 @@ struct AutomaticModelData
   double modelError[5] = { 0.0, 0.0, 0.0, 0.0, 0.0 };
   double errorAt(double t) const;
   std::vector<std::size_t> levels; // node counts solved, the last one kept
-  // The steps by need failed (Gauss-Newton too slow in a soft mode, articulated poses): the fixed
-  // continuation (SolverOptions::incrementalSteps) instead, and EstimatedError has the node part only.
+  // The steps by need failed (Gauss-Newton stalls along a soft mode, articulated poses): the loop stopped
+  // and fell back to the fixed model (AutomaticNodeLimit nodes by shape, SolverOptions::incrementalSteps),
+  // whose frames carry no EstimatedError.
   bool fixedSteps = false;
   // The last model's path as the next one's start: its step times and, per state, the node positions
   // of the next model (its surfel positions at those points). Empty: steps chosen from scratch.

@@ -20,7 +20,6 @@ namespace pointmorph
 
 namespace
 {
-constexpr std::size_t AutomaticNodeLimit = 2048;
 // Nodes by need never go below this many (a well-posed shell with K = 24 neighbours per surfel).
 constexpr std::size_t MinimumNeedNodes = 64;
 // Quadrature points per node when the nodes are a subset: 2 is the knee (measured: bar 4000/512 same arc

@@ -56,6 +56,7 @@ Status MorphPlanImpl::computeAdaptiveStates(const ProgressCallback& progress)
   stats.continuationSteps = 0;
   stats.rejectedSteps = 0;
   double t = 0.0, dt = 1.0;
+  int stalls = 0; // tries that did not converge
   // The automatic model's finer models start from the coarser one's path (ModelControl.cpp): its step
   // times and states, so that no step is rejected and each converges from close by; the first step that
   // is rejected all the same ends that.
@@ -149,6 +150,13 @@ Status MorphPlanImpl::computeAdaptiveStates(const ProgressCallback& progress)
       // Not converged: a quarter; converged but too coarse: from the error's fourth-order law.
       const bool converges = step <= limit;
       dt *= converges ? std::max(0.2, std::min(0.9, 0.9 * std::pow(tol / error, 0.25))) : 0.25;
+      stalls += converges ? 0 : 1;
+      if (automatic.choosing && stalls >= AutomaticStalls)
+      {
+        // The automatic model (ModelControl.cpp) falls back to the fixed model: on the poses where steps
+        // stall, shorter steps stall as well (the update stays at the limit down to steps of 2e-4).
+        return Status::numerical("the continuation does not converge to the path tolerance (a soft mode)");
+      }
       if (dt < MinAdaptiveStep)
       {
         return Status::numerical(

@@ -194,3 +194,51 @@ TEST(AdaptiveContinuation, ToleranceOutOfRangeIsAnError)
     EXPECT_NE(s.message.find("Tolerance is "), std::string::npos) << s.message;
   }
 }
+
+// On an articulated pose the steps by need stall (Gauss-Newton creeps along a soft mode: the update stays
+// at the convergence limit however short the step), and the automatic model falls back to the fixed
+// model: its frames are those of the fixed 2048-node model bit for bit, with no EstimatedError, after a
+// short loop. Measured on horse_ref -> horse-01 at Tolerance 1e-2: levels 128 (its steps converge), 256
+// (stalls), then 2048; 107 factorisations in all (the fixed model alone: 13). Before the stall rule the
+// loop solved every model up to 4096 nodes, 4.8x the fixed model's time.
+TEST(AdaptiveContinuation, AutomaticModelFallsBackWhereStepsStall)
+{
+  shapes::Mesh src, tgt;
+  POINTMORPH_REQUIRE_DATA(shapes::readObj(shapes::dataPath("horse/horse_ref.obj"), src) &&
+      shapes::readObj(shapes::dataPath("horse/horse-01.obj"), tgt),
+    "horse/horse_ref.obj and horse/horse-01.obj");
+  GeometryOptions automatic;
+  automatic.placement = NodePlacement::Automatic;
+  SolverOptions options;
+  options.tolerance = 1e-2;
+  Status st;
+  auto plan = MorphPlan::build(src.points, automatic, st);
+  auto fixed = MorphPlan::build(src.points, GeometryOptions(), st);
+  ASSERT_TRUE(plan && fixed) << st.message;
+  ASSERT_TRUE(plan->setSolverOptions(options) && plan->setTarget(tgt.points));
+  ASSERT_TRUE(fixed->setTarget(tgt.points));
+  Frame a, b;
+  ASSERT_TRUE(plan->frame(0.37, a));
+  ASSERT_TRUE(fixed->frame(0.37, b));
+  const PlanStatistics& s = plan->statistics();
+  std::printf("horse-01, automatic at 1e-2: levels");
+  for (std::size_t l : s.modelLevels)
+  {
+    std::printf(" %zu", l);
+  }
+  std::printf(", %d factorisations (fixed model: %d), model error %g, estimate %g\n", s.factorizations,
+    fixed->statistics().factorizations, s.modelError, a.diagnostics.estimatedError);
+  ASSERT_FALSE(s.modelLevels.empty());
+  EXPECT_EQ(s.modelLevels.back(), 2048u);
+  EXPECT_LE(s.modelLevels.size(), 3u) << "the loop went on past the stall";
+  EXPECT_LT(s.factorizations, 150) << "the stall was found late";
+  EXPECT_EQ(s.nodes, 2048u);
+  EXPECT_EQ(s.modelError, -1.0);
+  EXPECT_LT(a.diagnostics.estimatedError, 0.0) << "the fallback claims an estimate it does not have";
+  EXPECT_EQ(s.continuationSteps, fixed->statistics().continuationSteps);
+  EXPECT_EQ(a.positions, b.positions) << "the fallback's frames differ from the fixed model's";
+  Frame end;
+  ASSERT_TRUE(plan->frame(1.0, end));
+  EXPECT_LT(shapes::rmsAfterAlignment(end.positions, tgt.points) / shapes::diagonal(src.points),
+    morphtesting::ConvergedEndpoint);
+}
