@@ -38,6 +38,8 @@ enum class NodePlacement
   /// at the first frame after setTarget or setSolverOptions: the path is solved (steps by need) on 128
   /// nodes by shape, then on twice as many (started from the coarser path), until two successive
   /// models' shapes agree to the tolerance at t = 0.25, 0.5, 0.75 (at most numberOfNodes, 0: 4096).
+  /// Where the steps by need stall (articulated poses) it falls back to the fixed model: 2048 nodes by
+  /// shape (at most numberOfNodes) and the fixed continuation, with no estimatedError.
   /// The filter's NumberOfNodes = 0. build() makes the 128-node model, so that setTarget can run.
   Automatic
 };
@@ -97,7 +99,7 @@ struct SolverOptions
   /// On the bar bent by 180 degrees the worst frame is within the tolerance with the estimate 0.9-1.4x
   /// the measured error (TestAdaptiveContinuation, Benchmarks/REPORT.md); on articulated poses
   /// Gauss-Newton converges slowly in the soft modes and steps by need can fail (horse_ref -> horse-01 at
-  /// 1e-2: steps below 1e-4 of the path); the automatic model then falls back to the fixed steps.
+  /// 1e-2: steps below 1e-4 of the path); the automatic model then falls back to the fixed model.
   /// Any value other than 0 must be in (0, 0.1] (the rule "Tolerance", Validation.cpp).
   /// With NodePlacement::Automatic the node count is chosen for it too (the filter's Tolerance).
   double tolerance = 0.0;

@@ -250,8 +250,9 @@
           Fewer nodes are faster; every point is still evaluated from the nodes. At least
           NeighborhoodSize + 1. 0 chooses the automatic model: the plan picks the node count and the
           continuation steps so that every frame is within Tolerance of the converged path (faster
-          where only part of the surface deforms; on articulated poses the default 2048 nodes are
-          more accurate for the time, Benchmarks/REPORT.md).
+          where only part of the surface deforms; on articulated poses, where the steps cannot
+          converge to a tolerance on positions, it falls back to the default 2048 nodes and 5 steps,
+          without EstimatedError, Benchmarks/REPORT.md).
         </Documentation>
         <Hints>
           <!-- only the Physical method (0) uses it: hidden with Method Linear -->
