@@ -95,11 +95,8 @@ Status MorphPlanImpl::chooseModel(const ProgressCallback& progress)
         }
       }
       clearStates();
-      if (Status s = buildModel(selectNodesByClustering(plan.source, nodes), scaled); !s)
+      if (Status s = buildReadyModel(selectNodesByClustering(plan.source, nodes), scaled); !s)
       {
-        plan.surfels.clear();
-        plan.nodeIndex.clear();
-        plan.nodes0.clear();
         return s;
       }
       automatic.seedStates.assign(seedPositions.size(), {});
@@ -111,8 +108,6 @@ Status MorphPlanImpl::chooseModel(const ProgressCallback& progress)
             seedPositions[k][3 * i], seedPositions[k][3 * i + 1], seedPositions[k][3 * i + 2]);
         }
       }
-      prepareMaterial();
-      orient();
       if (Status s = prepareTarget(scaled); !s)
       {
         return s;
@@ -137,15 +132,10 @@ Status MorphPlanImpl::chooseModel(const ProgressCallback& progress)
       if (plan.nodes0.size() != fixedNodes)
       {
         clearStates();
-        if (Status s = buildModel(selectNodesByClustering(plan.source, fixedNodes), scaled); !s)
+        if (Status s = buildReadyModel(selectNodesByClustering(plan.source, fixedNodes), scaled); !s)
         {
-          plan.surfels.clear();
-          plan.nodeIndex.clear();
-          plan.nodes0.clear();
           return s;
         }
-        prepareMaterial();
-        orient();
         if (Status s = prepareTarget(scaled); !s)
         {
           return s;

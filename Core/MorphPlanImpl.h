@@ -318,6 +318,9 @@ public:
   /// Nodes by shape and the model on them; with NodePlacement::Need only the diagonal (nodes at target).
   Status buildPlan(const ProgressCallback& progress);
   Status buildModel(std::vector<std::size_t> nodes, const ProgressCallback& progress);
+  /// buildModel, then the material and the orientation; a model left half built (cancelled, or
+  /// degenerate) is cleared, so that it does not pass for one the next target keeps.
+  Status buildReadyModel(std::vector<std::size_t> nodes, const ProgressCallback& progress);
   Status placeNodesByNeed(const ProgressCallback& progress);
   void orient();
   bool modelBuilt() const { return !plan.surfels.empty(); }

@@ -79,6 +79,11 @@ Status MorphPlanImpl::placeNodesByNeed(const ProgressCallback& progress)
   {
     return Status::success();
   }
+  return buildReadyModel(std::move(nodes), progress);
+}
+
+Status MorphPlanImpl::buildReadyModel(std::vector<std::size_t> nodes, const ProgressCallback& progress)
+{
   if (Status s = buildModel(std::move(nodes), progress); !s)
   {
     // A model left half built (cancelled, or degenerate) must not pass for one the next target keeps.
