@@ -20,7 +20,6 @@ namespace pointmorph
 
 namespace
 {
-constexpr std::size_t AutomaticNodeLimit = 2048;
 // Nodes by need never go below this many (a well-posed shell with K = 24 neighbours per surfel).
 constexpr std::size_t MinimumNeedNodes = 64;
 // Quadrature points per node when the nodes are a subset: 2 is the knee (measured: bar 4000/512 same arc
@@ -80,6 +79,11 @@ Status MorphPlanImpl::placeNodesByNeed(const ProgressCallback& progress)
   {
     return Status::success();
   }
+  return buildReadyModel(std::move(nodes), progress);
+}
+
+Status MorphPlanImpl::buildReadyModel(std::vector<std::size_t> nodes, const ProgressCallback& progress)
+{
   if (Status s = buildModel(std::move(nodes), progress); !s)
   {
     // A model left half built (cancelled, or degenerate) must not pass for one the next target keeps.
