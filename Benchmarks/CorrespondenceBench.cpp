@@ -1,8 +1,9 @@
 // Speed against error of the point correspondence (issue 11): one case per run, one line of
 // key=value results. Usage: CorrespondenceBench case=human|cat|cat05|spot|bunny [turn=1] [landmarks=1]
 // [count=N] [nodes=N] [stages=N] [iterations=N] [stiff=S] [soft=S] [thickness=H] [symmetric=W]
-// [landmarkWeight=W] [reject=R] [angle=A] [nonormals=1] [area=1] [out=file.obj]. Ground truth as in
-// TestRegistration: the target resampled independently, the true place of source vertex i is target vertex i.
+// [landmarkWeight=W] [reject=R] [angle=A] [nonormals=1] [area=1] [untangle=N] [settle=N] [out=file.obj].
+// Ground truth as in TestRegistration: the target resampled independently, the true place of source vertex i
+// is target vertex i.
 #include "Registration.h"
 #include "Shapes.h"
 
@@ -88,6 +89,8 @@ int main(int argc, char** argv)
   o.spectralSamples = std::size_t(num("samples", double(o.spectralSamples)));
   o.guideWeight = num("guide", o.guideWeight);
   o.guideWeightEnd = num("guideEnd", o.guideWeightEnd);
+  o.untangleIterations = int(num("untangle", o.untangleIterations));
+  o.settleStages = int(num("settle", o.settleStages));
   RegistrationResult r;
   const auto t0 = std::chrono::steady_clock::now();
   // nonormals=1: neither side's normals (a point cloud: Core estimates unoriented ones).
@@ -158,12 +161,13 @@ int main(int argc, char** argv)
   std::printf("case=%s points=%zu targetPoints=%zu turn=%d landmarks=%zu nodes=%zu stages=%d iterations=%d "
               "seconds=%.3f error=%.5f residual=%.2e coverage=%.4f targetToOutput=%.2e normalsAgree=%.4f "
               "far=%.4f rigidResidual=%.4f rigidError=%.4f scale=%.4f candidates=%d factorizations=%d "
-              "spectral=%d isometric=%d spectralError=%.5f\n",
+              "spectral=%d isometric=%d spectralError=%.5f untangle=%d folded=%zu\n",
     name.c_str(), src.points.size() / 3, count, int(num("turn", 0)), o.landmarks.size(), r.nodes,
     o.stiffnessStages, o.iterationsPerStage, seconds,
     truthKnown ? shapes::meanPointError(r.positions, truth) : -1.0, r.meanResidual, r.targetCoverage,
     r.meanTargetToOutput, double(agree) / double(r.nearestTargetId.size()),
     double(far) / double(r.nearestTargetId.size()), r.rigidResidual, rigidError, r.scale, r.rigidCandidates,
-    r.factorizations, o.spectralStart ? 1 : 0, o.isometric ? 1 : 0, spectralError);
+    r.factorizations, o.spectralStart ? 1 : 0, o.isometric ? 1 : 0, spectralError, o.untangleIterations,
+    r.foldedPoints);
   return 0;
 }

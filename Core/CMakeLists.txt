@@ -26,6 +26,7 @@ add_library(PointMorphCore STATIC
   RegistrationTarget.cpp
   RegistrationRigid.cpp
   RegistrationNonrigid.cpp
+  RegistrationFolds.cpp
   RegistrationSpectral.cpp
   Spectral.cpp)
 target_include_directories(PointMorphCore

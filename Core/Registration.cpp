@@ -29,9 +29,11 @@ Status checkOptions(const RegistrationOptions& o)
   {
     return bad("stiffnessStart and stiffnessEnd must be positive and finite");
   }
-  if (o.stiffnessStages < 1 || o.iterationsPerStage < 1 || o.rigidIterations < 0)
+  if (o.stiffnessStages < 1 || o.iterationsPerStage < 1 || o.rigidIterations < 0 ||
+    o.untangleIterations < 0 || o.settleStages < 0)
   {
-    return bad("stiffnessStages and iterationsPerStage must be at least 1, rigidIterations at least 0");
+    return bad("stiffnessStages and iterationsPerStage must be at least 1, rigidIterations, "
+               "settleStages and untangleIterations at least 0");
   }
   if (!(o.thickness > 0.0) || !(o.pointToPoint >= 0.0) || !(o.symmetricWeight >= 0.0) ||
     !(o.symmetricWeightEnd >= 0.0) || !(o.landmarkWeight >= 0.0) || !(o.rejectDistance > 0.0) ||
@@ -179,11 +181,11 @@ Status registerGuarded(const std::vector<double>& sourceXyz, const std::vector<d
         Eigen::Vector3d(sourceNormals[3 * i], sourceNormals[3 * i + 1], sourceNormals[3 * i + 2]);
     }
   }
-  Points registered;
+  Points registered, registeredNormals, finalRest = placed;
   if (!options.isometric && !options.spectralStart)
   {
     if (Status s = nonrigidRegistration(placed, placedNormals, target, landmarks, {}, options, registered,
-          result.nodes, result.factorizations, share(0.15, 0.95));
+          registeredNormals, result.nodes, result.factorizations, share(0.15, 0.93));
         !s)
     {
       return s;
@@ -193,9 +195,9 @@ Status registerGuarded(const std::vector<double>& sourceXyz, const std::vector<d
   {
     // A first pass from the rigid start; a second one guided by it (or by ZoomOut from it), whose rest
     // shape is, for poses of one shape, the source at the scale of the areas placed onto the first pass.
-    Points first;
+    Points first, firstNormals;
     if (Status s = nonrigidRegistration(placed, placedNormals, target, landmarks, {}, options, first,
-          result.nodes, result.factorizations, share(0.15, 0.5));
+          firstNormals, result.nodes, result.factorizations, share(0.15, 0.5));
         !s)
     {
       return s;
@@ -251,12 +253,19 @@ Status registerGuarded(const std::vector<double>& sourceXyz, const std::vector<d
     result.guides = guides.size();
     int more = 0;
     if (Status s = nonrigidRegistration(rest, restNormals, target, landmarks, guides, options, registered,
-          result.nodes, more, share(0.6, 0.95));
+          registeredNormals, result.nodes, more, share(0.6, 0.93));
         !s)
     {
       return s;
     }
     result.factorizations += more;
+    finalRest = rest;
+  }
+  if (Status s = untangleFolds(
+        finalRest, registeredNormals, target, options, registered, result.foldedPoints, share(0.93, 0.95));
+      !s)
+  {
+    return s;
   }
 
   // Measures: distance of each output point to the target, nearest target id, coverage.

@@ -72,6 +72,13 @@ struct RegistrationOptions
   /// Weight of the spectral guides in all (units of the source's area), annealed to guideWeightEnd.
   double guideWeight = 1.0;
   double guideWeightEnd = 0.01;
+  /// Stages at stiffnessEnd without the guides after a guided pass (the second pass for poses of one
+  /// shape): its error still falls at the last stage (cat-01: 2.76% -> 2.62% with 3).
+  int settleStages = 3;
+  /// Sweeps of the fold removal after the non-rigid stage (docs/Correspondence.md): points whose normal
+  /// faces against the target's, with two rings of neighbours, smoothed on the target surface. 0: off.
+  /// Needs oriented normals on both sides.
+  int untangleIterations = 10;
   /// Skip the rigid start (the source is already placed roughly on the target).
   bool skipRigidStart = false;
   /// Radius (over the target's diagonal) within which a target point counts as covered.
@@ -90,11 +97,12 @@ struct RegistrationResult
   Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity(); ///< the rigid start: x -> scale R (x - c) + t
   double scale = 1.0;
   Eigen::Vector3d sourceCentre = Eigen::Vector3d::Zero(), translation = Eigen::Vector3d::Zero();
-  double rigidResidual = 0.0; ///< robust residual of the chosen rigid candidate (over the diagonal)
-  int rigidCandidates = 0;    ///< rigid-start candidates tried
-  std::size_t nodes = 0;      ///< simulation nodes of the shell regulariser
-  int factorizations = 0;     ///< Gauss-Newton factorisations of the non-rigid stage
-  std::size_t guides = 0;     ///< guides of the second non-rigid pass (0: one pass)
+  double rigidResidual = 0.0;   ///< robust residual of the chosen rigid candidate (over the diagonal)
+  int rigidCandidates = 0;      ///< rigid-start candidates tried
+  std::size_t nodes = 0;        ///< simulation nodes of the shell regulariser
+  int factorizations = 0;       ///< Gauss-Newton factorisations of the non-rigid stage
+  std::size_t guides = 0;       ///< guides of the second non-rigid pass (0: one pass)
+  std::size_t foldedPoints = 0; ///< output points found facing against the target (then smoothed out)
   std::vector<std::pair<std::size_t, std::size_t>> spectralMap; ///< ZoomOut's pairs (source id, target id)
 };
 

@@ -89,12 +89,20 @@ Status spectralStart(const Points& placed, const Points& placedNormals, const Po
   std::vector<std::pair<std::size_t, std::size_t>>& pairs, const ProgressCallback& progress);
 
 /// The non-rigid stage (RegistrationNonrigid.cpp): moves `placed` (the rigidly placed source, also the
-/// shell's rest shape) onto the target; out gets every source point's registered position. Guides (may be
-/// empty) pull their source point toward their target point with the weight guideWeight .. guideWeightEnd.
+/// shell's rest shape) onto the target; out gets every source point's registered position, outNormals its
+/// normal there oriented as placedNormals (zero without them). Guides (may be empty) pull their source
+/// point toward their target point with the weight guideWeight .. guideWeightEnd.
 Status nonrigidRegistration(const Points& placed, const Points& placedNormals, const TargetSurface& target,
   const std::vector<LandmarkPair>& landmarks, const std::vector<Guide>& guides,
-  const RegistrationOptions& options, Points& out, std::size_t& nodes, int& factorizations,
-  const ProgressCallback& progress);
+  const RegistrationOptions& options, Points& out, Points& outNormals, std::size_t& nodes,
+  int& factorizations, const ProgressCallback& progress);
+
+/// Folds of the output smoothed out (RegistrationFolds.cpp): the points whose oriented normal faces
+/// against the target's, and two rings of the source's neighbours around them, are moved to their
+/// neighbours' mean and back onto the target, `iterations` times. folded: the points found facing against.
+/// Does nothing without oriented normals (outNormals zero, or the target's estimated).
+Status untangleFolds(const Points& rest, const Points& outNormals, const TargetSurface& target,
+  const RegistrationOptions& options, Points& out, std::size_t& folded, const ProgressCallback& progress);
 
 /// Bounding-box diagonal.
 double boundingDiagonal(const Points& points);

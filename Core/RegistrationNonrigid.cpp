@@ -12,10 +12,12 @@
 // their surfel onto their target point. Matches farther than a multiple of the median distance, or whose
 // normals differ by more than an angle, are dropped. The shell's weight s is annealed from stiff to soft
 // (Amberg, Romdhani, Vetter 2007, "Optimal step nonrigid ICP"): a stiff shell first moves the source as a
-// whole, a soft one last fits the details. Each iteration is one Gauss-Newton step: the shell's K(x) and f(x)
-// from the morph's own assembly (Assembly.cpp, ShellEnergyKernel), the data term's blocks added into the same
-// CHOLMOD pattern (every term couples only the nodes of one quadrature surfel), one factorisation.
-// The data term fixes the rigid modes, so no rigid projection is needed.
+// whole, a soft one last fits the details. A guided pass (the second for poses of one shape) ends with
+// settling stages at the last stiffness without its guides: its error still falls in the last stage. Each
+// iteration is one Gauss-Newton step: the shell's K(x) and f(x) from the morph's own assembly (Assembly.cpp,
+// ShellEnergyKernel), the data term's blocks added into the same CHOLMOD pattern (every term couples only the
+// nodes of one quadrature surfel), one factorisation. The data term fixes the rigid modes, so no rigid
+// projection is needed.
 #include "MorphPlanImpl.h"
 #include "RegistrationImpl.h"
 
@@ -39,8 +41,8 @@ constexpr double MinimumRejectDistance = 0.01;
 
 Status nonrigidRegistration(const Points& placed, const Points& placedNormals, const TargetSurface& target,
   const std::vector<LandmarkPair>& landmarks, const std::vector<Guide>& guides,
-  const RegistrationOptions& options, Points& out, std::size_t& nodes, int& factorizations,
-  const ProgressCallback& progress)
+  const RegistrationOptions& options, Points& out, Points& outNormals, std::size_t& nodes,
+  int& factorizations, const ProgressCallback& progress)
 {
   const std::size_t n = placed.size();
   const double buildShare = 0.15;
@@ -135,12 +137,15 @@ Status nonrigidRegistration(const Points& placed, const Points& placedNormals, c
   std::vector<std::size_t> match(nq);
   std::vector<double> dist(nq);
   const int stages = std::max(1, options.stiffnessStages);
-  const int total = stages * options.iterationsPerStage;
+  // With guides, settling stages at the last stiffness follow, the guides let go (see Registration.h).
+  const int settle = guides.empty() ? 0 : options.settleStages;
+  const int total = (stages + settle) * options.iterationsPerStage;
   Eigen::VectorXd f, dx;
   std::shared_ptr<const Factorization> factor;
   factorizations = 0;
-  for (int stage = 0; stage < stages; ++stage)
+  for (int step = 0; step < stages + settle; ++step)
   {
+    const int stage = std::min(step, stages - 1);
     const double s = stages == 1 ? options.stiffnessEnd
                                  : options.stiffnessStart *
         std::pow(options.stiffnessEnd / options.stiffnessStart, double(stage) / double(stages - 1));
@@ -154,15 +159,15 @@ Status nonrigidRegistration(const Points& placed, const Points& placedNormals, c
                    : options.symmetricWeight *
             std::pow(options.symmetricWeightEnd / std::max(options.symmetricWeight, 1e-300),
               double(stage) / double(stages - 1)));
-    const double guideWeight = guides.empty() ? 0.0
-                                              : totalArea / double(guides.size()) *
+    const double guideWeight = guides.empty() || step >= stages ? 0.0
+                                                                : totalArea / double(guides.size()) *
         (stages == 1 ? options.guideWeightEnd
                      : options.guideWeight *
               std::pow(options.guideWeightEnd / std::max(options.guideWeight, 1e-300),
                 double(stage) / double(stages - 1)));
     for (int it = 0; it < options.iterationsPerStage; ++it)
     {
-      const int done = stage * options.iterationsPerStage + it;
+      const int done = step * options.iterationsPerStage + it;
       if (!report(
             progress, buildShare + (1 - buildShare) * double(done) / double(total), "non-rigid registration"))
       {
@@ -248,10 +253,17 @@ Status nonrigidRegistration(const Points& placed, const Points& placedNormals, c
         const std::size_t j = guideQuad[k];
         addTerm(j, guideWeight * I3, pos[j] - guides[k].place);
       }
+      // A landmark's misfit is its own point's (the quadrature surfel nearest it was up to 1.5% of the
+      // diagonal away on cat-reference's paws and tail); its Jacobian is that surfel's, whose nodes are
+      // in the pattern.
       for (std::size_t k = 0; k < landmarks.size(); ++k)
       {
-        const std::size_t j = landmarkQuad[k];
-        addTerm(j, options.landmarkWeight * totalArea * I3, pos[j] - target.points[landmarks[k].target]);
+        const std::size_t q = landmarks[k].source;
+        SurfaceGeometry geo;
+        impl.plan.geometryAt(q, x, geo);
+        const Eigen::Vector3d p = geo.position + detailFrame(geo) * impl.plan.surfels[q].detail0;
+        addTerm(
+          landmarkQuad[k], options.landmarkWeight * totalArea * I3, p - target.points[landmarks[k].target]);
       }
       if (Status st = impl.plan.system.factorize(factor); !st)
       {
@@ -276,10 +288,12 @@ Status nonrigidRegistration(const Points& placed, const Points& placedNormals, c
 
   // Every surfel through the shape functions, then onto the target's tangent plane at its nearest point.
   out.resize(n);
+  outNormals.assign(n, Eigen::Vector3d::Zero());
   for (std::size_t q = 0; q < n; ++q)
   {
     SurfaceGeometry geo;
     impl.plan.geometryAt(q, x, geo);
+    outNormals[q] = sign[q] * geo.normal; // zero where the orientation is unknown
     const Eigen::Vector3d p = geo.position + detailFrame(geo) * impl.plan.surfels[q].detail0;
     double d2;
     const std::size_t k = target.nearest(p, d2);
