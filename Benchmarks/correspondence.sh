@@ -48,6 +48,12 @@ runs=(
   "case=spot m=30 count=9000"
   "case=spot m=41 count=12000"
   "case=bunny m=30 count=9000"
+  "case=bunny m=41 count=12000"
+  "case=spot m=30 count=9000 untangle=0"
+  "case=bunny m=30 count=9000 untangle=0"
+  "case=bunny m=41 count=12000 untangle=0"
+  "case=cat isometric=1 settle=0"
+  "case=cat isometric=1 landmarks=1 settle=0"
 )
 : >"$out/correspondence.txt"
 for r in "${runs[@]}"; do

@@ -9,7 +9,8 @@ cols = [("case", "case"), ("points", "points"), ("targetPoints", "target"), ("tu
         ("seconds", "s"), ("rigidError", "rigid start error"),
         ("spectralError", "ZoomOut map error"), ("error", "error"), ("far", "far"),
         ("residual", "distance to target"), ("targetToOutput", "target to output"),
-        ("coverage", "coverage"), ("normalsAgree", "normals agree")]
+        ("coverage", "coverage"), ("normalsAgree", "normals agree"),
+        ("untangle", "fold removal"), ("folded", "facing against")]
 print("| " + " | ".join(c[1] for c in cols) + " |")
 print("|" + " --- |" * len(cols))
 for line in (l for l in open(path) if l.startswith("case=") and "seconds=" in l):
@@ -24,6 +25,8 @@ for line in (l for l in open(path) if l.startswith("case=") and "seconds=" in l)
             v = "%.2f%%" % (100 * float(v))
         elif key in ("isometric", "spectral"):
             v = "yes" if v == "1" else ""
+        elif key == "untangle":
+            v = "off" if v == "0" else ""
         elif key == "turn":
             v = "yes" if v == "1" else ""
         elif key == "seconds":

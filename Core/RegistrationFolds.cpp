@@ -3,12 +3,20 @@
 // Where the source must grow into a thin part of a different shape (a sphere into the bunny's ears) the
 // non-rigid stage can leave the output folded over itself: three layers, the middle one facing against
 // the target. A stiffer shell there does not unfold it (sphere -> bunny: bending 100x on the folded
-// surfels, normals agreeing at 97.3% against 98.1%; more soft stages 98.0%), since its rest shape is the
-// sphere, not the flat sheet the fold should become. What does is local smoothing on the target: every
-// point whose oriented normal faces against the target's at its nearest target point, and the points
-// within two rings of neighbours of it (the source's 8 nearest), goes to the mean of its neighbours'
-// positions, then onto the tangent plane of the target point nearest it; a fixed number of Jacobi
-// sweeps. The others do not move, so a registration without folds is unchanged.
+// surfels for three more soft stages, normals agreeing at 97.3% against 98.1%; the stages alone 98.0%),
+// since its rest shape is the sphere, not the flat sheet the fold should become. What does is local
+// smoothing on the target:
+//   - found: the points whose oriented normal (the non-rigid stage's) faces against the normals of all
+//     of their 8 nearest target points;
+//   - moved: those and two rings of the source's neighbours (its 8 nearest points) around them, each to
+//     the mean of its neighbours' positions and then onto the tangent plane of the target point nearest
+//     that; 10 Jacobi sweeps (untangleIterations) a round;
+//   - kept: a round only if it leaves fewer points facing against (by the normal of the least-squares
+//     map from the source's neighbourhood, the only normal the moved points have) and uncovers at most
+//     1.5% of the target (smoothing pulls a thin tip in); else it is undone and the removal stops. Up
+//     to 4 rounds, each looking for folds within 4 rings of the first ones.
+// Points outside the moved set do not move, so a registration without folds is unchanged (human_man ->
+// human_woman: 8 points facing against, the first round does not lower the count, nothing is kept).
 #include "RegistrationImpl.h"
 
 #include "Parallel.h"
@@ -22,13 +30,12 @@ namespace pointmorph
 
 namespace
 {
-constexpr int FoldNeighbours = 8; // the source's nearest points that a point is smoothed over
-constexpr int FoldRings = 2;      // rings of neighbours around a folded point that move with it
-constexpr int FoldTargetNeighbours = 8;
-constexpr int FoldRounds = 4; // rounds of finding the folds and smoothing them
-constexpr int FoldReach = 4;  // rings around the first folds within which later rounds look
-constexpr double FoldCoverageLoss =
-  0.015; // share of the target a round may uncover // target points a folded point faces against, all of them
+constexpr int FoldNeighbours = 8;          // the source's nearest points that a point is smoothed over
+constexpr int FoldRings = 2;               // rings of neighbours around a folded point that move with it
+constexpr int FoldTargetNeighbours = 8;    // target points a folded point faces against, all of them
+constexpr int FoldRounds = 4;              // rounds of finding the folds and smoothing them
+constexpr int FoldReach = 4;               // rings around the first folds within which later rounds look
+constexpr double FoldCoverageLoss = 0.015; // share of the target a round may uncover
 } // namespace
 
 namespace
@@ -95,7 +102,8 @@ Status untangleFolds(const Points& rest, const Points& outNormals, const TargetS
   const std::size_t n = rest.size();
   if (!target.oriented || iterations <= 0 || outNormals.size() != n || n < std::size_t(FoldNeighbours + 1))
   {
-    return Status::success(); // without oriented normals on both sides a fold cannot be told
+    // Without oriented normals on both sides a fold cannot be told.
+    return report(progress, 1.0, "folds") ? Status::success() : Status::cancelled();
   }
   // The source's neighbourhoods (the output's connectivity is the source's).
   std::vector<std::size_t> neighbours(n * FoldNeighbours);

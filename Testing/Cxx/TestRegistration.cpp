@@ -117,10 +117,11 @@ TEST(Registration, CatReferenceToPose01)
 }
 
 // Poses of one shape (RegistrationOptions::isometric): a second non-rigid pass whose rest shape is the
-// source at the ratio of the areas, placed onto the first pass and guided by it. Measured on cat-01:
-// 3.78% -> 2.76% without landmarks (the points more than 10% of the diagonal off: 4.3% -> 0.07%), turned
-// 3.17%; with six landmarks 2.37% (turned 2.30%). The issue's 2% and 1% are not reached (see
-// Benchmarks/CORRESPONDENCE.md: the true map stretches 5% of the triangles by more than 1.77x or 0.52x).
+// source at the ratio of the areas, placed onto the first pass and guided by it, then three settling
+// stages without the guides. Measured on cat-01: 3.78% -> 2.62% without landmarks (the points more than
+// 10% of the diagonal off: 4.3% -> 0.08%), turned 2.96%; with six landmarks 2.28% (turned 2.23%), each
+// landmark's own point within 5e-4 of the diagonal of its target point. The issue's 2% and 1% are not
+// reached (Benchmarks/CORRESPONDENCE.md: the error sits at the roots of the legs folded under the body).
 TEST(Registration, CatReferenceToPose01PosesOfOneShape)
 {
   shapes::Mesh ref, pose;
@@ -141,6 +142,19 @@ TEST(Registration, CatReferenceToPose01PosesOfOneShape)
   const Outcome marked = registerResampled(ref, pose, 9000, 21, poses, false, "cat, poses, six landmarks");
   ASSERT_TRUE(marked.status) << marked.status.message;
   EXPECT_LE(marked.error, 0.026);
+  // The landmarks pull their own point onto their target point: measured 4.9e-4 of the diagonal at worst.
+  // (They pulled the quadrature point nearest it before: against the true places, three of the six
+  // were 1.2-1.5% off, now at most 0.8%.)
+  const double diagonal = shapes::diagonal(pose.points);
+  double worst = 0.0;
+  for (const auto& [i, j] : poses.landmarks)
+  {
+    const Eigen::Vector3d p(&marked.result.positions[3 * std::size_t(i)]),
+      y(&sampled.points[3 * std::size_t(j)]);
+    worst = std::max(worst, (p - y).norm() / diagonal);
+  }
+  std::printf("cat, poses, six landmarks: worst landmark misfit %.3g of the diagonal\n", worst);
+  EXPECT_LE(worst, 7e-4);
 }
 
 // A larger pose change (not in the issue's list): cat-reference -> cat-05. Measured: 10.8% without
@@ -164,20 +178,21 @@ TEST(Registration, CatPose05WithLandmarksAndAreaScale)
   EXPECT_LT(area.error, 0.5 * fitted.error);
 }
 
-// Different shapes of genus 0, no ground truth: a sphere onto spot the cow (the paper's Figure 11 needs
-// this). Measured (cube sphere 5402 points, spot resampled to 9000): mean distance to the target
-// 2.4e-4 of the diagonal, mean target-to-output 6.3e-3, normals agree at 99.67% (the misfits sit on the
-// horns). The bounds are the issue's.
-TEST(Registration, SphereToSpot)
+namespace
 {
-  shapes::Mesh spot;
-  POINTMORPH_REQUIRE_DATA(shapes::readObj(shapes::dataPath("single/spot.obj"), spot), "single/spot.obj");
+/// A cube sphere (5402 points) registered onto a 9000-point resampling of a shape: the result and how
+/// many output points' mesh normals agree with the target's normal at their nearest target point.
+double sphereOnto(const shapes::Mesh& shape, const RegistrationOptions& options, RegistrationResult& r)
+{
   const shapes::Mesh sphere = shapes::cubeSphere(30);
-  const shapes::Resampling sampled = shapes::resampleSurface(spot, 9000, 21);
-  RegistrationResult r;
-  const Status st =
-    registerSurfaces(sphere.points, shapes::vertexNormals(sphere), sampled.points, sampled.normals, {}, r);
-  ASSERT_TRUE(st) << st.message;
+  const shapes::Resampling sampled = shapes::resampleSurface(shape, 9000, 21);
+  const Status st = registerSurfaces(
+    sphere.points, shapes::vertexNormals(sphere), sampled.points, sampled.normals, options, r);
+  EXPECT_TRUE(st) << st.message;
+  if (!st)
+  {
+    return 0.0;
+  }
   const shapes::Points normals = shapes::vertexNormals(shapes::Mesh{ r.positions, sphere.triangles, {} });
   std::size_t agree = 0;
   for (std::size_t i = 0; i < r.nearestTargetId.size(); ++i)
@@ -186,12 +201,50 @@ TEST(Registration, SphereToSpot)
     agree += n.dot(nt) > 0.0 ? 1 : 0;
   }
   const double agreement = double(agree) / double(r.nearestTargetId.size());
-  std::printf("sphere -> spot: mean distance to the target %.3g, target -> output %.3g of the diagonal, "
-              "coverage %.3f, normals agree at %.4f\n",
-    r.meanResidual, r.meanTargetToOutput, r.targetCoverage, agreement);
+  std::printf("sphere -> shape (fold removal %s): mean distance to the target %.3g, target -> output %.3g of "
+              "the diagonal, coverage %.3f, normals agree at %.4f, %zu points facing against\n",
+    options.untangleIterations > 0 ? "on" : "off", r.meanResidual, r.meanTargetToOutput, r.targetCoverage,
+    agreement, r.foldedPoints);
+  return agreement;
+}
+} // namespace
+
+// Different shapes of genus 0, no ground truth: a sphere onto spot the cow (the paper's Figure 11 needs
+// this). Measured (cube sphere 5402 points, spot resampled to 9000): mean distance to the target
+// 2.4e-4 of the diagonal, mean target-to-output 6.3e-3, normals agree at 100% (99.67% without the fold
+// removal: the misfits sat on the horns). The bounds are the issue's.
+TEST(Registration, SphereToSpot)
+{
+  shapes::Mesh spot;
+  POINTMORPH_REQUIRE_DATA(shapes::readObj(shapes::dataPath("single/spot.obj"), spot), "single/spot.obj");
+  RegistrationResult r;
+  const double agreement = sphereOnto(spot, {}, r);
   EXPECT_LE(r.meanResidual, 1e-3);       // the issue's bound (measured 2.4e-4)
-  EXPECT_LE(r.meanTargetToOutput, 0.01); // the issue's bound (measured 6.0e-3)
-  EXPECT_GE(agreement, 0.97);            // the issue asks 0.99; measured 0.985
+  EXPECT_LE(r.meanTargetToOutput, 0.01); // the issue's bound (measured 6.3e-3)
+  EXPECT_GE(agreement, 0.99);            // the issue's bound (measured 1.0000)
+}
+
+// A sphere onto the bunny: the non-rigid stage leaves folds at the ears' roots and the neck (normals
+// agree at 98.13%, 38 points facing against every nearest target normal); the fold removal smooths
+// them out on the target: 99.02%, the issue's 99% (target-to-output 6.2e-3 -> 6.8e-3, coverage 97.4% ->
+// 96.2%). The bound holds the measured level; the gain (0.89 points) must stay.
+TEST(Registration, SphereToBunnyFoldRemoval)
+{
+  shapes::Mesh bunny;
+  POINTMORPH_REQUIRE_DATA(shapes::readObj(shapes::dataPath("single/bunny.obj"), bunny), "single/bunny.obj");
+  RegistrationOptions off;
+  off.untangleIterations = 0;
+  RegistrationResult folded, smoothed;
+  const double before = sphereOnto(bunny, off, folded);
+  const double after = sphereOnto(bunny, {}, smoothed);
+  EXPECT_EQ(folded.foldedPoints, 0u); // not looked for
+  EXPECT_GE(smoothed.foldedPoints, 20u);
+  EXPECT_LE(smoothed.foldedPoints, 80u); // measured 38
+  EXPECT_GE(after, 0.989);
+  EXPECT_GE(after - before, 0.006);
+  EXPECT_LE(smoothed.meanResidual, 1e-3);       // measured 3.7e-4
+  EXPECT_LE(smoothed.meanTargetToOutput, 0.01); // measured 6.8e-3
+  EXPECT_GE(smoothed.targetCoverage, 0.95);     // measured 0.962
 }
 
 TEST(Registration, BadInput)
@@ -235,6 +288,14 @@ TEST(Registration, BadInput)
   o.landmarks = { { 5, 9 }, { 6, 9 } };
   expectError(registerSurfaces(sphere.points, {}, target, {}, o, r), "repeated target id",
     { "target id 9", "earlier" });
+  RegistrationOptions negative;
+  negative.untangleIterations = -1;
+  expectError(registerSurfaces(sphere.points, {}, target, {}, negative, r), "negative untangleIterations",
+    { "untangleIterations", "at least 0" });
+  negative = RegistrationOptions();
+  negative.settleStages = -2;
+  expectError(registerSurfaces(sphere.points, {}, target, {}, negative, r), "negative settleStages",
+    { "settleStages", "at least 0" });
 }
 
 TEST(Registration, ProgressAndAbort)
@@ -253,8 +314,8 @@ TEST(Registration, ProgressAndAbort)
   EXPECT_EQ(fractions.back(), 1.0);
   // (No accuracy check here: a sphere fits itself under any rotation; HumanTurnedAndMoved checks that.)
   std::printf("%zu progress calls\n", fractions.size());
-  // Abort in every stage: the rigid start, the regulariser's set-up, the non-rigid iterations.
-  for (const char* stage : { "rigid start", "shell regulariser", "non-rigid registration" })
+  // Abort in every stage: the rigid start, the regulariser's set-up, the non-rigid iterations, the folds.
+  for (const char* stage : { "rigid start", "shell regulariser", "non-rigid registration", "folds" })
   {
     const Status st = registerSurfaces(
       sphere.points, {}, target, {}, {}, r, [&](double, const char* s) { return std::string(s) != stage; });
