@@ -5,6 +5,7 @@
 //   Registration.cpp          validation, the orchestration, the result's measures (distance, coverage)
 //   RegistrationRigid.cpp     the rigid start: principal-axis candidates + similarity scale + rigid ICP
 //   RegistrationNonrigid.cpp  thin-shell regularised non-rigid ICP (stiffness annealed, Gauss-Newton)
+//   RegistrationFolds.cpp     folds of the output smoothed out on the target
 //   RegistrationTarget.h/.cpp the target surface: kd-tree, normals, closest points
 #pragma once
 

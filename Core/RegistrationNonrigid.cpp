@@ -253,9 +253,9 @@ Status nonrigidRegistration(const Points& placed, const Points& placedNormals, c
         const std::size_t j = guideQuad[k];
         addTerm(j, guideWeight * I3, pos[j] - guides[k].place);
       }
-      // A landmark's misfit is its own point's (the quadrature surfel nearest it was up to 1.5% of the
-      // diagonal away on cat-reference's paws and tail); its Jacobian is that surfel's, whose nodes are
-      // in the pattern.
+      // A landmark's misfit is its own point's (pulling the quadrature surfel nearest it instead left
+      // three of cat-01's six landmark points 1.2-1.5% of the diagonal from their true places); its
+      // Jacobian is that surfel's, whose nodes are in the pattern (the serial plan: surfel q is point q).
       for (std::size_t k = 0; k < landmarks.size(); ++k)
       {
         const std::size_t q = landmarks[k].source;
