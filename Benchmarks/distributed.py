@@ -3,7 +3,10 @@ read in two pieces (issue 12). Driven by Benchmarks/distributed.sh, which runs i
 `/usr/bin/time` (peak memory per process) on one process and under `mpiexec -n 2`.
 
     pvbatch Benchmarks/distributed.py make DIR N     # DIR/source.pvtp, DIR/target.pvtp (2 pieces each, GlobalIds)
-    pvbatch Benchmarks/distributed.py run DIR [NODES] # prints one JSON line (rank 0)
+    pvbatch Benchmarks/distributed.py run DIR [NODES] [BUDGET] # prints one JSON line (rank 0)
+
+BUDGET is the FrameCacheBudget in MiB (default: the filter's, 256). It is per process: at 1M points the
+jets of every cached state do not fit one process's 256 MiB, but half of them fit each of two.
 
 The torus (R = 1, r = 0.4) is an nu x nv grid triangulated with wrap-around in u; the target is the same
 torus squeezed to half its height (the paper's Figure 7). The source is split into two pieces of nv / 2
@@ -90,7 +93,7 @@ def make(directory, n):
     print("wrote %d points (%d x %d) into %s" % (len(points), nu, nv, directory))
 
 
-def run(directory, nodes):
+def run(directory, nodes, budget=None):
     from paraview import servermanager, simple
 
     pmt.load_plugin(vars(simple))
@@ -101,6 +104,8 @@ def run(directory, nodes):
     src.UpdatePipeline()
     tgt.UpdatePipeline()
     morph = simple.PointMorph(Input=src, Target=tgt, NumberOfNodes=nodes)
+    if budget is not None:
+        morph.FrameCacheBudget = budget
     start = time.perf_counter()
     morph.UpdatePipeline(0.5)  # gather, plan, target, continuation and the first frame
     first = time.perf_counter() - start
@@ -111,6 +116,7 @@ def run(directory, nodes):
         frames.append(time.perf_counter() - start)
     info = morph.GetDataInformation()
     print(json.dumps({"ranks": ranks, "points": info.GetNumberOfPoints(), "nodes": nodes,
+                      "frame_cache_budget": morph.FrameCacheBudget,
                       "first_frame_s": first, "frame_s": sorted(frames)[len(frames) // 2],
                       "frames_s": frames}))
 
@@ -119,7 +125,8 @@ if __name__ == "__main__":
     if len(sys.argv) >= 4 and sys.argv[1] == "make":
         make(sys.argv[2], int(sys.argv[3]))
     elif len(sys.argv) >= 3 and sys.argv[1] == "run":
-        run(sys.argv[2], int(sys.argv[3]) if len(sys.argv) > 3 else 8192)
+        run(sys.argv[2], int(sys.argv[3]) if len(sys.argv) > 3 else 8192,
+            int(sys.argv[4]) if len(sys.argv) > 4 else None)
     else:
         print(__doc__)
         sys.exit(2)

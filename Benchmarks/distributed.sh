@@ -2,13 +2,14 @@
 # Point Morph on one process and on two MPI processes (issue 12): peak memory per process, the first
 # frame (gather, plan, target, continuation) and a new frame, on a torus of N points read in two pieces.
 # Writes Benchmarks/distributed_mpi.md (the table; DISTRIBUTED.md quotes it) and prints it.
-#   bash Benchmarks/distributed.sh [N=1000000] [NODES=8192]
+#   bash Benchmarks/distributed.sh [N=1000000] [NODES=8192] [BUDGET: FrameCacheBudget in MiB, per process]
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="${POINTMORPH_BUILD_DIR:-$here/build}"
 export POINTMORPH_PLUGIN="$(cat "$build/PointMorphPlugin.path")"
 n="${1:-1000000}"
 nodes="${2:-8192}"
+budget="${3:-}"
 work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT
 pvbatch "$here/Benchmarks/distributed.py" make "$work" "$n"
@@ -17,9 +18,9 @@ run() { # label, command...: each process's peak memory from /usr/bin/time, the 
   shift
   "$@" >"$work/$label.out" 2>"$work/$label.err" || { cat "$work/$label.err" >&2; exit 1; }
 }
-run serial /usr/bin/time -f "peak_kb %M" pvbatch "$here/Benchmarks/distributed.py" run "$work" "$nodes"
+run serial /usr/bin/time -f "peak_kb %M" pvbatch "$here/Benchmarks/distributed.py" run "$work" "$nodes" $budget
 run two mpiexec --allow-run-as-root --oversubscribe -n 2 /usr/bin/time -f "peak_kb %M" \
-  pvbatch "$here/Benchmarks/distributed.py" run "$work" "$nodes"
+  pvbatch "$here/Benchmarks/distributed.py" run "$work" "$nodes" $budget
 /usr/bin/python3 - "$work" "$here/Benchmarks/distributed_mpi.md" "$n" "$nodes" <<'EOF'
 import json, os, re, sys, time
 work, out, n, nodes = sys.argv[1], sys.argv[2], int(sys.argv[3]), int(sys.argv[4])
@@ -36,9 +37,10 @@ lines = [
     "",
     "`bash Benchmarks/distributed.sh %d %d` at %s UTC, load average %s (2 cores, shared: compare the"
     " ratios)." % (n, nodes, time.strftime("%Y-%m-%d %H:%M", time.gmtime()), " ".join(load)),
-    "Torus of %d points (the paper's Figure 7 squeeze) read from a two-piece .pvtp with GlobalIds;"
+    "Torus of %d points (the paper's Figure 7 squeeze), source and target each read from a two-piece .pvtp with GlobalIds;"
     " %d nodes; peak memory of each pvbatch process (`/usr/bin/time`); first frame = gather, plan,"
-    " target, continuation and the frame at t = 0.5; new frame = median of 5 further times." % (n, nodes),
+    " target, continuation and the frame at t = 0.5; new frame = median of 5 further times; FrameCacheBudget"
+    " %d MiB per process." % (n, nodes, s["frame_cache_budget"]),
     "",
     "| processes | points out | peak memory per process (MB) | first frame (s) | new frame (s) |",
     "| --- | --- | --- | --- | --- |",
