@@ -81,8 +81,9 @@
         <Documentation short_help="The surfaces are poses of one shape: a second pass at the scale of the areas.">
           For two poses of one shape: after the first non-rigid pass, a second one whose rest shape
           is the Input scaled by the ratio of the areas and placed onto the first pass, pulled toward
-          it at first and then free (a limb that the first pass left on the wrong place comes off it).
-          About twice the time. Leave off for different shapes.
+          it at first and then free (a limb that the first pass left on the wrong place comes off it),
+          then three settling stages without the pull. About 2.2 to 2.4 times the time (cat-01: mean
+          error 3.8% to 2.6% of the diagonal). Leave off for different shapes.
         </Documentation>
       </IntVectorProperty>
 
