@@ -86,6 +86,8 @@ for case, nodes in paper_rows:
     if quick and case == "sphere":
         continue
     run("table", "ours", case=case, nodes=nodes, frames=F, lowerbound=1)
+    # the automatic model (issue 10: NumberOfNodes = 0, Tolerance 1e-3): it picks its own nodes and steps
+    run("table", "auto", case=case, nodes=0, placement="auto", tol="1e-3", frames=F)
     run("table", "paper-cholmod", case=case, nodes=nodes, frames=F, basis="linear", update="naive", steps=10)
     run("table", "paper-cg", timeout=40, case=case, nodes=nodes, frames=3, basis="linear",
         update="naive", steps=10, solver="cg")
@@ -133,6 +135,10 @@ for case, sw in sweeps.items():
             tmo = 30 if param == "solver" and v == "cg" else 240
             run("sweep", "%s=%s" % (param, v), timeout=tmo, case=case, frames=3 if v == "cg" else (10 if quick or case == "torus" else 20),
                 **kw)
+    # the automatic model (issue 10) at three tolerances: its own nodes and steps, no base options
+    for tol in ["1e-2", "1e-3", "1e-4"]:
+        run("sweep", "auto tol=%s" % tol, case=case, frames=10 if quick or case == "torus" else 20, nodes=0,
+            placement="auto", tol=tol)
     if not quick:
         # a few combined points toward the fast corner (candidates for the Pareto front)
         for kw in [dict(nodes=256, steps=2, iters=1), dict(nodes=512, steps=5, iters=1),

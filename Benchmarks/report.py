@@ -39,6 +39,20 @@ def ok(r):
     return "error" not in r
 
 
+def is_auto(r):
+    """The automatic model (issue 10: NumberOfNodes = 0, bench placement=auto tol=T)."""
+    return r.get("args", {}).get("placement") == "auto"
+
+
+def nodes_kept(r):
+    """The nodes of the model the frames come from (the automatic model's loop runs in the first frame)."""
+    return int(r.get("nodes_final", r["nodes"]))
+
+
+def levels(r):
+    return "/".join(str(int(v)) for v in r.get("model_levels", [])) or "-"
+
+
 def total100(r):
     """Setup + first frame + 99 further frames (exact when 100 frames were run, else extrapolated)."""
     if not ok(r) or "first_frame_s" not in r:
@@ -154,7 +168,10 @@ w("Paper: bar 4000 surfels / 512 nodes 3 s per frame; torus 12000 / 1024 (squeez
   "diagonal: endpoint after rigid alignment and in place; *arc* is the worst distance to the exact arc of "
   "interpolated curvature over all frames (bar); *edge* the mean deviation of edge lengths from the "
   "interpolated lengths (mean over frames); *vol* the worst relative volume change against (1-t)V0 + tV1; "
-  "*resid* the mean total residual energy (Frame::totalResidualEnergy).\n")
+  "*resid* the mean total residual energy (Frame::totalResidualEnergy). *automatic*: issue 10's model "
+  "(NumberOfNodes = 0, Tolerance 1e-3; bench `placement=auto tol=1e-3`), which chooses its nodes (the "
+  "node counts its loop solved: *levels*; *nodes* is the model it kept) and continuation steps; its loop "
+  "runs in the first frame.\n")
 cols = ("| case | method | nodes | setup s | first s | frame s | 100 fr. s | paper 100 fr. / ours | peak MB | "
         "endpoint (aligned / in place) | arc | edge | vol | resid |")
 w(cols)
@@ -169,20 +186,25 @@ def tablerow(r, name):
     approx = "" if r.get("frames", 0) >= 100 else "~"
     paper = PAPER.get(r["case"], (0, 0, float("nan")))[2] * 100
     w("| %s | %s | %d | %s | %s | %s | %s%s | %s | %.0f | %s / %s | %s | %s | %s | %s |" % (
-        r["case"], name, r["nodes"], s(r["setup_s"]), s(r["first_frame_s"]), s(r["further_frame_median_s"]),
+        r["case"], name, nodes_kept(r), s(r["setup_s"]), s(r["first_frame_s"]), s(r["further_frame_median_s"]),
         approx, s(t), s(paper / t), r["rss_peak_mb"], fmt(r["endpoint_aligned"], 2), fmt(r["endpoint_inplace"], 2),
         fmt(r.get("arc_max"), 2), fmt(r.get("edge_mean"), 2), fmt(r.get("volume_max"), 2),
         fmt(r.get("residual_energy_mean"), 2)))
 
 
 NAMES = {"ours": "ours (defaults)", "paper-cholmod": "paper reading (linear basis, naive increments, 10 steps), CHOLMOD",
-         "paper-cg": "paper reading with CG (its BiCG stand-in)", "ours-auto-nodes": "ours, automatic nodes"}
+         "paper-cg": "paper reading with CG (its BiCG stand-in)", "ours-auto-nodes": "ours, automatic nodes",
+         "auto": "automatic (Tolerance 1e-3)"}
 for case in PAPER:
     rs = [x for x in tab if x["case"] == case]
-    for lab in ["ours", "ours-auto-nodes", "paper-cholmod", "paper-cg"]:
+    for lab in ["ours", "auto", "ours-auto-nodes", "paper-cholmod", "paper-cg"]:
         for r in rs:
             if r["label"] == lab:
-                tablerow(r, NAMES[lab])
+                name = NAMES[lab]
+                if lab == "auto" and ok(r):
+                    name = "automatic (Tolerance %s; levels %s, %d steps)" % (
+                        r["args"]["tol"], levels(r), int(r.get("continuation_steps", 0)))
+                tablerow(r, name)
     if rs and ok(rs[0]):
         r = rs[0]
         w("| %s | linear blend | - | 0 | - | %s | %s | - | - | %s / %s | %s | %s | %s | - |" % (
@@ -194,10 +216,10 @@ w("")
 fig, ax = plt.subplots(figsize=(9, 4.2))
 labels, setup, first, rest, goals = [], [], [], [], []
 for case in PAPER:
-    for lab in ["ours", "paper-cholmod", "paper-cg"]:
+    for lab in ["ours", "auto", "paper-cholmod", "paper-cg"]:
         for r in tab:
             if r["case"] == case and r["label"] == lab and ok(r):
-                labels.append("%s\n%s" % (case, {"ours": "ours", "paper-cholmod": "paper\nCHOLMOD", "paper-cg": "paper\nCG"}[lab]))
+                labels.append("%s\n%s" % (case, {"ours": "ours", "auto": "automatic\ntol 1e-3", "paper-cholmod": "paper\nCHOLMOD", "paper-cg": "paper\nCG"}[lab]))
                 setup.append(r["setup_s"])
                 first.append(r["first_frame_s"])
                 rest.append(99 * r["further_frame_mean_s"])
@@ -327,7 +349,10 @@ if sw:
       "Speed: setup + 100 frames (bar 20, torus 10 frames run and extrapolated; CG: 3 frames, with a time limit). Error, bar: "
       "the worst distance over the frames to the exact arcs. Error, torus (no closed form): the t = 0.5 frame "
       "against a converged reference run (2048 nodes, 10 steps x 3 iterations + 2 final), after rigid "
-      "alignment; both over the bounding-box diagonal. Red: the Pareto front; star: the default. All with the "
+      "alignment; both over the bounding-box diagonal. Red: the Pareto front of the fixed model; star: the default; "
+      "green diamonds: the automatic model (issue 10: NumberOfNodes = 0, bench `placement=auto tol=T`, "
+      "Tolerance 1e-2, 1e-3, 1e-4; it picks its nodes and steps, so the sweep's other options do not apply; "
+      "*nodes* is the model it kept). All with the "
       "default thread count, on the loaded machine: differences under ~10% in time are within the noise.\n")
 for case in ["bar", "torus"]:
     rs = [r for r in sw if r["case"] == case]
@@ -355,7 +380,10 @@ for case in ["bar", "torus"]:
                 if a.size == ref.size:
                     err = kabsch_rms(a, ref) / diag(ref)
         pts.append((r["label"], total100(r), err if err is not None else float("nan"), r))
-    good = [p for p in pts if not (math.isnan(p[1]) or math.isnan(p[2]))]
+    # the fixed model's points make the front; the automatic model's (issue 10) are drawn against it
+    allgood = [p for p in pts if not (math.isnan(p[1]) or math.isnan(p[2]))]
+    good = [p for p in allgood if not is_auto(p[3])]
+    gauto = sorted([p for p in allgood if is_auto(p[3])], key=lambda p: float(p[3]["args"]["tol"]))
     front = []
     for p in sorted(good, key=lambda p: (p[1], p[2])):
         if not front or p[2] < front[-1][2]:
@@ -364,7 +392,15 @@ for case in ["bar", "torus"]:
     for p in good:
         ax.scatter(p[1], max(p[2], 1e-12), color="tab:blue", s=18)
         ax.annotate(p[0], (p[1], max(p[2], 1e-12)), fontsize=6, xytext=(3, 2), textcoords="offset points")
-    ax.plot([p[1] for p in front], [max(p[2], 1e-12) for p in front], "-o", color="tab:red", ms=4, label="Pareto front")
+    ax.plot([p[1] for p in front], [max(p[2], 1e-12) for p in front], "-o", color="tab:red", ms=4,
+            label="Pareto front (fixed model)")
+    if gauto:
+        ax.plot([p[1] for p in gauto], [max(p[2], 1e-12) for p in gauto], ":", color="tab:green", lw=1)
+        ax.scatter([p[1] for p in gauto], [max(p[2], 1e-12) for p in gauto], marker="D", s=60, color="tab:green",
+                   edgecolor="k", zorder=7, label="automatic model (NumberOfNodes 0), Tolerance as labelled")
+        for p in gauto:
+            ax.annotate("auto %s (%d nodes)" % (p[3]["args"]["tol"], nodes_kept(p[3])), (p[1], max(p[2], 1e-12)),
+                        fontsize=7, color="darkgreen", fontweight="bold", xytext=(5, -9), textcoords="offset points")
     d = [p for p in good if p[0] == "default"]
     if d:
         ax.scatter(d[0][1], d[0][2], marker="*", s=220, color="gold", edgecolor="k", zorder=6, label="default")
@@ -387,14 +423,44 @@ for case in ["bar", "torus"]:
     w("| configuration | nodes | setup s | first s | frame s | ~100 fr. s | peak MB | error | Pareto |")
     w("|---|---|---|---|---|---|---|---|---|")
     fl = {p[0] for p in front}
+
+    def against_front(p):
+        """Where an automatic point falls against the fixed model's front: the front's best error at no more
+        time, and the front's least time at no more error."""
+        at_time = [f for f in front if f[1] <= p[1]]
+        at_err = [f for f in front if f[2] <= p[2]]
+        best = min(at_time, key=lambda f: f[2]) if at_time else None
+        fast = min(at_err, key=lambda f: f[1]) if at_err else None
+        return best, fast
+
+    def front_word(p):
+        best, fast = against_front(p)
+        if best is None or best[2] > p[2]:
+            return "automatic: below the front"
+        return "automatic: above the front (`%s`: %s s, %s)" % (best[0], s(best[1]), fmt(best[2], 2))
+
     for p in sorted(pts, key=lambda p: (math.isnan(p[1]), p[1])):
         r = p[3]
         if not ok(r):
             w("| %s | | | | | | | %s | |" % (p[0], r["error"]))
             continue
         w("| %s | %d | %s | %s | %s | %s | %.0f | %s | %s |" % (
-            p[0], r["nodes"], s(r["setup_s"]), s(r["first_frame_s"]), s(r["further_frame_median_s"]), s(p[1]),
-            r["rss_peak_mb"], fmt(p[2], 2), "front" if p[0] in fl else ""))
+            p[0] + (" (levels %s, %d steps)" % (levels(r), int(r.get("continuation_steps", 0))) if is_auto(r) else ""),
+            nodes_kept(r), s(r["setup_s"]), s(r["first_frame_s"]), s(r["further_frame_median_s"]), s(p[1]),
+            r["rss_peak_mb"], fmt(p[2], 2),
+            front_word(p) if is_auto(r) and p in allgood else "front" if p[0] in fl else ""))
+    if gauto:
+        parts = []
+        for p in gauto:
+            best, fast = against_front(p)
+            parts.append("Tolerance %s: %d nodes, %s s, error %s; the front's best at no more time %s, the "
+                         "front's fastest at no more error %s" % (
+                             p[3]["args"]["tol"], nodes_kept(p[3]), s(p[1]), fmt(p[2], 2),
+                             "`%s` %s (%s x)" % (best[0], fmt(best[2], 2), s(best[2] / p[2]) if p[2] > 0 else "-")
+                             if best else "none (faster than every fixed point)",
+                             "`%s` %s s (%s x its time)" % (fast[0], s(fast[1]), s(fast[1] / p[1]))
+                             if fast else "none (more accurate than every fixed point)"))
+        w("\nThe automatic model (green diamonds; not part of the front): " + "; ".join(parts) + ".")
     if d:
         dd = d[0]
         better = [p for p in good if p[0] != "default" and p[1] <= dd[1] and p[2] <= dd[2] * 1.05]
@@ -529,7 +595,7 @@ if rows_t:
           ". What is left is the per-surfel forms, energies and placement (serial under ~4000 surfels); a "
           "solve per frame would add the last number.")
 sc_full = [r for r in g(rows, "scale") if ok(r) and "rss_peak_mb" in r]
-mem = [r for r in tab + sc_full if ok(r) and "rss_peak_mb" in r and r.get("rss_setup_mb")]
+mem = [r for r in tab + sc_full if ok(r) and "rss_peak_mb" in r and r.get("rss_setup_mb") and not is_auto(r)]
 if mem:
     r = max(mem, key=lambda r: r["rss_peak_mb"] / r["rss_setup_mb"])
     w("4. **Memory.** The factor is freed after the continuation (Core), so the peak after the frames is the "

@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
 # Reproduce Benchmarks/REPORT.md and its plots from scratch:
 #   bash Benchmarks/run.sh [--quick] [--with-1m]
-# Configures/builds into build/ if needed (BUILD_DIR to override), runs the C++ benchmark (one process per
-# configuration, JSON into Benchmarks/out/), the pvpython TemporalInterpolator comparison (if the plugin is
-# built or can be built), a perf profile, then writes Benchmarks/REPORT.md and Benchmarks/*.png.
+# Configures/builds into build/ if needed (BUILD_DIR to override; PLUGIN=/path/PointMorph.so to use a
+# plugin built elsewhere), runs the C++ benchmark (one process per configuration, JSON into
+# Benchmarks/out/), the pvpython TemporalInterpolator comparison (if the plugin is built or can be
+# built), a perf profile, then writes Benchmarks/REPORT.md and Benchmarks/*.png.
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 root="$(cd "$here/.." && pwd)"
@@ -34,15 +35,18 @@ exe="$build/Benchmarks/PointMorphBench"
 # The plugin, for the pvpython comparison: from this build if it builds plugins, else a side build
 # inside it (build/bench-plugin) so that the main configuration is left as it is. Its path is the one
 # CMake wrote into PointMorphPlugin.path (top-level CMakeLists.txt).
+# PLUGIN=/path/PointMorph.so uses a plugin built elsewhere (of the same Core) and skips the side build.
 pb="$build"
-if grep -q '^POINTMORPH_BUILD_PLUGIN:BOOL=ON' "$build/CMakeCache.txt"; then
+if [ -n "${PLUGIN:-}" ]; then
+  :
+elif grep -q '^POINTMORPH_BUILD_PLUGIN:BOOL=ON' "$build/CMakeCache.txt"; then
   cmake --build "$build" --target PointMorph -j"$(nproc)" || true
 elif command -v pvpython >/dev/null; then
   pb="$build/bench-plugin"
   [ -f "$pb/CMakeCache.txt" ] || cmake -S "$root" -B "$pb" -DPOINTMORPH_BUILD_PLUGIN=ON -DBUILD_TESTING=OFF >/dev/null || true
   cmake --build "$pb" --target PointMorph -j"$(nproc)" >/dev/null || true
 fi
-plugin="$(cat "$pb/PointMorphPlugin.path" 2>/dev/null || true)"
+plugin="${PLUGIN:-$(cat "$pb/PointMorphPlugin.path" 2>/dev/null || true)}"
 
 start=$(date +%s)
 echo "load at start: $(uptime)"
