@@ -202,7 +202,7 @@ for case in PAPER:
             if r["label"] == lab:
                 name = NAMES[lab]
                 if lab == "auto" and ok(r):
-                    name = "automatic (Tolerance %s; levels %s, %d steps)" % (
+                    name = "automatic (Tolerance %s; levels %s, %d step(s))" % (
                         r["args"]["tol"], levels(r), int(r.get("continuation_steps", 0)))
                 tablerow(r, name)
     if rs and ok(rs[0]):
@@ -231,6 +231,7 @@ if labels:
     ax.bar(x, rest, bottom=np.array(setup) + np.array(first), label="99 further frames")
     ax.scatter(x, goals, marker="_", s=600, color="k", zorder=5, label="target: paper / 1000")
     ax.set_yscale("log")
+    ax.set_ylim(bottom=0.7 * min(setup))  # the smallest set-up (the automatic model's) stays in view
     ax.set_xticks(x)
     ax.set_xticklabels(labels, fontsize=8)
     ax.set_ylabel("seconds for 100 frames (log)")
@@ -445,7 +446,7 @@ for case in ["bar", "torus"]:
             w("| %s | | | | | | | %s | |" % (p[0], r["error"]))
             continue
         w("| %s | %d | %s | %s | %s | %s | %.0f | %s | %s |" % (
-            p[0] + (" (levels %s, %d steps)" % (levels(r), int(r.get("continuation_steps", 0))) if is_auto(r) else ""),
+            p[0] + (" (levels %s, %d step(s))" % (levels(r), int(r.get("continuation_steps", 0))) if is_auto(r) else ""),
             nodes_kept(r), s(r["setup_s"]), s(r["first_frame_s"]), s(r["further_frame_median_s"]), s(p[1]),
             r["rss_peak_mb"], fmt(p[2], 2),
             front_word(p) if is_auto(r) and p in allgood else "front" if p[0] in fl else ""))
@@ -453,12 +454,13 @@ for case in ["bar", "torus"]:
         parts = []
         for p in gauto:
             best, fast = against_front(p)
-            parts.append("Tolerance %s: %d nodes, %s s, error %s; the front's best at no more time %s, the "
-                         "front's fastest at no more error %s" % (
+            parts.append("Tolerance %s: %d nodes, %s s, error %s; the front's most accurate point at no more "
+                         "time: %s; its fastest point at no more error: %s" % (
                              p[3]["args"]["tol"], nodes_kept(p[3]), s(p[1]), fmt(p[2], 2),
-                             "`%s` %s (%s x)" % (best[0], fmt(best[2], 2), s(best[2] / p[2]) if p[2] > 0 else "-")
+                             "`%s` %s (%s x the automatic error)" % (
+                                 best[0], fmt(best[2], 2), s(best[2] / p[2]) if p[2] > 0 else "-")
                              if best else "none (faster than every fixed point)",
-                             "`%s` %s s (%s x its time)" % (fast[0], s(fast[1]), s(fast[1] / p[1]))
+                             "`%s` %s s (%s x the automatic time)" % (fast[0], s(fast[1]), s(fast[1] / p[1]))
                              if fast else "none (more accurate than every fixed point)"))
         w("\nThe automatic model (green diamonds; not part of the front): " + "; ".join(parts) + ".")
     if d:
