@@ -210,6 +210,9 @@ int vtkPointCorrespondenceFilter::RequestData(
   AddField(output, "MeanResidual", result.meanResidual);
   AddField(output, "TargetCoverage", result.targetCoverage);
   AddField(output, "MeanTargetToOutput", result.meanTargetToOutput);
+  // How many output points faced against the Target after the non-rigid stage (folds) and were
+  // smoothed back onto it: a large count says the registration struggled there.
+  AddField(output, "FoldedPoints", static_cast<double>(result.foldedPoints));
   if (result.targetCoverage < 0.95)
   {
     vtkWarningMacro("Only " << 100.0 * result.targetCoverage << "% of the Target's points lie within "

@@ -21,9 +21,11 @@
         Point arrays: TargetDistance (distance of each output point to the Target surface),
         NearestTargetId (the Target point nearest it). Field data: MeanResidual (mean
         TargetDistance over the Target's bounding-box diagonal), TargetCoverage (fraction of
-        Target points within CoverageRadius of the output) and MeanTargetToOutput (mean distance
-        of the Target points to the output, over the diagonal). A coverage below 95% is reported
-        as a warning: a region of the Target was not reached.
+        Target points within CoverageRadius of the output), MeanTargetToOutput (mean distance
+        of the Target points to the output, over the diagonal) and FoldedPoints (output points
+        whose normal faced against the Target's after the non-rigid stage, a fold, and that were
+        smoothed back onto it). A coverage below 95% is reported as a warning: a region of the
+        Target was not reached.
       </Documentation>
 
       <InputProperty name="Input" command="SetInputConnection" port_index="0">

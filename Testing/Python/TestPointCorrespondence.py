@@ -40,6 +40,10 @@ print("mean error %.4g of the diagonal, MeanResidual %s, TargetCoverage %s" % (e
 ok.check(error <= 0.005, "mean error to the true places at most 0.5%% of the diagonal (%.4g)" % error)
 ok.check(coverage is not None and coverage > 0.99, "TargetCoverage above 0.99 (%s)" % coverage)
 ok.check(residual is not None and residual < 1e-3, "MeanResidual below 1e-3 (%s)" % residual)
+# Folds found and smoothed out: a count of points; on two bodies in one pose a few (measured 18 of 6890).
+folded = pmt.field_value(out, "FoldedPoints")
+ok.check(folded is not None and folded == int(folded) and 0 <= folded <= 0.01 * 6890,
+         "FoldedPoints is a count below 1% of the points (%s)" % folded)
 dist = pmt.point_array(out, "TargetDistance")
 nearest = pmt.point_array(out, "NearestTargetId")
 ok.check(dist is not None and len(dist) == 6890 and np.all(dist >= 0), "TargetDistance per point")
