@@ -43,7 +43,7 @@ ok.check(residual is not None and residual < 1e-3, "MeanResidual below 1e-3 (%s)
 # Folds found and smoothed out: a count of points; on two bodies in one pose a few (measured 18 of 6890).
 folded = pmt.field_value(out, "FoldedPoints")
 ok.check(folded is not None and folded == int(folded) and 0 <= folded <= 0.01 * 6890,
-         "FoldedPoints is a count below 1% of the points (%s)" % folded)
+         "FoldedPoints is a count below 1%% of the points (%s)" % folded)
 dist = pmt.point_array(out, "TargetDistance")
 nearest = pmt.point_array(out, "NearestTargetId")
 ok.check(dist is not None and len(dist) == 6890 and np.all(dist >= 0), "TargetDistance per point")
