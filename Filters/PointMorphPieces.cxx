@@ -19,7 +19,7 @@
 #include "vtkPolyData.h"
 
 #include <algorithm>
-#include <unordered_map>
+#include <utility>
 
 namespace
 {
@@ -74,6 +74,70 @@ vtkMTimeType TimeOf(vtkPointSet* set)
     }
   }
   return time;
+}
+/// How the pieces' points make the whole. With global ids: one whole point per id, in the order of the
+/// ids whatever the partition (so a partitioned input is the same problem on any number of processes:
+/// a permuted one would number its nodes differently and, through the single-precision shape
+/// functions, move the energies by 1e-7), taken from the first piece in rank order (then its first
+/// point) that holds the id. Without: the pieces one after another.
+struct WholeOrder
+{
+  std::vector<std::vector<vtkIdType>> wholeOf;    ///< per piece, per point: its whole point
+  std::vector<std::pair<int, vtkIdType>> firstOf; ///< per whole point: the piece and point it comes from
+};
+
+/// ids: per piece, its points' global ids (used only with byGlobalId); counts: per piece, its points.
+WholeOrder OrderWhole(
+  const std::vector<std::vector<vtkIdType>>& ids, const std::vector<vtkIdType>& counts, bool byGlobalId)
+{
+  WholeOrder order;
+  order.wholeOf.resize(counts.size());
+  struct Occurrence
+  {
+    vtkIdType id;
+    int piece;
+    vtkIdType k;
+  };
+  std::vector<Occurrence> occurrences;
+  for (std::size_t r = 0; r < counts.size(); ++r)
+  {
+    order.wholeOf[r].resize(static_cast<std::size_t>(counts[r]));
+    for (vtkIdType k = 0; k < counts[r]; ++k)
+    {
+      occurrences.push_back({ byGlobalId ? ids[r][static_cast<std::size_t>(k)] : 0, static_cast<int>(r), k });
+    }
+  }
+  if (byGlobalId)
+  {
+    std::sort(occurrences.begin(), occurrences.end(), [](const Occurrence& a, const Occurrence& b) {
+      return a.id < b.id || (a.id == b.id && (a.piece < b.piece || (a.piece == b.piece && a.k < b.k)));
+    });
+  }
+  for (std::size_t o = 0; o < occurrences.size(); ++o)
+  {
+    const Occurrence& c = occurrences[o];
+    if (!byGlobalId || o == 0 || c.id != occurrences[o - 1].id)
+    {
+      order.firstOf.emplace_back(c.piece, c.k);
+    }
+    order.wholeOf[static_cast<std::size_t>(c.piece)][static_cast<std::size_t>(c.k)] =
+      static_cast<vtkIdType>(order.firstOf.size()) - 1;
+  }
+  return order;
+}
+
+/// This process's points in the whole, and whether each is the one its whole point comes from (so that
+/// a global sum counts a shared point once).
+void LocalOf(
+  const WholeOrder& order, int me, std::vector<vtkIdType>& index, std::vector<unsigned char>& first)
+{
+  index = order.wholeOf[static_cast<std::size_t>(me)];
+  first.assign(index.size(), 0);
+  for (std::size_t k = 0; k < index.size(); ++k)
+  {
+    const auto& from = order.firstOf[static_cast<std::size_t>(index[k])];
+    first[k] = from.first == me && from.second == static_cast<vtkIdType>(k) ? 1 : 0;
+  }
 }
 } // namespace
 
@@ -150,68 +214,24 @@ void PointMorphWholeInput::GatherWhole(vtkMultiProcessController* controller, vt
       arrays.IntersectFieldList(nonEmpty[k]->GetPointData());
     }
   }
-  std::vector<std::vector<vtkIdType>> map(static_cast<std::size_t>(processes));
-  std::vector<std::pair<int, vtkIdType>> firstOf; // the piece and point each whole point comes from
-  if (byGlobalId)
+  std::vector<std::vector<vtkIdType>> ids(static_cast<std::size_t>(processes));
+  std::vector<vtkIdType> counts(static_cast<std::size_t>(processes), 0);
+  for (int r = 0; r < processes; ++r)
   {
-    // The whole in the order of the global ids, whatever the partition: the morph of a partitioned
-    // input is then the same problem on any number of processes (a serial input numbered like its
-    // global ids included), not one with its points permuted, which would change the node numbering
-    // and, through the single-precision shape functions, the energies at 1e-7.
-    std::unordered_map<vtkIdType, std::pair<int, vtkIdType>> firstOfId; // first piece, in rank order
-    std::vector<vtkIdType> order;
-    for (int r = 0; r < processes; ++r)
+    vtkPointSet* set = pieces[r];
+    counts[r] = set ? set->GetNumberOfPoints() : 0;
+    vtkDataArray* global = set && byGlobalId ? GlobalIdsOf(set) : nullptr;
+    for (vtkIdType k = 0; global && k < counts[r]; ++k)
     {
-      vtkPointSet* set = pieces[r];
-      vtkDataArray* ids = set ? GlobalIdsOf(set) : nullptr;
-      for (vtkIdType k = 0; ids && k < set->GetNumberOfPoints(); ++k)
-      {
-        const auto id = static_cast<vtkIdType>(ids->GetComponent(k, 0));
-        if (firstOfId.emplace(id, std::make_pair(r, k)).second)
-        {
-          order.push_back(id);
-        }
-      }
-    }
-    std::sort(order.begin(), order.end());
-    std::unordered_map<vtkIdType, vtkIdType> wholeOfGlobalId;
-    wholeOfGlobalId.reserve(order.size());
-    for (std::size_t w = 0; w < order.size(); ++w)
-    {
-      wholeOfGlobalId.emplace(order[w], static_cast<vtkIdType>(w));
-      const auto [r, k] = firstOfId[order[w]];
-      points->InsertNextPoint(pieces[r]->GetPoint(k));
-      firstOf.emplace_back(r, k);
-    }
-    for (int r = 0; r < processes; ++r)
-    {
-      vtkPointSet* set = pieces[r];
-      vtkDataArray* ids = set ? GlobalIdsOf(set) : nullptr;
-      map[r].resize(set ? static_cast<std::size_t>(set->GetNumberOfPoints()) : 0);
-      for (vtkIdType k = 0; ids && k < set->GetNumberOfPoints(); ++k)
-      {
-        map[r][k] = wholeOfGlobalId[static_cast<vtkIdType>(ids->GetComponent(k, 0))];
-      }
+      ids[r].push_back(static_cast<vtkIdType>(global->GetComponent(k, 0)));
     }
   }
-  else
+  const WholeOrder order = OrderWhole(ids, counts, byGlobalId);
+  const auto& firstOf = order.firstOf;
+  const auto& map = order.wholeOf;
+  for (const auto& [r, k] : firstOf)
   {
-    for (int r = 0; r < processes; ++r)
-    {
-      vtkPointSet* set = pieces[r];
-      if (!set)
-      {
-        continue;
-      }
-      const vtkIdType n = set->GetNumberOfPoints();
-      map[r].resize(static_cast<std::size_t>(n));
-      for (vtkIdType k = 0; k < n; ++k)
-      {
-        map[r][k] = points->GetNumberOfPoints();
-        points->InsertNextPoint(set->GetPoint(k));
-        firstOf.emplace_back(r, k);
-      }
-    }
+    points->InsertNextPoint(pieces[r]->GetPoint(k));
   }
   whole->SetPoints(points);
   vtkPointData* wholePD = whole->GetPointData();
@@ -253,14 +273,7 @@ void PointMorphWholeInput::GatherWhole(vtkMultiProcessController* controller, vt
     whole->GetFieldData()->ShallowCopy(nonEmpty.front()->GetFieldData());
   }
   this->WholeData = whole; // a new object: the filter's caches see a new input
-  const int me = controller->GetLocalProcessId();
-  this->LocalIndex = std::move(map[static_cast<std::size_t>(me)]);
-  this->LocalFirst.assign(this->LocalIndex.size(), 0);
-  for (std::size_t k = 0; k < this->LocalIndex.size(); ++k)
-  {
-    const auto& first = firstOf[static_cast<std::size_t>(this->LocalIndex[k])];
-    this->LocalFirst[k] = first.first == me && first.second == static_cast<vtkIdType>(k) ? 1 : 0;
-  }
+  LocalOf(order, controller->GetLocalProcessId(), this->LocalIndex, this->LocalFirst);
 }
 
 //------------------------------------------------------------------------------
@@ -371,40 +384,20 @@ void PointMorphWholeInput::GatherPoints(vtkMultiProcessController* controller, v
 
   // The whole: one point per global id in the order of the ids (as GatherWhole), its values from the
   // first piece in rank order that holds it, its area and normal sums added over every piece.
-  struct Occurrence
-  {
-    double id;
-    int rank;
-    vtkIdType k;
+  std::vector<std::vector<vtkIdType>> pieceIds(static_cast<std::size_t>(processes));
+  std::vector<vtkIdType> counts(pointsOf.begin(), pointsOf.end());
+  auto rowOf = [&](int r, vtkIdType k) {
+    return &received[static_cast<std::size_t>(offsets[r]) + static_cast<std::size_t>(k) * stride];
   };
-  std::vector<Occurrence> occurrences;
-  occurrences.reserve(static_cast<std::size_t>(total / static_cast<vtkIdType>(stride)));
-  for (int r = 0; r < processes; ++r)
+  for (int r = 0; byGlobalId && r < processes; ++r)
   {
-    for (vtkIdType k = 0; k < pointsOf[r]; ++k)
+    for (vtkIdType k = 0; k < counts[r]; ++k)
     {
-      occurrences.push_back({ received[static_cast<std::size_t>(offsets[r]) + k * stride], r, k });
+      pieceIds[r].push_back(static_cast<vtkIdType>(rowOf(r, k)[0]));
     }
   }
-  if (byGlobalId)
-  {
-    std::sort(occurrences.begin(), occurrences.end(), [](const Occurrence& a, const Occurrence& b) {
-      return a.id < b.id || (a.id == b.id && (a.rank < b.rank || (a.rank == b.rank && a.k < b.k)));
-    });
-  }
-  std::vector<vtkIdType> wholeOf(occurrences.size()); // per occurrence, its whole point
-  vtkIdType m = 0;
-  for (std::size_t o = 0; o < occurrences.size(); ++o)
-  {
-    if (!byGlobalId || o == 0 || occurrences[o].id != occurrences[o - 1].id)
-    {
-      ++m;
-    }
-    wholeOf[o] = m - 1;
-  }
-  auto rowOf = [&](const Occurrence& o) {
-    return &received[static_cast<std::size_t>(offsets[o.rank]) + static_cast<std::size_t>(o.k) * stride];
-  };
+  const WholeOrder order = OrderWhole(pieceIds, counts, byGlobalId);
+  const auto m = static_cast<vtkIdType>(order.firstOf.size());
   auto points = vtkSmartPointer<vtkPoints>::New();
   points->SetDataTypeToDouble();
   points->SetNumberOfPoints(m);
@@ -430,44 +423,42 @@ void PointMorphWholeInput::GatherPoints(vtkMultiProcessController* controller, v
     this->WholeAreas.assign(static_cast<std::size_t>(m), 0.0);
     this->WholeNormals.assign(3 * static_cast<std::size_t>(m), 0.0);
   }
-  this->LocalIndex.assign(static_cast<std::size_t>(n), 0);
-  this->LocalFirst.assign(static_cast<std::size_t>(n), 0);
-  for (std::size_t o = 0; o < occurrences.size(); ++o)
+  // Every piece's rows in rank order: each whole point's sums are added in rank order, its values
+  // taken from the piece it comes from.
+  for (int r = 0; r < processes; ++r)
   {
-    const double* row = rowOf(occurrences[o]);
-    const vtkIdType w = wholeOf[o];
-    const bool first = o == 0 || wholeOf[o - 1] != w;
-    if (occurrences[o].rank == me)
+    for (vtkIdType k = 0; k < counts[r]; ++k)
     {
-      this->LocalIndex[static_cast<std::size_t>(occurrences[o].k)] = w;
-      this->LocalFirst[static_cast<std::size_t>(occurrences[o].k)] = first ? 1 : 0;
-    }
-    if (first)
-    {
-      points->SetPoint(w, row + 1);
-      if (byGlobalId)
+      const double* row = rowOf(r, k);
+      const vtkIdType w = order.wholeOf[static_cast<std::size_t>(r)][static_cast<std::size_t>(k)];
+      const bool first = order.firstOf[static_cast<std::size_t>(w)] == std::make_pair(r, k);
+      if (first)
       {
-        ids->SetValue(w, static_cast<vtkIdType>(row[0]));
+        points->SetPoint(w, row + 1);
+        if (byGlobalId)
+        {
+          ids->SetValue(w, static_cast<vtkIdType>(row[0]));
+        }
       }
-    }
-    std::size_t column = 4;
-    if (what.Surface)
-    {
-      this->WholeAreas[static_cast<std::size_t>(w)] += row[4];
-      for (int c = 0; c < 3; ++c)
+      std::size_t column = 4;
+      if (what.Surface)
       {
-        double& normal = this->WholeNormals[3 * static_cast<std::size_t>(w) + c];
-        normal = givenNormals ? (first ? row[5 + c] : normal) : normal + row[5 + c];
+        this->WholeAreas[static_cast<std::size_t>(w)] += row[4];
+        for (int c = 0; c < 3; ++c)
+        {
+          double& normal = this->WholeNormals[3 * static_cast<std::size_t>(w) + c];
+          normal = givenNormals ? (first ? row[5 + c] : normal) : normal + row[5 + c];
+        }
+        column = 8;
       }
-      column = 8;
-    }
-    for (std::size_t a = 0; a < arrays; ++a)
-    {
-      if (first && columns[a] > 0)
+      for (std::size_t a = 0; a < arrays; ++a)
       {
-        named[a]->SetTuple(w, row + column);
+        if (first && columns[a] > 0)
+        {
+          named[a]->SetTuple(w, row + column);
+        }
+        column += static_cast<std::size_t>(columns[a]);
       }
-      column += static_cast<std::size_t>(columns[a]);
     }
   }
   if (what.Surface)
@@ -493,6 +484,7 @@ void PointMorphWholeInput::GatherPoints(vtkMultiProcessController* controller, v
     }
   }
   this->WholeData = whole; // a new object: the filter's caches see a new input
+  LocalOf(order, me, this->LocalIndex, this->LocalFirst);
 }
 
 //------------------------------------------------------------------------------
