@@ -26,13 +26,19 @@ sampled_pd = pmt.resample_surface(woman_pd, 8000, 11)
 sampled = pmt.producer(sampled_pd)
 sampled_before = pmt.points_of(sampled_pd).copy()
 
+
+def mean_error(output):
+    """Mean distance of the output points to the woman's true vertices, over her diagonal."""
+    return float(np.mean(np.linalg.norm(pmt.points_of(output) - truth, axis=1))) / diag
+
+
 corr = PointCorrespondence(Input=man, Target=sampled)
 progress = pmt.ProgressRecorder(corr.GetClientSideObject())
 out = pmt.fetch(corr, 0.0)
 p = pmt.points_of(out)
 ok.check(out.GetNumberOfPoints() == 6890 and out.GetNumberOfPolys() == 13776,
          "the man's 6890 points and 13776 triangles (%d, %d)" % (out.GetNumberOfPoints(), out.GetNumberOfPolys()))
-error = float(np.mean(np.linalg.norm(p - truth, axis=1))) / diag
+error = mean_error(out)
 residual = pmt.field_value(out, "MeanResidual")
 coverage = pmt.field_value(out, "TargetCoverage")
 print("mean error %.4g of the diagonal, MeanResidual %s, TargetCoverage %s" % (error, residual, coverage))
@@ -107,7 +113,7 @@ Delete(few_target)
 corr.LandmarkPairs = [int(i) for pair in [(0, int(nearest[0])), (3000, int(nearest[3000]))] for i in pair]
 corr.ScaleFromArea = 1
 again = pmt.fetch(corr, 0.0)
-again_error = float(np.mean(np.linalg.norm(pmt.points_of(again) - truth, axis=1))) / diag
+again_error = mean_error(again)
 print("two landmark pairs, ScaleFromArea: mean error %.4g" % again_error)
 ok.check(again.GetNumberOfPoints() == 6890, "a good input afterwards (two landmark pairs) works again")
 # Measured 0.0034 in the Core benchmark with the area scale; the issue's bound.
@@ -118,7 +124,7 @@ ok.check(np.array_equal(pmt.points_of(sampled_pd), sampled_before), "the Target 
 # 0.27% with it as without; cat-01 3.8% -> 2.8%).
 corr.PosesOfOneShape = 1
 poses = pmt.fetch(corr, 0.0)
-poses_error = float(np.mean(np.linalg.norm(pmt.points_of(poses) - truth, axis=1))) / diag
+poses_error = mean_error(poses)
 print("PosesOfOneShape: mean error %.4g" % poses_error)
 ok.check(poses.GetNumberOfPoints() == 6890, "PosesOfOneShape gives the Input's point count")
 ok.check(poses_error <= 0.005, "with PosesOfOneShape: at most 0.5%% (%.4g)" % poses_error)
