@@ -3,11 +3,13 @@
 PointMorphBench process per run, the configurations of a case alternated so that the machine's load hits
 all alike.
 
-    /usr/bin/python3 Benchmarks/automatic_model.py BENCH_EXE [REPS [scenes|bar [CASES]]] > table.md
+    /usr/bin/python3 Benchmarks/automatic_model.py BENCH_EXE [REPS [scenes|bar|need [CASES]]] > table.md
 
-(CASES: a comma-separated subset of strip, dent, rigid, horse, cat.)
+(CASES: a comma-separated subset of the cases' case= values: strip, dent, rigid, horse, cat, bar.)
 
-Prints two Markdown tables.
+Prints two Markdown tables (scenes, bar), or with need the table of Benchmarks/NODES_BY_NEED.md: the
+same columns as the scenes for the fixed 2048-node model, nodes by need (GeometryOptions::placement =
+Need) and, as the control, nodes by shape at the count the need chose.
 1. The scenes of the issue: medians over REPS of set-up (build + setTarget) and continuation (the first
    frame, which runs the node loop and the path), their sum and its ratio to the fixed model, the error
    measure of the case (the RMS arc error against the exact shape for the strip, the mean edge
@@ -38,18 +40,29 @@ CASES = [
      [FIXED, ("placement=auto", "tol=1e-2"), ("placement=auto", "tol=1e-3")]),
 ]
 
+NEED_CASES = [
+    ("partial bend 200x20", ["case=strip"], "arc_max", [("nodes=2048",), ("placement=need",), ("nodes=265",)]),
+    ("bar 180 deg 200x20", ["case=bar"], "arc_max", [("nodes=2048",), ("placement=need",), ("nodes=288",)]),
+    ("horse_ref -> horse-01", ["case=horse", "pose=01"], "edge_mean",
+     [("nodes=2048",), ("placement=need",), ("placement=need", "nodes=1024"), ("nodes=1024",)]),
+    ("cat-reference -> cat-01", ["case=cat", "pose=01"], "edge_mean",
+     [("nodes=2048",), ("placement=need",), ("placement=need", "nodes=1024"), ("nodes=1024",)]),
+    ("torus 12000 rigid + dent", ["case=dent"], "edge_mean", [("nodes=2048",), ("placement=need",), ("nodes=256",)]),
+    ("torus 12000 rigid (shortcut)", ["case=rigid"], "edge_mean", [("nodes=2048",), ("placement=need",)]),
+]
+
 
 def run(args):
     p = subprocess.run([exe, "frames=21"] + list(args), capture_output=True, text=True)
     return json.loads(p.stdout.strip().splitlines()[-1])
 
 
-def scenes():
+def scenes(cases):
     print("| case | model | nodes | levels | set-up s | continuation s | total s | total / fixed | error | "
           "error / fixed | endpoint |")
     print("|---|---|---|---|---|---|---|---|---|---|---|")
     only = sys.argv[4].split(",") if len(sys.argv) > 4 else None  # case=... values to run
-    for title, base, measure, configs in CASES:
+    for title, base, measure, configs in cases:
         if only and base[0].split("=")[1] not in only:
             continue
         runs = {c: [] for c in configs}
@@ -104,6 +117,8 @@ def bar():
 
 
 if len(sys.argv) <= 3 or sys.argv[3] == "scenes":
-    scenes()
+    scenes(CASES)
+if len(sys.argv) > 3 and sys.argv[3] == "need":
+    scenes(NEED_CASES)
 if len(sys.argv) <= 3 or sys.argv[3] == "bar":
     bar()

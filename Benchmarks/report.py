@@ -620,7 +620,7 @@ w("")
 notes = os.path.join(bench, "NOTES.md")
 if os.path.exists(notes):
     w(open(notes).read())
-# Issue 10's section (written by hand from Benchmarks/nodes_by_need.py's table; that script's runs are
+# Issue 10's section (written by hand from the "need" table of Benchmarks/automatic_model.py; that script's runs are
 # not part of run.sh: they take about ten minutes).
 need = os.path.join(bench, "NODES_BY_NEED.md")
 if os.path.exists(need):
