@@ -89,6 +89,49 @@ Status MorphPlanImpl::gaussNewtonStep(std::vector<Eigen::Vector3d>& x, double t,
   return Status::success();
 }
 
+// The end of the path is known: at t = 1 the target forms are those of the target's own node positions
+// through the same shape functions (TargetForms.cpp), so the energy is zero there, and nowhere lower;
+// the minimiser is the target's nodes up to a rigid motion. Iterating Gauss-Newton onto it took 3 to 10
+// more factorisations a morph (horse-01, cat-01 at the defaults; the update must fall below
+// FinalTolerance). The jump is taken only where the target lies downhill of x: the t = 1 energy falls
+// at each of LandingChecks points on the straight way from x to the target's nodes placed on x (Kabsch
+// with the node masses, the weights of projectRigid, so that the gauge of the states is kept). Where it
+// does not (a cap pushed through a sphere: Gauss-Newton stops in another minimum, 0.46 diagonals off),
+// the iteration goes on as before, and the end is reported as not landed.
+bool MorphPlanImpl::landOnTarget(std::vector<Eigen::Vector3d>& x) const
+{
+  constexpr int LandingChecks = 8;
+  const std::size_t N = x.size();
+  Points y(N);
+  for (std::size_t I = 0; I < N; ++I)
+  {
+    y[I] = target.points[plan.nodeIndex[I]];
+  }
+  const RigidMotion placed = kabsch(y, x, plan.nodeMass);
+  for (auto& p : y)
+  {
+    p = placed.apply(p);
+  }
+  std::vector<Eigen::Vector3d> z(N);
+  double last = energy(x, 1.0);
+  for (int k = 1; k < LandingChecks; ++k)
+  {
+    const double s = double(k) / LandingChecks;
+    for (std::size_t I = 0; I < N; ++I)
+    {
+      z[I] = x[I] + s * (y[I] - x[I]);
+    }
+    const double e = energy(z, 1.0);
+    if (!(e < last))
+    {
+      return false;
+    }
+    last = e;
+  }
+  x = std::move(y);
+  return true;
+}
+
 // Path tangent at `at`: differentiating J^T W (r*(t) - r(x)) = 0 in t gives K dx/dt = J^T W dr*/dt,
 // the naive-increment right-hand side for a unit step. One solve with the factor assembled at `at`.
 Status MorphPlanImpl::tangent(
@@ -173,13 +216,22 @@ Status MorphPlanImpl::computeStates(const ProgressCallback& progress)
       // the target even where a fixed count does not converge (cat-07 at the defaults: 2e-2 otherwise).
       const bool finalStep = k == N && !naive;
       double step = std::numeric_limits<double>::infinity();
+      int landed = -1; // the iteration that started on the target (landOnTarget): the last one
       for (int it = 0;; ++it)
       {
-        const bool more = it < iterations ||
-          (finalStep && step > FinalTolerance * stats.diagonal && it < iterations + MaxExtraFinalIterations);
+        const bool more = landed >= 0 ? it == landed
+                                      : it < iterations ||
+            (finalStep && step > FinalTolerance * stats.diagonal &&
+              it < iterations + MaxExtraFinalIterations);
         if (!more)
         {
           break;
+        }
+        // After the first iteration (its factor at x_{N-1} gives v_{N-1}): onto the known end, where it
+        // lies downhill; this iteration then only assembles there for the end tangent.
+        if (finalStep && it > 0 && landed < 0 && landOnTarget(x))
+        {
+          landed = it;
         }
         std::shared_ptr<const Factorization> factor;
         std::vector<Eigen::Vector3d> at;

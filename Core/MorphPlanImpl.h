@@ -40,8 +40,9 @@ namespace pointmorph
 // (surfels x neighbours, ~4000 surfels at K = 24): below it, starting and joining threads costs more than
 // the loop saves (torus 12000 surfels: 1.35 ms per frame on two threads against 1.6 ms on one).
 constexpr std::size_t ParallelWork = 100000;
-// The last continuation step iterates until its update is below FinalTolerance x diagonal (at most
-// MaxExtraFinalIterations more), so that t = 1 lands on the target (Continuation.cpp, StepControl.cpp).
+// The last continuation step jumps onto the target's nodes where they are downhill (landOnTarget), else
+// iterates until its update is below FinalTolerance x diagonal (at most MaxExtraFinalIterations more),
+// so that t = 1 lands on the target (Continuation.cpp, StepControl.cpp).
 constexpr double FinalTolerance = 1e-6;
 constexpr int MaxExtraFinalIterations = 20;
 // The automatic model shares the tolerance: this part for the nodes (ModelControl.cpp), the rest for the
@@ -358,6 +359,9 @@ public:
     double* stepSize = nullptr);
   Status tangent(
     const std::vector<Eigen::Vector3d>& at, const Factorization& factor, std::vector<Eigen::Vector3d>& v);
+  /// At t = 1: replace x by the target's own nodes placed on x, where the t = 1 energy falls all the way
+  /// there (Continuation.cpp says why). Returns whether it did.
+  bool landOnTarget(std::vector<Eigen::Vector3d>& x) const;
   // StepControl.cpp
   /// The path's steps are chosen by need (a tolerance, the residual rule, a non-rigid target): its
   /// times are path.times, not k / N.

@@ -96,6 +96,13 @@ Status MorphPlanImpl::computeAdaptiveStates(const ProgressCallback& progress)
     std::shared_ptr<const Factorization> factor;
     for (int it = 0; it < maxIterations; ++it)
     {
+      // The last step onto the known end where it lies downhill (Continuation.cpp, landOnTarget): this
+      // iteration then assembles there for the end tangent, and its update is at round-off. The first
+      // step's first iteration must assemble at x(0) for that state's tangent.
+      if (finalStep && !(it == 0 && from.v.empty()))
+      {
+        landOnTarget(next.x);
+      }
       std::vector<Eigen::Vector3d> at;
       factor.reset(); // so that the factorisation reuses the scratch factor's storage
       const Status s = gaussNewtonStep(next.x, tn, t, false, &factor, &at, &step);

@@ -359,3 +359,49 @@ TEST(HardCases, AnEndThatDoesNotLandIsReported)
     }
   }
 }
+
+TEST(HardCases, TheKnownEndCostsOneAssembly)
+{
+  // At t = 1 the minimiser is the target's own nodes up to a rigid motion (its forms are measured from
+  // them): the last step jumps there where the t = 1 energy falls all the way (landOnTarget) instead of
+  // iterating Gauss-Newton onto it. The fixed continuation then factorises twice per step (the last
+  // step: at x_{N-1} for its tangent, on the target for the end tangent), steps by need at most twice in the
+  // last step, and the end is the minimiser: the strain left at t = 1 is at round-off. (The cap pushed
+  // through the sphere, where the target is not downhill, is AnEndThatDoesNotLandIsReported.)
+  const auto bar = shapes::barGrid(40, 8, 1.0, 0.2);
+  const auto bent = shapes::bendBar(bar.points, Pi);
+  for (const double tolerance : { 0.0, 1e-3 })
+  {
+    SolverOptions options;
+    options.tolerance = tolerance;
+    Status status;
+    auto plan = MorphPlan::build(bar.points, GeometryOptions(), status);
+    ASSERT_TRUE(plan && status.ok());
+    ASSERT_TRUE(plan->setSolverOptions(options).ok());
+    ASSERT_TRUE(plan->setTarget(bent).ok());
+    Frame end;
+    ASSERT_TRUE(plan->frame(1.0, end).ok());
+    const PlanStatistics& stats = plan->statistics();
+    std::printf("tolerance %g: %d steps, %d factorisations, %d iterations at the end, endpoint %.3e, "
+                "residual energy at t = 1 %.3e\n",
+      tolerance, stats.continuationSteps, stats.factorizations, stats.iterationsAtEnd, stats.endpointError,
+      end.totalResidualEnergy);
+    EXPECT_LT(stats.endpointError, 1e-12);
+    if (tolerance == 0.0)
+    {
+      EXPECT_EQ(stats.continuationSteps, 5);
+      EXPECT_EQ(stats.factorizations, 2 * stats.continuationSteps); // the last step does not iterate on
+      EXPECT_EQ(stats.iterationsAtEnd, 2);
+    }
+    else
+    {
+      // The last step starts on the target where it is downhill of the state before (measured here: not
+      // from the half-bent bar, whose straight way to the bent one shortens it), else after one iteration.
+      EXPECT_LE(stats.iterationsAtEnd, 2);
+    }
+    Frame mid;
+    ASSERT_TRUE(plan->frame(0.5, mid).ok());
+    // The strain left at t = 1, against the bending the path carries half way (its scale): round-off.
+    EXPECT_LT(end.totalResidualEnergy, 1e-20 * mid.totalBendingEnergy);
+  }
+}
