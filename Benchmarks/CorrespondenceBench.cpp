@@ -1,18 +1,20 @@
 // Speed against error of the point correspondence (issue 11): one case per run, one line of
-// key=value results. Usage: CorrespondenceBench case=human|cat|cat05|spot|bunny [turn=1] [landmarks=1]
-// [count=N] [nodes=N] [stages=N] [iterations=N] [stiff=S] [soft=S] [thickness=H] [symmetric=W]
+// key=value results. Usage: CorrespondenceBench case=human|cat|cat05|spot|bunny [turn=1] [landmarks=1|paws]
+// [ids=i,j,..] [count=N] [nodes=N] [stages=N] [iterations=N] [stiff=S] [soft=S] [thickness=H] [symmetric=W]
 // [landmarkWeight=W] [reject=R] [angle=A] [nonormals=1] [area=1] [untangle=N] [settle=N] [out=file.obj].
 // Ground truth as in TestRegistration: the target resampled independently, the true place of source vertex i
 // is target vertex i.
 #include "Registration.h"
 #include "Shapes.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <map>
 #include <string>
+#include <vector>
 
 using namespace pointmorph;
 
@@ -64,9 +66,26 @@ int main(int argc, char** argv)
     truth = shapes::rotateAndMove(tgt.points, seed + 1, shift);
   }
   RegistrationOptions o;
-  if (num("landmarks", 0) != 0 && truthKnown)
+  if (args.count("landmarks") && args["landmarks"] == "paws" && truthKnown)
+  {
+    o.landmarks = shapes::pawLandmarks(src.points, tgt.points, sampled.points);
+  }
+  else if (num("landmarks", 0) != 0 && truthKnown)
   {
     o.landmarks = shapes::extremeLandmarks(src.points, tgt.points, sampled.points);
+  }
+  if (args.count("ids") && truthKnown)
+  {
+    // Source ids (comma-separated), each with the sample nearest its true place.
+    std::vector<std::size_t> ids;
+    const std::string list = args["ids"];
+    for (std::size_t b = 0; b < list.size();)
+    {
+      const std::size_t e = std::min(list.find(',', b), list.size());
+      ids.push_back(std::size_t(std::atol(list.substr(b, e - b).c_str())));
+      b = e + 1;
+    }
+    o.landmarks = shapes::landmarkPairs(ids, tgt.points, sampled.points);
   }
   o.numberOfNodes = std::size_t(num("nodes", 0));
   o.stiffnessStages = int(num("stages", o.stiffnessStages));

@@ -598,12 +598,35 @@ Points vertexNormals(const Mesh& mesh)
   return n;
 }
 
+std::vector<std::pair<long long, long long>> landmarkPairs(
+  const std::vector<std::size_t>& ids, const Points& truth, const Points& samples)
+{
+  const std::size_t m = samples.size() / 3;
+  std::vector<std::pair<long long, long long>> pairs;
+  for (std::size_t i : ids)
+  {
+    std::size_t nearest = 0;
+    double dmin = 1e300;
+    for (std::size_t j = 0; j < m; ++j)
+    {
+      const double d = (Eigen::Vector3d(&samples[3 * j]) - Eigen::Vector3d(&truth[3 * i])).norm();
+      if (d < dmin)
+      {
+        dmin = d;
+        nearest = j;
+      }
+    }
+    pairs.emplace_back((long long)i, (long long)nearest);
+  }
+  return pairs;
+}
+
 std::vector<std::pair<long long, long long>> extremeLandmarks(
   const Points& source, const Points& truth, const Points& samples)
 {
   // Farthest-point sampling from the point farthest from the centroid: on an animal the tips of the
   // paws, the tail and the head, the points a user would click.
-  const std::size_t n = source.size() / 3, m = samples.size() / 3;
+  const std::size_t n = source.size() / 3;
   Eigen::Vector3d c = Eigen::Vector3d::Zero();
   for (std::size_t i = 0; i < n; ++i)
   {
@@ -615,7 +638,7 @@ std::vector<std::pair<long long, long long>> extremeLandmarks(
   {
     dist[i] = (Eigen::Vector3d(&source[3 * i]) - c).norm();
   }
-  std::vector<std::pair<long long, long long>> pairs;
+  std::vector<std::size_t> ids;
   for (int k = 0; k < 6; ++k)
   {
     const std::size_t best = std::size_t(std::max_element(dist.begin(), dist.end()) - dist.begin());
@@ -624,20 +647,35 @@ std::vector<std::pair<long long, long long>> extremeLandmarks(
       const double d = (Eigen::Vector3d(&source[3 * i]) - Eigen::Vector3d(&source[3 * best])).norm();
       dist[i] = k == 0 ? d : std::min(dist[i], d);
     }
-    std::size_t nearest = 0;
-    double dmin = 1e300;
-    for (std::size_t j = 0; j < m; ++j)
-    {
-      const double d = (Eigen::Vector3d(&samples[3 * j]) - Eigen::Vector3d(&truth[3 * best])).norm();
-      if (d < dmin)
-      {
-        dmin = d;
-        nearest = j;
-      }
-    }
-    pairs.emplace_back((long long)best, (long long)nearest);
+    ids.push_back(best);
   }
-  return pairs;
+  return landmarkPairs(ids, truth, samples);
+}
+
+std::vector<std::pair<long long, long long>> pawLandmarks(
+  const Points& source, const Points& truth, const Points& samples)
+{
+  const std::size_t n = source.size() / 3;
+  Eigen::Vector3d c = Eigen::Vector3d::Zero();
+  for (std::size_t i = 0; i < n; ++i)
+  {
+    c += Eigen::Vector3d(&source[3 * i]);
+  }
+  c /= double(n);
+  // Quadrant k: bit 0 the side (x above the centroid's), bit 1 the end (z above: the front legs).
+  std::size_t paw[4] = { n, n, n, n }, tail = 0, nose = 0;
+  for (std::size_t i = 0; i < n; ++i)
+  {
+    const Eigen::Vector3d p(&source[3 * i]);
+    const int k = (p.x() > c.x() ? 1 : 0) + (p.z() > c.z() ? 2 : 0);
+    if (paw[k] == n || p.y() < source[3 * paw[k] + 1])
+    {
+      paw[k] = i;
+    }
+    tail = p.z() < source[3 * tail + 2] ? i : tail;
+    nose = p.z() > source[3 * nose + 2] ? i : nose;
+  }
+  return landmarkPairs({ paw[0], paw[1], paw[2], paw[3], tail, nose }, truth, samples);
 }
 
 double meanPointError(const Points& a, const Points& b)

@@ -140,6 +140,18 @@ Points vertexNormals(const Mesh& mesh);
 std::vector<std::pair<long long, long long>> extremeLandmarks(
   const Points& source, const Points& truth, const Points& samples);
 
+/// Six landmark pairs at named features of a four-legged animal standing on its paws, up +y and head
+/// toward +z (cat-reference): the lowest point of each quadrant around the centroid in x and z (the four
+/// paws), the point of least z (the tip of the tail) and of greatest z (the nose); each with the sample
+/// nearest its true place. (extremeLandmarks' farthest-point sampling takes two paws, the middle of the
+/// back and the middle of the tail on the cat.)
+std::vector<std::pair<long long, long long>> pawLandmarks(
+  const Points& source, const Points& truth, const Points& samples);
+
+/// Landmark pairs for the given source ids, each with the sample nearest its true place.
+std::vector<std::pair<long long, long long>> landmarkPairs(
+  const std::vector<std::size_t>& ids, const Points& truth, const Points& samples);
+
 /// Mean distance |a_i - b_i| over the diagonal of b (the correspondence error against the true places).
 double meanPointError(const Points& a, const Points& b);
 

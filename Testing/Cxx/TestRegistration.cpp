@@ -83,10 +83,12 @@ TEST(Registration, HumanManToWomanResampled)
 }
 
 // Measured (9000 samples, seed 21): 3.78% without landmarks (4.3% of the points more than 10% of the
-// diagonal off: the hind leg lands on the wrong place), 2.74% with six landmark pairs at the extremities
-// (0.03% that far off); turned and moved: 4.02% and 2.71%. The issue asks 2% and 1%: closest-point
-// registration from the rigid start (7.7% mean error) gets stuck here; see docs/Correspondence.md. The
-// bounds hold the measured level (1.3x) so that a regression fails, and the landmarks must help.
+// diagonal off: the hind leg lands on the wrong place), 2.45% with six landmark pairs at the four paws, the
+// tail's tip and the nose (0.03% that far off; 2.75% with extremeLandmarks' six, which take two paws, the
+// back and the middle of the tail); turned and moved: 4.02% and 2.45%. The issue asks 2% and 1%:
+// closest-point registration from the rigid start (7.7% mean error) gets stuck here; see
+// docs/Correspondence.md. The bounds hold the measured level (1.3x) so that a regression fails, and the
+// landmarks must help.
 TEST(Registration, CatReferenceToPose01)
 {
   shapes::Mesh ref, pose;
@@ -103,12 +105,12 @@ TEST(Registration, CatReferenceToPose01)
     // The landmarks' target ids are ids of the resampled target (turning keeps the order).
     const shapes::Resampling sampled = shapes::resampleSurface(pose, 9000, 21);
     RegistrationOptions withLandmarks;
-    withLandmarks.landmarks = shapes::extremeLandmarks(ref.points, pose.points, sampled.points);
+    withLandmarks.landmarks = shapes::pawLandmarks(ref.points, pose.points, sampled.points);
     const Outcome marked =
       registerResampled(ref, pose, 9000, 21, withLandmarks, turn == 1, "cat, six landmarks");
     ASSERT_TRUE(marked.status) << marked.status.message;
     markedError[turn] = marked.error;
-    EXPECT_LE(marked.error, 0.035);
+    EXPECT_LE(marked.error, 0.032);
     EXPECT_LT(marked.error, 0.8 * plain.error);
   }
   // Any rotation of the target: the same answer.
@@ -119,8 +121,8 @@ TEST(Registration, CatReferenceToPose01)
 // Poses of one shape (RegistrationOptions::isometric): a second non-rigid pass whose rest shape is the
 // source at the ratio of the areas, placed onto the first pass and guided by it, then three settling
 // stages without the guides. Measured on cat-01: 3.78% -> 2.62% without landmarks (the points more than
-// 10% of the diagonal off: 4.3% -> 0.08%), turned 2.96%; with six landmarks 2.28% (turned 2.23%), each
-// landmark's own point within 5e-4 of the diagonal of its target point. The issue's 2% and 1% are not
+// 10% of the diagonal off: 4.3% -> 0.08%), turned 2.95%; with six landmarks at the four paws, the tail's
+// tip and the nose 1.72% (turned 1.69%; 2.27% with extremeLandmarks' six). The issue's 2% and 1% are not
 // reached (Benchmarks/CORRESPONDENCE.md: the error sits at the roots of the legs folded under the body).
 TEST(Registration, CatReferenceToPose01PosesOfOneShape)
 {
@@ -138,15 +140,14 @@ TEST(Registration, CatReferenceToPose01PosesOfOneShape)
   ASSERT_TRUE(turned.status) << turned.status.message;
   EXPECT_LE(turned.error, 0.035);
   const shapes::Resampling sampled = shapes::resampleSurface(pose, 9000, 21);
-  poses.landmarks = shapes::extremeLandmarks(ref.points, pose.points, sampled.points);
+  poses.landmarks = shapes::pawLandmarks(ref.points, pose.points, sampled.points);
   const Outcome marked = registerResampled(ref, pose, 9000, 21, poses, false, "cat, poses, six landmarks");
   ASSERT_TRUE(marked.status) << marked.status.message;
-  EXPECT_LE(marked.error, 0.026);
-  // The landmarks pull their own point onto their target point: measured 4.9e-4 of the diagonal at worst,
-  // and 7.6e-4 once D came from a closed form (round-off only: the frames of the morph moved by 1e-13,
-  // the mean errors here by 0.01 points, 2.62 -> 2.61%, 2.28 -> 2.27%), so the bound is 1e-3.
-  // (They pulled the quadrature point nearest it before: against the true places, three of the six
-  // were 1.2-1.5% off, now at most 0.8%.)
+  EXPECT_LE(marked.error, 0.02);
+  // The landmarks pull their own point onto their target point: measured 7.9e-4 of the diagonal at worst
+  // (extremeLandmarks' six: 4.9e-4, and 7.6e-4 once D came from a closed form, round-off only), so the
+  // bound is 1e-3. (They pulled the quadrature point nearest it before: against the true places, three
+  // of extremeLandmarks' six were 1.2-1.5% off, then at most 0.8%.)
   const double diagonal = shapes::diagonal(pose.points);
   double worst = 0.0;
   for (const auto& [i, j] : poses.landmarks)
