@@ -66,13 +66,16 @@ int main(int argc, char** argv)
     truth = shapes::rotateAndMove(tgt.points, seed + 1, shift);
   }
   RegistrationOptions o;
+  std::string placement = "none";
   if (args.count("landmarks") && args["landmarks"] == "paws" && truthKnown)
   {
     o.landmarks = shapes::pawLandmarks(src.points, tgt.points, sampled.points);
+    placement = "paws";
   }
   else if (num("landmarks", 0) != 0 && truthKnown)
   {
     o.landmarks = shapes::extremeLandmarks(src.points, tgt.points, sampled.points);
+    placement = "extreme";
   }
   if (args.count("ids") && truthKnown)
   {
@@ -86,6 +89,7 @@ int main(int argc, char** argv)
       b = e + 1;
     }
     o.landmarks = shapes::landmarkPairs(ids, tgt.points, sampled.points);
+    placement = "ids";
   }
   o.numberOfNodes = std::size_t(num("nodes", 0));
   o.stiffnessStages = int(num("stages", o.stiffnessStages));
@@ -180,13 +184,13 @@ int main(int argc, char** argv)
   std::printf("case=%s points=%zu targetPoints=%zu turn=%d landmarks=%zu nodes=%zu stages=%d iterations=%d "
               "seconds=%.3f error=%.5f residual=%.2e coverage=%.4f targetToOutput=%.2e normalsAgree=%.4f "
               "far=%.4f rigidResidual=%.4f rigidError=%.4f scale=%.4f candidates=%d factorizations=%d "
-              "spectral=%d isometric=%d spectralError=%.5f untangle=%d folded=%zu\n",
+              "spectral=%d isometric=%d spectralError=%.5f untangle=%d folded=%zu placement=%s\n",
     name.c_str(), src.points.size() / 3, count, int(num("turn", 0)), o.landmarks.size(), r.nodes,
     o.stiffnessStages, o.iterationsPerStage, seconds,
     truthKnown ? shapes::meanPointError(r.positions, truth) : -1.0, r.meanResidual, r.targetCoverage,
     r.meanTargetToOutput, double(agree) / double(r.nearestTargetId.size()),
     double(far) / double(r.nearestTargetId.size()), r.rigidResidual, rigidError, r.scale, r.rigidCandidates,
     r.factorizations, o.spectralStart ? 1 : 0, o.isometric ? 1 : 0, spectralError, o.untangleIterations,
-    r.foldedPoints);
+    r.foldedPoints, placement.c_str());
   return 0;
 }

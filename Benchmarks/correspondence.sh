@@ -54,6 +54,19 @@ runs=(
   "case=bunny m=41 count=12000 untangle=0"
   "case=cat isometric=1 settle=0"
   "case=cat isometric=1 landmarks=1 settle=0"
+  "case=cat landmarks=paws"
+  "case=cat turn=1 landmarks=paws"
+  "case=cat isometric=1 landmarks=paws"
+  "case=cat turn=1 isometric=1 landmarks=paws"
+  "case=cat isometric=1 landmarks=paws nodes=2048"
+  "case=cat05 landmarks=paws area=1"
+  "case=cat05 isometric=1 landmarks=paws area=1"
+  # Other placements on cat-01 (docs: Benchmarks/CORRESPONDENCE.md, "Where to put six landmarks"): the four
+  # leg roots (the outermost point of each quadrant at the height of the belly) with the tail's tip and
+  # the nose; the four roots with the two hind paws; the four paws, the four roots, the tip and the nose.
+  "case=cat isometric=1 ids=6033,5027,2221,1246,7205,4260"
+  "case=cat isometric=1 ids=6033,5027,2221,1246,7019,5991"
+  "case=cat isometric=1 ids=7019,5991,2963,1914,6033,5027,2221,1246,7205,4260"
 )
 : >"$out/correspondence.txt"
 for r in "${runs[@]}"; do

@@ -29,6 +29,8 @@ for line in (l for l in open(path) if l.startswith("case=") and "seconds=" in l)
             v = "off" if v == "0" else ""
         elif key == "turn":
             v = "yes" if v == "1" else ""
+        elif key == "landmarks" and kv.get("placement") in ("paws", "ids"):
+            v += " (%s)" % kv["placement"]
         elif key == "seconds":
             v = "%.1f" % float(v)
         row.append(v)
