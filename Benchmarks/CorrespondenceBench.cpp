@@ -85,7 +85,13 @@ int main(int argc, char** argv)
     for (std::size_t b = 0; b < list.size();)
     {
       const std::size_t e = std::min(list.find(',', b), list.size());
-      ids.push_back(std::size_t(std::atol(list.substr(b, e - b).c_str())));
+      const long id = std::atol(list.substr(b, e - b).c_str());
+      if (id < 0 || std::size_t(id) >= src.points.size() / 3)
+      {
+        std::fprintf(stderr, "ids: %ld is not a source point id (0 .. %zu)\n", id, src.points.size() / 3 - 1);
+        return 1;
+      }
+      ids.push_back(std::size_t(id));
       b = e + 1;
     }
     o.landmarks = shapes::landmarkPairs(ids, tgt.points, sampled.points);
