@@ -1,18 +1,20 @@
 // Speed against error of the point correspondence (issue 11): one case per run, one line of
-// key=value results. Usage: CorrespondenceBench case=human|cat|cat05|spot|bunny [turn=1] [landmarks=1]
-// [count=N] [nodes=N] [stages=N] [iterations=N] [stiff=S] [soft=S] [thickness=H] [symmetric=W]
+// key=value results. Usage: CorrespondenceBench case=human|cat|cat05|spot|bunny [turn=1] [landmarks=1|paws]
+// [ids=i,j,..] [count=N] [nodes=N] [stages=N] [iterations=N] [stiff=S] [soft=S] [thickness=H] [symmetric=W]
 // [landmarkWeight=W] [reject=R] [angle=A] [nonormals=1] [area=1] [untangle=N] [settle=N] [out=file.obj].
 // Ground truth as in TestRegistration: the target resampled independently, the true place of source vertex i
 // is target vertex i.
 #include "Registration.h"
 #include "Shapes.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <map>
 #include <string>
+#include <vector>
 
 using namespace pointmorph;
 
@@ -64,9 +66,36 @@ int main(int argc, char** argv)
     truth = shapes::rotateAndMove(tgt.points, seed + 1, shift);
   }
   RegistrationOptions o;
-  if (num("landmarks", 0) != 0 && truthKnown)
+  std::string placement = "none";
+  if (args.count("landmarks") && args["landmarks"] == "paws" && truthKnown)
+  {
+    o.landmarks = shapes::pawLandmarks(src.points, tgt.points, sampled.points);
+    placement = "paws";
+  }
+  else if (num("landmarks", 0) != 0 && truthKnown)
   {
     o.landmarks = shapes::extremeLandmarks(src.points, tgt.points, sampled.points);
+    placement = "extreme";
+  }
+  if (args.count("ids") && truthKnown)
+  {
+    // Source ids (comma-separated), each with the sample nearest its true place.
+    std::vector<std::size_t> ids;
+    const std::string list = args["ids"];
+    for (std::size_t b = 0; b < list.size();)
+    {
+      const std::size_t e = std::min(list.find(',', b), list.size());
+      const long id = std::atol(list.substr(b, e - b).c_str());
+      if (id < 0 || std::size_t(id) >= src.points.size() / 3)
+      {
+        std::fprintf(stderr, "ids: %ld is not a source point id (0 .. %zu)\n", id, src.points.size() / 3 - 1);
+        return 1;
+      }
+      ids.push_back(std::size_t(id));
+      b = e + 1;
+    }
+    o.landmarks = shapes::landmarkPairs(ids, tgt.points, sampled.points);
+    placement = "ids";
   }
   o.numberOfNodes = std::size_t(num("nodes", 0));
   o.stiffnessStages = int(num("stages", o.stiffnessStages));
@@ -161,13 +190,13 @@ int main(int argc, char** argv)
   std::printf("case=%s points=%zu targetPoints=%zu turn=%d landmarks=%zu nodes=%zu stages=%d iterations=%d "
               "seconds=%.3f error=%.5f residual=%.2e coverage=%.4f targetToOutput=%.2e normalsAgree=%.4f "
               "far=%.4f rigidResidual=%.4f rigidError=%.4f scale=%.4f candidates=%d factorizations=%d "
-              "spectral=%d isometric=%d spectralError=%.5f untangle=%d folded=%zu\n",
+              "spectral=%d isometric=%d spectralError=%.5f untangle=%d folded=%zu placement=%s\n",
     name.c_str(), src.points.size() / 3, count, int(num("turn", 0)), o.landmarks.size(), r.nodes,
     o.stiffnessStages, o.iterationsPerStage, seconds,
     truthKnown ? shapes::meanPointError(r.positions, truth) : -1.0, r.meanResidual, r.targetCoverage,
     r.meanTargetToOutput, double(agree) / double(r.nearestTargetId.size()),
     double(far) / double(r.nearestTargetId.size()), r.rigidResidual, rigidError, r.scale, r.rigidCandidates,
     r.factorizations, o.spectralStart ? 1 : 0, o.isometric ? 1 : 0, spectralError, o.untangleIterations,
-    r.foldedPoints);
+    r.foldedPoints, placement.c_str());
   return 0;
 }
