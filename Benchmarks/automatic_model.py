@@ -31,7 +31,8 @@ reps = int(sys.argv[2]) if len(sys.argv) > 2 else 3
 FIXED = ("nodes=2048",)
 CASES = [
     ("partial bend 200x20", ["case=strip"], "arc_max",
-     [FIXED, ("placement=auto", "tol=1e-3"), ("placement=auto", "tol=2e-3"), ("placement=auto", "tol=3e-3")]),
+     [FIXED, ("placement=auto", "tol=1e-3"), ("placement=auto", "tol=1.6e-3"), ("placement=auto", "tol=2e-3"),
+      ("placement=auto", "tol=3e-3")]),
     ("torus 12000 rigid + dent", ["case=dent"], "edge_mean", [FIXED, ("placement=auto", "tol=1e-3")]),
     ("torus 12000 rigid (shortcut)", ["case=rigid"], "edge_mean", [FIXED, ("placement=auto", "tol=1e-3")]),
     ("horse_ref -> horse-01", ["case=horse", "pose=01"], "edge_mean",
