@@ -95,9 +95,13 @@ Status MorphPlanImpl::gaussNewtonStep(std::vector<Eigen::Vector3d>& x, double t,
 // more factorisations a morph (horse-01, cat-01 at the defaults; the update must fall below
 // FinalTolerance). The jump is taken only where the target lies downhill of x: the t = 1 energy falls
 // at each of LandingChecks points on the straight way from x to the target's nodes placed on x (Kabsch
-// with the node masses, the weights of projectRigid, so that the gauge of the states is kept). Where it
-// does not (a cap pushed through a sphere: Gauss-Newton stops in another minimum, 0.46 diagonals off),
-// the iteration goes on as before, and the end is reported as not landed.
+// with the node masses, the weights of projectRigid, so that the gauge of the states is kept: the jump
+// is an update that satisfies projectRigid's constraints at x). Where it does not (a cap pushed through
+// a sphere: Gauss-Newton stops in another minimum, 0.46 diagonals off), the iteration goes on as before,
+// and the end is reported as not landed. A straight way downhill does not prove that Gauss-Newton would
+// have reached this basin: where it would have stopped in another minimum near it, the end now lands and
+// the last Hermite segment bridges the two (the fixed steps have no midpoint check there). The naive
+// rule never jumps (its steps are increments, not solves at t).
 bool MorphPlanImpl::landOnTarget(std::vector<Eigen::Vector3d>& x) const
 {
   constexpr int LandingChecks = 8;
@@ -114,12 +118,14 @@ bool MorphPlanImpl::landOnTarget(std::vector<Eigen::Vector3d>& x) const
   }
   std::vector<Eigen::Vector3d> z(N);
   double last = energy(x, 1.0);
-  for (int k = 1; k < LandingChecks; ++k)
+  for (int k = 1; k <= LandingChecks; ++k)
   {
+    // k = LandingChecks is the end itself (zero up to round-off, but surfels whose target geometry is
+    // undefined, which TargetForms.cpp allows up to half of, are skipped there and count on the way).
     const double s = double(k) / LandingChecks;
     for (std::size_t I = 0; I < N; ++I)
     {
-      z[I] = x[I] + s * (y[I] - x[I]);
+      z[I] = k == LandingChecks ? y[I] : x[I] + s * (y[I] - x[I]);
     }
     const double e = energy(z, 1.0);
     if (!(e < last))
@@ -216,23 +222,20 @@ Status MorphPlanImpl::computeStates(const ProgressCallback& progress)
       // the target even where a fixed count does not converge (cat-07 at the defaults: 2e-2 otherwise).
       const bool finalStep = k == N && !naive;
       double step = std::numeric_limits<double>::infinity();
-      int landed = -1; // the iteration that started on the target (landOnTarget): the last one
+      bool landed = false; // an iteration started on the target (landOnTarget): it was the last one
       for (int it = 0;; ++it)
       {
-        const bool more = landed >= 0 ? it == landed
-                                      : it < iterations ||
+        const bool more = !landed &&
+          (it < iterations ||
             (finalStep && step > FinalTolerance * stats.diagonal &&
-              it < iterations + MaxExtraFinalIterations);
+              it < iterations + MaxExtraFinalIterations));
         if (!more)
         {
           break;
         }
         // After the first iteration (its factor at x_{N-1} gives v_{N-1}): onto the known end, where it
         // lies downhill; this iteration then only assembles there for the end tangent.
-        if (finalStep && it > 0 && landed < 0 && landOnTarget(x))
-        {
-          landed = it;
-        }
+        landed = finalStep && it > 0 && landOnTarget(x);
         std::shared_ptr<const Factorization> factor;
         std::vector<Eigen::Vector3d> at;
         const bool startTangent = it == 0; // this factor is assembled at x_{k-1}

@@ -104,9 +104,10 @@ struct SolverOptions
   /// With NodePlacement::Automatic the node count is chosen for it too (the filter's Tolerance).
   double tolerance = 0.0;
   int iterationsPerStep = 2; ///< Gauss-Newton iterations per step
-  /// Extra iterations at t = 1 beyond those the convergence test asks for (the last step jumps onto the
-  /// target's nodes where that is downhill, else iterates until its update is below 1e-6 of the
-  /// diagonal, at most 20 more); none after the jump, where they would not move the end.
+  /// Extra iterations at t = 1 beyond those the convergence test asks for, with the fixed steps only.
+  /// The last step jumps onto the target's nodes where that is downhill, and then stops (neither these
+  /// nor the rest of iterationsPerStep would move the end); else it iterates until its update is below
+  /// 1e-6 of the diagonal (at most 20 more), and these come on top.
   int finalIterations = 0;
   /// A t between cached steps is served by cubic Hermite interpolation of the cached path (states x_k and
   /// tangents dx/dt solved at each state): no solve per frame. frameIterations > 0 adds that many

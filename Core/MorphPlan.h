@@ -89,8 +89,10 @@ struct PlanStatistics
   double diagonal = 0;           ///< bounding-box diagonal of the source
   double alphaOverBeta = 0;      ///< membrane to bending stiffness ratio (12 / h^2 for a uniform shell)
   std::size_t factorNonZeros = 0;
-  double factorFlops = 0;  ///< flops of one numeric factorisation
-  int iterationsAtEnd = 0; ///< Gauss-Newton iterations the last step needed to converge
+  double factorFlops = 0; ///< flops of one numeric factorisation
+  /// Gauss-Newton iterations of the last step: to convergence, or up to and including the one that
+  /// assembles on the target after the jump there (landOnTarget: 2 with the fixed steps).
+  int iterationsAtEnd = 0;
   /// How far the path's end (the t = 1 frame) is from the target: the largest point distance over the
   /// diagonal, after the continuation (about 1e-15 when it converged; see MorphPlan::EndpointTolerance).
   double endpointError = 0;

@@ -386,6 +386,8 @@ TEST(HardCases, TheKnownEndCostsOneAssembly)
                 "residual energy at t = 1 %.3e\n",
       tolerance, stats.continuationSteps, stats.factorizations, stats.iterationsAtEnd, stats.endpointError,
       end.totalResidualEnergy);
+    // These two hold with the iteration to 1e-6 as well (a review measured 6.6e-15 and 9e-30 with the
+    // jump switched off): the counts above and below are what the jump changes (12 and 4 without it).
     EXPECT_LT(stats.endpointError, 1e-12);
     if (tolerance == 0.0)
     {
@@ -395,9 +397,9 @@ TEST(HardCases, TheKnownEndCostsOneAssembly)
     }
     else
     {
-      // The last step starts on the target where it is downhill of the state before (measured here: not
-      // from the half-bent bar, whose straight way to the bent one shortens it), else after one iteration.
-      EXPECT_LE(stats.iterationsAtEnd, 2);
+      // The last step starts on the target where it is downhill of the state before, else after one
+      // iteration: here after one (from the half-bent bar the straight way to the bent one shortens it).
+      EXPECT_EQ(stats.iterationsAtEnd, 2);
     }
     Frame mid;
     ASSERT_TRUE(plan->frame(0.5, mid).ok());
