@@ -17,6 +17,9 @@ file(MAKE_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}/output")
 
 # pointmorph_python_test(<name> <script> [TIMEOUT s] [RENDER] [WILL_FAIL] [COMMAND ...] [ARGS ...])
 # RENDER runs under xvfb-run with offscreen rendering (this ParaView is GLX only).
+# --dr (no user settings): a test sees ParaView's defaults whoever runs it, and tests run at once do not
+# share the settings file (one unexplained failure of PointMorph.Python.Correspondence among many passes
+# while another suite ran pvpython on this machine, session 7).
 function (pointmorph_python_test name script)
   cmake_parse_arguments(arg "RENDER;WILL_FAIL;BATCH" "TIMEOUT" "ARGS;LABELS" ${ARGN})
   if (NOT arg_TIMEOUT)
@@ -43,10 +46,10 @@ function (pointmorph_python_test name script)
     math(EXPR _next "${_display} + 1000")
     set_property(GLOBAL PROPERTY POINTMORPH_NEXT_DISPLAY "${_next}")
     set(_cmd /bin/sh -c
-      "exec '${POINTMORPH_XVFB_RUN}' -a -n $((${_display} + $$ % 997)) -s '-screen 0 1280x1024x24 -noreset' '${_exe}' --force-offscreen-rendering \"$@\""
+      "exec '${POINTMORPH_XVFB_RUN}' -a -n $((${_display} + $$ % 997)) -s '-screen 0 1280x1024x24 -noreset' '${_exe}' --force-offscreen-rendering --dr \"$@\""
       xvfb-pvbatch)
   else ()
-    set(_cmd "${_exe}")
+    set(_cmd "${_exe}" --dr)
   endif ()
   add_test(NAME "${name}"
     COMMAND ${_cmd} "${script}" ${arg_ARGS}
@@ -105,7 +108,7 @@ function (pointmorph_mpi_test name script)
   pointmorph_python_test(PointMorph.Parallel.${name}SerialReference "${script}" BATCH ARGS --write "${_reference}")
   add_test(NAME PointMorph.Parallel.${name}EqualSerial
     COMMAND "${POINTMORPH_MPIEXEC}" --allow-run-as-root --oversubscribe -n 2
-      "${POINTMORPH_PVBATCH}" "${script}" --compare "${_reference}"
+      "${POINTMORPH_PVBATCH}" --dr "${script}" --compare "${_reference}"
     WORKING_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}")
   set_tests_properties(PointMorph.Parallel.${name}EqualSerial PROPERTIES
     ENVIRONMENT "${_pm_env};OMPI_MCA_rmaps_base_oversubscribe=1"
