@@ -621,18 +621,26 @@ std::vector<std::pair<long long, long long>> landmarkPairs(
   return pairs;
 }
 
+namespace
+{
+Eigen::Vector3d centroidOf(const Points& points)
+{
+  Eigen::Vector3d c = Eigen::Vector3d::Zero();
+  for (std::size_t i = 0; i < points.size() / 3; ++i)
+  {
+    c += Eigen::Vector3d(&points[3 * i]);
+  }
+  return c / double(points.size() / 3);
+}
+} // namespace
+
 std::vector<std::pair<long long, long long>> extremeLandmarks(
   const Points& source, const Points& truth, const Points& samples)
 {
   // Farthest-point sampling from the point farthest from the centroid: on an animal the tips of the
   // paws, the tail and the head, the points a user would click.
   const std::size_t n = source.size() / 3;
-  Eigen::Vector3d c = Eigen::Vector3d::Zero();
-  for (std::size_t i = 0; i < n; ++i)
-  {
-    c += Eigen::Vector3d(&source[3 * i]);
-  }
-  c /= double(n);
+  const Eigen::Vector3d c = centroidOf(source);
   std::vector<double> dist(n);
   for (std::size_t i = 0; i < n; ++i)
   {
@@ -656,12 +664,7 @@ std::vector<std::pair<long long, long long>> pawLandmarks(
   const Points& source, const Points& truth, const Points& samples)
 {
   const std::size_t n = source.size() / 3;
-  Eigen::Vector3d c = Eigen::Vector3d::Zero();
-  for (std::size_t i = 0; i < n; ++i)
-  {
-    c += Eigen::Vector3d(&source[3 * i]);
-  }
-  c /= double(n);
+  const Eigen::Vector3d c = centroidOf(source);
   // Quadrant k: bit 0 the side (x above the centroid's), bit 1 the end (z above: the front legs).
   std::size_t paw[4] = { n, n, n, n }, tail = 0, nose = 0;
   for (std::size_t i = 0; i < n; ++i)
