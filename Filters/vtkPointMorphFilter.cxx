@@ -213,6 +213,11 @@ pointmorph::ProgressCallback ProgressIn(vtkAlgorithm* self, double lo, double hi
 class vtkPointMorphFilter::vtkInternals
 {
 public:
+  // The inputs as this process has them, during RequestData: messages that name their point arrays
+  // list these, since the gathered wholes hold only the arrays the morph reads (with MPI: GlobalIds and
+  // the named ones).
+  vtkPointSet* LocalSource = nullptr;
+  vtkPointSet* LocalTarget = nullptr;
   // the output cells, derived from the source
   InputStamp TopologyStamp;
   PointMorphTopology Topology;
@@ -482,6 +487,17 @@ void vtkPointMorphFilter::DistributedFrame(vtkMultiProcessController* controller
   }
   internals.WholeSource.Update(controller, source, sourceGather);
   internals.WholeTarget.Update(controller, target, targetGather);
+  struct LocalInputs
+  {
+    vtkInternals& In;
+    LocalInputs(vtkInternals& in, vtkPointSet* source, vtkPointSet* target)
+      : In(in)
+    {
+      In.LocalSource = source;
+      In.LocalTarget = target;
+    }
+    ~LocalInputs() { In.LocalSource = In.LocalTarget = nullptr; }
+  } localInputs(internals, source, target);
   vtkPointSet* wholeSource = internals.WholeSource.Whole();
   vtkPointSet* wholeTarget = internals.WholeTarget.Whole();
   // From here on every process has the same whole inputs and takes the same decisions.
@@ -644,7 +660,7 @@ bool vtkPointMorphFilter::TargetInSourceOrder(
     {
       vtkErrorMacro("CorrespondenceArrayName is '"
         << idName << "' but the Target has no numeric point array of that name (point arrays: "
-        << PointArrayNames(target)
+        << PointArrayNames(this->Internals->LocalTarget ? this->Internals->LocalTarget : target)
         << "). Pick an existing id array or clear the name to correspond by index. The output is empty.");
       return false;
     }
@@ -788,7 +804,7 @@ bool vtkPointMorphFilter::PerPointValues(
   {
     vtkErrorMacro(<< property << " is '" << arrayName
                   << "' but the Input has no numeric point array of that name (point arrays: "
-                  << PointArrayNames(source)
+                  << PointArrayNames(this->Internals->LocalSource ? this->Internals->LocalSource : source)
                   << "). Pick an existing array or choose (none) for a uniform material. The output is "
                      "empty.");
     return false;

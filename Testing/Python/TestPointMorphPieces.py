@@ -167,6 +167,19 @@ def compare_pieces():
                 ok.check(err <= bound, "%s: %s equals serial (relative max difference %.1e, bound %.0e)"
                          % (label, key, err, bound))
         simple.Delete(morph)
+    # A per-point array that no piece has: the error lists the point arrays the Input has on this
+    # process (it listed "none" before: the gathered whole holds only GlobalIds and the named arrays).
+    morph = simple.PointMorph(Input=simple.XMLPartitionedPolydataReader(FileName=[pvtp]),
+                              Target=simple.XMLPolyDataReader(FileName=[tgt_vtp]),
+                              CorrespondenceArrayName="SourceId", YoungsModulusScaleArrayName="NoSuchArray")
+    caught = pmt.ErrorCatcher(morph.GetClientSideObject())
+    morph.UpdatePipeline(0.37)
+    message = " ".join(caught.errors)
+    print("missing array: %s" % message)
+    ok.check("NoSuchArray" in message and "Stiffness" in message,
+             "a missing YoungsModulusScaleArrayName names the Input's own point arrays (Stiffness)")
+    ok.check(servermanager.Fetch(morph).GetNumberOfPoints() == 0, "a missing array gives an empty output")
+    simple.Delete(morph)
 
 
 if args.compare:
