@@ -93,10 +93,11 @@ struct SolverOptions
   int incrementalSteps = 5; ///< continuation steps N, t_k = k / N (5: the knee of speed vs error)
   /// 0 (default): the fixed continuation above. > 0: steps by need, so that the distance of every frame
   /// to the converged path stays below tolerance x the source's bounding-box diagonal: each step is
-  /// iterated to convergence, the interpolation error of each Hermite segment is estimated at its
+  /// iterated to convergence (the last one lands on the target's nodes where they are downhill),
+  /// the interpolation error of each Hermite segment is estimated at its
   /// midpoint, and the step grows or shrinks with (tolerance / estimate)^(1/4) (the cubic's error is
   /// fourth order in the step). Frames then carry FrameDiagnostics::estimatedError.
-  /// On the bar bent by 180 degrees the worst frame is within the tolerance with the estimate 0.9-1.4x
+  /// On the bar bent by 180 degrees the worst frame is within the tolerance with the estimate 0.84-1.01x
   /// the measured error (TestAdaptiveContinuation, Benchmarks/REPORT.md); on articulated poses
   /// Gauss-Newton converges slowly in the soft modes and steps by need can fail (horse_ref -> horse-01 at
   /// 1e-2: steps below 1e-4 of the path); the automatic model then falls back to the fixed model.
