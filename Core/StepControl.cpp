@@ -94,14 +94,15 @@ Status MorphPlanImpl::computeAdaptiveStates(const ProgressCallback& progress)
     double step = std::numeric_limits<double>::infinity(), error = 0.0;
     bool accepted = false;
     std::shared_ptr<const Factorization> factor;
+    bool landed = false;
     for (int it = 0; it < maxIterations; ++it)
     {
       // The last step onto the known end where it lies downhill (Continuation.cpp, landOnTarget): this
       // iteration then assembles there for the end tangent, and its update is at round-off. The first
       // step's first iteration must assemble at x(0) for that state's tangent.
-      if (finalStep && !(it == 0 && from.v.empty()))
+      if (finalStep && !landed && !(it == 0 && from.v.empty()))
       {
-        landOnTarget(next.x);
+        landed = landOnTarget(next.x);
       }
       std::vector<Eigen::Vector3d> at;
       factor.reset(); // so that the factorisation reuses the scratch factor's storage
