@@ -441,6 +441,9 @@ int main(int argc, char** argv)
   {
     std::vector<double> levels(plan->statistics().modelLevels.begin(), plan->statistics().modelLevels.end());
     js.addList("model_levels", levels);
+    js.add("metric_change", plan->statistics().metricChange);
+    js.add("turn", plan->statistics().turn);
+    js.add("articulated", plan->statistics().articulatedModel ? 1 : 0);
     js.add("model_error", plan->statistics().modelError);
   }
   js.add("continuation_steps", double(plan->statistics().continuationSteps));

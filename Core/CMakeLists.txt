@@ -18,6 +18,7 @@ add_library(PointMorphCore STATIC
   Continuation.cpp
   StepControl.cpp
   ModelControl.cpp
+  DeformationMeasure.cpp
   PathCaches.cpp
   FrameEvaluation.cpp
   MorphPlan.cpp

@@ -172,7 +172,7 @@ Status MorphPlanImpl::computeStates(const ProgressCallback& progress)
   {
     return chooseModel(progress); // solves the path on the models it tries (ModelControl.cpp)
   }
-  const int N = solver.incrementalSteps;
+  const int N = fixedStepCount();
   const bool naive = solver.update == UpdateRule::NaiveIncrement;
   path.states.assign(std::size_t(N) + 1, StepState());
   struct Polling
@@ -215,7 +215,7 @@ Status MorphPlanImpl::computeStates(const ProgressCallback& progress)
       // factor assembled off the path is wrong in the soft (bending) modes, and with a guard (predict only
       // after a converged step) it still failed the hard cases: 5% target noise mid-frame 0.09 against
       // 0.0017, alpha/beta 1e-2 and 1 did not land (endpoint 0.24 of the diagonal).
-      const int iterations = naive ? 1 : solver.iterationsPerStep + (k == N ? solver.finalIterations : 0);
+      const int iterations = naive ? 1 : fixedIterations() + (k == N ? solver.finalIterations : 0);
       std::vector<Eigen::Vector3d> x = path.states[std::size_t(k) - 1].x;
       // At t = 1 the target is exactly reachable: iterate on until the update is below
       // FinalTolerance x diagonal (at most MaxExtraFinalIterations more), so that the last frame lands on

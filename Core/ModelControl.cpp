@@ -1,14 +1,20 @@
 // PointMorph Core, stage 4c: the automatic model (NodePlacement::Automatic, the filter's NumberOfNodes =
-// 0). The node count is chosen for SolverOptions::tolerance by an a posteriori loop: the path is solved
-// (steps by need, StepControl.cpp) on a coarse model of nodes by shape, then on one with twice the nodes,
-// and so on, until the shapes of two successive models agree to the tolerance at t = 0.25, 0.5, 0.75
-// (largest point distance after the best rigid fit). Each finer model starts from the coarser one's step
-// times and states (no step rejected on the bar and the strip). The finer of the two is kept; their
+// 0). Its first decision is made at setTarget, from the points alone (DeformationMeasure.h): where parts
+// turn against each other by more than ArticulatedTurn while the metric changes (articulated poses), the
+// interpolated forms are not those of any surface, Gauss-Newton converges only linearly along soft modes
+// and no model's path converges to a tolerance in positions; such a scene gets the articulated model
+// (AutomaticNodeLimit nodes by shape, ArticulatedNeighbours neighbours, ArticulatedSteps fixed steps of
+// ArticulatedIterations, no EstimatedError: MorphPlanImpl.h says what it was chosen on).
+// Any other scene gets an a posteriori loop over the node count, for SolverOptions::tolerance: the path is
+// solved (steps by need, StepControl.cpp) on a coarse model of nodes by shape, then on one with twice the
+// nodes, and so on, until the shapes of two successive models agree to the tolerance at t = 0.25, 0.5,
+// 0.75 (largest point distance after the best rigid fit). Each finer model starts from the coarser one's
+// step times and states (no step rejected on the bar and the strip). The finer of the two is kept; their
 // distance times the ratio of the last two distances (at least 1/2) is the node part of each frame's
 // EstimatedError, and the loop stops when that is below half the tolerance (the steps get the other half).
-// Where steps by need stall (articulated poses: AutomaticStalls tries that do not converge), the loop
-// stops with the fixed model (AutomaticNodeLimit nodes, the fixed continuation) and no estimate.
-// docs/Design.md section 2 says what it reaches (Benchmarks/REPORT.md, "The automatic model").
+// Where steps by need stall all the same (AutomaticStalls tries that do not converge), the loop stops
+// with the articulated model. docs/Design.md section 2 says what it reaches (Benchmarks/REPORT.md, "The
+// automatic model").
 #include "MorphPlanImpl.h"
 
 #include "NodeSampling.h"
@@ -35,6 +41,45 @@ double AutomaticModelData::errorAt(double t) const
   const double u = std::min(1.0, std::max(0.0, t)) * 4.0;
   const int i = std::min(3, int(std::floor(u)));
   return modelError[i] + (u - i) * (modelError[i + 1] - modelError[i]);
+}
+
+Status MorphPlanImpl::prepareAutomaticModel(const ProgressCallback& progress)
+{
+  automatic.measure = measureDeformation(plan.source, target.points);
+  automatic.articulated =
+    automatic.measure.turn > ArticulatedTurn && automatic.measure.metricChange > ArticulatedMetric;
+  stats.metricChange = automatic.measure.metricChange;
+  stats.turn = automatic.measure.turn;
+  if (automatic.articulated)
+  {
+    return useArticulatedModel(progress);
+  }
+  // The loop (chooseModel) starts from its first model at the first frame; setTarget's forms need a
+  // model now: the current one if it is a loop's (nodes with the GeometryOptions' K), else the first.
+  automatic.fixedSteps = false;
+  stats.articulatedModel = false;
+  if (!plan.surfels.empty() && stats.neighbors == std::min<int>(modelNeighbours(), int(plan.nodes0.size())))
+  {
+    return Status::success();
+  }
+  return buildReadyModel(selectNodesByClustering(plan.source, firstAutomaticNodes()), progress);
+}
+
+Status MorphPlanImpl::useArticulatedModel(const ProgressCallback& progress)
+{
+  automatic.fixedSteps = true;
+  stats.articulatedModel = true;
+  const std::size_t n = plan.source.size();
+  const std::size_t nodes = std::min(n,
+    plan.geometry.numberOfNodes > 0 ? std::min(plan.geometry.numberOfNodes, AutomaticNodeLimit)
+                                    : AutomaticNodeLimit);
+  if (!plan.surfels.empty() && plan.nodes0.size() == nodes &&
+    stats.neighbors == std::min<int>(modelNeighbours(), int(nodes)))
+  {
+    return Status::success(); // the model of the last target holds (the nodes are by shape alone)
+  }
+  clearStates();
+  return buildReadyModel(selectNodesByClustering(plan.source, nodes), progress);
 }
 
 std::size_t MorphPlanImpl::firstAutomaticNodes() const
@@ -67,9 +112,15 @@ Status MorphPlanImpl::chooseModel(const ProgressCallback& progress)
   const double tol = solver.tolerance * stats.diagonal;
   std::fill(std::begin(automatic.modelError), std::end(automatic.modelError), 0.0);
   automatic.levels.clear();
-  automatic.fixedSteps = false;
   automatic.seedTimes.clear();
   automatic.seedStates.clear();
+  if (automatic.articulated)
+  {
+    // Chosen at setTarget (prepareAutomaticModel): no loop.
+    return solveArticulatedModel(progress);
+  }
+  automatic.fixedSteps = false;
+  stats.articulatedModel = false;
   std::vector<Points> previous;
   double lastWorst = 0.0;
   std::size_t nodes = firstAutomaticNodes();
@@ -80,7 +131,7 @@ Status MorphPlanImpl::chooseModel(const ProgressCallback& progress)
       return report(
         progress, std::min(0.99, (1.0 - std::pow(0.5, level)) + f * std::pow(0.5, level + 1)), stage);
     };
-    if (plan.nodes0.size() != nodes)
+    if (plan.nodes0.size() != nodes || stats.neighbors != std::min<int>(modelNeighbours(), int(nodes)))
     {
       // The coarser path's surfel positions at each state: the finer model starts from them.
       std::vector<std::vector<double>> seedPositions;
@@ -118,37 +169,11 @@ Status MorphPlanImpl::chooseModel(const ProgressCallback& progress)
     if (solved.code == Status::Code::NumericalFailure && !automatic.fixedSteps)
     {
       // Steps by need stall (Gauss-Newton creeps along a soft, nearly isometric mode, as on articulated
-      // poses): no model's path converges to the tolerance in positions there, and finer ones do not
-      // help (horse-01 and cat-01 ran to 4096 nodes, 5x the fixed model's time). The loop stops with the
-      // fixed model: AutomaticNodeLimit nodes by shape (at most numberOfNodes) and the fixed
-      // continuation, the frames of NumberOfNodes 2048, with no EstimatedError.
-      automatic.fixedSteps = true;
-      automatic.seedTimes.clear();
-      automatic.seedStates.clear();
-      std::fill(std::begin(automatic.modelError), std::end(automatic.modelError), 0.0);
-      const std::size_t fixedNodes = std::min(n,
-        plan.geometry.numberOfNodes > 0 ? std::min(plan.geometry.numberOfNodes, AutomaticNodeLimit)
-                                        : AutomaticNodeLimit);
-      if (plan.nodes0.size() != fixedNodes)
-      {
-        clearStates();
-        if (Status s = buildReadyModel(selectNodesByClustering(plan.source, fixedNodes), scaled); !s)
-        {
-          return s;
-        }
-        if (Status s = prepareTarget(scaled); !s)
-        {
-          return s;
-        }
-        automatic.levels.push_back(fixedNodes);
-      }
-      if (Status s = computeStates(scaled); !s)
-      {
-        return s;
-      }
-      stats.modelLevels = automatic.levels;
-      stats.modelError = -1.0; // not estimated
-      return Status::success();
+      // poses that the measure did not flag): no model's path converges to the tolerance in positions
+      // there, and finer ones do not help (horse-01 and cat-01 ran to 4096 nodes, 5x the fixed model's
+      // time, before the stall rule). The loop stops with the articulated model, with no EstimatedError.
+      clearStates();
+      return solveArticulatedModel(scaled);
     }
     if (!solved)
     {
@@ -212,6 +237,34 @@ Status MorphPlanImpl::chooseModel(const ProgressCallback& progress)
     previous = std::move(current);
     nodes = std::min(cap, 2 * nodes);
   }
+}
+
+Status MorphPlanImpl::solveArticulatedModel(const ProgressCallback& progress)
+{
+  automatic.seedTimes.clear();
+  automatic.seedStates.clear();
+  std::fill(std::begin(automatic.modelError), std::end(automatic.modelError), 0.0);
+  const std::size_t before = plan.nodes0.size();
+  const int neighboursBefore = stats.neighbors;
+  if (Status s = useArticulatedModel(progress); !s)
+  {
+    return s;
+  }
+  if (plan.nodes0.size() != before || stats.neighbors != neighboursBefore)
+  {
+    if (Status s = prepareTarget(progress); !s)
+    {
+      return s;
+    }
+  }
+  automatic.levels.push_back(plan.nodes0.size());
+  if (Status s = computeStates(progress); !s)
+  {
+    return s;
+  }
+  stats.modelLevels = automatic.levels;
+  stats.modelError = -1.0; // not estimated
+  return Status::success();
 }
 
 } // namespace pointmorph

@@ -96,7 +96,8 @@ std::unique_ptr<MorphPlan> MorphPlan::build(const std::vector<double>& source, c
     if (!distribution.counted.empty() && distribution.counted.size() != distribution.points.size())
     {
       return Status::invalid("the distribution counts " + std::to_string(distribution.counted.size()) +
-        " points but outputs " + std::to_string(distribution.points.size()) + ": give one flag per output point");
+        " points but outputs " + std::to_string(distribution.points.size()) +
+        ": give one flag per output point");
     }
     if (distribution.reduce && options.placement != NodePlacement::Shape)
     {
@@ -153,6 +154,13 @@ Status MorphPlan::setTarget(const std::vector<double>& target, const ProgressCal
     if (p.plan.geometry.placement == NodePlacement::Need)
     {
       if (Status s = p.placeNodesByNeed(progress); !s)
+      {
+        return s;
+      }
+    }
+    else if (p.plan.geometry.placement == NodePlacement::Automatic)
+    {
+      if (Status s = p.prepareAutomaticModel(progress); !s)
       {
         return s;
       }

@@ -104,6 +104,12 @@ struct PlanStatistics
   /// steps by need stalled and the loop fell back to the fixed model, which it does not estimate).
   std::vector<std::size_t> modelLevels;
   double modelError = 0;
+  /// The automatic model's measure of the deformation (DeformationMeasure.h, at setTarget): the mean
+  /// metric change and the turn (radians), and whether it took the articulated model for it (2048 nodes,
+  /// 16 neighbours, 2 steps of 3 iterations, no estimate; also where the steps by need stalled).
+  double metricChange = 0;
+  double turn = 0;
+  bool articulatedModel = false;
   std::size_t frameCacheBytes =
     0; ///< memory of the frame cache (jets of the cached states), 0 if over budget
 };

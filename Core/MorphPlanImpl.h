@@ -15,6 +15,7 @@
 //   MorphPlan.cpp       the public API: validation, invalidation, exceptions
 #pragma once
 
+#include "DeformationMeasure.h"
 #include "MorphPlan.h"
 #include "RigidPlacement.h"
 #include "ShapeFunctions.h"
@@ -56,6 +57,24 @@ constexpr std::size_t AutomaticNodeLimit = 2048;
 // cat-01 stall there at an update of about the convergence limit however short the step (9 and 11 such
 // tries before the 1e-4 floor of the step, 130-190 factorisations).
 constexpr int AutomaticStalls = 2;
+// The automatic model's articulated branch (ModelControl.cpp, chooseArticulatedModel): where the target
+// turns parts of the surface against each other by more than ArticulatedTurn (radians, DeformationMeasure
+// ::turn) and changes its metric (DeformationMeasure::metricChange above ArticulatedMetric), the
+// interpolated forms have no surface that realises them, Gauss-Newton converges only linearly and the
+// steps by need stall. Measured (Benchmarks/AUTOMATIC_MODEL.md): turn 0.96-2.19 with metric change
+// 0.057-0.124 on the six horse and cat poses, which all stall; the Table 1 sphere (0.59, 0.22), torus
+// (0.34, 0.12) and the SMPL pair (0.22, 0.09) converge, and the bar and strip turn 1.5-2.5 isometrically
+// (metric change below 1e-4). Such scenes get AutomaticNodeLimit nodes by shape with
+// ArticulatedNeighbours nearest nodes per surfel and ArticulatedSteps continuation steps of
+// ArticulatedIterations Gauss-Newton iterations: the cheapest model within 1.1x the fixed model's edge
+// distortion on horse-01 and cat-01 (Benchmarks/POSE_SWEEP.md; 24 neighbours cost 1.4x the set-up and
+// 1.5x each factorisation there and buy 3-9% of the distortion; 2 iterations per step leave the
+// intermediate state 2.3x the distortion).
+constexpr double ArticulatedTurn = 0.75;
+constexpr double ArticulatedMetric = 0.01;
+constexpr int ArticulatedNeighbours = 16;
+constexpr int ArticulatedSteps = 2;
+constexpr int ArticulatedIterations = 3;
 
 inline bool report(const ProgressCallback& cb, double fraction, const char* stage)
 {
@@ -286,9 +305,15 @@ struct AutomaticModelData
   double modelError[5] = { 0.0, 0.0, 0.0, 0.0, 0.0 };
   double errorAt(double t) const;
   std::vector<std::size_t> levels; // node counts solved, the last one kept
-  // The steps by need failed (Gauss-Newton stalls along a soft mode, articulated poses): the loop stopped
-  // and fell back to the fixed model (AutomaticNodeLimit nodes by shape, SolverOptions::incrementalSteps),
-  // whose frames carry no EstimatedError.
+  // The scene's deformation, measured on the points at setTarget (DeformationMeasure.h), and whether it
+  // is articulated (ArticulatedTurn, ArticulatedMetric): then the model is the articulated one from the
+  // start, with no node loop.
+  DeformationMeasure measure;
+  bool articulated = false;
+  // The path is the articulated model's (ArticulatedSteps fixed steps of ArticulatedIterations, on
+  // AutomaticNodeLimit nodes with ArticulatedNeighbours neighbours): chosen for an articulated scene, or
+  // where the steps by need stalled (Gauss-Newton creeps along a soft mode); its frames carry no
+  // EstimatedError.
   bool fixedSteps = false;
   // The last model's path as the next one's start: its step times and, per state, the node positions
   // of the next model (its surfel positions at those points). Empty: steps chosen from scratch.
@@ -370,6 +395,20 @@ public:
     return solver.tolerance > 0.0 && solver.update != UpdateRule::NaiveIncrement && !target.rigid &&
       !automatic.fixedSteps;
   }
+  /// The fixed continuation's steps and Gauss-Newton iterations per step: the SolverOptions', or the
+  /// articulated model's (ModelControl.cpp).
+  int fixedStepCount() const { return automatic.fixedSteps ? ArticulatedSteps : solver.incrementalSteps; }
+  int fixedIterations() const
+  {
+    return automatic.fixedSteps ? ArticulatedIterations : solver.iterationsPerStep;
+  }
+  /// K, the nearest nodes per surfel of the model being built: the GeometryOptions', at most
+  /// ArticulatedNeighbours for the automatic model's articulated branch.
+  int modelNeighbours() const
+  {
+    return automatic.fixedSteps ? std::min(plan.geometry.neighborhoodSize, ArticulatedNeighbours)
+                                : plan.geometry.neighborhoodSize;
+  }
   Status computeAdaptiveStates(const ProgressCallback& progress);
   Status estimateSegmentError(const StepState& a, const StepState& b, double ta, double tb, double& error);
   // ModelControl.cpp
@@ -377,6 +416,13 @@ public:
   std::size_t firstAutomaticNodes() const;
   /// The node loop: solves the path on growing models until two agree to the tolerance.
   Status chooseModel(const ProgressCallback& progress);
+  /// At setTarget: measure the deformation, decide whether the scene is articulated, and make the model
+  /// that setTarget's forms need (the articulated one, or the loop's first).
+  Status prepareAutomaticModel(const ProgressCallback& progress);
+  /// Build (unless it is the current model) and prepare the articulated model; fixedSteps from then on.
+  Status useArticulatedModel(const ProgressCallback& progress);
+  /// The articulated model's path (fixed steps), its level recorded, no estimate.
+  Status solveArticulatedModel(const ProgressCallback& progress);
   // PathCaches.cpp
   void cacheStateJets();
   void computeEnergyRanges();

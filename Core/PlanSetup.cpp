@@ -40,16 +40,14 @@ Status MorphPlanImpl::buildPlan(const ProgressCallback& progress)
   }
   stats.diagonal = (hi - lo).norm();
   stats.surfels = n;
-  if (plan.geometry.placement == NodePlacement::Need)
+  if (plan.geometry.placement == NodePlacement::Need || plan.geometry.placement == NodePlacement::Automatic)
   {
-    return Status::success(); // the nodes follow the deformation: chosen by setTarget (placeNodesByNeed)
+    // The nodes follow the deformation: chosen by setTarget (placeNodesByNeed; prepareAutomaticModel,
+    // ModelControl.cpp, which first decides whether the scene is articulated).
+    return Status::success();
   }
   std::size_t wanted = plan.geometry.numberOfNodes;
-  if (plan.geometry.placement == NodePlacement::Automatic)
-  {
-    wanted = firstAutomaticNodes(); // the node count follows the tolerance: ModelControl.cpp
-  }
-  else if (wanted == 0)
+  if (wanted == 0)
   {
     wanted = std::min(n, AutomaticNodeLimit);
   }
@@ -182,7 +180,7 @@ Status MorphPlanImpl::buildModel(std::vector<std::size_t> nodes, const ProgressC
     plan.nodes0[i] = plan.source[plan.nodeIndex[i]];
   }
   stats.nodes = plan.nodes0.size();
-  const int K = std::min<int>(plan.geometry.neighborhoodSize, int(plan.nodes0.size()));
+  const int K = std::min<int>(modelNeighbours(), int(plan.nodes0.size()));
   stats.neighbors = K;
   if (!report(progress, 0.05, "neighbourhoods"))
   {

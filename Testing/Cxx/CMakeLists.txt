@@ -13,6 +13,7 @@ set(core_tests
   TestAdaptiveContinuation
   TestNodeSampling
   TestNodesByNeed
+  TestDeformationMeasure
   TestRigidModes
   TestMorphBar
   TestMorphStretch

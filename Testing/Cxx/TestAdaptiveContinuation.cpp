@@ -71,6 +71,13 @@ PathCheck checkPath(double angle, double tolerance, bool automatic = false)
     }
     EXPECT_GE(a.diagnostics.estimatedError, 0.0);
   }
+  if (automatic)
+  {
+    // The bend is isometric (its turn is large): not an articulated scene, the node loop's model.
+    EXPECT_FALSE(plan->statistics().articulatedModel);
+    EXPECT_LT(plan->statistics().metricChange, 1e-3);
+    EXPECT_GT(plan->statistics().turn, 0.1);
+  }
   Frame end;
   EXPECT_TRUE(plan->frame(1.0, end));
   c.endpoint = shapes::rmsAfterAlignment(end.positions, target) / diag;
@@ -195,13 +202,13 @@ TEST(AdaptiveContinuation, ToleranceOutOfRangeIsAnError)
   }
 }
 
-// On an articulated pose the steps by need stall (Gauss-Newton creeps along a soft mode: the update stays
-// at the convergence limit however short the step), and the automatic model falls back to the fixed
-// model: its frames are those of the fixed 2048-node model bit for bit, with no EstimatedError, after a
-// short loop. Measured on horse_ref -> horse-01 at Tolerance 1e-2: levels 128 (its steps converge), 256
-// (stalls), then 2048; 107 factorisations in all (the fixed model alone: 13). Before the stall rule the
-// loop solved every model up to 4096 nodes, 4.8x the fixed model's time.
-TEST(AdaptiveContinuation, AutomaticModelFallsBackWhereStepsStall)
+// An articulated pose: parts turn against each other (turn 1.39 rad on horse_ref -> horse-01) while the
+// metric changes (0.078), so the interpolated forms belong to no surface, Gauss-Newton converges only
+// linearly and steps by need stall (before the measure the loop found that on its 256-node level, at 1.5x
+// the fixed model's time). The automatic model takes the articulated model at setTarget instead: 2048
+// nodes by shape with 16 neighbours, 2 fixed steps of 3 iterations, no node loop and no EstimatedError:
+// its frames are those of that fixed model bit for bit, in half the fixed default's factorisations.
+TEST(AdaptiveContinuation, AutomaticModelTakesTheArticulatedModelOnPoses)
 {
   shapes::Mesh src, tgt;
   POINTMORPH_REQUIRE_DATA(shapes::readObj(shapes::dataPath("horse/horse_ref.obj"), src) &&
@@ -211,34 +218,65 @@ TEST(AdaptiveContinuation, AutomaticModelFallsBackWhereStepsStall)
   automatic.placement = NodePlacement::Automatic;
   SolverOptions options;
   options.tolerance = 1e-2;
+  GeometryOptions articulated;
+  articulated.numberOfNodes = 2048;
+  articulated.neighborhoodSize = 16;
+  SolverOptions twoSteps;
+  twoSteps.incrementalSteps = 2;
+  twoSteps.iterationsPerStep = 3;
   Status st;
   auto plan = MorphPlan::build(src.points, automatic, st);
-  auto fixed = MorphPlan::build(src.points, GeometryOptions(), st);
-  ASSERT_TRUE(plan && fixed) << st.message;
+  auto fixed = MorphPlan::build(src.points, articulated, st);
+  auto defaults = MorphPlan::build(src.points, GeometryOptions(), st);
+  ASSERT_TRUE(plan && fixed && defaults) << st.message;
   ASSERT_TRUE(plan->setSolverOptions(options) && plan->setTarget(tgt.points));
-  ASSERT_TRUE(fixed->setTarget(tgt.points));
-  Frame a, b;
+  ASSERT_TRUE(fixed->setSolverOptions(twoSteps) && fixed->setTarget(tgt.points));
+  ASSERT_TRUE(defaults->setTarget(tgt.points));
+  Frame a, b, c;
   ASSERT_TRUE(plan->frame(0.37, a));
   ASSERT_TRUE(fixed->frame(0.37, b));
+  ASSERT_TRUE(defaults->frame(0.37, c));
   const PlanStatistics& s = plan->statistics();
-  std::printf("horse-01, automatic at 1e-2: levels");
+  std::printf("horse-01, automatic at 1e-2: metric change %.4f, turn %.3f, articulated %d, levels",
+    s.metricChange, s.turn, int(s.articulatedModel));
   for (std::size_t l : s.modelLevels)
   {
     std::printf(" %zu", l);
   }
-  std::printf(", %d factorisations (fixed model: %d), model error %g, estimate %g\n", s.factorizations,
-    fixed->statistics().factorizations, s.modelError, a.diagnostics.estimatedError);
-  ASSERT_FALSE(s.modelLevels.empty());
+  std::printf(", K %d, %d factorisations (fixed default: %d)\n", s.neighbors, s.factorizations,
+    defaults->statistics().factorizations);
+  EXPECT_TRUE(s.articulatedModel);
+  EXPECT_NEAR(s.metricChange, 0.078, 0.005);
+  EXPECT_NEAR(s.turn, 1.39, 0.05);
+  ASSERT_EQ(s.modelLevels.size(), 1u) << "no node loop for an articulated scene";
   EXPECT_EQ(s.modelLevels.back(), 2048u);
-  EXPECT_LE(s.modelLevels.size(), 3u) << "the loop went on past the stall";
-  EXPECT_LT(s.factorizations, 150) << "the stall was found late";
   EXPECT_EQ(s.nodes, 2048u);
+  EXPECT_EQ(s.neighbors, 16);
   EXPECT_EQ(s.modelError, -1.0);
-  EXPECT_LT(a.diagnostics.estimatedError, 0.0) << "the fallback claims an estimate it does not have";
-  EXPECT_EQ(s.continuationSteps, fixed->statistics().continuationSteps);
-  EXPECT_EQ(a.positions, b.positions) << "the fallback's frames differ from the fixed model's";
+  EXPECT_LT(a.diagnostics.estimatedError, 0.0) << "the articulated model claims an estimate it does not have";
+  EXPECT_EQ(s.continuationSteps, 2);
+  EXPECT_EQ(s.factorizations, fixed->statistics().factorizations);
+  EXPECT_EQ(s.factorizations, 5); // 3 at t = 1/2, the first at t = 1 (the tangent there), the end tangent
+  EXPECT_EQ(defaults->statistics().factorizations, 10);
+  EXPECT_EQ(a.positions, b.positions) << "the articulated model's frames differ from its fixed model's";
+  EXPECT_NE(a.positions, c.positions);
   Frame end;
   ASSERT_TRUE(plan->frame(1.0, end));
   EXPECT_LT(shapes::rmsAfterAlignment(end.positions, tgt.points) / shapes::diagonal(src.points),
     morphtesting::ConvergedEndpoint);
+  // A second target that is not articulated (the source itself moved rigidly) gets the loop's model back.
+  std::vector<double> moved = src.points;
+  for (std::size_t q = 0; q < moved.size(); q += 3)
+  {
+    moved[q] += 0.1;
+  }
+  ASSERT_TRUE(plan->setTarget(moved));
+  ASSERT_TRUE(plan->frame(0.5, a));
+  EXPECT_FALSE(plan->statistics().articulatedModel);
+  EXPECT_EQ(plan->statistics().neighbors, 24);
+  EXPECT_LT(plan->statistics().metricChange, 1e-12);
+  // And the pose again: the articulated model once more, frames as before.
+  ASSERT_TRUE(plan->setTarget(tgt.points));
+  ASSERT_TRUE(plan->frame(0.37, a));
+  EXPECT_EQ(a.positions, b.positions);
 }
