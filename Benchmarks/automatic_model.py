@@ -39,6 +39,15 @@ CASES = [
      [FIXED, ("placement=auto", "tol=1e-2"), ("placement=auto", "tol=1e-3")]),
     ("cat-reference -> cat-01", ["case=cat", "pose=01"], "edge_mean",
      [FIXED, ("placement=auto", "tol=1e-2"), ("placement=auto", "tol=1e-3")]),
+    # The other poses of ../shared/data (articulated as well) and the scenes near the articulated
+    # boundary that are not (SMPL man -> woman, the Table 1 torus and sphere).
+    ("horse_ref -> horse-03", ["case=horse", "pose=03"], "edge_mean", [FIXED, ("placement=auto", "tol=1e-3")]),
+    ("horse_ref -> horse-08", ["case=horse", "pose=08"], "edge_mean", [FIXED, ("placement=auto", "tol=1e-3")]),
+    ("cat-reference -> cat-05", ["case=cat", "pose=05"], "edge_mean", [FIXED, ("placement=auto", "tol=1e-3")]),
+    ("cat-reference -> cat-07", ["case=cat", "pose=07"], "edge_mean", [FIXED, ("placement=auto", "tol=1e-3")]),
+    ("SMPL man -> woman", ["case=human"], "edge_mean", [FIXED, ("placement=auto", "tol=1e-3")]),
+    ("Table 1 torus 12000", ["case=torus"], "edge_mean", [FIXED, ("placement=auto", "tol=1e-3")]),
+    ("Table 1 sphere 10088", ["case=sphere"], "edge_mean", [FIXED, ("placement=auto", "tol=1e-3")]),
 ]
 
 NEED_CASES = [
@@ -59,9 +68,9 @@ def run(args):
 
 
 def scenes(cases):
-    print("| case | model | nodes | levels | set-up s | continuation s | total s | total / fixed | error | "
-          "error / fixed | endpoint |")
-    print("|---|---|---|---|---|---|---|---|---|---|---|")
+    print("| case | model | nodes | levels | metric change | turn | set-up s | continuation s | total s | "
+          "total / fixed | error | error / fixed | endpoint |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|")
     only = sys.argv[4].split(",") if len(sys.argv) > 4 else None  # case=... values to run
     for title, base, measure, configs in cases:
         if only and base[0].split("=")[1] not in only:
@@ -83,8 +92,13 @@ def scenes(cases):
             if fixed is None:
                 fixed = (total, err)
             levels = "/".join(str(int(v)) for v in rs[0].get("model_levels", [])) or "-"
-            print("| %s | %s | %d | %s | %.3f | %.3f | %.3f | %.2f | %.3g | %.2f | %.1e |" % (
-                title, " ".join(c), rs[0]["nodes_final"], levels, setup, cont, total, total / fixed[0], err,
+            if rs[0].get("articulated"):
+                levels += " articulated, K %d" % rs[0]["neighbors"]
+            auto = "placement=auto" in c
+            print("| %s | %s | %d | %s | %s | %s | %.3f | %.3f | %.3f | %.2f | %.3g | %.2f | %.1e |" % (
+                title, " ".join(c), rs[0]["nodes_final"], levels,
+                "%.3g" % rs[0]["metric_change"] if auto else "", "%.2f" % rs[0]["turn"] if auto else "",
+                setup, cont, total, total / fixed[0], err,
                 err / fixed[1] if fixed[1] else float("nan"), rs[0]["endpoint_inplace"]))
             sys.stdout.flush()
 

@@ -34,13 +34,17 @@ enum class NodePlacement
 {
   Shape, ///< by the source's shape alone, chosen at build()
   Need,  ///< by the deformation's need, chosen at setTarget() (the rigid-fit residual of each cluster)
-  /// The node count chosen for SolverOptions::tolerance (> 0) by an a posteriori loop (ModelControl.cpp),
-  /// at the first frame after setTarget or setSolverOptions: the path is solved (steps by need) on 128
-  /// nodes by shape, then on twice as many (started from the coarser path), until two successive
-  /// models' shapes agree to the tolerance at t = 0.25, 0.5, 0.75 (at most numberOfNodes, 0: 4096).
-  /// Where the steps by need stall (articulated poses) it falls back to the fixed model: 2048 nodes by
-  /// shape (at most numberOfNodes) and the fixed continuation, with no estimatedError.
-  /// The filter's NumberOfNodes = 0. build() makes the 128-node model, so that setTarget can run.
+  /// The model chosen for the scene (ModelControl.cpp). At setTarget the deformation is measured on the
+  /// points (DeformationMeasure.h): an articulated scene (parts turn by more than 0.75 rad against each
+  /// other while the metric changes) gets the articulated model, 2048 nodes by shape (at most
+  /// numberOfNodes) with at most 16 neighbours and 2 fixed steps of 3 iterations, with no
+  /// estimatedError: there no path converges to a tolerance on positions. Any other scene gets the node
+  /// count chosen for SolverOptions::tolerance (> 0) by an a posteriori loop, at the first frame after
+  /// setTarget or setSolverOptions: the path is solved (steps by need) on 128 nodes by shape, then on
+  /// twice as many (started from the coarser path), until two successive models' shapes agree to the
+  /// tolerance at t = 0.25, 0.5, 0.75 (at most numberOfNodes, 0: 4096); where its steps by need stall
+  /// all the same, it takes the articulated model. The filter's NumberOfNodes = 0. The nodes are chosen
+  /// at setTarget (build() makes no model, as with Need).
   Automatic
 };
 
@@ -100,7 +104,7 @@ struct SolverOptions
   /// On the bar bent by 180 degrees the worst frame is within the tolerance with the estimate 0.84-1.01x
   /// the measured error (TestAdaptiveContinuation, Benchmarks/REPORT.md); on articulated poses
   /// Gauss-Newton converges slowly in the soft modes and steps by need can fail (horse_ref -> horse-01 at
-  /// 1e-2: steps below 1e-4 of the path); the automatic model then falls back to the fixed model.
+  /// 1e-2: steps below 1e-4 of the path); the automatic model takes its articulated model there.
   /// Any value other than 0 must be in (0, 0.1] (the rule "Tolerance", Validation.cpp).
   /// With NodePlacement::Automatic the node count is chosen for it too (the filter's Tolerance).
   double tolerance = 0.0;

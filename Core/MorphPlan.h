@@ -100,8 +100,8 @@ struct PlanStatistics
   int continuationSteps = 0; ///< accepted continuation steps (with a tolerance: chosen by need)
   int rejectedSteps = 0;     ///< steps tried and rejected (with a tolerance)
   /// The automatic model (NodePlacement::Automatic): the node counts it solved, the last one kept, and
-  /// the largest frame distance between the last two (over the diagonal; 0 with one model; -1 when the
-  /// steps by need stalled and the loop fell back to the fixed model, which it does not estimate).
+  /// the largest frame distance between the last two (over the diagonal; 0 with one model; -1 with the
+  /// articulated model, which it does not estimate).
   std::vector<std::size_t> modelLevels;
   double modelError = 0;
   /// The automatic model's measure of the deformation (DeformationMeasure.h, at setTarget): the mean

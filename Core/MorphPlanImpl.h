@@ -50,14 +50,15 @@ constexpr int MaxExtraFinalIterations = 20;
 // continuation steps (StepControl.cpp).
 constexpr double AutomaticNodeShare = 0.5;
 // The fixed model's node count (numberOfNodes = 0 in Core, the filter's NumberOfNodes 2048): every point
-// up to this many, else this many nodes by shape; also the automatic model's fallback (ModelControl.cpp).
+// up to this many, else this many nodes by shape; also the automatic model's articulated model's.
 constexpr std::size_t AutomaticNodeLimit = 2048;
 // The automatic model gives up the steps by need at this many Gauss-Newton tries that did not converge
-// (StepControl.cpp): the bar, the strip and the dented torus have none at any tolerance; horse-01 and
-// cat-01 stall there at an update of about the convergence limit however short the step (9 and 11 such
-// tries before the 1e-4 floor of the step, 130-190 factorisations).
+// (StepControl.cpp), and takes the articulated model: the bar, the strip and the dented torus have none
+// at any tolerance; horse-01 and cat-01 (now articulated by their measure, so no loop) stall there at an
+// update of about the convergence limit however short the step (9 and 11 such tries before the 1e-4 floor of
+// the step, 130-190 factorisations).
 constexpr int AutomaticStalls = 2;
-// The automatic model's articulated branch (ModelControl.cpp, chooseArticulatedModel): where the target
+// The automatic model's articulated branch (ModelControl.cpp, prepareAutomaticModel): where the target
 // turns parts of the surface against each other by more than ArticulatedTurn (radians, DeformationMeasure
 // ::turn) and changes its metric (DeformationMeasure::metricChange above ArticulatedMetric), the
 // interpolated forms have no surface that realises them, Gauss-Newton converges only linearly and the

@@ -161,7 +161,7 @@ Status MorphPlanImpl::computeAdaptiveStates(const ProgressCallback& progress)
       stalls += converges ? 0 : 1;
       if (automatic.choosing && stalls >= AutomaticStalls)
       {
-        // The automatic model (ModelControl.cpp) falls back to the fixed model: on the poses where steps
+        // The automatic model (ModelControl.cpp) takes the articulated model: on the poses where steps
         // stall, shorter steps stall as well (the update stays at the limit down to steps of 2e-4).
         return Status::numerical("the continuation does not converge to the path tolerance (a soft mode)");
       }

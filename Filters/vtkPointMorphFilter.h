@@ -124,7 +124,9 @@ public:
   /**
    * Number of simulation nodes, chosen by hierarchical clustering (default 2048: every point up to
    * 2048 points, 2048 nodes above; at least NeighborhoodSize + 1), with IncrementalSteps fixed steps.
-   * 0: the automatic model, whose nodes and continuation steps are chosen for Tolerance.
+   * 0: the automatic model, whose nodes and continuation steps are chosen for Tolerance; an
+   * articulated pose (parts turn against each other while the surface stretches) gets 2048 nodes with
+   * at most 16 neighbours and 2 steps of 3 iterations instead, without EstimatedError.
    */
   vtkSetMacro(NumberOfNodes, vtkIdType);
   vtkGetMacro(NumberOfNodes, vtkIdType);

@@ -250,9 +250,10 @@
           Fewer nodes are faster; every point is still evaluated from the nodes. At least
           NeighborhoodSize + 1. 0 chooses the automatic model: the plan picks the node count and the
           continuation steps so that every frame is within Tolerance of the converged path (faster
-          where only part of the surface deforms; on articulated poses, where the steps cannot
-          converge to a tolerance on positions, it falls back to the default 2048 nodes and 5 steps,
-          without EstimatedError, Benchmarks/REPORT.md).
+          where only part of the surface deforms; an articulated pose, where parts turn against each
+          other while the surface stretches and no path converges to a tolerance on positions, gets
+          2048 nodes with at most 16 neighbours and 2 steps of 3 iterations, without EstimatedError,
+          Benchmarks/REPORT.md).
         </Documentation>
         <Hints>
           <!-- only the Physical method (0) uses it: hidden with Method Linear -->
@@ -285,8 +286,9 @@
           With NumberOfNodes = 0 (the automatic model): the wanted distance of every frame to the
           converged path, relative to the Input's bounding-box diagonal (default 1e-3, in (0, 0.1]).
           The plan chooses the continuation steps and the number of nodes to meet it; the field data
-          EstimatedError of each frame is its estimate, in the same units. Unused with NumberOfNodes
-          greater than 0.
+          EstimatedError of each frame is its estimate, in the same units. An articulated pose gets
+          the articulated model whatever the tolerance, and no EstimatedError (see NumberOfNodes).
+          Unused with NumberOfNodes greater than 0.
         </Documentation>
         <Hints>
           <!-- only the automatic model (NumberOfNodes = 0) uses it -->
