@@ -204,6 +204,14 @@ int main(int argc, char** argv)
     {
       flat = src.points;
     }
+    // stretch=S (the bar): the target stretched by S along the bar before the bend, a morph whose
+    // metric changes everywhere alike (no exact path: pathref=exact does not apply).
+    const double stretch = args.real("stretch", 1.0);
+    if (name == "bar" && stretch != 1.0)
+    {
+      tgt = shapes::bendBar(shapes::stretchX(src.points, stretch), barCurvature);
+      barCurvature = 0.0;
+    }
   }
   else
   {
@@ -322,6 +330,7 @@ int main(int argc, char** argv)
   geo.needFloor = args.real("floor", geo.needFloor);
   geo.needStop = args.real("stop", geo.needStop);
   geo.neighborhoodSize = int(args.num("K", geo.neighborhoodSize));
+  geo.detectArticulation = args.get("articulation", "1") != "0";
   geo.numberOfQuadraturePoints = std::size_t(args.num("quad", 0));
   geo.basis = args.get("basis", "quadratic") == "linear" ? Basis::Linear : Basis::Quadratic;
   SolverOptions so;
@@ -443,6 +452,7 @@ int main(int argc, char** argv)
     js.addList("model_levels", levels);
     js.add("metric_change", plan->statistics().metricChange);
     js.add("turn", plan->statistics().turn);
+    js.add("metric_median", plan->statistics().metricMedian);
     js.add("articulated", plan->statistics().articulatedModel ? 1 : 0);
     js.add("model_error", plan->statistics().modelError);
   }

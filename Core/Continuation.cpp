@@ -17,7 +17,7 @@ namespace pointmorph
 
 Status MorphPlanImpl::gaussNewtonStep(std::vector<Eigen::Vector3d>& x, double t, double tPrevious, bool naive,
   std::shared_ptr<const Factorization>* assembled, std::vector<Eigen::Vector3d>* assembledAt,
-  double* stepSize)
+  double* stepSize, double* fidelity)
 {
   Eigen::VectorXd f, dx;
   std::shared_ptr<const Factorization> fresh;
@@ -78,9 +78,15 @@ Status MorphPlanImpl::gaussNewtonStep(std::vector<Eigen::Vector3d>& x, double t,
       " diagonals): check the correspondence, or raise "
       "IncrementalSteps or Thickness");
   }
+  const double before = fidelity ? energy(x, t) : 0.0;
   for (std::size_t I = 0; I < x.size(); ++I)
   {
     x[I] += dx.segment<3>(Eigen::Index(3 * I));
+  }
+  if (fidelity)
+  {
+    const double after = energy(x, t), predicted = 0.5 * f.dot(dx);
+    *fidelity = predicted > 0.01 * after ? (before - after) / predicted : 1.0;
   }
   if (stepSize)
   {
@@ -240,11 +246,23 @@ Status MorphPlanImpl::computeStates(const ProgressCallback& progress)
         std::vector<Eigen::Vector3d> at;
         const bool startTangent = it == 0; // this factor is assembled at x_{k-1}
         const bool keep = !naive && (startTangent || finalStep);
-        if (Status s =
-              gaussNewtonStep(x, t, tPrev, naive, keep ? &factor : nullptr, keep ? &at : nullptr, &step);
+        // The articulated model's settling check (ArticulatedSettle): the last iteration of a step
+        // before the end, while one more step is allowed.
+        const bool settling =
+          automatic.fixedSteps && !finalStep && it + 1 == iterations && N < ArticulatedMaxSteps;
+        double fidelity = 1.0;
+        if (Status s = gaussNewtonStep(x, t, tPrev, naive, keep ? &factor : nullptr, keep ? &at : nullptr,
+              &step, settling ? &fidelity : nullptr);
             !s)
         {
           return s;
+        }
+        if (settling && !(std::abs(1.0 - fidelity) <= ArticulatedSettle))
+        {
+          // Not settled: solved again with one more step (ModelControl.cpp, solveArticulatedModel).
+          automatic.moreSteps = true;
+          clearStates();
+          return Status::success();
         }
         if (keep && startTangent)
         {

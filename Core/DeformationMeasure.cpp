@@ -36,7 +36,7 @@ DeformationMeasure measureDeformation(
   {
     return measure;
   }
-  const int k = std::min<int>(neighbours + 1, int(n)); // the point itself comes first
+  const int k = int(std::min<std::size_t>(std::size_t(std::max(neighbours, 1)) + 1, n)); // itself first
   const PointIndex index(source);
   const Eigen::Matrix3d whole = kabsch(source, target).rotation;
   // Both are statistics of the whole: measured at up to MeasuredPoints points evenly spread over the
@@ -76,6 +76,9 @@ DeformationMeasure measureDeformation(
     total += s;
   }
   measure.metricChange = total / double(m);
+  const std::size_t mid = m / 2;
+  std::nth_element(stretch.begin(), stretch.begin() + std::ptrdiff_t(mid), stretch.end());
+  measure.metricMedian = stretch[mid];
   const std::size_t at = std::min(m - 1, std::size_t(std::floor(0.95 * double(m))));
   std::nth_element(angle.begin(), angle.begin() + std::ptrdiff_t(at), angle.end());
   measure.turn = angle[at];

@@ -16,6 +16,9 @@ struct DeformationMeasure
   /// source (l_S, l_T: the edge's length in source and target): 0 for an isometric deformation (rigid
   /// motion, pure bending), about the mean strain where the surface stretches or shrinks.
   double metricChange = 0.0;
+  /// The median over the points of the same per-point mean: near metricChange where the surface
+  /// stretches everywhere alike, far below it where the change is concentrated (joints).
+  double metricMedian = 0.0;
   /// The 95th percentile over the points of the angle (radians) between the rotation that best fits each
   /// point's neighbourhood (Kabsch) and the rotation that best fits the whole: how far the path turns.
   double turn = 0.0;

@@ -46,23 +46,30 @@ double AutomaticModelData::errorAt(double t) const
 Status MorphPlanImpl::prepareAutomaticModel(const ProgressCallback& progress)
 {
   automatic.measure = measureDeformation(plan.source, target.points);
-  automatic.articulated =
-    automatic.measure.turn > ArticulatedTurn && automatic.measure.metricChange > ArticulatedMetric;
-  stats.metricChange = automatic.measure.metricChange;
-  stats.turn = automatic.measure.turn;
+  const DeformationMeasure& d = automatic.measure;
+  automatic.articulated = plan.geometry.detectArticulation && d.turn > ArticulatedTurn &&
+    d.metricChange > ArticulatedMetric && d.metricMedian < ArticulatedConcentration * d.metricChange;
+  stats.metricChange = d.metricChange;
+  stats.metricMedian = d.metricMedian;
+  stats.turn = d.turn;
+  stats.modelLevels.clear(); // until the first frame solves this target's path
+  stats.modelError = 0.0;
   if (automatic.articulated)
   {
     return useArticulatedModel(progress);
   }
   // The loop (chooseModel) starts from its first model at the first frame; setTarget's forms need a
-  // model now: the current one if it is a loop's (nodes with the GeometryOptions' K), else the first.
+  // model now: the current one if it is the loop's first (which the loop would build again), else that.
+  const bool wasArticulated = automatic.fixedSteps;
   automatic.fixedSteps = false;
   stats.articulatedModel = false;
-  if (!plan.surfels.empty() && stats.neighbors == std::min<int>(modelNeighbours(), int(plan.nodes0.size())))
+  const std::size_t first = firstAutomaticNodes();
+  if (!plan.surfels.empty() && !wasArticulated && plan.nodes0.size() == first &&
+    stats.neighbors == std::min<int>(modelNeighbours(), int(first)))
   {
     return Status::success();
   }
-  return buildReadyModel(selectNodesByClustering(plan.source, firstAutomaticNodes()), progress);
+  return buildReadyModel(selectNodesByClustering(plan.source, first), progress);
 }
 
 Status MorphPlanImpl::useArticulatedModel(const ProgressCallback& progress)
@@ -258,9 +265,18 @@ Status MorphPlanImpl::solveArticulatedModel(const ProgressCallback& progress)
     }
   }
   automatic.levels.push_back(plan.nodes0.size());
-  if (Status s = computeStates(progress); !s)
+  // ArticulatedSteps steps, one more for as long as a state does not settle (Continuation.cpp).
+  for (automatic.articulatedSteps = ArticulatedSteps;; ++automatic.articulatedSteps)
   {
-    return s;
+    automatic.moreSteps = false;
+    if (Status s = computeStates(progress); !s)
+    {
+      return s;
+    }
+    if (!automatic.moreSteps)
+    {
+      break;
+    }
   }
   stats.modelLevels = automatic.levels;
   stats.modelError = -1.0; // not estimated

@@ -59,6 +59,10 @@ struct GeometryOptions
   double needFloor = 1.0;
   double needStop = 5e-3;
   int neighborhoodSize = 24; ///< K nearest nodes per surfel (the quadratic basis needs >= 6, at most 256)
+  /// With NodePlacement::Automatic: measure the scene at setTarget and give an articulated one the
+  /// articulated model at once (ModelControl.cpp). false: always the node loop first (where its steps
+  /// stall it still takes the articulated model); for comparisons and tests.
+  bool detectArticulation = true;
   /// Quadrature points of the energy: 0 = automatic (every surfel when all points are nodes, else
   /// 2 per node chosen by clustering, weighted by the area they stand for).
   std::size_t numberOfQuadraturePoints = 0;
@@ -140,6 +144,7 @@ inline bool operator==(const GeometryOptions& a, const GeometryOptions& b)
 {
   return a.numberOfNodes == b.numberOfNodes && a.placement == b.placement && a.needFloor == b.needFloor &&
     a.needStop == b.needStop && a.neighborhoodSize == b.neighborhoodSize &&
+    a.detectArticulation == b.detectArticulation &&
     a.numberOfQuadraturePoints == b.numberOfQuadraturePoints && a.basis == b.basis &&
     a.conditionLimit == b.conditionLimit && a.areas == b.areas &&
     a.singlePrecisionSurfels == b.singlePrecisionSurfels;

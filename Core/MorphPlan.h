@@ -108,6 +108,7 @@ struct PlanStatistics
   /// metric change and the turn (radians), and whether it took the articulated model for it (2048 nodes,
   /// 16 neighbours, 2 steps of 3 iterations, no estimate; also where the steps by need stalled).
   double metricChange = 0;
+  double metricMedian = 0;
   double turn = 0;
   bool articulatedModel = false;
   std::size_t frameCacheBytes =

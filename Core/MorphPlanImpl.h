@@ -59,23 +59,37 @@ constexpr std::size_t AutomaticNodeLimit = 2048;
 // the step, 130-190 factorisations).
 constexpr int AutomaticStalls = 2;
 // The automatic model's articulated branch (ModelControl.cpp, prepareAutomaticModel): where the target
-// turns parts of the surface against each other by more than ArticulatedTurn (radians, DeformationMeasure
-// ::turn) and changes its metric (DeformationMeasure::metricChange above ArticulatedMetric), the
-// interpolated forms have no surface that realises them, Gauss-Newton converges only linearly and the
-// steps by need stall. Measured (Benchmarks/AUTOMATIC_MODEL.md): turn 0.96-2.19 with metric change
-// 0.057-0.124 on the six horse and cat poses, which all stall; the Table 1 sphere (0.59, 0.22), torus
-// (0.34, 0.12) and the SMPL pair (0.22, 0.09) converge, and the bar and strip turn 1.5-2.5 isometrically
-// (metric change below 1e-4). Such scenes get AutomaticNodeLimit nodes by shape with
-// ArticulatedNeighbours nearest nodes per surfel and ArticulatedSteps continuation steps of
-// ArticulatedIterations Gauss-Newton iterations: the cheapest model within 1.1x the fixed model's edge
-// distortion on horse-01 and cat-01 (Benchmarks/POSE_SWEEP.md; 24 neighbours cost 1.4x the set-up and
-// 1.5x each factorisation there and buy 3-9% of the distortion; 2 iterations per step leave the
-// intermediate state 2.3x the distortion).
+// turns parts of the surface against each other by more than ArticulatedTurn (radians,
+// DeformationMeasure::turn) while its metric changes (metricChange above ArticulatedMetric) at some
+// places and not at others (metricMedian below ArticulatedConcentration x metricChange: joints between
+// nearly rigid parts), the interpolated forms have no surface that realises them, Gauss-Newton converges
+// only linearly and the steps by need stall. A metric that changes everywhere alike with the bend (a bar
+// stretched 5% and bent 180 degrees: median 0.98 of the mean) stays compatible and on the loop, where
+// its steps converge. Measured (docs/Design.md section 2, Benchmarks/AUTOMATIC_MODEL.md): turn 0.96-2.20,
+// metric change 0.058-0.126 with median 0.16-0.38 of it on the six horse and cat poses, which all stall;
+// the Table 1 sphere (turn 0.59, metric 0.22, median 1.12 of it), torus (0.34, 0.12, 0.78), the SMPL
+// pair (0.22, 0.09, 1.02) and the stretched bars (1.34-1.79, 0.025-0.095, 0.97-0.98) converge, and the
+// bar and strip turn 1.5-2.4 isometrically (metric change below 1e-3). Such scenes get
+// AutomaticNodeLimit nodes by shape with ArticulatedNeighbours nearest nodes per surfel and
+// ArticulatedSteps continuation steps of ArticulatedIterations Gauss-Newton iterations: the cheapest
+// model within 1.1x the fixed model's edge distortion on horse-01 and cat-01 (Benchmarks/POSE_SWEEP.md;
+// 24 neighbours cost 1.4x the set-up and 1.5x each factorisation there and buy 3-9% of the distortion; 2
+// iterations per step leave the intermediate state 2.3x the distortion).
 constexpr double ArticulatedTurn = 0.75;
 constexpr double ArticulatedMetric = 0.01;
+constexpr double ArticulatedConcentration = 0.5;
 constexpr int ArticulatedNeighbours = 16;
 constexpr int ArticulatedSteps = 2;
 constexpr int ArticulatedIterations = 3;
+// Steps by need in the articulated model (Continuation.cpp): the last iteration of each intermediate
+// step measures its fidelity (the energy's actual decrease over the update against the quadratic
+// model's, gaussNewtonStep); where it is off by more than ArticulatedSettle the state has not settled
+// (the energy is still far from quadratic over the update) and the path is solved again with one step
+// more, up to ArticulatedMaxSteps. Measured at the third iteration of t = 1/2 (Benchmarks/POSE_SWEEP.md):
+// 1 - fidelity 0.003-0.009 on horse-08, -03, -01 and 0.021 on cat-01 (2 steps within 1.09x the fixed
+// default's distortion) against 0.041 on cat-07 and 0.071 on cat-05 (1.23x and 1.55x with 2 steps).
+constexpr double ArticulatedSettle = 0.03;
+constexpr int ArticulatedMaxSteps = 3;
 
 inline bool report(const ProgressCallback& cb, double fraction, const char* stage)
 {
@@ -311,6 +325,10 @@ struct AutomaticModelData
   // start, with no node loop.
   DeformationMeasure measure;
   bool articulated = false;
+  // The articulated model's step count (ArticulatedSteps, one more each time a state did not settle) and
+  // whether the last solve asked for one more.
+  int articulatedSteps = ArticulatedSteps;
+  bool moreSteps = false;
   // The path is the articulated model's (ArticulatedSteps fixed steps of ArticulatedIterations, on
   // AutomaticNodeLimit nodes with ArticulatedNeighbours neighbours): chosen for an articulated scene, or
   // where the steps by need stalled (Gauss-Newton creeps along a soft mode); its frames carry no
@@ -380,9 +398,13 @@ public:
 
   // Continuation.cpp
   Status computeStates(const ProgressCallback& progress);
+  /// One Gauss-Newton iteration at t from x (updated in place). Optional outputs: the factor and the
+  /// configuration it was assembled at, the largest node update, and fidelity: the energy's actual
+  /// decrease over the update against the one the quadratic model predicts (1/2 f . dx), or 1 where the
+  /// prediction is below 1% of the energy left (converged); it costs two energy evaluations.
   Status gaussNewtonStep(std::vector<Eigen::Vector3d>& x, double t, double tPrevious, bool naive,
     std::shared_ptr<const Factorization>* assembled, std::vector<Eigen::Vector3d>* assembledAt = nullptr,
-    double* stepSize = nullptr);
+    double* stepSize = nullptr, double* fidelity = nullptr);
   Status tangent(
     const std::vector<Eigen::Vector3d>& at, const Factorization& factor, std::vector<Eigen::Vector3d>& v);
   /// At t = 1: replace x by the target's own nodes placed on x, where the t = 1 energy falls all the way
@@ -398,7 +420,10 @@ public:
   }
   /// The fixed continuation's steps and Gauss-Newton iterations per step: the SolverOptions', or the
   /// articulated model's (ModelControl.cpp).
-  int fixedStepCount() const { return automatic.fixedSteps ? ArticulatedSteps : solver.incrementalSteps; }
+  int fixedStepCount() const
+  {
+    return automatic.fixedSteps ? automatic.articulatedSteps : solver.incrementalSteps;
+  }
   int fixedIterations() const
   {
     return automatic.fixedSteps ? ArticulatedIterations : solver.iterationsPerStep;

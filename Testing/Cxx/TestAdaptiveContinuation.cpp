@@ -30,10 +30,13 @@ struct PathCheck
 // their own t (frameIterations), at t = 0.05, 0.15, ..., 0.95. Distances over the diagonal.
 // automatic: the automatic model (NodePlacement::Automatic) chooses the nodes as well; the reference is
 // then the finest model (every point a node) converged at each t.
-PathCheck checkPath(double angle, double tolerance, bool automatic = false)
+// stretch: the target is stretched by it along the bar before the bend (a metric that changes everywhere
+// alike).
+PathCheck checkPath(double angle, double tolerance, bool automatic = false, double stretch = 1.0)
 {
   const shapes::Mesh bar = shapes::barGrid(40, 8, 1.0, 0.2);
-  const shapes::Points target = shapes::bendBar(bar.points, angle);
+  const shapes::Points target =
+    shapes::bendBar(stretch == 1.0 ? bar.points : shapes::stretchX(bar.points, stretch), angle);
   const double diag = shapes::diagonal(bar.points);
   SolverOptions adaptive;
   adaptive.tolerance = tolerance;
@@ -73,10 +76,21 @@ PathCheck checkPath(double angle, double tolerance, bool automatic = false)
   }
   if (automatic)
   {
-    // The bend is isometric (its turn is large): not an articulated scene, the node loop's model.
-    EXPECT_FALSE(plan->statistics().articulatedModel);
-    EXPECT_LT(plan->statistics().metricChange, 1e-3);
-    EXPECT_GT(plan->statistics().turn, 0.1);
+    // The bend turns by far more than an articulated scene's 0.75 rad, but its metric does not change
+    // (isometric) or changes everywhere alike (stretched): not articulated, the node loop's model.
+    const PlanStatistics& s = plan->statistics();
+    EXPECT_FALSE(s.articulatedModel);
+    EXPECT_GT(s.turn, 1.0);
+    if (stretch == 1.0)
+    {
+      EXPECT_LT(s.metricChange, 1e-3);
+    }
+    else
+    {
+      EXPECT_NEAR(s.metricChange, 0.5 * std::abs(std::log(stretch)), 0.3 * std::abs(std::log(stretch)))
+        << "about half the edges run along the bar";
+      EXPECT_GT(s.metricMedian, 0.8 * s.metricChange) << "the stretch is everywhere alike";
+    }
   }
   Frame end;
   EXPECT_TRUE(plan->frame(1.0, end));
@@ -105,6 +119,23 @@ TEST(AdaptiveContinuation, HonoursTheToleranceWithAnHonestEstimate)
     EXPECT_LT(c.estimateAtWorst, c.worstError * 3.0);
     EXPECT_GE(c.steps, previousSteps) << "a tighter tolerance took fewer steps";
     previousSteps = c.steps;
+    EXPECT_LT(c.endpoint, morphtesting::ConvergedEndpoint);
+  }
+}
+
+// A bend whose metric changes too: the bar stretched 5% along its length and bent by 180 degrees (found
+// by review: before the measure looked at where the metric changes, this scene took the articulated
+// model and missed Tolerance 1e-4 5.5x, with no estimate). Its steps by need converge: the node loop
+// meets the tolerance. Measured: 1e-3: 320 nodes (every point), 6 steps, worst 5.3e-5, estimate 2.0e-4;
+// 1e-4: 15 steps, worst 4.6e-5, estimate 2.7e-4 (high: with every point a node the loop stops at its
+// cap, and its node part is half the distance between the last two models).
+TEST(AdaptiveContinuation, AutomaticModelHonoursTheToleranceOnAStretchedBend)
+{
+  for (double tolerance : { 1e-3, 1e-4 })
+  {
+    const PathCheck c = checkPath(3.14159265358979323846, tolerance, true, 1.05);
+    EXPECT_LE(c.worstError, tolerance);
+    EXPECT_GT(c.estimateAtWorst, c.worstError / 3.0) << "the estimate is low";
     EXPECT_LT(c.endpoint, morphtesting::ConvergedEndpoint);
   }
 }
@@ -278,5 +309,102 @@ TEST(AdaptiveContinuation, AutomaticModelTakesTheArticulatedModelOnPoses)
   // And the pose again: the articulated model once more, frames as before.
   ASSERT_TRUE(plan->setTarget(tgt.points));
   ASSERT_TRUE(plan->frame(0.37, a));
+  EXPECT_EQ(a.positions, b.positions);
+}
+
+// The articulated model's steps by need (ArticulatedSettle): on cat-reference -> cat-07 the state at
+// t = 1/2 has not settled after its 3 iterations (the energy fell 0.959 of what the quadratic model
+// predicted over the last update, off by more than 0.03), so the path is solved again with 3 steps (the
+// most): the frames of the fixed 2048-node, K 16, 3 x 3 model bit for bit, in its 8 factorisations plus
+// the 3 of the unsettled try. Measured (Benchmarks/AUTOMATIC_MODEL.md): with 2 steps cat-07 had 1.23x
+// the fixed default's edge distortion, with 3 0.99x.
+TEST(AdaptiveContinuation, ArticulatedModelTakesAStepMoreWhereAStateDoesNotSettle)
+{
+  shapes::Mesh src, tgt;
+  POINTMORPH_REQUIRE_DATA(shapes::readObj(shapes::dataPath("cat/cat-reference.obj"), src) &&
+      shapes::readObj(shapes::dataPath("cat/cat-07.obj"), tgt),
+    "cat/cat-reference.obj and cat/cat-07.obj");
+  GeometryOptions automatic;
+  automatic.placement = NodePlacement::Automatic;
+  SolverOptions options;
+  options.tolerance = 1e-3;
+  GeometryOptions articulated;
+  articulated.numberOfNodes = 2048;
+  articulated.neighborhoodSize = 16;
+  SolverOptions threeSteps;
+  threeSteps.incrementalSteps = 3;
+  threeSteps.iterationsPerStep = 3;
+  Status st;
+  auto plan = MorphPlan::build(src.points, automatic, st);
+  auto fixed = MorphPlan::build(src.points, articulated, st);
+  ASSERT_TRUE(plan && fixed) << st.message;
+  ASSERT_TRUE(plan->setSolverOptions(options) && plan->setTarget(tgt.points));
+  ASSERT_TRUE(fixed->setSolverOptions(threeSteps) && fixed->setTarget(tgt.points));
+  Frame a, b;
+  ASSERT_TRUE(plan->frame(0.37, a));
+  ASSERT_TRUE(fixed->frame(0.37, b));
+  const PlanStatistics& s = plan->statistics();
+  std::printf("cat-07: articulated %d, %d steps, %d factorisations (fixed 3 x 3: %d)\n",
+    int(s.articulatedModel), s.continuationSteps, s.factorizations, fixed->statistics().factorizations);
+  EXPECT_TRUE(s.articulatedModel);
+  EXPECT_EQ(s.continuationSteps, 3);
+  EXPECT_EQ(fixed->statistics().factorizations, 8);
+  EXPECT_EQ(s.factorizations, 8 + 3);
+  EXPECT_EQ(a.positions, b.positions);
+  Frame end;
+  ASSERT_TRUE(plan->frame(1.0, end));
+  EXPECT_LT(shapes::rmsAfterAlignment(end.positions, tgt.points) / shapes::diagonal(src.points),
+    morphtesting::ConvergedEndpoint);
+}
+
+// The stall rule, the articulated model's second way in: with the measure off (detectArticulation) the
+// node loop runs on horse-01, its steps by need stall on the second level, and the loop takes the
+// articulated model: the same frames as when the measure chose it. Measured: levels 128 (its steps
+// converge), 256 (stalls), then 2048.
+TEST(AdaptiveContinuation, AutomaticModelTakesTheArticulatedModelWhereStepsStall)
+{
+  shapes::Mesh src, tgt;
+  POINTMORPH_REQUIRE_DATA(shapes::readObj(shapes::dataPath("horse/horse_ref.obj"), src) &&
+      shapes::readObj(shapes::dataPath("horse/horse-01.obj"), tgt),
+    "horse/horse_ref.obj and horse/horse-01.obj");
+  GeometryOptions looping;
+  looping.placement = NodePlacement::Automatic;
+  looping.detectArticulation = false;
+  GeometryOptions measuring;
+  measuring.placement = NodePlacement::Automatic;
+  SolverOptions options;
+  options.tolerance = 1e-2;
+  Status st;
+  auto plan = MorphPlan::build(src.points, looping, st);
+  auto measured = MorphPlan::build(src.points, measuring, st);
+  ASSERT_TRUE(plan && measured) << st.message;
+  ASSERT_TRUE(plan->setSolverOptions(options) && plan->setTarget(tgt.points));
+  ASSERT_TRUE(measured->setSolverOptions(options) && measured->setTarget(tgt.points));
+  Frame a, b;
+  ASSERT_TRUE(plan->frame(0.37, a));
+  ASSERT_TRUE(measured->frame(0.37, b));
+  const PlanStatistics& s = plan->statistics();
+  std::printf("horse-01, the loop at 1e-2: levels");
+  for (std::size_t l : s.modelLevels)
+  {
+    std::printf(" %zu", l);
+  }
+  std::printf(
+    ", %d factorisations (measured: %d)\n", s.factorizations, measured->statistics().factorizations);
+  ASSERT_GE(s.modelLevels.size(), 2u) << "the loop did not run";
+  EXPECT_LE(s.modelLevels.size(), 3u) << "the loop went on past the stall";
+  EXPECT_EQ(s.modelLevels.back(), 2048u);
+  EXPECT_TRUE(s.articulatedModel);
+  EXPECT_EQ(s.neighbors, 16);
+  EXPECT_EQ(s.modelError, -1.0);
+  EXPECT_LT(a.diagnostics.estimatedError, 0.0);
+  EXPECT_EQ(s.continuationSteps, measured->statistics().continuationSteps);
+  EXPECT_GT(s.factorizations, measured->statistics().factorizations);
+  EXPECT_EQ(a.positions, b.positions) << "the stall's articulated model differs from the measured one's";
+  // New solver options clear the states: the loop runs again and stalls again, to the same frames.
+  options.tolerance = 5e-3;
+  ASSERT_TRUE(plan->setSolverOptions(options));
+  ASSERT_TRUE(plan->frame(0.37, a));
+  EXPECT_EQ(plan->statistics().modelLevels.back(), 2048u);
   EXPECT_EQ(a.positions, b.positions);
 }
