@@ -730,8 +730,12 @@ bool vtkPointMorphFilter::PhysicalFrame(
     vtkWarningMacro("The morph did not reach the Target: at t = 1 a point is "
       << endpoint << " of the bounding-box diagonal from its Target point (field data EndpointError). "
       << "Gauss-Newton stopped in another minimum of the shell energy: a Target that passes through "
-         "itself, or a change too large for the continuation. Raise IncrementalSteps or "
-         "IterationsPerStep, or use a Target the surface can reach without passing through itself.");
+         "itself, or a change too large for the continuation. "
+      << (this->NumberOfNodes == 0
+             ? "The automatic model (NumberOfNodes = 0) chooses its own steps: give NumberOfNodes > 0 "
+               "and raise IncrementalSteps or IterationsPerStep, "
+             : "Raise IncrementalSteps or IterationsPerStep, ")
+      << "or use a Target the surface can reach without passing through itself.");
   }
   return computed;
 }
