@@ -36,9 +36,10 @@ enum class NodePlacement
   Need,  ///< by the deformation's need, chosen at setTarget() (the rigid-fit residual of each cluster)
   /// The model chosen for the scene (ModelControl.cpp). At setTarget the deformation is measured on the
   /// points (DeformationMeasure.h): an articulated scene (parts turn by more than 0.75 rad against each
-  /// other while the metric changes) gets the articulated model, 2048 nodes by shape (at most
-  /// numberOfNodes) with at most 16 neighbours and 2 fixed steps of 3 iterations, with no
-  /// estimatedError: there no path converges to a tolerance on positions. Any other scene gets the node
+  /// other while the metric changes at the joints only) gets the articulated model, 2048 nodes by shape
+  /// (at most numberOfNodes) with at most 16 neighbours and 2 steps of 3 iterations (3 steps where the
+  /// middle state does not settle, Continuation.cpp), with no estimatedError: there no path converges
+  /// to a tolerance on positions. Any other scene gets the node
   /// count chosen for SolverOptions::tolerance (> 0) by an a posteriori loop, at the first frame after
   /// setTarget or setSolverOptions: the path is solved (steps by need) on 128 nodes by shape, then on
   /// twice as many (started from the coarser path), until two successive models' shapes agree to the

@@ -106,7 +106,7 @@ struct PlanStatistics
   double modelError = 0;
   /// The automatic model's measure of the deformation (DeformationMeasure.h, at setTarget): the mean
   /// metric change and the turn (radians), and whether it took the articulated model for it (2048 nodes,
-  /// 16 neighbours, 2 steps of 3 iterations, no estimate; also where the steps by need stalled).
+  /// 16 neighbours, 2 or 3 steps of 3 iterations, no estimate; also where the steps by need stalled).
   double metricChange = 0;
   double metricMedian = 0;
   double turn = 0;

@@ -126,7 +126,7 @@ public:
    * 2048 points, 2048 nodes above; at least NeighborhoodSize + 1), with IncrementalSteps fixed steps.
    * 0: the automatic model, whose nodes and continuation steps are chosen for Tolerance; an
    * articulated pose (parts turn against each other while the surface stretches) gets 2048 nodes with
-   * at most 16 neighbours and 2 steps of 3 iterations instead, without EstimatedError.
+   * at most 16 neighbours and 2 or 3 steps of 3 iterations instead, without EstimatedError.
    */
   vtkSetMacro(NumberOfNodes, vtkIdType);
   vtkGetMacro(NumberOfNodes, vtkIdType);

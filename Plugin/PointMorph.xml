@@ -252,7 +252,7 @@
           continuation steps so that every frame is within Tolerance of the converged path (faster
           where only part of the surface deforms; an articulated pose, where parts turn against each
           other while the surface stretches and no path converges to a tolerance on positions, gets
-          2048 nodes with at most 16 neighbours and 2 steps of 3 iterations, without EstimatedError,
+          2048 nodes with at most 16 neighbours and 2 or 3 steps of 3 iterations, without EstimatedError,
           Benchmarks/REPORT.md).
         </Documentation>
         <Hints>
