@@ -83,6 +83,8 @@ pointmorph_python_test(PointMorph.Python.BadInput "${_dir}/TestPointMorphBadInpu
 pointmorph_python_test(PointMorph.Python.Caching "${_dir}/TestPointMorphCaching.py")
 pointmorph_python_test(PointMorph.Python.GlobalIds "${_dir}/TestPointMorphGlobalIds.py")
 pointmorph_python_test(PointMorph.Python.Human "${_dir}/TestPointMorphHuman.py" TIMEOUT 600)
+pointmorph_python_test(PointMorph.Python.Pose "${_dir}/TestPointMorphPose.py" TIMEOUT 600
+  ARGS "${POINTMORPH_DATA_DIR}")
 pointmorph_python_test(PointMorph.Python.SelfIntersections "${_dir}/TestPointMorphSelfIntersections.py")
 pointmorph_python_test(PointMorph.Python.Correspondence "${_dir}/TestPointCorrespondence.py" TIMEOUT 600)
 pointmorph_python_test(PointMorph.Render.CorrespondenceFigure11 "${_dir}/TestCorrespondenceFigure11.py" RENDER
