@@ -209,7 +209,16 @@ int main(int argc, char** argv)
     const double stretch = args.real("stretch", 1.0);
     if (name == "bar" && stretch != 1.0)
     {
-      tgt = shapes::bendBar(shapes::stretchX(src.points, stretch), barCurvature);
+      // stretchFrom=X0: only the part beyond x = X0 is stretched (x -> X0 + S (x - X0)).
+      const double from = args.real("stretchFrom", -1e300);
+      std::vector<double> stretched = src.points;
+      for (std::size_t q = 0; q < stretched.size(); q += 3)
+      {
+        stretched[q] = stretched[q] > from ? (from < -1e299 ? stretch * stretched[q]
+                                                            : from + stretch * (stretched[q] - from))
+                                           : stretched[q];
+      }
+      tgt = shapes::bendBar(stretched, barCurvature);
       barCurvature = 0.0;
     }
   }

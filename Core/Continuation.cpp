@@ -191,6 +191,7 @@ Status MorphPlanImpl::computeStates(const ProgressCallback& progress)
     }
     ~Polling() { plan.polling = nullptr; }
   } polling(*this, progress);
+  pollingFraction = 0.0; // not the last solve's (the articulated model's retry, ModelControl.cpp)
   path.states[0].x = plan.nodes0;
   path.times.resize(std::size_t(N) + 1);
   for (int k = 0; k <= N; ++k)
@@ -248,8 +249,9 @@ Status MorphPlanImpl::computeStates(const ProgressCallback& progress)
         const bool keep = !naive && (startTangent || finalStep);
         // The articulated model's settling check (ArticulatedSettle): the last iteration of a step
         // before the end, while one more step is allowed.
+        // (Not with the naive rule: its load is an increment, not the energy's gradient.)
         const bool settling =
-          automatic.fixedSteps && !finalStep && it + 1 == iterations && N < ArticulatedMaxSteps;
+          automatic.fixedSteps && !naive && k < N && it + 1 == iterations && N < ArticulatedMaxSteps;
         double fidelity = 1.0;
         if (Status s = gaussNewtonStep(x, t, tPrev, naive, keep ? &factor : nullptr, keep ? &at : nullptr,
               &step, settling ? &fidelity : nullptr);

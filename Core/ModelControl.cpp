@@ -1,10 +1,12 @@
 // PointMorph Core, stage 4c: the automatic model (NodePlacement::Automatic, the filter's NumberOfNodes =
 // 0). Its first decision is made at setTarget, from the points alone (DeformationMeasure.h): where parts
-// turn against each other by more than ArticulatedTurn while the metric changes (articulated poses), the
-// interpolated forms are not those of any surface, Gauss-Newton converges only linearly along soft modes
-// and no model's path converges to a tolerance in positions; such a scene gets the articulated model
-// (AutomaticNodeLimit nodes by shape, ArticulatedNeighbours neighbours, ArticulatedSteps fixed steps of
-// ArticulatedIterations, no EstimatedError: MorphPlanImpl.h says what it was chosen on).
+// turn against each other by more than ArticulatedTurn while the metric changes at some places and not
+// at others (articulated poses), the interpolated forms are not those of any surface, Gauss-Newton
+// converges only linearly along soft modes and no model's path converges to a tolerance in positions;
+// such a scene gets the articulated model (AutomaticNodeLimit nodes by shape, ArticulatedNeighbours
+// neighbours, ArticulatedSteps fixed steps of ArticulatedIterations, solved again with a step more, up
+// to ArticulatedMaxSteps, where a state does not settle; no EstimatedError: MorphPlanImpl.h says what it
+// was chosen on).
 // Any other scene gets an a posteriori loop over the node count, for SolverOptions::tolerance: the path is
 // solved (steps by need, StepControl.cpp) on a coarse model of nodes by shape, then on one with twice the
 // nodes, and so on, until the shapes of two successive models agree to the tolerance at t = 0.25, 0.5,
@@ -265,11 +267,19 @@ Status MorphPlanImpl::solveArticulatedModel(const ProgressCallback& progress)
     }
   }
   automatic.levels.push_back(plan.nodes0.size());
-  // ArticulatedSteps steps, one more for as long as a state does not settle (Continuation.cpp).
-  for (automatic.articulatedSteps = ArticulatedSteps;; ++automatic.articulatedSteps)
+  // ArticulatedSteps steps, one more for as long as a state does not settle (Continuation.cpp), at most
+  // ArticulatedMaxSteps (computeStates checks no state there). Progress goes on from where the
+  // abandoned try stopped, so that it never runs backwards.
+  double start = 0.0, reached = 0.0;
+  const ProgressCallback onwards = [&](double f, const char* stage) {
+    reached = start + (1.0 - start) * f;
+    return report(progress, reached, stage);
+  };
+  for (automatic.articulatedSteps = ArticulatedSteps; automatic.articulatedSteps <= ArticulatedMaxSteps;
+       ++automatic.articulatedSteps)
   {
     automatic.moreSteps = false;
-    if (Status s = computeStates(progress); !s)
+    if (Status s = computeStates(onwards); !s)
     {
       return s;
     }
@@ -277,6 +287,7 @@ Status MorphPlanImpl::solveArticulatedModel(const ProgressCallback& progress)
     {
       break;
     }
+    start = reached;
   }
   stats.modelLevels = automatic.levels;
   stats.modelError = -1.0; // not estimated

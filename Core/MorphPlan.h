@@ -105,8 +105,9 @@ struct PlanStatistics
   std::vector<std::size_t> modelLevels;
   double modelError = 0;
   /// The automatic model's measure of the deformation (DeformationMeasure.h, at setTarget): the mean
-  /// metric change and the turn (radians), and whether it took the articulated model for it (2048 nodes,
-  /// 16 neighbours, 2 or 3 steps of 3 iterations, no estimate; also where the steps by need stalled).
+  /// metric change, its median over the points, and the turn (radians), and whether it took the
+  /// articulated model (2048 nodes, 16 neighbours, 2 or 3 steps of 3 iterations, no estimate; for an
+  /// articulated scene, or where the steps by need stalled).
   double metricChange = 0;
   double metricMedian = 0;
   double turn = 0;

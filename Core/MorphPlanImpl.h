@@ -321,15 +321,16 @@ struct AutomaticModelData
   double errorAt(double t) const;
   std::vector<std::size_t> levels; // node counts solved, the last one kept
   // The scene's deformation, measured on the points at setTarget (DeformationMeasure.h), and whether it
-  // is articulated (ArticulatedTurn, ArticulatedMetric): then the model is the articulated one from the
-  // start, with no node loop.
+  // is articulated (ArticulatedTurn, ArticulatedMetric, ArticulatedConcentration; with
+  // GeometryOptions::detectArticulation): then the model is the articulated one from the start, with no
+  // node loop.
   DeformationMeasure measure;
   bool articulated = false;
   // The articulated model's step count (ArticulatedSteps, one more each time a state did not settle) and
   // whether the last solve asked for one more.
   int articulatedSteps = ArticulatedSteps;
   bool moreSteps = false;
-  // The path is the articulated model's (ArticulatedSteps fixed steps of ArticulatedIterations, on
+  // The path is the articulated model's (articulatedSteps fixed steps of ArticulatedIterations, on
   // AutomaticNodeLimit nodes with ArticulatedNeighbours neighbours): chosen for an articulated scene, or
   // where the steps by need stalled (Gauss-Newton creeps along a soft mode); its frames carry no
   // EstimatedError.

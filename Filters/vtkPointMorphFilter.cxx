@@ -750,6 +750,7 @@ bool vtkPointMorphFilter::UpdatePlan(vtkPointSet* source)
   geometry.placement =
     this->NumberOfNodes == 0 ? pointmorph::NodePlacement::Automatic : pointmorph::NodePlacement::Shape;
   geometry.neighborhoodSize = this->NeighborhoodSize;
+  geometry.detectArticulation = this->DetectArticulation != 0;
   geometry.basis = this->Basis == LINEAR_PAPER ? pointmorph::Basis::Linear : pointmorph::Basis::Quadratic;
   const InputStamp stamp = StampOf(source, std::string());
   if (internals.Plan && stamp == internals.PlanSourceStamp && internals.PlanSpread == internals.Spreading())
@@ -757,7 +758,8 @@ bool vtkPointMorphFilter::UpdatePlan(vtkPointSet* source)
     // the areas follow the source, so the stamp covers them
     const pointmorph::GeometryOptions& built = internals.Plan->geometryOptions();
     if (built.numberOfNodes == geometry.numberOfNodes && built.placement == geometry.placement &&
-      built.neighborhoodSize == geometry.neighborhoodSize && built.basis == geometry.basis)
+      built.neighborhoodSize == geometry.neighborhoodSize && built.basis == geometry.basis &&
+      built.detectArticulation == geometry.detectArticulation)
     {
       return true;
     }
@@ -1009,6 +1011,7 @@ void vtkPointMorphFilter::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "NumberOfFrames: " << this->NumberOfFrames << "\n";
   os << indent << "NumberOfNodes: " << this->NumberOfNodes << "\n";
   os << indent << "Tolerance: " << this->Tolerance << "\n";
+  os << indent << "DetectArticulation: " << this->DetectArticulation << "\n";
   os << indent << "NeighborhoodSize: " << this->NeighborhoodSize << "\n";
   os << indent << "YoungsModulus: " << this->YoungsModulus << "\n";
   os << indent << "PoissonRatio: " << this->PoissonRatio << "\n";

@@ -145,6 +145,19 @@ public:
 
   ///@{
   /**
+   * With NumberOfNodes = 0: whether the automatic model first measures the scene and gives an
+   * articulated pose its articulated model (default on; no EstimatedError there). Off: it always
+   * solves its node loop for Tolerance first, and takes the articulated model only where those steps
+   * stall. Turn it off for a scene that bends as a whole while a part of it stretches, which the
+   * measure can take for a pose (docs/Design.md section 2), when Tolerance must hold.
+   */
+  vtkSetMacro(DetectArticulation, vtkTypeBool);
+  vtkGetMacro(DetectArticulation, vtkTypeBool);
+  vtkBooleanMacro(DetectArticulation, vtkTypeBool);
+  ///@}
+
+  ///@{
+  /**
    * Number of nearest nodes in each point's neighbourhood (default 24, in [3, 256]; at least 6 for the
    * quadratic basis; the Input needs at least NeighborhoodSize + 1 points).
    */
@@ -277,6 +290,7 @@ protected:
   int NumberOfFrames = 101;
   vtkIdType NumberOfNodes = 2048;
   double Tolerance = 1e-3;
+  vtkTypeBool DetectArticulation = 1;
   int NeighborhoodSize = 24;
   double YoungsModulus = 1.0;
   double PoissonRatio = 0.3;

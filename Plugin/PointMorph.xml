@@ -296,6 +296,26 @@
         </Hints>
       </DoubleVectorProperty>
 
+      <IntVectorProperty name="DetectArticulation" command="SetDetectArticulation" number_of_elements="1"
+        default_values="1" panel_visibility="advanced">
+        <BooleanDomain name="bool"/>
+        <Documentation
+          short_help="The automatic model: give an articulated pose the articulated model at once."
+          long_help="With NumberOfNodes = 0: measure the scene first and give an articulated pose (parts turning against each other while the surface stretches at the joints) the articulated model, without EstimatedError. Off: always solve for Tolerance first.">
+          With NumberOfNodes = 0: measure the scene first, and give an articulated pose (parts that
+          turn against each other while the surface stretches at the joints) the articulated model
+          at once: 2048 nodes, at most 16 neighbours, 2 or 3 steps, no EstimatedError (about 2x
+          faster than the default on the horse and cat poses). Off: always solve the node loop for
+          Tolerance first, and take the articulated model only where its steps stall. Turn it off
+          for a scene that bends as a whole while a part of it stretches, which the measure can take
+          for a pose, when Tolerance must hold.
+        </Documentation>
+        <Hints>
+          <!-- only the automatic model (NumberOfNodes = 0) uses it -->
+          <PropertyWidgetDecorator type="GenericDecorator" mode="visibility" property="NumberOfNodes" value="0"/>
+        </Hints>
+      </IntVectorProperty>
+
       <IntVectorProperty name="IncrementalSteps" command="SetIncrementalSteps"
         number_of_elements="1" default_values="5" panel_visibility="advanced">
         <IntRangeDomain name="range" min="1" max="1000"/>
@@ -432,6 +452,7 @@
       <PropertyGroup label="Discretisation">
         <Property name="NumberOfNodes"/>
         <Property name="Tolerance"/>
+        <Property name="DetectArticulation"/>
         <Property name="NeighborhoodSize"/>
         <Property name="Basis"/>
         <Property name="DetailOffsets"/>

@@ -315,46 +315,58 @@ TEST(AdaptiveContinuation, AutomaticModelTakesTheArticulatedModelOnPoses)
 // The articulated model's steps by need (ArticulatedSettle): on cat-reference -> cat-07 the state at
 // t = 1/2 has not settled after its 3 iterations (the energy fell 0.959 of what the quadratic model
 // predicted over the last update, off by more than 0.03), so the path is solved again with 3 steps (the
-// most): the frames of the fixed 2048-node, K 16, 3 x 3 model bit for bit, in its 8 factorisations plus
-// the 3 of the unsettled try. Measured (Benchmarks/AUTOMATIC_MODEL.md): with 2 steps cat-07 had 1.23x
-// the fixed default's edge distortion, with 3 0.99x.
+// most), with progress that goes on from the abandoned try: the frames of the fixed 2048-node, K 16, 3 x 3
+// model bit for bit, in its 8 factorisations plus the 3 of the unsettled try. Measured
+// (Benchmarks/AUTOMATIC_MODEL.md): with 2 steps cat-07 had 1.23x the fixed default's edge distortion, with 3
+// 0.99x.
 TEST(AdaptiveContinuation, ArticulatedModelTakesAStepMoreWhereAStateDoesNotSettle)
 {
-  shapes::Mesh src, tgt;
-  POINTMORPH_REQUIRE_DATA(shapes::readObj(shapes::dataPath("cat/cat-reference.obj"), src) &&
-      shapes::readObj(shapes::dataPath("cat/cat-07.obj"), tgt),
-    "cat/cat-reference.obj and cat/cat-07.obj");
-  GeometryOptions automatic;
-  automatic.placement = NodePlacement::Automatic;
-  SolverOptions options;
-  options.tolerance = 1e-3;
-  GeometryOptions articulated;
-  articulated.numberOfNodes = 2048;
-  articulated.neighborhoodSize = 16;
-  SolverOptions threeSteps;
-  threeSteps.incrementalSteps = 3;
-  threeSteps.iterationsPerStep = 3;
-  Status st;
-  auto plan = MorphPlan::build(src.points, automatic, st);
-  auto fixed = MorphPlan::build(src.points, articulated, st);
-  ASSERT_TRUE(plan && fixed) << st.message;
-  ASSERT_TRUE(plan->setSolverOptions(options) && plan->setTarget(tgt.points));
-  ASSERT_TRUE(fixed->setSolverOptions(threeSteps) && fixed->setTarget(tgt.points));
-  Frame a, b;
-  ASSERT_TRUE(plan->frame(0.37, a));
-  ASSERT_TRUE(fixed->frame(0.37, b));
-  const PlanStatistics& s = plan->statistics();
-  std::printf("cat-07: articulated %d, %d steps, %d factorisations (fixed 3 x 3: %d)\n",
-    int(s.articulatedModel), s.continuationSteps, s.factorizations, fixed->statistics().factorizations);
-  EXPECT_TRUE(s.articulatedModel);
-  EXPECT_EQ(s.continuationSteps, 3);
-  EXPECT_EQ(fixed->statistics().factorizations, 8);
-  EXPECT_EQ(s.factorizations, 8 + 3);
-  EXPECT_EQ(a.positions, b.positions);
-  Frame end;
-  ASSERT_TRUE(plan->frame(1.0, end));
-  EXPECT_LT(shapes::rmsAfterAlignment(end.positions, tgt.points) / shapes::diagonal(src.points),
-    morphtesting::ConvergedEndpoint);
+  // cat-05 does not settle with 3 steps either (its first state: 0.897): 3 is the most, so it ends there.
+  for (const char* pose : { "cat/cat-07.obj", "cat/cat-05.obj" })
+  {
+    shapes::Mesh src, tgt;
+    POINTMORPH_REQUIRE_DATA(shapes::readObj(shapes::dataPath("cat/cat-reference.obj"), src) &&
+        shapes::readObj(shapes::dataPath(pose), tgt),
+      "cat/cat-reference.obj and the cat pose");
+    GeometryOptions automatic;
+    automatic.placement = NodePlacement::Automatic;
+    SolverOptions options;
+    options.tolerance = 1e-3;
+    GeometryOptions articulated;
+    articulated.numberOfNodes = 2048;
+    articulated.neighborhoodSize = 16;
+    SolverOptions threeSteps;
+    threeSteps.incrementalSteps = 3;
+    threeSteps.iterationsPerStep = 3;
+    Status st;
+    auto plan = MorphPlan::build(src.points, automatic, st);
+    auto fixed = MorphPlan::build(src.points, articulated, st);
+    ASSERT_TRUE(plan && fixed) << st.message;
+    std::vector<double> fractions;
+    const ProgressCallback record = [&](double f, const char*) {
+      fractions.push_back(f);
+      return true;
+    };
+    ASSERT_TRUE(plan->setSolverOptions(options) && plan->setTarget(tgt.points));
+    ASSERT_TRUE(fixed->setSolverOptions(threeSteps) && fixed->setTarget(tgt.points));
+    Frame a, b;
+    ASSERT_TRUE(plan->frame(0.37, a, record));
+    ASSERT_TRUE(fixed->frame(0.37, b));
+    const PlanStatistics& s = plan->statistics();
+    std::printf("%s: articulated %d, %d steps, %d factorisations (fixed 3 x 3: %d)\n", pose,
+      int(s.articulatedModel), s.continuationSteps, s.factorizations, fixed->statistics().factorizations);
+    EXPECT_TRUE(s.articulatedModel);
+    EXPECT_EQ(s.continuationSteps, 3);
+    EXPECT_EQ(fixed->statistics().factorizations, 8);
+    EXPECT_EQ(s.factorizations, 8 + 3);
+    EXPECT_EQ(a.positions, b.positions);
+    ASSERT_FALSE(fractions.empty());
+    EXPECT_TRUE(std::is_sorted(fractions.begin(), fractions.end())) << "progress ran backwards on the retry";
+    Frame end;
+    ASSERT_TRUE(plan->frame(1.0, end));
+    EXPECT_LT(shapes::rmsAfterAlignment(end.positions, tgt.points) / shapes::diagonal(src.points),
+      morphtesting::ConvergedEndpoint);
+  }
 }
 
 // The stall rule, the articulated model's second way in: with the measure off (detectArticulation) the

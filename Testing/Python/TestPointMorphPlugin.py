@@ -42,6 +42,7 @@ expected = {
     "NumberOfFrames": 101,
     "NumberOfNodes": 2048,
     "Tolerance": 1e-3,
+    "DetectArticulation": 1,
     "NeighborhoodSize": 24,
     "YoungsModulus": 1.0,
     "PoissonRatio": 0.3,

@@ -2,7 +2,8 @@
 with NumberOfNodes = 0. The automatic model measures the scene, takes its articulated model (2048 nodes,
 16 neighbours, 2 steps of 3 iterations) and reports no EstimatedError; its in-between frames keep the
 edge lengths within 1.2x the mean distortion of the default model (Core measured 1.06x over 21 frames);
-t = 1 lands on the target to round-off. Usage: pvpython TestPointMorphPose.py DATA_DIR"""
+t = 1 lands on the target to round-off; with DetectArticulation off the node loop runs first and stalls
+into the same model. Usage: pvpython TestPointMorphPose.py DATA_DIR"""
 import os
 import sys
 
@@ -68,4 +69,22 @@ err = np.linalg.norm(end - target, axis=1).max() / diag
 print("t = 1: max %.2e of the diagonal" % err)
 ok.check(err < TOL, "t = 1 equals horse-01 (max %.2e of the diagonal)" % err)
 ok.check(pmt.field_value(pmt.fetch(automatic, 1.0), "EndpointError") < TOL, "EndpointError at round-off")
+
+# DetectArticulation off: the node loop runs first (128 and 256 nodes, many more Gauss-Newton iterations,
+# each reporting progress), its steps stall, and it ends with the same articulated model: the same frame.
+measured = pmt.points_of(pmt.fetch(automatic, 0.5))
+looping = PointMorph(Input=ref, Target=pose)
+looping.NumberOfNodes = 0
+looping.DetectArticulation = 0
+progress_on = pmt.ProgressRecorder(automatic.GetClientSideObject())
+progress_off = pmt.ProgressRecorder(looping.GetClientSideObject())
+automatic.Tolerance = 2e-3  # new solver options: the articulated path is solved again
+on = pmt.points_of(pmt.fetch(automatic, 0.5))
+off = pmt.points_of(pmt.fetch(looping, 0.5))
+n_on, n_off = len(progress_on.inside(0.6, 1.0)), len(progress_off.inside(0.6, 1.0))
+print("progress values while solving: measured %d, loop first %d" % (n_on, n_off))
+ok.check(np.array_equal(on, measured), "the articulated model does not depend on Tolerance")
+ok.check(np.array_equal(off, on), "DetectArticulation off: the loop stalls into the same articulated model")
+ok.check(n_off > 3 * n_on, "DetectArticulation off: the loop ran first (%d against %d progress values)"
+         % (n_off, n_on))
 ok.exit()
