@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <memory>
 
 using namespace pointmorph;
 
@@ -233,6 +234,33 @@ TEST(AdaptiveContinuation, ToleranceOutOfRangeIsAnError)
   }
 }
 
+// The automatic model at `tolerance` and the fixed model it should equal on an articulated scene: 2048
+// nodes by shape, K = 16, `steps` steps of 3 iterations; both with the target set.
+struct ArticulatedPair
+{
+  std::unique_ptr<MorphPlan> automatic, fixed;
+};
+ArticulatedPair articulatedPair(const shapes::Mesh& src, const shapes::Mesh& tgt, double tolerance, int steps)
+{
+  GeometryOptions automatic;
+  automatic.placement = NodePlacement::Automatic;
+  SolverOptions options;
+  options.tolerance = tolerance;
+  GeometryOptions articulated;
+  articulated.numberOfNodes = 2048;
+  articulated.neighborhoodSize = 16;
+  SolverOptions fixedSteps;
+  fixedSteps.incrementalSteps = steps;
+  fixedSteps.iterationsPerStep = 3;
+  Status st;
+  ArticulatedPair pair{ MorphPlan::build(src.points, automatic, st),
+    MorphPlan::build(src.points, articulated, st) };
+  EXPECT_TRUE(pair.automatic && pair.fixed) << st.message;
+  EXPECT_TRUE(pair.automatic->setSolverOptions(options) && pair.automatic->setTarget(tgt.points));
+  EXPECT_TRUE(pair.fixed->setSolverOptions(fixedSteps) && pair.fixed->setTarget(tgt.points));
+  return pair;
+}
+
 // An articulated pose: parts turn against each other (turn 1.39 rad on horse_ref -> horse-01) while the
 // metric changes (0.078), so the interpolated forms belong to no surface, Gauss-Newton converges only
 // linearly and steps by need stall (before the measure the loop found that on its 256-node level, at 1.5x
@@ -245,23 +273,13 @@ TEST(AdaptiveContinuation, AutomaticModelTakesTheArticulatedModelOnPoses)
   POINTMORPH_REQUIRE_DATA(shapes::readObj(shapes::dataPath("horse/horse_ref.obj"), src) &&
       shapes::readObj(shapes::dataPath("horse/horse-01.obj"), tgt),
     "horse/horse_ref.obj and horse/horse-01.obj");
-  GeometryOptions automatic;
-  automatic.placement = NodePlacement::Automatic;
-  SolverOptions options;
-  options.tolerance = 1e-2;
-  GeometryOptions articulated;
-  articulated.numberOfNodes = 2048;
-  articulated.neighborhoodSize = 16;
-  SolverOptions twoSteps;
-  twoSteps.incrementalSteps = 2;
-  twoSteps.iterationsPerStep = 3;
+  ArticulatedPair pair = articulatedPair(src, tgt, 1e-2, 2);
+  ASSERT_TRUE(pair.automatic && pair.fixed);
+  MorphPlan* plan = pair.automatic.get();
+  MorphPlan* fixed = pair.fixed.get();
   Status st;
-  auto plan = MorphPlan::build(src.points, automatic, st);
-  auto fixed = MorphPlan::build(src.points, articulated, st);
   auto defaults = MorphPlan::build(src.points, GeometryOptions(), st);
-  ASSERT_TRUE(plan && fixed && defaults) << st.message;
-  ASSERT_TRUE(plan->setSolverOptions(options) && plan->setTarget(tgt.points));
-  ASSERT_TRUE(fixed->setSolverOptions(twoSteps) && fixed->setTarget(tgt.points));
+  ASSERT_TRUE(defaults) << st.message;
   ASSERT_TRUE(defaults->setTarget(tgt.points));
   Frame a, b, c;
   ASSERT_TRUE(plan->frame(0.37, a));
@@ -328,27 +346,15 @@ TEST(AdaptiveContinuation, ArticulatedModelTakesAStepMoreWhereAStateDoesNotSettl
     POINTMORPH_REQUIRE_DATA(shapes::readObj(shapes::dataPath("cat/cat-reference.obj"), src) &&
         shapes::readObj(shapes::dataPath(pose), tgt),
       "cat/cat-reference.obj and the cat pose");
-    GeometryOptions automatic;
-    automatic.placement = NodePlacement::Automatic;
-    SolverOptions options;
-    options.tolerance = 1e-3;
-    GeometryOptions articulated;
-    articulated.numberOfNodes = 2048;
-    articulated.neighborhoodSize = 16;
-    SolverOptions threeSteps;
-    threeSteps.incrementalSteps = 3;
-    threeSteps.iterationsPerStep = 3;
-    Status st;
-    auto plan = MorphPlan::build(src.points, automatic, st);
-    auto fixed = MorphPlan::build(src.points, articulated, st);
-    ASSERT_TRUE(plan && fixed) << st.message;
+    ArticulatedPair pair = articulatedPair(src, tgt, 1e-3, 3);
+    ASSERT_TRUE(pair.automatic && pair.fixed);
+    MorphPlan* plan = pair.automatic.get();
+    MorphPlan* fixed = pair.fixed.get();
     std::vector<double> fractions;
     const ProgressCallback record = [&](double f, const char*) {
       fractions.push_back(f);
       return true;
     };
-    ASSERT_TRUE(plan->setSolverOptions(options) && plan->setTarget(tgt.points));
-    ASSERT_TRUE(fixed->setSolverOptions(threeSteps) && fixed->setTarget(tgt.points));
     Frame a, b;
     ASSERT_TRUE(plan->frame(0.37, a, record));
     ASSERT_TRUE(fixed->frame(0.37, b));
