@@ -224,6 +224,10 @@ Status MorphPlanImpl::computeStates(const ProgressCallback& progress)
       // 0.0017, alpha/beta 1e-2 and 1 did not land (endpoint 0.24 of the diagonal).
       const int iterations = naive ? 1 : fixedIterations() + (k == N ? solver.finalIterations : 0);
       std::vector<Eigen::Vector3d> x = path.states[std::size_t(k) - 1].x;
+      // The articulated model's confirmation (ArticulatedResidual): the first step's energy before its
+      // iterations, where the measure chose the model and a step follows.
+      const bool confirming = automatic.fixedSteps && automatic.articulated && !naive && k == 1 && N > 1;
+      const double startEnergy = confirming ? energy(x, t) : 0.0;
       // At t = 1 the target is exactly reachable: iterate on until the update is below
       // FinalTolerance x diagonal (at most MaxExtraFinalIterations more), so that the last frame lands on
       // the target even where a fixed count does not converge (cat-07 at the defaults: 2e-2 otherwise).
@@ -258,6 +262,15 @@ Status MorphPlanImpl::computeStates(const ProgressCallback& progress)
             !s)
         {
           return s;
+        }
+        if (confirming && it + 1 == iterations && energy(x, t) < ArticulatedResidual * startEnergy)
+        {
+          // The energy fell to almost nothing: the interpolated forms are compatible after all (a
+          // zero-residual minimiser), not an articulated scene; the node loop takes it
+          // (ModelControl.cpp, chooseModel).
+          automatic.compatible = true;
+          clearStates();
+          return Status::success();
         }
         if (settling && !(std::abs(1.0 - fidelity) <= ArticulatedSettle))
         {

@@ -125,8 +125,15 @@ Status MorphPlanImpl::chooseModel(const ProgressCallback& progress)
   automatic.seedStates.clear();
   if (automatic.articulated)
   {
-    // Chosen at setTarget (prepareAutomaticModel): no loop.
-    return solveArticulatedModel(progress);
+    // Chosen at setTarget (prepareAutomaticModel): no loop, unless its first step finds the forms
+    // compatible (Continuation.cpp, ArticulatedResidual): then the loop after all, from 128 nodes.
+    automatic.compatible = false;
+    if (Status s = solveArticulatedModel(progress); !s || !automatic.compatible)
+    {
+      return s;
+    }
+    automatic.articulated = false;
+    automatic.compatible = false;
   }
   automatic.fixedSteps = false;
   stats.articulatedModel = false;
@@ -282,6 +289,10 @@ Status MorphPlanImpl::solveArticulatedModel(const ProgressCallback& progress)
     if (Status s = computeStates(onwards); !s)
     {
       return s;
+    }
+    if (automatic.compatible)
+    {
+      return Status::success(); // not articulated after all: chooseModel goes on to the loop
     }
     if (!automatic.moreSteps)
     {

@@ -39,8 +39,9 @@ enum class NodePlacement
   /// other while the metric changes at the joints only) gets the articulated model, 2048 nodes by shape
   /// (at most numberOfNodes) with at most 16 neighbours and 2 steps of 3 iterations (3 steps where the
   /// middle state does not settle, Continuation.cpp), with no estimatedError: there no path converges
-  /// to a tolerance on positions. Any other scene gets the node
-  /// count chosen for SolverOptions::tolerance (> 0) by an a posteriori loop, at the first frame after
+  /// to a tolerance on positions. Its first step checks the measure: where the energy falls to nearly
+  /// nothing (compatible forms after all) the scene goes to the node loop below. Any other scene gets the
+  /// node count chosen for SolverOptions::tolerance (> 0) by an a posteriori loop, at the first frame after
   /// setTarget or setSolverOptions: the path is solved (steps by need) on 128 nodes by shape, then on
   /// twice as many (started from the coarser path), until two successive models' shapes agree to the
   /// tolerance at t = 0.25, 0.5, 0.75 (at most numberOfNodes, 0: 4096); where its steps by need stall

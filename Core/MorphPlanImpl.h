@@ -89,6 +89,13 @@ constexpr int ArticulatedIterations = 3;
 // 1 - fidelity 0.003-0.009 on horse-08, -03, -01 and 0.021 on cat-01 (2 steps within 1.09x the fixed
 // default's distortion) against 0.041 on cat-07 and 0.071 on cat-05 (1.23x and 1.55x with 2 steps).
 constexpr double ArticulatedSettle = 0.03;
+// The measure is a guess made before any solve; the articulated model's first step checks it
+// (Continuation.cpp): where the forms are incompatible the energy after the step's iterations stays a
+// residual (on the six horse and cat poses 2.6e-3 to 5.3e-2 of the step's starting energy); where it
+// falls below ArticulatedResidual of it the minimiser has zero residual, the forms are compatible and the
+// scene goes to the node loop (bars bent 180 degrees while a part of them stretches, which the measure
+// takes for poses: 5.6e-5 to 1.6e-4).
+constexpr double ArticulatedResidual = 6e-4;
 constexpr int ArticulatedMaxSteps = 3;
 
 inline bool report(const ProgressCallback& cb, double fraction, const char* stage)
@@ -330,6 +337,8 @@ struct AutomaticModelData
   // whether the last solve asked for one more.
   int articulatedSteps = ArticulatedSteps;
   bool moreSteps = false;
+  // The articulated model's first step found the forms compatible (ArticulatedResidual): the loop.
+  bool compatible = false;
   // The path is the articulated model's (articulatedSteps fixed steps of ArticulatedIterations, on
   // AutomaticNodeLimit nodes with ArticulatedNeighbours neighbours): chosen for an articulated scene, or
   // where the steps by need stalled (Gauss-Newton creeps along a soft mode); its frames carry no

@@ -148,8 +148,9 @@ public:
    * With NumberOfNodes = 0: whether the automatic model first measures the scene and gives an
    * articulated pose its articulated model (default on; no EstimatedError there). Off: it always
    * solves its node loop for Tolerance first, and takes the articulated model only where those steps
-   * stall. Turn it off for a scene that bends as a whole while a part of it stretches, which the
-   * measure can take for a pose (docs/Design.md section 2), when Tolerance must hold.
+   * stall. (The articulated model's first step already sends a scene that the measure took for a
+   * pose but whose interpolated forms are compatible, such as a bend that stretches only in part, to
+   * that loop: docs/Design.md section 2.)
    */
   vtkSetMacro(DetectArticulation, vtkTypeBool);
   vtkGetMacro(DetectArticulation, vtkTypeBool);

@@ -306,9 +306,9 @@
           turn against each other while the surface stretches at the joints) the articulated model
           at once: 2048 nodes, at most 16 neighbours, 2 or 3 steps, no EstimatedError (about 2x
           faster than the default on the horse and cat poses). Off: always solve the node loop for
-          Tolerance first, and take the articulated model only where its steps stall. Turn it off
-          for a scene that bends as a whole while a part of it stretches, which the measure can take
-          for a pose, when Tolerance must hold.
+          Tolerance first, and take the articulated model only where its steps stall (the first
+          step of the articulated model already sends a scene that is not a pose after all, such as
+          a bend whose metric changes only in part, to that loop).
         </Documentation>
         <Hints>
           <!-- only the automatic model (NumberOfNodes = 0) uses it -->

@@ -32,12 +32,24 @@ struct PathCheck
 // automatic: the automatic model (NodePlacement::Automatic) chooses the nodes as well; the reference is
 // then the finest model (every point a node) converged at each t.
 // stretch: the target is stretched by it along the bar before the bend (a metric that changes everywhere
-// alike).
-PathCheck checkPath(double angle, double tolerance, bool automatic = false, double stretch = 1.0)
+// alike), or with stretchFrom only beyond x = stretchFrom (x -> stretchFrom + stretch (x - stretchFrom);
+// the bar runs from x = -0.5 to 0.5).
+constexpr double Everywhere = -1e300;
+PathCheck checkPath(double angle, double tolerance, bool automatic = false, double stretch = 1.0,
+  double stretchFrom = Everywhere)
 {
   const shapes::Mesh bar = shapes::barGrid(40, 8, 1.0, 0.2);
-  const shapes::Points target =
-    shapes::bendBar(stretch == 1.0 ? bar.points : shapes::stretchX(bar.points, stretch), angle);
+  shapes::Points stretched = bar.points;
+  for (std::size_t q = 0; q < stretched.size(); q += 3)
+  {
+    stretched[q] =
+      stretched[q] > stretchFrom ? stretchFrom + stretch * (stretched[q] - stretchFrom) : stretched[q];
+  }
+  if (stretchFrom == Everywhere)
+  {
+    stretched = shapes::stretchX(bar.points, stretch);
+  }
+  const shapes::Points target = shapes::bendBar(stretched, angle);
   const double diag = shapes::diagonal(bar.points);
   SolverOptions adaptive;
   adaptive.tolerance = tolerance;
@@ -85,6 +97,15 @@ PathCheck checkPath(double angle, double tolerance, bool automatic = false, doub
     if (stretch == 1.0)
     {
       EXPECT_LT(s.metricChange, 1e-3);
+    }
+    else if (stretchFrom != Everywhere)
+    {
+      // Only a part stretches: the measure takes it for a pose (the median metric change is about 0),
+      // and the articulated model's first step finds the forms compatible: the loop after it.
+      EXPECT_LT(s.metricMedian, 0.5 * s.metricChange);
+      EXPECT_GE(s.modelLevels.size(), 2u);
+      EXPECT_EQ(s.modelLevels.empty() ? 0u : s.modelLevels.front(), 320u)
+        << "the articulated model was not tried first";
     }
     else
     {
@@ -137,6 +158,22 @@ TEST(AdaptiveContinuation, AutomaticModelHonoursTheToleranceOnAStretchedBend)
     const PathCheck c = checkPath(3.14159265358979323846, tolerance, true, 1.05);
     EXPECT_LE(c.worstError, tolerance);
     EXPECT_GT(c.estimateAtWorst, c.worstError / 3.0) << "the estimate is low";
+    EXPECT_LT(c.endpoint, morphtesting::ConvergedEndpoint);
+  }
+}
+
+// The same bend with only a part stretched (found by the second review: x 1.1 beyond x = 0.1, x 1.2
+// beyond 0.25). The measure takes it for a pose; the articulated model's first step then finds the
+// energy at 1.6e-4 and 9.4e-5 of its start (ArticulatedResidual: compatible forms, the poses keep
+// 2.6e-3 or more), and the node loop meets the tolerance (the articulated model alone: 7.0e-4 and
+// 7.7e-4 off, no estimate).
+TEST(AdaptiveContinuation, AutomaticModelHonoursTheToleranceOnAPartlyStretchedBend)
+{
+  for (const auto& [stretch, from] : { std::pair<double, double>{ 1.1, 0.1 }, { 1.2, 0.25 } })
+  {
+    const PathCheck c = checkPath(3.14159265358979323846, 1e-4, true, stretch, from);
+    EXPECT_LE(c.worstError, 1e-4);
+    EXPECT_GE(c.estimateAtWorst, 0.0) << "the loop's frames carry an estimate";
     EXPECT_LT(c.endpoint, morphtesting::ConvergedEndpoint);
   }
 }
