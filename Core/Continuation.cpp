@@ -17,7 +17,7 @@ namespace pointmorph
 
 Status MorphPlanImpl::gaussNewtonStep(std::vector<Eigen::Vector3d>& x, double t, double tPrevious, bool naive,
   std::shared_ptr<const Factorization>* assembled, std::vector<Eigen::Vector3d>* assembledAt,
-  double* stepSize, double* fidelity)
+  double* stepSize, EnergyChange* change)
 {
   Eigen::VectorXd f, dx;
   std::shared_ptr<const Factorization> fresh;
@@ -78,15 +78,18 @@ Status MorphPlanImpl::gaussNewtonStep(std::vector<Eigen::Vector3d>& x, double t,
       " diagonals): check the correspondence, or raise "
       "IncrementalSteps or Thickness");
   }
-  const double before = fidelity ? energy(x, t) : 0.0;
+  if (change)
+  {
+    change->before = energy(x, t);
+    change->predicted = 0.5 * f.dot(dx);
+  }
   for (std::size_t I = 0; I < x.size(); ++I)
   {
     x[I] += dx.segment<3>(Eigen::Index(3 * I));
   }
-  if (fidelity)
+  if (change)
   {
-    const double after = energy(x, t), predicted = 0.5 * f.dot(dx);
-    *fidelity = predicted > 0.01 * after ? (before - after) / predicted : 1.0;
+    change->after = energy(x, t);
   }
   if (stepSize)
   {
@@ -256,14 +259,15 @@ Status MorphPlanImpl::computeStates(const ProgressCallback& progress)
         // (Not with the naive rule: its load is an increment, not the energy's gradient.)
         const bool settling =
           automatic.fixedSteps && !naive && k < N && it + 1 == iterations && N < ArticulatedMaxSteps;
-        double fidelity = 1.0;
+        const bool measured = settling || (confirming && it + 1 == iterations);
+        EnergyChange change;
         if (Status s = gaussNewtonStep(x, t, tPrev, naive, keep ? &factor : nullptr, keep ? &at : nullptr,
-              &step, settling ? &fidelity : nullptr);
+              &step, measured ? &change : nullptr);
             !s)
         {
           return s;
         }
-        if (confirming && it + 1 == iterations && energy(x, t) < ArticulatedResidual * startEnergy)
+        if (confirming && it + 1 == iterations && change.after < ArticulatedResidual * startEnergy)
         {
           // The energy fell to almost nothing: the interpolated forms are compatible after all (a
           // zero-residual minimiser), not an articulated scene; the node loop takes it
@@ -272,7 +276,7 @@ Status MorphPlanImpl::computeStates(const ProgressCallback& progress)
           clearStates();
           return Status::success();
         }
-        if (settling && !(std::abs(1.0 - fidelity) <= ArticulatedSettle))
+        if (settling && !(std::abs(1.0 - change.fidelity()) <= ArticulatedSettle))
         {
           // Not settled: solved again with one more step (ModelControl.cpp, solveArticulatedModel).
           automatic.moreSteps = true;

@@ -66,15 +66,14 @@ Status MorphPlanImpl::prepareAutomaticModel(const ProgressCallback& progress)
   automatic.fixedSteps = false;
   stats.articulatedModel = false;
   const std::size_t first = firstAutomaticNodes();
-  if (!plan.surfels.empty() && !wasArticulated && plan.nodes0.size() == first &&
-    stats.neighbors == std::min<int>(modelNeighbours(), int(first)))
+  if (!wasArticulated && modelIs(first))
   {
     return Status::success();
   }
   return buildReadyModel(selectNodesByClustering(plan.source, first), progress);
 }
 
-Status MorphPlanImpl::useArticulatedModel(const ProgressCallback& progress)
+Status MorphPlanImpl::useArticulatedModel(const ProgressCallback& progress, bool* built)
 {
   automatic.fixedSteps = true;
   stats.articulatedModel = true;
@@ -82,8 +81,11 @@ Status MorphPlanImpl::useArticulatedModel(const ProgressCallback& progress)
   const std::size_t nodes = std::min(n,
     plan.geometry.numberOfNodes > 0 ? std::min(plan.geometry.numberOfNodes, AutomaticNodeLimit)
                                     : AutomaticNodeLimit);
-  if (!plan.surfels.empty() && plan.nodes0.size() == nodes &&
-    stats.neighbors == std::min<int>(modelNeighbours(), int(nodes)))
+  if (built)
+  {
+    *built = !modelIs(nodes);
+  }
+  if (modelIs(nodes))
   {
     return Status::success(); // the model of the last target holds (the nodes are by shape alone)
   }
@@ -147,7 +149,7 @@ Status MorphPlanImpl::chooseModel(const ProgressCallback& progress)
       return report(
         progress, std::min(0.99, (1.0 - std::pow(0.5, level)) + f * std::pow(0.5, level + 1)), stage);
     };
-    if (plan.nodes0.size() != nodes || stats.neighbors != std::min<int>(modelNeighbours(), int(nodes)))
+    if (!modelIs(nodes))
     {
       // The coarser path's surfel positions at each state: the finer model starts from them.
       std::vector<std::vector<double>> seedPositions;
@@ -260,13 +262,12 @@ Status MorphPlanImpl::solveArticulatedModel(const ProgressCallback& progress)
   automatic.seedTimes.clear();
   automatic.seedStates.clear();
   std::fill(std::begin(automatic.modelError), std::end(automatic.modelError), 0.0);
-  const std::size_t before = plan.nodes0.size();
-  const int neighboursBefore = stats.neighbors;
-  if (Status s = useArticulatedModel(progress); !s)
+  bool built = false;
+  if (Status s = useArticulatedModel(progress, &built); !s)
   {
     return s;
   }
-  if (plan.nodes0.size() != before || stats.neighbors != neighboursBefore)
+  if (built)
   {
     if (Status s = prepareTarget(progress); !s)
     {

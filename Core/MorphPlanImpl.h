@@ -408,13 +408,21 @@ public:
 
   // Continuation.cpp
   Status computeStates(const ProgressCallback& progress);
+  /// The energy at t before and after one Gauss-Newton update, and the fall the quadratic model
+  /// predicts for it (1/2 f . dx).
+  struct EnergyChange
+  {
+    double before = 0.0, after = 0.0, predicted = 0.0;
+    /// The actual fall against the predicted one; 1 where the prediction is below 1% of the energy
+    /// left (converged).
+    double fidelity() const { return predicted > 0.01 * after ? (before - after) / predicted : 1.0; }
+  };
   /// One Gauss-Newton iteration at t from x (updated in place). Optional outputs: the factor and the
-  /// configuration it was assembled at, the largest node update, and fidelity: the energy's actual
-  /// decrease over the update against the one the quadratic model predicts (1/2 f . dx), or 1 where the
-  /// prediction is below 1% of the energy left (converged); it costs two energy evaluations.
+  /// configuration it was assembled at, the largest node update, and the energy change (two energy
+  /// evaluations).
   Status gaussNewtonStep(std::vector<Eigen::Vector3d>& x, double t, double tPrevious, bool naive,
     std::shared_ptr<const Factorization>* assembled, std::vector<Eigen::Vector3d>* assembledAt = nullptr,
-    double* stepSize = nullptr, double* fidelity = nullptr);
+    double* stepSize = nullptr, EnergyChange* change = nullptr);
   Status tangent(
     const std::vector<Eigen::Vector3d>& at, const Factorization& factor, std::vector<Eigen::Vector3d>& v);
   /// At t = 1: replace x by the target's own nodes placed on x, where the t = 1 energy falls all the way
@@ -445,6 +453,12 @@ public:
     return automatic.fixedSteps ? std::min(plan.geometry.neighborhoodSize, ArticulatedNeighbours)
                                 : plan.geometry.neighborhoodSize;
   }
+  /// Whether the built model is the one of `nodes` nodes by shape with modelNeighbours() neighbours.
+  bool modelIs(std::size_t nodes) const
+  {
+    return !plan.surfels.empty() && plan.nodes0.size() == nodes &&
+      stats.neighbors == std::min<int>(modelNeighbours(), int(nodes));
+  }
   Status computeAdaptiveStates(const ProgressCallback& progress);
   Status estimateSegmentError(const StepState& a, const StepState& b, double ta, double tb, double& error);
   // ModelControl.cpp
@@ -456,7 +470,8 @@ public:
   /// that setTarget's forms need (the articulated one, or the loop's first).
   Status prepareAutomaticModel(const ProgressCallback& progress);
   /// Build (unless it is the current model) and prepare the articulated model; fixedSteps from then on.
-  Status useArticulatedModel(const ProgressCallback& progress);
+  /// built: whether it was built now (then setTarget's forms must be prepared on it).
+  Status useArticulatedModel(const ProgressCallback& progress, bool* built = nullptr);
   /// The articulated model's path (fixed steps), its level recorded, no estimate.
   Status solveArticulatedModel(const ProgressCallback& progress);
   // PathCaches.cpp
