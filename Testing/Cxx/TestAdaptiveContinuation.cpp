@@ -109,7 +109,7 @@ PathCheck checkPath(double angle, double tolerance, bool automatic = false, doub
     }
     else
     {
-      EXPECT_NEAR(s.metricChange, 0.5 * std::abs(std::log(stretch)), 0.3 * std::abs(std::log(stretch)))
+      EXPECT_NEAR(s.metricChange, 0.5 * std::abs(std::log(stretch)), 0.1 * std::abs(std::log(stretch)))
         << "about half the edges run along the bar";
       EXPECT_GT(s.metricMedian, 0.8 * s.metricChange) << "the stretch is everywhere alike";
     }

@@ -41,7 +41,7 @@ TEST(DeformationMeasure, RigidMotionHasNoMetricChangeAndNoTurn)
   }
   const DeformationMeasure m = measureDeformation(s, t);
   EXPECT_LT(m.metricChange, 1e-12);
-  EXPECT_LT(m.turn, 1e-6); // acos near 1 loses half the digits
+  EXPECT_LT(m.turn, 2e-7); // acos near 1 loses half the digits (measured 3.0e-8)
 }
 
 TEST(DeformationMeasure, UniformScaleIsItsLogarithm)
@@ -54,7 +54,7 @@ TEST(DeformationMeasure, UniformScaleIsItsLogarithm)
   }
   const DeformationMeasure m = measureDeformation(s, t);
   EXPECT_NEAR(m.metricChange, std::log(1.25), 1e-12);
-  EXPECT_LT(m.turn, 1e-6);
+  EXPECT_LT(m.turn, 2e-7); // measured 2.1e-8
 }
 
 // Folding the sheet along x = 0 by 2 a (each half turned by a the other way about the y axis): by
@@ -75,12 +75,12 @@ TEST(DeformationMeasure, FoldedSheetTurnsByHalfTheFold)
     t.push_back(r * (Eigen::AngleAxisd(turn, Eigen::Vector3d::UnitY()) * p) + Eigen::Vector3d(1, 2, 3));
   }
   const DeformationMeasure m = measureDeformation(s, t);
-  EXPECT_NEAR(m.turn, a, 1e-9);
+  EXPECT_NEAR(m.turn, a, 1e-11); // measured 3.9e-13 off
   EXPECT_GT(m.metricChange, 0.0);
-  EXPECT_LT(m.metricChange, 1e-3) << "only the edges across the fold change";
+  EXPECT_LT(m.metricChange, 1e-3) << "only the edges across the fold change"; // measured 4.9e-4
   // Unfolded: the measure is symmetric in what it compares.
   const DeformationMeasure back = measureDeformation(t, s);
-  EXPECT_NEAR(back.turn, a, 1e-9);
+  EXPECT_NEAR(back.turn, a, 1e-11);
 }
 
 TEST(DeformationMeasure, TooFewPointsOrMismatchedSizesMeasureNothing)
