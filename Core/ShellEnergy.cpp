@@ -6,10 +6,12 @@ namespace pointmorph
 void ShellEnergyKernel::setPoint(const SurfaceGeometry& geo, const double* coefficients, std::size_t count,
   const Eigen::Matrix3d& D, double weightedAlpha, double weightedBeta, const ShellStrains& residual)
 {
-  this->Geometry = &geo;
   this->Coefficients = coefficients;
   this->Count = count;
-  this->D = &D;
+  this->D = D;
+  this->A1 = geo.a1;
+  this->A2 = geo.a2;
+  this->Normal = geo.normal;
   this->WeightedAlpha = weightedAlpha;
   this->WeightedBeta = weightedBeta;
   this->Residual = residual;
@@ -30,28 +32,27 @@ void ShellEnergyKernel::setPoint(const SurfaceGeometry& geo, const double* coeff
 
 ShellEnergies ShellEnergyKernel::energy() const
 {
-  return shellEnergies(this->Residual, *this->D, this->WeightedAlpha, this->WeightedBeta);
+  return shellEnergies(this->Residual, this->D, this->WeightedAlpha, this->WeightedBeta);
 }
 
 void ShellEnergyKernel::prepareStiffness()
 {
-  const SurfaceGeometry& geo = *this->Geometry;
-  const Eigen::Matrix3d& Dq = *this->D;
+  const Eigen::Matrix3d& Dq = this->D;
   const double wa = this->WeightedAlpha, wb = this->WeightedBeta;
   Eigen::Matrix3d S1, S2;
-  S1.row(0) = geo.a1.transpose();
+  S1.row(0) = this->A1.transpose();
   S1.row(1).setZero();
-  S1.row(2) = geo.a2.transpose();
+  S1.row(2) = this->A2.transpose();
   S2.row(0).setZero();
-  S2.row(1) = geo.a2.transpose();
-  S2.row(2) = geo.a1.transpose();
+  S2.row(1) = this->A2.transpose();
+  S2.row(2) = this->A1.transpose();
   // Block (a, b) = sum_kl phi_a,k phi_b,l G_kl + (c_a^T D c_b) wb n n^T. With H_a,l = sum_k phi_a,k G_kl
   // precomputed per neighbour, a block is two scaled 3x3 sums and a rank-one term (about 60 flops).
   const Eigen::Matrix3d G11 = wa * S1.transpose() * Dq * S1;
   const Eigen::Matrix3d G12 = wa * S1.transpose() * Dq * S2;
   const Eigen::Matrix3d G21 = G12.transpose();
   const Eigen::Matrix3d G22 = wa * S2.transpose() * Dq * S2;
-  this->NN = wb * geo.normal * geo.normal.transpose();
+  this->NN = wb * this->Normal * this->Normal.transpose();
   for (std::size_t a = 0; a < this->Count; ++a)
   {
     const double p1a = this->Coefficients[6 * a + 1], p2a = this->Coefficients[6 * a + 2];

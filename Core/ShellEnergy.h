@@ -105,6 +105,11 @@ inline ShellEnergies shellEnergies(const ShellStrains& r, const Eigen::Matrix3d&
  * Stiffness blocks need prepareStiffness() first. The kernel keeps per-neighbour scratch of
  * MaxKernelNeighbors entries: make one per worker, not one per point.
  *
+ * The kernel copies what it reads later (D, the tangents and the normal), so the geometry and D may
+ * be temporaries that end with the setPoint() statement: a kept pointer to the caller's D once read a
+ * dead stack slot in every assembly. Only the coefficients are kept by address; they belong to the
+ * plan, which outlives every kernel.
+ *
  * @sa residualStrains, shellEnergies, MorphPlanImpl::assemble
  */
 class ShellEnergyKernel
@@ -120,7 +125,7 @@ public:
   Eigen::Vector3d force(std::size_t a) const
   {
     const double* ph = Coefficients + 6 * a;
-    return ph[1] * S1m + ph[2] * S2m + Geometry->normal * C[a].dot(Kb);
+    return ph[1] * S1m + ph[2] * S2m + Normal * C[a].dot(Kb);
   }
 
   /// Precompute the stiffness terms of neighbours [0, count) (after setPoint).
@@ -134,10 +139,10 @@ public:
   }
 
 private:
-  const SurfaceGeometry* Geometry = nullptr;
-  const double* Coefficients = nullptr;
+  const double* Coefficients = nullptr; // the plan's packed coefficients
   std::size_t Count = 0;
-  const Eigen::Matrix3d* D = nullptr;
+  Eigen::Matrix3d D = Eigen::Matrix3d::Zero();                     // constitutive matrix, owned
+  Eigen::Vector3d A1 = Eigen::Vector3d::Zero(), A2 = A1, Normal = A1; // tangents and normal, owned
   double WeightedAlpha = 0.0, WeightedBeta = 0.0;
   ShellStrains Residual;
   Voigt Km, Kb;                           // w alpha D r_m and w beta D r_b: the stress resultants

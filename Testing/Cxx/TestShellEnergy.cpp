@@ -256,6 +256,49 @@ TEST(ShellEnergy, StiffnessDropsOnlyTheResidualTerms)
   }
 }
 
+// The kernel as the assembly calls it: D and the geometry are temporaries that end with the setPoint()
+// statement. The force, energy and blocks read afterwards must equal those of a kernel whose inputs are
+// alive. A kernel that kept their addresses read dead stack slots here (stack-use-after-scope under
+// POINTMORPH_SANITIZE; garbage or a match by luck without it).
+TEST(ShellEnergy, KernelOwnsWhatItReadsAfterSetPoint)
+{
+  const Point p = makePoint(5);
+  const Config x = perturbed(p.patch.x, 0.004, 91);
+  const double t = 0.7;
+  const Eigen::MatrixXd K = p.stiffness(x, t);
+  const Eigen::VectorXd f = p.force(x, t);
+  const double e = p.energy(x, t);
+  ShellEnergyKernel k;
+  const auto setFromTemporaries = [&](ShellEnergyKernel& kernel) {
+    const SurfaceGeometry g = p.geometry(x); // dies when this lambda returns
+    kernel.setPoint(g, p.patch.packed.data(), x.size(), constitutiveMatrix(p.g0, 0.3), p.wa, p.wb,
+      residualStrains(g.g, g.b, p.g0, p.b0, p.gT, p.bT, t));
+  };
+  setFromTemporaries(k);
+  // Overwrite the stack the temporaries used, so that a dangling read cannot match by luck.
+  {
+    volatile double scratch[512];
+    for (int i = 0; i < 512; ++i)
+    {
+      scratch[i] = 1e300;
+    }
+    (void)scratch[7];
+  }
+  k.prepareStiffness();
+  EXPECT_NEAR(k.energy().total(), e, 1e-14 * std::abs(e));
+  double forceError = 0.0, blockError = 0.0;
+  for (std::size_t b = 0; b < x.size(); ++b)
+  {
+    forceError = std::max(forceError, (k.force(b) - f.segment<3>(3 * b)).norm());
+    for (std::size_t a = 0; a <= b; ++a)
+    {
+      blockError = std::max(blockError, (k.block(a, b) - K.block<3, 3>(3 * a, 3 * b)).norm());
+    }
+  }
+  EXPECT_LT(forceError, 1e-13 * f.norm());
+  EXPECT_LT(blockError, 1e-13 * K.norm());
+}
+
 TEST(ShellEnergy, RigidMotionsHaveNoEnergyForceOrStiffness)
 {
   const Point p = makePoint(5);
