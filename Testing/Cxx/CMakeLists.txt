@@ -38,9 +38,15 @@ endforeach ()
 target_compile_definitions(TestParameterDomains PRIVATE
   POINTMORPH_XML="${PROJECT_SOURCE_DIR}/Plugin/PointMorph.xml")
 
-# Seeded random fuzz driver (a plain executable): a short run in every build; the long run under
-# -DPOINTMORPH_SANITIZE=ON is described at the top of FuzzCore.cpp.
-add_executable(FuzzCore FuzzCore.cpp)
-target_link_libraries(FuzzCore PRIVATE PointMorphCore PointMorphTestShapes)
-add_test(NAME Core.FuzzCore COMMAND FuzzCore 300 1)
-set_tests_properties(Core.FuzzCore PROPERTIES TIMEOUT 600 ENVIRONMENT "OMP_NUM_THREADS=2")
+# Seeded random fuzz drivers (plain executables): the morph (FuzzCore) and the correspondence
+# (FuzzRegistration), on the random inputs of FuzzInputs. A short run of each in every build; .ci/run
+# runs them again under -DPOINTMORPH_SANITIZE=ON (.ci/sanitized-fuzz), and the long runs are described at
+# the top of FuzzCore.cpp.
+add_library(PointMorphFuzzInputs STATIC FuzzInputs.cpp)
+target_link_libraries(PointMorphFuzzInputs PUBLIC PointMorphTestShapes)
+foreach (f IN ITEMS FuzzCore FuzzRegistration)
+  add_executable(${f} ${f}.cpp)
+  target_link_libraries(${f} PRIVATE PointMorphCore PointMorphFuzzInputs)
+  add_test(NAME Core.${f} COMMAND ${f} 300 1)
+  set_tests_properties(Core.${f} PROPERTIES TIMEOUT 600 ENVIRONMENT "OMP_NUM_THREADS=2")
+endforeach ()

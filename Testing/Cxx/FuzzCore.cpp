@@ -1,13 +1,16 @@
-// Seeded random fuzz driver for Core (issue 5): random point sets and random parameters through
-// build(), setSolverOptions(), setTarget(), frame(t) and stepState(k). It must never crash or hang, every
-// call must return either ok or an error with a message, every ok frame must be finite and of the right
-// size, the inputs must come back unmodified, and a repeated run of a case must be bit-identical.
+// Seeded random fuzz driver for Core's morph: random point sets and random parameters through
+// build(), setSolverOptions(), setTarget(), frame(t) and stepState(k), with every node placement (by
+// shape, by need, the automatic model at random tolerances with and without the articulation measure),
+// steps by need, per-point materials, anchors, and DeformationMeasure on its own. It must never crash or
+// hang, every call must return either ok or an error with a message, every ok frame must be finite and of the
+// right size, the inputs must come back unmodified, and a repeated run of a case must be bit-identical.
 //
 // Usage: FuzzCore [cases=300] [seed=1] [first=0]
 //   Case i uses the random stream seeded with (seed, i), so a failure reported as "case i" reproduces
 //   alone with `FuzzCore 1 <seed> <i>`.
 //
-// The short run (300 cases) is the ctest entry Core.FuzzCore. The long run under the sanitizers:
+// The short run (300 cases) is the ctest entry Core.FuzzCore, and .ci/sanitized-fuzz runs it again under
+// the sanitizers in every CI run. The long run under the sanitizers:
 //   cmake -S . -B /tmp/pm-asan -DPOINTMORPH_BUILD_PLUGIN=OFF -DCMAKE_BUILD_TYPE=RelWithDebInfo \
 //     -DPOINTMORPH_SANITIZE=ON
 //   cmake --build /tmp/pm-asan -j2 --target FuzzCore
@@ -16,6 +19,8 @@
 // 2 shared cores)
 // (POINTMORPH_SANITIZE adds -fsanitize=address,undefined -fno-sanitize-recover=all to everything, so any
 // finding aborts with a report and a non-zero exit code.)
+#include "DeformationMeasure.h"
+#include "FuzzInputs.h"
 #include "MorphPlan.h"
 #include "Shapes.h"
 
@@ -33,69 +38,10 @@
 #include <unistd.h>
 
 using namespace pointmorph;
+using namespace pointmorph::fuzz;
 
 namespace
 {
-constexpr double Pi = 3.14159265358979323846;
-
-// A case that runs longer than this is reported as a hang (SIGALRM), with its index.
-constexpr unsigned HangSeconds = 120;
-volatile std::sig_atomic_t currentCase = -1;
-
-void onAlarm(int)
-{
-  char msg[96];
-  const int len =
-    std::snprintf(msg, sizeof msg, "FuzzCore: case %d hangs (> %u s)\n", int(currentCase), HangSeconds);
-  if (len > 0)
-  {
-    const ssize_t ignored = write(2, msg, std::size_t(len));
-    (void)ignored;
-  }
-  std::_Exit(3);
-}
-
-using Rng = std::mt19937_64;
-
-double uniform(Rng& r, double lo, double hi)
-{
-  return std::uniform_real_distribution<double>(lo, hi)(r);
-}
-int integer(Rng& r, int lo, int hi)
-{
-  return std::uniform_int_distribution<int>(lo, hi)(r);
-}
-bool chance(Rng& r, double p)
-{
-  return uniform(r, 0.0, 1.0) < p;
-}
-double logUniform(Rng& r, double lo, double hi)
-{
-  return std::pow(10.0, uniform(r, lo, hi));
-}
-
-// A random "special" double: zero, negative, NaN, Inf, huge, tiny or an ordinary value.
-double wild(Rng& r, double ordinary)
-{
-  switch (integer(r, 0, 9))
-  {
-    case 0:
-      return 0.0;
-    case 1:
-      return -ordinary;
-    case 2:
-      return std::numeric_limits<double>::quiet_NaN();
-    case 3:
-      return std::numeric_limits<double>::infinity();
-    case 4:
-      return 1e300;
-    case 5:
-      return 1e-300;
-    default:
-      return ordinary;
-  }
-}
-
 struct Case
 {
   std::vector<double> source, target;
@@ -105,289 +51,17 @@ struct Case
   std::vector<int> steps;
   bool secondTarget = false;
   std::vector<double> target2;
+  int measureNeighbours = 8; // DeformationMeasure's neighbourhood
 };
-
-// Base point sets: surfaces and the degenerate configurations Core must reject or survive.
-std::vector<double> makeSource(Rng& r)
-{
-  // Sizes 0..400, mostly small so that 10^4 cases under the sanitizers stay within an hour or two.
-  const int n = chance(r, 0.25) ? integer(r, 0, 400) : integer(r, 0, 120);
-  std::vector<double> p;
-  const int kind = integer(r, 0, 11);
-  auto push = [&](double x, double y, double z) { p.insert(p.end(), { x, y, z }); };
-  switch (kind)
-  {
-    case 0: // grid of random aspect (may be 1, 2 or 3 points wide)
-    {
-      const int ny = chance(r, 0.4) ? integer(r, 1, 3) : integer(r, 2, 20);
-      const int nx = std::max(1, n / std::max(ny, 1));
-      p =
-        shapes::barGrid(std::max(nx, 2), std::max(ny, 2), uniform(r, 0.1, 3.0), uniform(r, 0.01, 1.0)).points;
-      if (ny == 1)
-      {
-        p.resize(p.size() / 2); // one row only: a line
-      }
-      break;
-    }
-    case 1: // random points in a plane
-      for (int i = 0; i < n; ++i)
-      {
-        push(uniform(r, -1, 1), uniform(r, -1, 1), 0.0);
-      }
-      break;
-    case 2: // random points in a cube (not a surface)
-      for (int i = 0; i < n; ++i)
-      {
-        push(uniform(r, -1, 1), uniform(r, -1, 1), uniform(r, -1, 1));
-      }
-      break;
-    case 3: // points on a line, maybe with a tiny transverse jitter
-    {
-      const double jitter = chance(r, 0.5) ? 0.0 : logUniform(r, -14, -3);
-      for (int i = 0; i < n; ++i)
-      {
-        const double s = uniform(r, -1, 1);
-        push(s, 2 * s + jitter * uniform(r, -1, 1), -s + jitter * uniform(r, -1, 1));
-      }
-      break;
-    }
-    case 4: // all points coincide (or nearly)
-    {
-      const double eps = chance(r, 0.5) ? 0.0 : logUniform(r, -15, -8);
-      for (int i = 0; i < n; ++i)
-      {
-        push(1 + eps * uniform(r, -1, 1), 2 + eps * uniform(r, -1, 1), 3 + eps * uniform(r, -1, 1));
-      }
-      break;
-    }
-    case 5: // sphere
-      p = shapes::sphere(1.0, std::sqrt(4 * Pi / std::max(n, 1)));
-      break;
-    case 6: // two separate patches
-      for (int i = 0; i < n; ++i)
-      {
-        const double off = (i % 2) ? 100.0 : 0.0;
-        push(off + uniform(r, 0, 1), uniform(r, 0, 1), 0.01 * uniform(r, -1, 1));
-      }
-      break;
-    case 7: // cylinder
-      p = shapes::cylinder(uniform(r, 0.1, 1.0), uniform(r, 0.1, 2.0), uniform(r, 0.05, 0.3));
-      break;
-    case 8: // density varying strongly across a plane
-      for (int i = 0; i < n; ++i)
-      {
-        const double u = uniform(r, 0, 1);
-        push(std::pow(u, 4.0), uniform(r, 0, 1), 0.0);
-      }
-      break;
-    case 9: // a few distinct points, each repeated many times
-    {
-      const int distinct = integer(r, 1, 30);
-      std::vector<double> base;
-      for (int i = 0; i < distinct; ++i)
-      {
-        base.insert(base.end(), { uniform(r, -1, 1), uniform(r, -1, 1), 0.1 * uniform(r, -1, 1) });
-      }
-      for (int i = 0; i < n; ++i)
-      {
-        const int k = integer(r, 0, distinct - 1);
-        push(base[3 * k], base[3 * k + 1], base[3 * k + 2]);
-      }
-      break;
-    }
-    case 10: // torus
-      p = shapes::torus(1.0, uniform(r, 0.05, 0.5), integer(r, 3, 30), integer(r, 3, 14)).points;
-      break;
-    default: // wrong length or tiny
-      for (int i = 0; i < integer(r, 0, 10); ++i)
-      {
-        p.push_back(uniform(r, -1, 1));
-      }
-      break;
-  }
-  if (p.size() > 3 * 400)
-  {
-    p.resize(3 * 400);
-  }
-  const std::size_t m = p.size() / 3;
-  // Modifiers.
-  if (m > 0 && chance(r, 0.25)) // exact duplicates
-  {
-    const int d = integer(r, 1, int(m));
-    for (int i = 0; i < d && p.size() < 3 * 420; ++i)
-    {
-      const std::size_t k = std::size_t(integer(r, 0, int(m) - 1));
-      p.insert(p.end(), { p[3 * k], p[3 * k + 1], p[3 * k + 2] });
-    }
-  }
-  if (m > 0 && chance(r, 0.15)) // near duplicates
-  {
-    const double eps = logUniform(r, -16, -6);
-    const int d = integer(r, 1, int(m));
-    for (int i = 0; i < d && p.size() < 3 * 420; ++i)
-    {
-      const std::size_t k = std::size_t(integer(r, 0, int(m) - 1));
-      p.insert(p.end(),
-        { p[3 * k] + eps * uniform(r, -1, 1), p[3 * k + 1] + eps * uniform(r, -1, 1), p[3 * k + 2] });
-    }
-  }
-  if (chance(r, 0.3)) // scale (tiny or huge coordinates)
-  {
-    const double s = logUniform(r, -150, 150);
-    for (double& v : p)
-    {
-      v *= s;
-    }
-  }
-  if (chance(r, 0.15)) // far from the origin
-  {
-    const double o = logUniform(r, 0, 12);
-    for (std::size_t i = 0; i < p.size(); ++i)
-    {
-      p[i] += (i % 3 == 0) ? o : -o;
-    }
-  }
-  if (m > 0 && chance(r, 0.08)) // outlier
-  {
-    p[std::size_t(integer(r, 0, int(p.size()) - 1))] = logUniform(r, 0, 200);
-  }
-  if (!p.empty() && chance(r, 0.05)) // NaN / Inf
-  {
-    p[std::size_t(integer(r, 0, int(p.size()) - 1))] = chance(r, 0.5) ? std::nan("") : -INFINITY;
-  }
-  if (chance(r, 0.3)) // shuffle the points
-  {
-    const std::size_t k = p.size() / 3;
-    for (std::size_t i = k; i > 1; --i)
-    {
-      const std::size_t j = std::size_t(integer(r, 0, int(i) - 1));
-      for (int c = 0; c < 3; ++c)
-      {
-        std::swap(p[3 * (i - 1) + std::size_t(c)], p[3 * j + std::size_t(c)]);
-      }
-    }
-  }
-  return p;
-}
-
-std::vector<double> makeTarget(Rng& r, const std::vector<double>& s)
-{
-  std::vector<double> t = s;
-  const std::size_t n = s.size() / 3;
-  double diag = 1.0;
-  if (n > 0)
-  {
-    double lo[3] = { INFINITY, INFINITY, INFINITY }, hi[3] = { -INFINITY, -INFINITY, -INFINITY };
-    for (std::size_t i = 0; i < n; ++i)
-    {
-      for (int c = 0; c < 3; ++c)
-      {
-        lo[c] = std::min(lo[c], s[3 * i + std::size_t(c)]);
-        hi[c] = std::max(hi[c], s[3 * i + std::size_t(c)]);
-      }
-    }
-    diag = std::sqrt((hi[0] - lo[0]) * (hi[0] - lo[0]) + (hi[1] - lo[1]) * (hi[1] - lo[1]) +
-      (hi[2] - lo[2]) * (hi[2] - lo[2]));
-    if (!std::isfinite(diag) || diag <= 0.0)
-    {
-      diag = 1.0;
-    }
-  }
-  switch (integer(r, 0, 9))
-  {
-    case 0: // identical
-      break;
-    case 1: // rigid motion
-    {
-      const double a = uniform(r, -Pi, Pi);
-      for (std::size_t i = 0; i < n; ++i)
-      {
-        const double x = s[3 * i], y = s[3 * i + 1];
-        t[3 * i] = std::cos(a) * x - std::sin(a) * y + 0.3 * diag;
-        t[3 * i + 1] = std::sin(a) * x + std::cos(a) * y;
-      }
-      break;
-    }
-    case 2: // bend about y, relative to the size
-    {
-      const double k = uniform(r, -2 * Pi, 2 * Pi) / diag;
-      for (std::size_t i = 0; i < n; ++i)
-      {
-        const double x = s[3 * i], z = s[3 * i + 2];
-        if (std::abs(k) > 0)
-        {
-          const double R = 1.0 / k - z;
-          t[3 * i] = R * std::sin(k * x);
-          t[3 * i + 2] = 1.0 / k - R * std::cos(k * x);
-        }
-      }
-      break;
-    }
-    case 3: // noise
-    {
-      const double sigma = logUniform(r, -6, 0) * diag;
-      std::normal_distribution<double> N(0.0, sigma);
-      for (double& v : t)
-      {
-        v += N(r);
-      }
-      break;
-    }
-    case 4: // collapse to a point or a plane
-    {
-      const bool all = chance(r, 0.5);
-      for (std::size_t i = 0; i < n; ++i)
-      {
-        t[3 * i + 2] = 0.0;
-        if (all)
-        {
-          t[3 * i] = t[3 * i + 1] = 0.0;
-        }
-      }
-      break;
-    }
-    case 5: // random positions (wrong correspondence)
-      for (double& v : t)
-      {
-        v = uniform(r, -1, 1) * diag;
-      }
-      break;
-    case 6: // anisotropic scale, maybe a mirror
-      for (std::size_t i = 0; i < n; ++i)
-      {
-        t[3 * i] *= chance(r, 0.1) ? -1.0 : 1.5;
-        t[3 * i + 1] *= 0.7;
-      }
-      break;
-    case 7: // wrong size
-      t.resize(std::size_t(std::max(0, int(t.size()) + 3 * integer(r, -3, 3))), 0.5);
-      break;
-    case 8: // NaN
-      if (!t.empty())
-      {
-        t[std::size_t(integer(r, 0, int(t.size()) - 1))] = std::nan("");
-      }
-      break;
-    default: // twist about x
-    {
-      const double a = uniform(r, -2 * Pi, 2 * Pi);
-      for (std::size_t i = 0; i < n; ++i)
-      {
-        const double b = a * s[3 * i] / diag, y = s[3 * i + 1], z = s[3 * i + 2];
-        t[3 * i + 1] = std::cos(b) * y - std::sin(b) * z;
-        t[3 * i + 2] = std::sin(b) * y + std::cos(b) * z;
-      }
-      break;
-    }
-  }
-  return t;
-}
 
 Case makeCase(Rng& r)
 {
   Case c;
-  c.source = makeSource(r);
-  c.target = makeTarget(r, c.source);
+  // A third of the sources well formed with a valid target, so that the solvers, the automatic model's
+  // loop and its articulated model run far; the rest from the degenerate generators.
+  const bool clean = chance(r, 0.33);
+  c.source = clean ? makeSurface(r, integer(r, 30, 300)) : makeSource(r);
+  c.target = clean ? makeValidTarget(r, c.source) : makeTarget(r, c.source);
   const std::size_t n = c.source.size() / 3;
   GeometryOptions& g = c.geometry;
   g.neighborhoodSize = chance(r, 0.1) ? integer(r, -2, 8) : integer(r, 6, chance(r, 0.2) ? 40 : 26);
@@ -395,6 +69,21 @@ Case makeCase(Rng& r)
   {
     g.numberOfNodes =
       chance(r, 0.2) ? std::size_t(integer(r, 0, 40)) : std::size_t(integer(r, 0, int(n) + 10));
+  }
+  // The node placements: by shape (the fixed model), by need, and the automatic model (which measures the
+  // scene, may take the articulated model, and chooses the node count for the tolerance).
+  const int placement = integer(r, 0, 9);
+  if (placement < 3)
+  {
+    g.placement = NodePlacement::Automatic;
+    g.numberOfNodes = chance(r, 0.7) ? 0 : std::size_t(integer(r, 0, int(n) + 10));
+    g.detectArticulation = chance(r, 0.8);
+  }
+  else if (placement < 5)
+  {
+    g.placement = NodePlacement::Need;
+    g.needFloor = chance(r, 0.1) ? wild(r, 1.0) : logUniform(r, -2, 2);
+    g.needStop = chance(r, 0.1) ? wild(r, 5e-3) : logUniform(r, -4, 0);
   }
   g.basis = chance(r, 0.2) ? Basis::Linear : Basis::Quadratic;
   if (chance(r, 0.2))
@@ -463,6 +152,11 @@ Case makeCase(Rng& r)
   {
     s.solver = LinearSolver::CholmodSimplicial;
   }
+  // A tolerance: the automatic model's node count and steps by need; sometimes out of (0, 0.1].
+  if (g.placement == NodePlacement::Automatic || chance(r, 0.2))
+  {
+    s.tolerance = chance(r, 0.08) ? wild(r, 1e-3) : logUniform(r, -5, -1);
+  }
   s.detailOffsets = chance(r, 0.8);
   s.computeEnergies = chance(r, 0.8);
   if (chance(r, 0.2))
@@ -488,30 +182,13 @@ Case makeCase(Rng& r)
   {
     c.steps.push_back(integer(r, -1, 8));
   }
+  c.measureNeighbours = chance(r, 0.8) ? 8 : integer(r, -2, 40);
   if (chance(r, 0.15))
   {
     c.secondTarget = true;
     c.target2 = makeTarget(r, c.source);
   }
   return c;
-}
-
-bool allFinite(const std::vector<double>& v)
-{
-  for (double x : v)
-  {
-    if (!std::isfinite(x))
-    {
-      return false;
-    }
-  }
-  return true;
-}
-
-bool sameBits(const std::vector<double>& a, const std::vector<double>& b)
-{
-  return a.size() == b.size() &&
-    (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0);
 }
 
 struct Outcome
@@ -538,6 +215,28 @@ std::string runCase(const Case& c, Outcome& out)
     }
     return {};
   };
+  // The automatic model's measure, on its own: finite and in range on finite corresponding points.
+  if (n > 0 && c.source.size() == c.target.size() && c.source.size() % 3 == 0 && allFinite(c.source) &&
+    allFinite(c.target))
+  {
+    std::vector<Eigen::Vector3d> a(n), b(n);
+    for (std::size_t i = 0; i < n; ++i)
+    {
+      a[i] = Eigen::Vector3d(c.source[3 * i], c.source[3 * i + 1], c.source[3 * i + 2]);
+      b[i] = Eigen::Vector3d(c.target[3 * i], c.target[3 * i + 1], c.target[3 * i + 2]);
+    }
+    const DeformationMeasure m = measureDeformation(a, b, c.measureNeighbours);
+    out.log += "measure ";
+    const bool finiteScene =
+      std::isfinite(shapes::diagonal(c.source)) && std::isfinite(shapes::diagonal(c.target));
+    if (finiteScene &&
+      (!(m.metricChange >= 0.0) || !(m.metricMedian >= 0.0) || !(m.turn >= 0.0) || !(m.turn <= Pi + 1e-12) ||
+        !std::isfinite(m.metricChange)))
+    {
+      return "measureDeformation: out of range (metric change " + std::to_string(m.metricChange) +
+        ", median " + std::to_string(m.metricMedian) + ", turn " + std::to_string(m.turn) + ")";
+    }
+  }
   Status st;
   auto plan = MorphPlan::build(c.source, c.geometry, st);
   if (std::string e = checkStatus(st, "build"); !e.empty())
@@ -554,7 +253,10 @@ std::string runCase(const Case& c, Outcome& out)
   }
   out.built = true;
   const PlanStatistics& stats = plan->statistics();
-  if (stats.surfels != n || stats.nodes == 0 || stats.nodes > n || !std::isfinite(stats.diagonal))
+  // Nodes by need and the automatic model choose their nodes at setTarget: none yet at build.
+  const bool nodesAtBuild = c.geometry.placement == NodePlacement::Shape;
+  if (stats.surfels != n || (nodesAtBuild && stats.nodes == 0) || stats.nodes > n ||
+    !std::isfinite(stats.diagonal))
   {
     return "build: implausible statistics (surfels " + std::to_string(stats.surfels) + ", nodes " +
       std::to_string(stats.nodes) + ", diagonal " + std::to_string(stats.diagonal) + ")";
@@ -660,7 +362,8 @@ void describe(long i, const Case& c)
   {
     std::printf(" %.3g", t);
   }
-  std::printf("; second target %d\n", int(c.secondTarget));
+  std::printf("; placement %d tolerance %.3g articulation %d; second target %d\n", int(g.placement),
+    s.tolerance, int(g.detectArticulation), int(c.secondTarget));
   std::fflush(stdout);
 }
 } // namespace
@@ -670,7 +373,7 @@ int main(int argc, char** argv)
   const long cases = argc > 1 ? std::atol(argv[1]) : 300;
   const unsigned long long seed = argc > 2 ? std::strtoull(argv[2], nullptr, 10) : 1;
   const long first = argc > 3 ? std::atol(argv[3]) : 0;
-  std::signal(SIGALRM, onAlarm);
+  installHangAlarm("FuzzCore");
   const bool verbose = std::getenv("FUZZCORE_VERBOSE") != nullptr;
   int failures = 0;
   long built = 0, okFrames = 0, repeated = 0;
@@ -679,9 +382,8 @@ int main(int argc, char** argv)
   const auto start = std::chrono::steady_clock::now();
   for (long i = first; i < first + cases; ++i)
   {
-    currentCase = int(i);
-    alarm(HangSeconds);
-    Rng rng(seed * 0x9E3779B97F4A7C15ULL + std::uint64_t(i));
+    startCase(i);
+    Rng rng = caseStream(seed, i);
     const Case c = makeCase(rng);
     const Case copy = c;
     if (verbose)
@@ -714,7 +416,7 @@ int main(int argc, char** argv)
       }
       ++repeated;
     }
-    alarm(0);
+    endCase();
     built += out.built ? 1 : 0;
     okFrames += out.okFrames;
     if (!error.empty())
