@@ -10,11 +10,11 @@
 // in the same process. Errors are measured outside the timed regions.
 #include "MorphPlan.h"
 #include <Eigen/Geometry>
-#include "Neighborhoods.h"
+#include "Geometry/Neighborhoods.h"
 #include "Shapes.h"
-#include "SparseSystem.h"
+#include "Numerics/SparseSystem.h"
 
-#include "Parallel.h"
+#include "Numerics/Parallel.h"
 #include <sys/resource.h>
 
 #include <algorithm>

@@ -1,32 +1,20 @@
 // PointMorph Core: the parameters of a morph, split by what they invalidate.
 #pragma once
 
+#include "Geometry/Basis.h"
+#include "Numerics/LinearSolver.h"
+
 #include <cstddef>
 #include <vector>
 
 namespace pointmorph
 {
 
-/// Polynomial basis of the moving least squares approximant.
-enum class Basis
-{
-  Linear,   ///< the paper's (1, x, y): cannot carry bending; kept to show it is worse
-  Quadratic ///< (1, x, y, x^2, xy, y^2) in scaled coordinates: the default
-};
-
 /// How each continuation step forms its right-hand side.
 enum class UpdateRule
 {
   Residual,      ///< f from eps*(t) - eps(X) measured on the current shape: errors do not accumulate
   NaiveIncrement ///< the paper's reading: f from eps*(t_k) - eps*(t_k-1), one solve, errors accumulate
-};
-
-/// Sparse solver for the Gauss-Newton systems.
-enum class LinearSolver
-{
-  CholmodSupernodal, ///< CHOLMOD supernodal Cholesky, symbolic analysis reused: the default
-  CholmodSimplicial, ///< CHOLMOD simplicial LL^T
-  ConjugateGradient  ///< Eigen's Jacobi-preconditioned CG (for comparison)
 };
 
 /// Where the simulation nodes go (NodeSampling.h).

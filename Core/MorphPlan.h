@@ -5,7 +5,7 @@
 #pragma once
 
 #include "MorphOptions.h"
-#include "Reduction.h"
+#include "Numerics/Reduction.h"
 #include "Status.h"
 
 #include <cstddef>
@@ -15,10 +15,6 @@
 
 namespace pointmorph
 {
-
-/// Progress callback: fraction in [0,1] of the current stage and a short stage name.
-/// Return false to cancel; the plan then stops at the next check and returns a Status saying so.
-using ProgressCallback = std::function<bool(double fraction, const char* stage)>;
 
 /**
  * How a plan is shared among processes (MorphPlan::build). Every process holds the whole source and

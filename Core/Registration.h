@@ -9,7 +9,6 @@
 //   RegistrationTarget.h/.cpp the target surface: kd-tree, normals, closest points
 #pragma once
 
-#include "MorphPlan.h"
 #include "Status.h"
 
 #include <Eigen/Core>

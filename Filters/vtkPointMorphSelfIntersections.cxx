@@ -8,7 +8,7 @@
 
 #include "PointMorphMesh.h"
 
-#include "Parallel.h"
+#include "Numerics/Parallel.h"
 
 #include <algorithm>
 #include <array>

@@ -3,7 +3,7 @@
 // deformation and more for a large one, and t = 1 still on the target.
 #include "MorphPlan.h"
 #include "MorphTesting.h"
-#include "Parallel.h"
+#include "Numerics/Parallel.h"
 #include "Shapes.h"
 
 #include <gtest/gtest.h>

@@ -1,6 +1,6 @@
 // Correspondence by index and by an id array: the permutation, and the exact messages for a wrong
 // count, an id that is not a source index and a repeated id (the filter prints them as they are).
-#include "Correspondence.h"
+#include "Geometry/Correspondence.h"
 
 #include <gtest/gtest.h>
 

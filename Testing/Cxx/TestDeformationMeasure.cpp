@@ -2,7 +2,7 @@
 // known: a rigid motion (no metric change, no turn), a uniform scale (metric change ln s exactly, no
 // turn) and a flat sheet folded along a line (isometric away from the fold; each half turned by half the
 // fold angle against the best rotation of the whole).
-#include "DeformationMeasure.h"
+#include "Geometry/DeformationMeasure.h"
 
 #include <Eigen/Geometry>
 #include <gtest/gtest.h>

@@ -1,7 +1,7 @@
 // Core never aborts: an exception in a worker thread reaches the calling thread (Parallel.cpp), and
 // MorphPlan's API turns any exception into an error Status (MorphPlan.cpp), so that ParaView lives.
 #include "MorphPlan.h"
-#include "Parallel.h"
+#include "Numerics/Parallel.h"
 #include "Shapes.h"
 
 #include <gtest/gtest.h>

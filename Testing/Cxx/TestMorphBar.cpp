@@ -1,7 +1,7 @@
 // The bar of docs/Design.md section 5: a 40 x 8 grid on 1.0 x 0.2 bent into a half cylinder.
 #include "MorphPlan.h"
 #include "MorphTesting.h"
-#include "Parallel.h"
+#include "Numerics/Parallel.h"
 #include "Shapes.h"
 
 #include <Eigen/Geometry>

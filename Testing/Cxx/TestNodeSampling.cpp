@@ -1,6 +1,6 @@
 // Hierarchical clustering of simulation nodes (Pauly et al. 2002).
-#include "Neighborhoods.h"
-#include "NodeSampling.h"
+#include "Geometry/Neighborhoods.h"
+#include "Geometry/NodeSampling.h"
 #include "Shapes.h"
 
 #include <gtest/gtest.h>

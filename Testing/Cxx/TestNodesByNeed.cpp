@@ -2,8 +2,8 @@
 // setTarget, keeps them when a new target asks for the same, and gives the same frames on any thread count.
 #include "MorphPlan.h"
 #include "MorphTesting.h"
-#include "NodeSampling.h"
-#include "Parallel.h"
+#include "Geometry/NodeSampling.h"
+#include "Numerics/Parallel.h"
 #include "Shapes.h"
 
 #include <Eigen/Geometry>

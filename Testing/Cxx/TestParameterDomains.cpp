@@ -1,7 +1,7 @@
 // One rule per parameter: Core's table (parameterRules) is what Core enforces, and the domains of
 // Plugin/PointMorph.xml (IntRangeDomain, DoubleRangeDomain, EnumerationDomain) carry the same bounds.
 #include "MorphOptions.h"
-#include "Validation.h"
+#include "Geometry/Validation.h"
 
 #include <gtest/gtest.h>
 

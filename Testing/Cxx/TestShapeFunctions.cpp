@@ -1,6 +1,6 @@
 // MLS shape functions: partition of unity, polynomial reproduction, derivatives against centred
 // finite differences (libshell style), support guard and pseudo-inverse fallback.
-#include "ShapeFunctions.h"
+#include "Geometry/ShapeFunctions.h"
 
 #include <gtest/gtest.h>
 

@@ -4,7 +4,7 @@
 // Gauss-Newton stiffness is the exact Hessian), each over an epsilon sweep. Plus rigid motions and the
 // frame independence of the constitutive matrix.
 #include "MorphPlan.h"
-#include "ShellEnergy.h"
+#include "Shell/ShellEnergy.h"
 #include "Shapes.h"
 
 #include <Eigen/Dense>

@@ -2,7 +2,7 @@
 // a sphere sampled as a point cloud (l (l + 1) / r^2, multiplicity 2 l + 1), and ZoomOut recovering the
 // map of a shape onto a rotated, independently resampled copy of itself from a poor start.
 #include "Shapes.h"
-#include "Spectral.h"
+#include "Geometry/Spectral.h"
 
 #include <Eigen/Geometry>
 #include <gtest/gtest.h>

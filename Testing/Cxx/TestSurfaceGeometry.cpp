@@ -1,9 +1,9 @@
 // Geometry from the MLS approximant: sphere curvature and normals, cylinder interior and boundary.
-#include "Charts.h"
-#include "Neighborhoods.h"
-#include "ShapeFunctions.h"
+#include "Geometry/Charts.h"
+#include "Geometry/Neighborhoods.h"
+#include "Geometry/ShapeFunctions.h"
 #include "Shapes.h"
-#include "SurfaceGeometry.h"
+#include "Geometry/SurfaceGeometry.h"
 
 #include <Eigen/Dense>
 #include <gtest/gtest.h>

@@ -1,0 +1,351 @@
+// PointMorph Core, stage 5: a frame at any t. Cubic Hermite interpolation of the cached path (from the
+// frame cache's jets when it is kept), every surfel evaluated from the nodes with its detail offset and
+// its energy densities (ShellEnergy, the kernel the assembly uses), and the rigid placement (Kabsch +
+// slerp, or an anchor region).
+#include "Morph/MorphPlanImpl.h"
+
+#include "Numerics/Parallel.h"
+#include "Shell/ShellEnergy.h"
+
+#include <Eigen/Dense>
+
+#include <cmath>
+
+namespace pointmorph
+{
+
+// Unplaced surfel positions and energies of node configuration x (positions written to out.positions).
+void MorphPlanImpl::evaluateFrame(const std::vector<Eigen::Vector3d>& x, double t, Frame& out) const
+{
+  evaluateSurfels([&](std::size_t, std::size_t q, ApproximantJet& jet) { plan.jetAt(q, x, jet); }, t, out);
+}
+
+// The same from any source of per-surfel jets: jetAt(j, q, jet) fills the jet of output point j, surfel q.
+template <class JetAt>
+void MorphPlanImpl::evaluateSurfels(const JetAt& jetAt, double t, Frame& out) const
+{
+  const std::size_t n = plan.output.size();
+  out.positions.assign(3 * n, 0.0);
+  out.normals.assign(3 * n, 0.0);
+  const bool energies = solver.computeEnergies;
+  out.stretchingEnergy.assign(energies ? n : 0, 0.0);
+  out.bendingEnergy.assign(energies ? n : 0, 0.0);
+  out.residualEnergy.assign(energies ? n : 0, 0.0);
+  parallelFor(
+    n, ParallelWork / std::max<std::size_t>(plan.K, 1), [&](std::size_t chunkBegin, std::size_t chunkEnd) {
+      for (long long jj = (long long)chunkBegin; jj < (long long)chunkEnd; ++jj)
+      {
+        const std::size_t j = std::size_t(jj), q = plan.output[j];
+        const Surfel& s = plan.surfels[q];
+        ApproximantJet jet;
+        jetAt(j, q, jet);
+        SurfaceGeometry geo;
+        const bool defined = geometryFromJet(jet, geo, false); // position is set even where degenerate
+        const bool ok = defined && s.valid;
+        // The chart normal with the surfel's fixed sign (where the shell is degenerate at t, the
+        // source's), and the reference normal turned with it (OrientationData); placed with the frame
+        // below. Every normal stays a unit vector.
+        const Eigen::Vector3d chart0 = orientation.at(q) * s.normal0;
+        const Eigen::Vector3d normal =
+          orientation.follow(q, defined ? orientation.at(q) * geo.normal : chart0, chart0);
+        for (int c = 0; c < 3; ++c)
+        {
+          out.normals[3 * j + c] = normal[c];
+        }
+        Eigen::Vector3d y;
+        if (solver.detailOffsets && ok)
+        {
+          y = geo.position + detailFrame(geo) * ((1.0 - t) * s.detail0 + t * target.detailT[q]);
+        }
+        else
+        {
+          y = plan.source[plan.points[q]] + (geo.position - s.position0);
+        }
+        out.positions[3 * j] = y.x();
+        out.positions[3 * j + 1] = y.y();
+        out.positions[3 * j + 2] = y.z();
+        if (energies && ok)
+        {
+          // Densities per unit area (weight 1): against the source forms, and against the target forms
+          // interpolated to t (the energy the continuation minimised).
+          const Eigen::Matrix3d D = constitutiveMatrix(s.g0, material.nu);
+          const ShellEnergies strain = shellEnergies(
+            strainsFromRest(geo.g, geo.b, s.g0, s.b0), D, material.alphaAt(q), material.betaAt(q));
+          const ShellEnergies residual =
+            shellEnergies(residualStrains(geo.g, geo.b, s.g0, s.b0, target.gT[q], target.bT[q], t), D,
+              material.alphaAt(q), material.betaAt(q));
+          out.stretchingEnergy[j] = strain.membrane;
+          out.bendingEnergy[j] = strain.bending;
+          out.residualEnergy[j] = residual.total();
+        }
+      }
+    });
+}
+
+Status MorphPlanImpl::frame(double t, Frame& out, const ProgressCallback& progress)
+{
+  if (!target.set)
+  {
+    return Status::invalid("no target set: connect a target point set with the same number of points");
+  }
+  if (!std::isfinite(t))
+  {
+    return Status::invalid("the requested time is not finite");
+  }
+  t = std::min(1.0, std::max(0.0, t));
+  out = Frame();
+  out.t = t;
+  if (target.rigid)
+  {
+    rigidFrame(t, out);
+  }
+  else
+  {
+    if (Status s = computeStates(progress); !s)
+    {
+      return s;
+    }
+    if (Status s = interpolatedFrame(t, out, progress); !s)
+    {
+      return s;
+    }
+    placeRigidly(t, out);
+    for (int c = 0; c < 2; ++c)
+    {
+      out.stretchingEnergyRange[c] = path.stretchingRange[c];
+      out.bendingEnergyRange[c] = path.bendingRange[c];
+    }
+  }
+  return finishFrame(out);
+}
+
+// A rigid motion of the source: no elastic solve at all, zero energies.
+void MorphPlanImpl::rigidFrame(double t, Frame& out) const
+{
+  const std::size_t n = plan.output.size();
+  const RigidMotion m = interpolate(target.rigidMotion, t);
+  out.positions.resize(3 * n);
+  out.normals.resize(3 * n);
+  for (std::size_t j = 0; j < n; ++j)
+  {
+    const std::size_t q = plan.output[j];
+    const Eigen::Vector3d y = m.apply(plan.source[plan.points[q]]);
+    const Eigen::Vector3d chart0 = orientation.at(q) * plan.surfels[q].normal0;
+    const Eigen::Vector3d normal = m.rotation * orientation.follow(q, chart0, chart0);
+    for (int c = 0; c < 3; ++c)
+    {
+      out.positions[3 * j + c] = y[c];
+      out.normals[3 * j + c] = normal[c];
+    }
+  }
+  const bool energies = solver.computeEnergies;
+  out.stretchingEnergy.assign(energies ? n : 0, 0.0);
+  out.bendingEnergy.assign(energies ? n : 0, 0.0);
+  out.residualEnergy.assign(energies ? n : 0, 0.0);
+  out.diagnostics.rigidShortcut = true;
+}
+
+// The unplaced surfels at t: at a cached step its state, between steps the cubic Hermite interpolation
+// of the path (third order in the step; linear for the paper's naive increments, which have no tangents),
+// from the frame cache's jets when it is kept, else from interpolated node positions (and, with
+// frameIterations, Gauss-Newton iterations at t from there).
+Status MorphPlanImpl::interpolatedFrame(double t, Frame& out, const ProgressCallback& progress)
+{
+  const int N = int(path.states.size()) - 1;
+  const bool naive = solver.update == UpdateRule::NaiveIncrement;
+  int k = 0;
+  bool between = false;
+  double s = 0.0, dt = 1.0 / N;
+  if (stepsByNeed())
+  {
+    // Steps by need: the segment [t_k, t_k+1] holding t, and the estimated distance to the converged path
+    // (the Hermite error peaks at the midpoint with the segment's estimate, as 16 s^2 (1 - s)^2; plus the
+    // states' own convergence).
+    k = int(std::upper_bound(path.times.begin(), path.times.end(), t) - path.times.begin()) - 1;
+    k = std::min(std::max(k, 0), N);
+    between = k < N && t > path.times[std::size_t(k)];
+    if (between)
+    {
+      dt = path.times[std::size_t(k) + 1] - path.times[std::size_t(k)];
+      s = (t - path.times[std::size_t(k)]) / dt;
+    }
+    out.diagnostics.nearestCachedStep = s < 0.5 ? k : k + 1;
+    const double bubble = 16.0 * s * s * (1.0 - s) * (1.0 - s);
+    const double converged =
+      (1.0 - s) * path.stateError[std::size_t(k)] + (between ? s * path.stateError[std::size_t(k) + 1] : 0.0);
+    out.diagnostics.estimatedError =
+      ((between ? bubble * path.segmentError[std::size_t(k)] : 0.0) + converged + automatic.errorAt(t)) /
+      stats.diagonal;
+  }
+  else
+  {
+    const double kt = t * N;
+    k = int(std::floor(kt + 1e-12));
+    k = std::min(std::max(k, 0), N);
+    out.diagnostics.nearestCachedStep = int(std::lround(kt));
+    between = k < N && kt - k > 1e-12;
+    s = between ? kt - k : 0.0;
+    if (plan.geometry.placement == NodePlacement::Automatic && !automatic.fixedSteps)
+    {
+      out.diagnostics.estimatedError = automatic.errorAt(t) / stats.diagonal; // the node part only
+    }
+  }
+  const StepState& A = path.states[std::size_t(k)];
+  const StepState& B = path.states[std::size_t(std::min(k + 1, N))];
+  const bool hermite = between && !A.v.empty() && !B.v.empty();
+  const double h00 = hermite ? (2 * s - 3) * s * s + 1 : 1 - s, h01 = 1 - h00;
+  const double h10 = hermite ? ((s - 2) * s + 1) * s * dt : 0.0, h11 = hermite ? (s - 1) * s * s * dt : 0.0;
+  const int frameIterations = between && !naive ? solver.frameIterations : 0;
+  if (!path.stateJets.empty() && frameIterations == 0)
+  {
+    const std::vector<ApproximantJet>& JA = path.stateJets[std::size_t(k)];
+    const std::vector<ApproximantJet>& JB = path.stateJets[std::size_t(std::min(k + 1, N))];
+    if (between)
+    {
+      evaluateSurfels(
+        [&](std::size_t j, std::size_t, ApproximantJet& jet) {
+          jet.columns = h00 * JA[2 * j].columns + h01 * JB[2 * j].columns + h10 * JA[2 * j + 1].columns +
+            h11 * JB[2 * j + 1].columns;
+        },
+        t, out);
+    }
+    else
+    {
+      evaluateSurfels([&](std::size_t j, std::size_t, ApproximantJet& jet) { jet = JA[2 * j]; }, t, out);
+    }
+  }
+  else
+  {
+    std::vector<Eigen::Vector3d> x = A.x;
+    if (between)
+    {
+      for (std::size_t I = 0; I < x.size(); ++I)
+      {
+        x[I] = h00 * A.x[I] + h01 * B.x[I];
+        if (hermite)
+        {
+          x[I] += h10 * A.v[I] + h11 * B.v[I];
+        }
+      }
+    }
+    for (int it = 0; it < frameIterations; ++it)
+    {
+      if (Status st = gaussNewtonStep(x, t, t, false, nullptr); !st)
+      {
+        return st;
+      }
+      ++out.diagnostics.solves;
+      if (!report(progress, (it + 1.0) / frameIterations, "frame"))
+      {
+        return Status::cancelled();
+      }
+    }
+    evaluateFrame(x, t, out);
+  }
+  return Status::success();
+}
+
+// Place the frame rigidly: R(t) = slerp(I, R1, t) about its centroid, or the anchor region following the
+// interpolated rigid motion of its source and target positions.
+void MorphPlanImpl::placeRigidly(double t, Frame& out) const
+{
+  const std::size_t n = plan.output.size();
+  Points y(n);
+  for (std::size_t j = 0; j < n; ++j)
+  {
+    y[j] = Eigen::Vector3d(out.positions[3 * j], out.positions[3 * j + 1], out.positions[3 * j + 2]);
+  }
+  RigidMotion place;
+  if (solver.anchors.empty())
+  {
+    // R(t) = slerp(I, R1, t) about the frame's centroid; centroid moved linearly source -> target.
+    const Eigen::Vector3d cy = weightedCentroid(y, plan.outputWeight, &distribution.reduce);
+    const RigidMotion r = interpolate(path.endAlignment, t);
+    place.rotation = r.rotation;
+    place.from = cy;
+    const Eigen::Vector3d c0 = target.rigidMotion.from, cT = target.rigidMotion.to;
+    place.to = (1.0 - t) * c0 + t * cT;
+  }
+  else
+  {
+    // The anchor region follows the interpolated rigid motion of source anchors -> target anchors.
+    // (Uniform weights over the anchors, each counted by one process.)
+    Points a0, aT, ay;
+    std::vector<double> w;
+    for (std::size_t j = 0; j < n; ++j)
+    {
+      const std::size_t p = plan.outputPoint(j);
+      if (solver.anchors[p])
+      {
+        a0.push_back(plan.source[p]);
+        aT.push_back(target.points[p]);
+        ay.push_back(y[j]);
+        w.push_back(counts(j) ? 1.0 : 0.0);
+      }
+    }
+    const ReduceCallback* all = &distribution.reduce;
+    const RigidMotion pt = interpolate(kabsch(a0, aT, w, all), t);
+    for (auto& p : a0)
+    {
+      p = pt.apply(p);
+    }
+    place = kabsch(ay, a0, w, all);
+  }
+  for (std::size_t j = 0; j < n; ++j)
+  {
+    const Eigen::Vector3d p = place.apply(y[j]);
+    const Eigen::Vector3d normal =
+      place.rotation * Eigen::Vector3d(out.normals[3 * j], out.normals[3 * j + 1], out.normals[3 * j + 2]);
+    for (int c = 0; c < 3; ++c)
+    {
+      out.positions[3 * j + c] = p[c];
+      out.normals[3 * j + c] = normal[c];
+    }
+  }
+}
+
+// Displacement, area-weighted totals and the finiteness check of a frame.
+Status MorphPlanImpl::finishFrame(Frame& out) const
+{
+  const std::size_t n = plan.output.size();
+  out.displacement.resize(3 * n);
+  for (std::size_t j = 0; j < n; ++j)
+  {
+    const Eigen::Vector3d& p = plan.source[plan.outputPoint(j)];
+    for (int c = 0; c < 3; ++c)
+    {
+      out.displacement[3 * j + c] = out.positions[3 * j + c] - p[c];
+    }
+  }
+  // Totals over every point (each counted by one process), and whether every process's frame is finite.
+  double sums[5] = { 0.0, 0.0, 0.0, 0.0, 0.0 }; // stretching, bending, residual, area, not finite
+  for (std::size_t j = 0; j < out.stretchingEnergy.size(); ++j)
+  {
+    const double w = plan.outputWeight[j];
+    sums[0] += w * out.stretchingEnergy[j];
+    sums[1] += w * out.bendingEnergy[j];
+    sums[2] += w * out.residualEnergy[j];
+    sums[3] += w;
+  }
+  const auto finite = [](const std::vector<double>& v) {
+    return std::all_of(v.begin(), v.end(), [](double d) { return std::isfinite(d); });
+  };
+  sums[4] = !finite(out.positions) || !finite(out.normals) || !finite(out.stretchingEnergy) ||
+      !finite(out.bendingEnergy) || !std::isfinite(sums[2])
+    ? 1.0
+    : 0.0;
+  reduce(sums, 5, ReduceOp::Sum);
+  out.totalStretchingEnergy = sums[0];
+  out.totalBendingEnergy = sums[1];
+  out.totalResidualEnergy = sums[2];
+  out.diagnostics.residualNorm = sums[3] > 0 ? std::sqrt(out.totalResidualEnergy / sums[3]) : 0.0;
+  if (sums[4] > 0.0)
+  {
+    out = Frame();
+    return Status::numerical("the frame is not finite (the solve broke down): raise IncrementalSteps or "
+                             "Thickness, or check the correspondence");
+  }
+  return Status::success();
+}
+
+} // namespace pointmorph

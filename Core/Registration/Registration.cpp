@@ -1,0 +1,342 @@
+// PointMorph Core, registration: validation of the inputs, the order of the stages (rigid start,
+// non-rigid registration) and the measures of the result (distance to the target, coverage).
+#include "Registration/RegistrationImpl.h"
+
+#include "Numerics/Parallel.h"
+
+#include <Eigen/Dense>
+
+#include <algorithm>
+#include <cmath>
+#include <exception>
+#include <new>
+#include <set>
+#include <string>
+
+namespace pointmorph
+{
+
+namespace
+{
+// Fewest target points the registration works with (normals from 10 neighbours need a few more).
+constexpr std::size_t MinimumTargetPoints = 16;
+
+Status checkOptions(const RegistrationOptions& o)
+{
+  auto bad = [](const std::string& what) { return Status::invalid("registration option " + what); };
+  if (!(o.stiffnessStart > 0.0) || !(o.stiffnessEnd > 0.0) || !std::isfinite(o.stiffnessStart) ||
+    !std::isfinite(o.stiffnessEnd))
+  {
+    return bad("stiffnessStart and stiffnessEnd must be positive and finite");
+  }
+  if (o.stiffnessStages < 1 || o.iterationsPerStage < 1 || o.rigidIterations < 0 ||
+    o.untangleIterations < 0 || o.settleStages < 0)
+  {
+    return bad("stiffnessStages and iterationsPerStage must be at least 1, rigidIterations, "
+               "settleStages and untangleIterations at least 0");
+  }
+  if (!(o.thickness > 0.0) || !(o.pointToPoint >= 0.0) || !(o.symmetricWeight >= 0.0) ||
+    !(o.symmetricWeightEnd >= 0.0) || !(o.landmarkWeight >= 0.0) || !(o.rejectDistance > 0.0) ||
+    !(o.coverageRadius > 0.0))
+  {
+    return bad("thickness, rejectDistance and coverageRadius must be positive, the weights non-negative");
+  }
+  if (o.spectralSize < 2 || o.spectralStartSize < 1 || o.spectralStep < 1 || o.spectralSamples < 16 ||
+    !(o.guideWeight >= 0.0) || !(o.guideWeightEnd >= 0.0) || !std::isfinite(o.guideWeight) ||
+    !std::isfinite(o.guideWeightEnd))
+  {
+    return bad("spectralSize must be at least 2, spectralStartSize and spectralStep at least 1, "
+               "spectralSamples at least 16, the guide weights non-negative and finite");
+  }
+  if (!(o.rejectAngle > 0.0 && o.rejectAngle <= 180.0))
+  {
+    return bad("rejectAngle must be in (0, 180] degrees");
+  }
+  return Status::success();
+}
+
+Status checkNormals(const std::vector<double>& normals, std::size_t count, const char* what)
+{
+  if (!normals.empty() && normals.size() != 3 * count)
+  {
+    return Status::invalid(std::string(what) + " normals have " + std::to_string(normals.size()) +
+      " values for " + std::to_string(count) + " points: give 3 per point, or none");
+  }
+  for (double v : normals)
+  {
+    if (!std::isfinite(v))
+    {
+      return Status::invalid(std::string(what) + " normals are not finite: give finite normals, or none");
+    }
+  }
+  return Status::success();
+}
+
+Status resolveLandmarks(
+  const RegistrationOptions& o, std::size_t n, std::size_t m, std::vector<LandmarkPair>& out)
+{
+  std::set<long long> seenSource, seenTarget;
+  for (std::size_t k = 0; k < o.landmarks.size(); ++k)
+  {
+    const auto [i, j] = o.landmarks[k];
+    const std::string pair =
+      "landmark pair " + std::to_string(k) + " (" + std::to_string(i) + ", " + std::to_string(j) + ")";
+    if (i < 0 || i >= (long long)n)
+    {
+      return Status::invalid(pair + ": the source id is not a point of the Input (0 .. " +
+        std::to_string(n - 1) + "): take the ids from the spreadsheet view of the Input");
+    }
+    if (j < 0 || j >= (long long)m)
+    {
+      return Status::invalid(pair + ": the target id is not a point of the Target (0 .. " +
+        std::to_string(m - 1) + "): take the ids from the spreadsheet view of the Target");
+    }
+    if (!seenSource.insert(i).second)
+    {
+      return Status::invalid(pair + ": source id " + std::to_string(i) +
+        " is used by an earlier pair: give each point one partner");
+    }
+    if (!seenTarget.insert(j).second)
+    {
+      return Status::invalid(pair + ": target id " + std::to_string(j) +
+        " is used by an earlier pair: give each point one partner");
+    }
+    out.push_back({ std::size_t(i), std::size_t(j) });
+  }
+  return Status::success();
+}
+
+Status registerGuarded(const std::vector<double>& sourceXyz, const std::vector<double>& sourceNormals,
+  const std::vector<double>& targetXyz, const std::vector<double>& targetNormals,
+  const RegistrationOptions& options, RegistrationResult& result, const ProgressCallback& progress)
+{
+  Points source, targetPoints;
+  if (Status s = readPoints(sourceXyz, "source", source); !s)
+  {
+    return s;
+  }
+  if (Status s = readPoints(targetXyz, "target", targetPoints); !s)
+  {
+    return s;
+  }
+  if (targetPoints.size() < MinimumTargetPoints)
+  {
+    return Status::invalid("the target has " + std::to_string(targetPoints.size()) +
+      " points; registration needs at least " + std::to_string(MinimumTargetPoints) +
+      ": give a denser target surface");
+  }
+  if (Status s = checkSpansSurface(targetPoints, "target"); !s)
+  {
+    return s;
+  }
+  if (Status s = checkNormals(sourceNormals, source.size(), "source"); !s)
+  {
+    return s;
+  }
+  if (Status s = checkNormals(targetNormals, targetPoints.size(), "target"); !s)
+  {
+    return s;
+  }
+  if (Status s = checkOptions(options); !s)
+  {
+    return s;
+  }
+  std::vector<LandmarkPair> landmarks;
+  if (Status s = resolveLandmarks(options, source.size(), targetPoints.size(), landmarks); !s)
+  {
+    return s;
+  }
+  TargetSurface target;
+  if (Status s = makeTargetSurface(targetPoints, targetNormals, target); !s)
+  {
+    return s;
+  }
+  auto share = [&](double lo, double hi) -> ProgressCallback {
+    return [&progress, lo, hi](
+             double f, const char* stage) { return report(progress, lo + (hi - lo) * f, stage); };
+  };
+
+  Similarity start;
+  if (!options.skipRigidStart)
+  {
+    if (Status s = rigidStart(source, target, landmarks, options, start, result.rigidResidual,
+          result.rigidCandidates, share(0.0, 0.15));
+        !s)
+    {
+      return s;
+    }
+  }
+  result.scale = start.scale;
+  Points placed(source.size()), placedNormals;
+  for (std::size_t i = 0; i < source.size(); ++i)
+  {
+    placed[i] = start.apply(source[i]);
+  }
+  if (!sourceNormals.empty())
+  {
+    placedNormals.resize(source.size());
+    for (std::size_t i = 0; i < source.size(); ++i)
+    {
+      placedNormals[i] = start.rotation *
+        Eigen::Vector3d(sourceNormals[3 * i], sourceNormals[3 * i + 1], sourceNormals[3 * i + 2]);
+    }
+  }
+  Points registered, registeredNormals, finalRest = placed;
+  if (!options.isometric && !options.spectralStart)
+  {
+    if (Status s = nonrigidRegistration(placed, placedNormals, target, landmarks, {}, options, registered,
+          registeredNormals, result.nodes, result.factorizations, share(0.15, 0.93));
+        !s)
+    {
+      return s;
+    }
+  }
+  else
+  {
+    // A first pass from the rigid start; a second one guided by it (or by ZoomOut from it), whose rest
+    // shape is, for poses of one shape, the source at the scale of the areas placed onto the first pass.
+    Points first, firstNormals;
+    if (Status s = nonrigidRegistration(placed, placedNormals, target, landmarks, {}, options, first,
+          firstNormals, result.nodes, result.factorizations, share(0.15, 0.5));
+        !s)
+    {
+      return s;
+    }
+    Points rest = placed, restNormals = placedNormals;
+    if (options.isometric)
+    {
+      // Poses of one shape keep their area (ICP's scale shrank cat-reference into cat-01 to 0.63).
+      const double k = std::sqrt(sampledArea(target.points) / std::max(sampledArea(placed), 1e-300));
+      Eigen::Vector3d cp = Eigen::Vector3d::Zero(), cf = Eigen::Vector3d::Zero();
+      for (std::size_t i = 0; i < placed.size(); ++i)
+      {
+        cp += placed[i];
+        cf += first[i];
+      }
+      cp /= double(placed.size());
+      cf /= double(placed.size());
+      Eigen::Matrix3d H = Eigen::Matrix3d::Zero();
+      for (std::size_t i = 0; i < placed.size(); ++i)
+      {
+        H += (placed[i] - cp) * (first[i] - cf).transpose();
+      }
+      const Eigen::JacobiSVD<Eigen::Matrix3d> svd(H, Eigen::ComputeFullU | Eigen::ComputeFullV);
+      Eigen::Matrix3d D = Eigen::Matrix3d::Identity();
+      D(2, 2) = (svd.matrixV() * svd.matrixU().transpose()).determinant() < 0.0 ? -1.0 : 1.0;
+      const Eigen::Matrix3d R = svd.matrixV() * D * svd.matrixU().transpose();
+      for (std::size_t i = 0; i < placed.size(); ++i)
+      {
+        rest[i] = k * (R * (placed[i] - cp)) + cf;
+      }
+      for (Eigen::Vector3d& nrm : restNormals)
+      {
+        nrm = R * nrm;
+      }
+    }
+    std::vector<Guide> guides;
+    if (options.spectralStart)
+    {
+      if (Status s = spectralStart(
+            placed, placedNormals, first, target, options, guides, result.spectralMap, share(0.5, 0.6));
+          !s)
+      {
+        return s;
+      }
+    }
+    else
+    {
+      for (std::size_t i = 0; i < first.size(); ++i)
+      {
+        guides.push_back({ i, first[i] });
+      }
+    }
+    result.guides = guides.size();
+    int more = 0;
+    if (Status s = nonrigidRegistration(rest, restNormals, target, landmarks, guides, options, registered,
+          registeredNormals, result.nodes, more, share(0.6, 0.93));
+        !s)
+    {
+      return s;
+    }
+    result.factorizations += more;
+    finalRest = rest;
+  }
+  if (Status s = untangleFolds(
+        finalRest, registeredNormals, target, options, registered, result.foldedPoints, share(0.93, 0.95));
+      !s)
+  {
+    return s;
+  }
+
+  // Measures: distance of each output point to the target, nearest target id, coverage.
+  const std::size_t n = source.size(), m = target.points.size();
+  result.positions.resize(3 * n);
+  result.targetDistance.resize(n);
+  result.nearestTargetId.resize(n);
+  double sum = 0.0;
+  for (std::size_t i = 0; i < n; ++i)
+  {
+    double d2;
+    const std::size_t j = target.nearest(registered[i], d2);
+    result.nearestTargetId[i] = (long long)j;
+    result.targetDistance[i] = target.distance(registered[i], j);
+    sum += result.targetDistance[i];
+    for (int c = 0; c < 3; ++c)
+    {
+      result.positions[3 * i + std::size_t(c)] = registered[i][c];
+    }
+  }
+  result.meanResidual = sum / double(n) / target.diagonal;
+  const PointIndex outputIndex(registered);
+  std::vector<double> back(m);
+  parallelFor(m, 256, [&](std::size_t begin, std::size_t end) {
+    std::vector<std::size_t> idx;
+    std::vector<double> d2;
+    for (std::size_t j = begin; j < end; ++j)
+    {
+      outputIndex.nearest(target.points[j], 1, idx, d2);
+      back[j] = std::sqrt(d2[0]);
+    }
+  });
+  std::size_t covered = 0;
+  double backSum = 0.0;
+  for (double d : back)
+  {
+    covered += d <= options.coverageRadius * target.diagonal ? 1 : 0;
+    backSum += d;
+  }
+  result.targetCoverage = double(covered) / double(m);
+  result.meanTargetToOutput = backSum / double(m) / target.diagonal;
+  result.rotation = start.rotation;
+  result.sourceCentre = start.centre;
+  result.translation = start.translation;
+  return report(progress, 1.0, "registration") ? Status::success() : Status::cancelled();
+}
+} // namespace
+
+Status registerSurfaces(const std::vector<double>& source, const std::vector<double>& sourceNormals,
+  const std::vector<double>& target, const std::vector<double>& targetNormals,
+  const RegistrationOptions& options, RegistrationResult& result, const ProgressCallback& progress)
+{
+  result = RegistrationResult();
+  Status status;
+  try
+  {
+    status = registerGuarded(source, sourceNormals, target, targetNormals, options, result, progress);
+  }
+  catch (const std::bad_alloc&)
+  {
+    status = Status::numerical("out of memory while registering: lower the number of nodes or decimate");
+  }
+  catch (const std::exception& e)
+  {
+    status = Status::numerical(std::string("internal error while registering: ") + e.what());
+  }
+  if (!status)
+  {
+    result = RegistrationResult();
+  }
+  return status;
+}
+
+} // namespace pointmorph

@@ -1,0 +1,110 @@
+// PointMorph Core, private: the pieces registerSurfaces is made of (Registration.h lists the files).
+// Not installed; included by the Registration*.cpp files only.
+#pragma once
+
+#include "Shell/ShellModel.h"
+#include "Geometry/Neighborhoods.h"
+#include "Registration.h"
+#include "Geometry/Validation.h"
+
+#include <Eigen/Core>
+
+#include <cstddef>
+#include <memory>
+#include <vector>
+
+namespace pointmorph
+{
+
+/**
+ * @class TargetSurface
+ * @brief The target as a point-sampled surface: kd-tree, unit normals (given, or PCA of 10 neighbours
+ * and then unoriented), the local sample spacing, and the distance of a point to the surface.
+ */
+struct TargetSurface
+{
+  Points points;
+  Points normals;              // unit
+  bool oriented = false;       // the normals were given (their sign means something)
+  std::vector<double> spacing; // per point: half the distance to its 6th neighbour
+  double diagonal = 0.0;
+  std::unique_ptr<PointIndex> index;
+
+  /// Nearest target point to p and its squared distance.
+  std::size_t nearest(const Eigen::Vector3d& p, double& squaredDistance) const;
+  /// Distance of p to the surface near target point j: the normal offset, plus whatever tangential
+  /// offset exceeds the local spacing (a point beyond a sample's footprint is not on the surface).
+  double distance(const Eigen::Vector3d& p, std::size_t j) const;
+};
+
+/// Build the target surface; normals may be empty (estimated) or 3m values.
+Status makeTargetSurface(const Points& points, const std::vector<double>& normals, TargetSurface& out);
+
+/// Unit normals of a point set by PCA of its k nearest neighbours (unoriented).
+Points estimateNormals(const Points& points, const PointIndex& index, int k);
+
+/// x -> scale R (x - centre) + translation.
+struct Similarity
+{
+  Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();
+  double scale = 1.0;
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+  Eigen::Vector3d translation = Eigen::Vector3d::Zero();
+  Eigen::Vector3d apply(const Eigen::Vector3d& x) const
+  {
+    return scale * (rotation * (x - centre)) + translation;
+  }
+};
+
+/// Landmarks resolved to indices (source point, target point).
+struct LandmarkPair
+{
+  std::size_t source = 0;
+  std::size_t target = 0;
+};
+
+/// A soft pull of a source point toward a place (the non-rigid stage's guides).
+struct Guide
+{
+  std::size_t source = 0;
+  Eigen::Vector3d place = Eigen::Vector3d::Zero();
+};
+
+/// A number proportional to the area of a point-sampled surface, whatever its sampling (the same
+/// constant for any two sets: their ratio is the ratio of the areas). RegistrationRigid.cpp.
+double sampledArea(const Points& points);
+
+/// The rigid start (RegistrationRigid.cpp): candidates from the principal axes (sign flips with det +1,
+/// permutations where eigenvalues are close), the landmarks' Kabsch fit (three or more), scale from the
+/// second moments, each refined by rigid point-to-plane ICP; the lowest symmetric trimmed residual wins.
+Status rigidStart(const Points& source, const TargetSurface& target,
+  const std::vector<LandmarkPair>& landmarks, const RegistrationOptions& options, Similarity& best,
+  double& residual, int& candidates, const ProgressCallback& progress);
+
+/// The spectral start (RegistrationSpectral.cpp): Laplace-Beltrami eigenfunctions of both sides, ZoomOut
+/// from the closest-point map of the placed source, and its pointwise map on spectralSamples source
+/// points as guides (source point, target point) for the non-rigid stage.
+Status spectralStart(const Points& placed, const Points& placedNormals, const Points& initial,
+  const TargetSurface& target, const RegistrationOptions& options, std::vector<Guide>& guides,
+  std::vector<std::pair<std::size_t, std::size_t>>& pairs, const ProgressCallback& progress);
+
+/// The non-rigid stage (RegistrationNonrigid.cpp): moves `placed` (the rigidly placed source, also the
+/// shell's rest shape) onto the target; out gets every source point's registered position, outNormals its
+/// normal there oriented as placedNormals (zero without them). Guides (may be empty) pull their source
+/// point toward their target point with the weight guideWeight .. guideWeightEnd.
+Status nonrigidRegistration(const Points& placed, const Points& placedNormals, const TargetSurface& target,
+  const std::vector<LandmarkPair>& landmarks, const std::vector<Guide>& guides,
+  const RegistrationOptions& options, Points& out, Points& outNormals, std::size_t& nodes,
+  int& factorizations, const ProgressCallback& progress);
+
+/// Folds of the output smoothed out (RegistrationFolds.cpp): the points whose oriented normal faces
+/// against the target's, and two rings of the source's neighbours around them, are moved to their
+/// neighbours' mean and back onto the target, `iterations` times. folded: the points found facing against.
+/// Does nothing without oriented normals (outNormals zero, or the target's estimated).
+Status untangleFolds(const Points& rest, const Points& outNormals, const TargetSurface& target,
+  const RegistrationOptions& options, Points& out, std::size_t& folded, const ProgressCallback& progress);
+
+/// Bounding-box diagonal.
+double boundingDiagonal(const Points& points);
+
+} // namespace pointmorph

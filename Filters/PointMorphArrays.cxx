@@ -1,0 +1,133 @@
+#include "PointMorphArrays.h"
+
+#include "vtkDataArray.h"
+#include "vtkFieldData.h"
+#include "vtkPointData.h"
+#include "vtkPointSet.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <mutex>
+#include <sstream>
+#include <unordered_map>
+#include <utility>
+
+namespace pointmorph
+{
+namespace filters
+{
+namespace
+{
+/// The Core buffers VTK arrays hold without a copy, keyed by their data pointer. A VTK free function
+/// receives only that pointer, so the vector it belongs to is found here. Never destroyed: arrays may be
+/// released after static destruction began (at exit).
+struct HandedBuffers
+{
+  std::mutex Mutex;
+  std::unordered_map<void*, std::vector<double>> Buffers;
+};
+
+HandedBuffers& Handed()
+{
+  static HandedBuffers* handed = new HandedBuffers;
+  return *handed;
+}
+
+void ReleaseHandedBuffer(void* data)
+{
+  HandedBuffers& handed = Handed();
+  std::vector<double> released; // freed outside the lock
+  {
+    std::lock_guard<std::mutex> lock(handed.Mutex);
+    auto it = handed.Buffers.find(data);
+    if (it != handed.Buffers.end())
+    {
+      released = std::move(it->second);
+      handed.Buffers.erase(it);
+    }
+  }
+}
+} // namespace
+
+std::vector<double> ValuesOf(vtkDataArray* array)
+{
+  std::vector<double> values(static_cast<std::size_t>(array->GetNumberOfTuples()));
+  for (std::size_t j = 0; j < values.size(); ++j)
+  {
+    values[j] = array->GetComponent(static_cast<vtkIdType>(j), 0);
+  }
+  return values;
+}
+
+std::string PointArrayNames(vtkPointSet* data)
+{
+  std::ostringstream names;
+  vtkPointData* pd = data->GetPointData();
+  for (int a = 0; a < pd->GetNumberOfArrays(); ++a)
+  {
+    const char* name = pd->GetArrayName(a);
+    names << (a ? ", " : "") << (name ? name : "(unnamed)");
+  }
+  return names.str().empty() ? std::string("none") : names.str();
+}
+
+vtkSmartPointer<vtkDoubleArray> MoveToArray(const char* name, int components, std::vector<double>&& values)
+{
+  auto array = vtkSmartPointer<vtkDoubleArray>::New();
+  array->SetName(name);
+  array->SetNumberOfComponents(components);
+  if (values.empty())
+  {
+    return array;
+  }
+  double* data = values.data();
+  const auto size = static_cast<vtkIdType>(values.size());
+  {
+    HandedBuffers& handed = Handed();
+    std::lock_guard<std::mutex> lock(handed.Mutex);
+    handed.Buffers.emplace(data, std::move(values)); // a moved vector keeps its buffer
+  }
+  array->SetArray(data, size, 0, vtkAbstractArray::VTK_DATA_ARRAY_USER_DEFINED);
+  array->SetArrayFreeFunction(&ReleaseHandedBuffer);
+  return array;
+}
+
+double LogFloor(const double range[2])
+{
+  return range[1] > 0.0 ? 1e-6 * range[1] : std::numeric_limits<double>::min();
+}
+
+vtkSmartPointer<vtkDoubleArray> LogArray(const char* name, const std::vector<double>& values, double floor)
+{
+  auto array = vtkSmartPointer<vtkDoubleArray>::New();
+  array->SetName(name);
+  array->SetNumberOfTuples(static_cast<vtkIdType>(values.size()));
+  for (std::size_t i = 0; i < values.size(); ++i)
+  {
+    array->SetValue(static_cast<vtkIdType>(i), std::log10(std::max(values[i], floor)));
+  }
+  return array;
+}
+
+void AddFieldRange(vtkFieldData* fd, const char* name, double lo, double hi)
+{
+  auto array = vtkSmartPointer<vtkDoubleArray>::New();
+  array->SetName(name);
+  array->SetNumberOfComponents(2);
+  array->SetNumberOfTuples(1);
+  array->SetTypedComponent(0, 0, lo);
+  array->SetTypedComponent(0, 1, hi);
+  fd->AddArray(array);
+}
+
+void AddFieldValue(vtkFieldData* fd, const char* name, double value)
+{
+  auto array = vtkSmartPointer<vtkDoubleArray>::New();
+  array->SetName(name);
+  array->SetNumberOfTuples(1);
+  array->SetValue(0, value);
+  fd->AddArray(array);
+}
+} // namespace filters
+} // namespace pointmorph

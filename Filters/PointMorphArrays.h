@@ -1,0 +1,43 @@
+// Core's plain arrays as VTK arrays and back, and the field-data values of a frame: the conversions
+// vtkPointMorphFilter makes on every frame. Private to PointMorph::Filters.
+#pragma once
+
+#include "vtkDoubleArray.h"
+#include "vtkSmartPointer.h"
+
+#include <string>
+#include <vector>
+
+class vtkDataArray;
+class vtkFieldData;
+class vtkPointSet;
+
+namespace pointmorph
+{
+namespace filters
+{
+/// The first component of every tuple, as doubles (exact for ids up to 2^53).
+std::vector<double> ValuesOf(vtkDataArray* array);
+
+/// The names of a data set's point arrays, for messages: "a, b, c", or "none".
+std::string PointArrayNames(vtkPointSet* data);
+
+/// A double array that takes over values without copying them (a frame's arrays are each used once):
+/// the vector is kept, keyed by its data pointer, until VTK frees the array.
+vtkSmartPointer<vtkDoubleArray> MoveToArray(const char* name, int components, std::vector<double>&& values);
+
+/// The log-scaled energies' floor: six decades below the top of the path's range (the 99th percentile),
+/// so the log colours span the whole path's pattern and the zeros (t = 0, degenerate points) sit at the
+/// bottom. A path without energy (rigid) has no top: its floor is the smallest normal double.
+double LogFloor(const double range[2]);
+
+/// log10(max(e, floor)) of each value.
+vtkSmartPointer<vtkDoubleArray> LogArray(const char* name, const std::vector<double>& values, double floor);
+
+/// A field array of one tuple of two components (a range).
+void AddFieldRange(vtkFieldData* fd, const char* name, double lo, double hi);
+
+/// A field array of one value.
+void AddFieldValue(vtkFieldData* fd, const char* name, double value);
+} // namespace filters
+} // namespace pointmorph

@@ -1,0 +1,172 @@
+// vtkPointMorphFilter, its output: a Core frame as the output point set (points, cells, point arrays,
+// field data), and the self-intersection count.
+#include "vtkPointMorphFilter.h"
+#include "vtkPointMorphFilterInternals.h"
+
+#include "vtkAlgorithmOutput.h"
+#include "vtkCellArray.h"
+#include "vtkCellData.h"
+#include "vtkCellType.h"
+#include "vtkCommunicator.h"
+#include "vtkDataArray.h"
+#include "vtkDoubleArray.h"
+#include "vtkFieldData.h"
+#include "vtkIdList.h"
+#include "vtkInformation.h"
+#include "vtkInformationVector.h"
+#include "vtkMultiProcessController.h"
+#include "vtkIntArray.h"
+#include "vtkObjectFactory.h"
+#include "vtkPointData.h"
+#include "vtkPointMorphSelfIntersections.h"
+#include "vtkPointSet.h"
+#include "vtkPoints.h"
+#include "vtkPolyData.h"
+#include "vtkSmartPointer.h"
+#include "vtkStreamingDemandDrivenPipeline.h"
+#include "vtkUnsignedCharArray.h"
+
+#include "PointMorphArrays.h"
+#include "PointMorphMesh.h"
+#include "PointMorphPieces.h"
+#include "PointMorphProgress.h"
+
+#include "Geometry/Correspondence.h"
+#include "MorphPlan.h"
+#include "Geometry/Validation.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <memory>
+#include <mutex>
+#include <sstream>
+#include <string>
+#include <unordered_map>
+#include <utility>
+#include <vector>
+
+using namespace pointmorph::filters;
+
+//------------------------------------------------------------------------------
+void vtkPointMorphFilter::FillOutput(
+  vtkPointSet* source, double t, pointmorph::Frame& frame, vtkPolyData* output)
+{
+  const auto n = static_cast<std::size_t>(source->GetNumberOfPoints());
+  const bool physical = this->Method == PHYSICAL;
+  auto points = vtkSmartPointer<vtkPoints>::New();
+  points->SetData(MoveToArray("Points", 3, std::move(frame.positions)));
+  output->SetPoints(points);
+  const PointMorphTopology& topo = this->Internals->TopologyFor(source);
+  output->SetVerts(topo.Verts);
+  output->SetLines(topo.Lines);
+  output->SetPolys(topo.Polys);
+  output->SetStrips(topo.Strips);
+
+  vtkPointData* outPD = output->GetPointData();
+  outPD->CopyNormalsOff(); // the source's normals do not fit the morphed shape
+  outPD->PassData(source->GetPointData());
+  if (topo.PassCellData)
+  {
+    output->GetCellData()->CopyNormalsOff();
+    output->GetCellData()->PassData(source->GetCellData());
+  }
+  outPD->AddArray(MoveToArray("Displacement", 3, std::move(frame.displacement)));
+  if (frame.normals.size() == 3 * n)
+  {
+    outPD->SetNormals(MoveToArray("Normals", 3, std::move(frame.normals)));
+  }
+  if (physical && this->Internals->Plan)
+  {
+    outPD->AddArray(this->Internals->NodeMaskFor(*this->Internals->Plan, static_cast<vtkIdType>(n)));
+  }
+  const std::pair<const char*, std::vector<double>*> energies[] = { { "StretchingEnergy",
+                                                                      &frame.stretchingEnergy },
+    { "BendingEnergy", &frame.bendingEnergy }, { "ResidualEnergy", &frame.residualEnergy } };
+  if (physical && this->ComputeEnergies && frame.stretchingEnergy.size() == n)
+  {
+    outPD->AddArray(
+      LogArray("LogStretchingEnergy", frame.stretchingEnergy, LogFloor(frame.stretchingEnergyRange)));
+    outPD->AddArray(LogArray("LogBendingEnergy", frame.bendingEnergy, LogFloor(frame.bendingEnergyRange)));
+  }
+  for (const auto& [name, values] : energies)
+  {
+    if (physical && this->ComputeEnergies && values->size() == n)
+    {
+      outPD->AddArray(MoveToArray(name, 1, std::move(*values)));
+    }
+  }
+
+  vtkFieldData* fd = output->GetFieldData();
+  fd->PassData(source->GetFieldData());
+  AddFieldValue(fd, "MorphTime", t);
+  if (physical)
+  {
+    if (this->ComputeEnergies)
+    {
+      AddFieldValue(fd, "TotalStretchingEnergy", frame.totalStretchingEnergy);
+      AddFieldValue(fd, "TotalBendingEnergy", frame.totalBendingEnergy);
+      AddFieldValue(fd, "TotalResidualEnergy", frame.totalResidualEnergy);
+      // The path's range (the same in every frame): for a colour map that holds over the whole morph.
+      const std::pair<const char*, const double*> ranges[] = {
+        { "StretchingEnergy", frame.stretchingEnergyRange }, { "BendingEnergy", frame.bendingEnergyRange }
+      };
+      for (const auto& [name, range] : ranges)
+      {
+        const double floor = LogFloor(range);
+        AddFieldRange(fd, (std::string(name) + "Range").c_str(), range[0], range[1]);
+        AddFieldRange(fd, (std::string("Log") + name + "Range").c_str(),
+          std::log10(std::max(range[0], floor)), std::log10(std::max(range[1], floor)));
+      }
+    }
+    if (this->Internals->Plan)
+    {
+      AddFieldValue(fd, "EndpointError", this->Internals->Plan->statistics().endpointError);
+    }
+    if (frame.diagnostics.estimatedError >= 0.0)
+    {
+      // the automatic model: the frame's estimated distance to the converged path, as Tolerance
+      AddFieldValue(fd, "EstimatedError", frame.diagnostics.estimatedError);
+    }
+    auto solves = vtkSmartPointer<vtkIntArray>::New();
+    solves->SetName("Solves");
+    solves->SetNumberOfTuples(1);
+    solves->SetValue(0, frame.diagnostics.solves);
+    fd->AddArray(solves);
+  }
+  if (this->CountSelfIntersections)
+  {
+    this->AddSelfIntersections(output);
+  }
+}
+
+//------------------------------------------------------------------------------
+void vtkPointMorphFilter::AddSelfIntersections(vtkPolyData* output)
+{
+  // Counted on every frame (the points move); the topology is the source's, so a point cloud stays one.
+  const vtkPointMorphSelfIntersections::Result found = vtkPointMorphSelfIntersections::Find(output);
+  vtkInternals& internals = *this->Internals;
+  if (found.Triangles == 0)
+  {
+    if (!(internals.NoTrianglesWarnedFor == internals.TopologyStamp))
+    {
+      vtkWarningMacro("CountSelfIntersections is on but the Input has no polygons or triangle strips (a "
+                      "point cloud): there are no triangles whose intersections could be counted, so the "
+                      "output has no SelfIntersections field data and no SelfIntersecting cell array. "
+                      "Mesh the Input first (for example with Delaunay 2D or a surface reconstruction) "
+                      "or turn CountSelfIntersections off.");
+      internals.NoTrianglesWarnedFor = internals.TopologyStamp;
+    }
+    return;
+  }
+  auto pairs = vtkSmartPointer<vtkIntArray>::New();
+  pairs->SetName("SelfIntersections");
+  pairs->SetNumberOfTuples(1);
+  pairs->SetValue(0, static_cast<int>(found.Pairs.size()));
+  output->GetFieldData()->AddArray(pairs);
+  auto partners = vtkSmartPointer<vtkIntArray>::New();
+  partners->SetName("SelfIntersecting");
+  partners->SetNumberOfTuples(static_cast<vtkIdType>(found.Partners.size()));
+  std::copy(found.Partners.begin(), found.Partners.end(), partners->GetPointer(0));
+  output->GetCellData()->AddArray(partners);
+}
