@@ -19,7 +19,7 @@
 // 2 shared cores)
 // (POINTMORPH_SANITIZE adds -fsanitize=address,undefined -fno-sanitize-recover=all to everything, so any
 // finding aborts with a report and a non-zero exit code.)
-#include "DeformationMeasure.h"
+#include "Geometry/DeformationMeasure.h"
 #include "FuzzInputs.h"
 #include "MorphPlan.h"
 #include "Shapes.h"
