@@ -1,5 +1,5 @@
 # pvpython: a new time step of PointMorph against a new time step of ParaView's TemporalInterpolator,
-# in one session, on the same two static datasets (the paper's torus and bar rows).
+# in one pvpython process, on the same two static datasets (the paper's torus and bar rows).
 #   pvpython Benchmarks/pv_temporal.py PLUGIN.so OUTDIR [--quick]
 import json
 import math

@@ -306,7 +306,7 @@ if th:
 for pvx, tag in [(pv, "")]:
     if not pvx:
         continue
-    w("### In ParaView%s: a new time step of PointMorph against TemporalInterpolator (one pvpython session)\n" % tag)
+    w("### In ParaView%s: a new time step of PointMorph against TemporalInterpolator (one pvpython process)\n" % tag)
     w("Same two static datasets (written as .vtp); TemporalInterpolator reads them as a two-step series. "
       "Times are medians over never-requested t between the cached continuation steps.\n")
     w("| case | surfels | nodes | PointMorph setup + frame 0 s | PointMorph new frame s | TemporalInterpolator new frame s | ratio (target <= 5) | PointMorph Method=Linear new frame s |")

@@ -116,7 +116,7 @@ def parse_arguments(argv):
 
 
 def load_plugin(path):
-    if hasattr(simple, "PointMorph"):  # loaded already (a second main() in one session)
+    if hasattr(simple, "PointMorph"):  # loaded already (a second main() in one process)
         return
     candidates = [path, os.environ.get("POINTMORPH_PLUGIN")]
     # A build next to the sources: CMake writes the plugin's path into PointMorphPlugin.path there.

@@ -145,10 +145,10 @@ TEST(AdaptiveContinuation, HonoursTheToleranceWithAnHonestEstimate)
   }
 }
 
-// A bend whose metric changes too: the bar stretched 5% along its length and bent by 180 degrees (found
-// by review: before the measure looked at where the metric changes, this scene took the articulated
-// model and missed Tolerance 1e-4 5.5x, with no estimate). Its steps by need converge: the node loop
-// meets the tolerance. Measured: 1e-3: 320 nodes (every point), 6 steps, worst 5.3e-5, estimate 2.0e-4;
+// A bend whose metric changes too: the bar stretched 5% along its length and bent by 180 degrees
+// (without the measure's median condition, on where the metric changes, it would take the articulated
+// model and miss Tolerance 1e-4 5.5x, with no estimate). Its steps by need converge: the node loop meets
+// the tolerance. Measured: 1e-3: 320 nodes (every point), 6 steps, worst 5.3e-5, estimate 2.0e-4;
 // 1e-4: 15 steps, worst 4.6e-5, estimate 2.7e-4 (high: with every point a node the loop stops at its
 // cap, and its node part is half the distance between the last two models).
 TEST(AdaptiveContinuation, AutomaticModelHonoursTheToleranceOnAStretchedBend)
@@ -162,11 +162,10 @@ TEST(AdaptiveContinuation, AutomaticModelHonoursTheToleranceOnAStretchedBend)
   }
 }
 
-// The same bend with only a part stretched (found by the second review: x 1.1 beyond x = 0.1, x 1.2
-// beyond 0.25). The measure takes it for a pose; the articulated model's first step then finds the
-// energy at 1.6e-4 and 9.4e-5 of its start (ArticulatedResidual: compatible forms, the poses keep
-// 2.6e-3 or more), and the node loop meets the tolerance (the articulated model alone: 7.0e-4 and
-// 7.7e-4 off, no estimate).
+// The same bend with only a part stretched (x 1.1 beyond x = 0.1, x 1.2 beyond 0.25). The measure
+// takes it for a pose; the articulated model's first step then finds the energy at 1.6e-4 and 9.4e-5
+// of its start (ArticulatedResidual: compatible forms, the poses keep 2.6e-3 or more), and the node
+// loop meets the tolerance (the articulated model alone: 7.0e-4 and 7.7e-4 off, no estimate).
 TEST(AdaptiveContinuation, AutomaticModelHonoursTheToleranceOnAPartlyStretchedBend)
 {
   for (const auto& [stretch, from] : { std::pair<double, double>{ 1.1, 0.1 }, { 1.2, 0.25 } })

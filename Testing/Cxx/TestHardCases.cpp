@@ -386,7 +386,7 @@ TEST(HardCases, TheKnownEndCostsOneAssembly)
                 "residual energy at t = 1 %.3e\n",
       tolerance, stats.continuationSteps, stats.factorizations, stats.iterationsAtEnd, stats.endpointError,
       end.totalResidualEnergy);
-    // These two hold with the iteration to 1e-6 as well (a review measured 6.6e-15 and 9e-30 with the
+    // These two hold with the iteration to 1e-6 as well (measured 6.6e-15 and 9e-30 with the
     // jump switched off): the counts below are what the jump changes (12 and 4 without it).
     EXPECT_LT(stats.endpointError, 1e-12);
     if (tolerance == 0.0)

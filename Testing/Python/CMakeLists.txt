@@ -19,7 +19,7 @@ file(MAKE_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}/output")
 # RENDER runs under xvfb-run with offscreen rendering (this ParaView is GLX only).
 # --dr (no user settings): a test sees ParaView's defaults whoever runs it, and tests run at once do not
 # share the settings file (one unexplained failure of PointMorph.Python.Correspondence among many passes
-# while another suite ran pvpython on this machine, session 7).
+# while another suite ran pvpython on this machine).
 function (pointmorph_python_test name script)
   cmake_parse_arguments(arg "RENDER;WILL_FAIL;BATCH" "TIMEOUT" "ARGS;LABELS" ${ARGN})
   if (NOT arg_TIMEOUT)
