@@ -48,16 +48,101 @@
 
 using namespace pointmorph::filters;
 
+namespace
+{
+/// A mesh's normals are its own: the frame's vertex normals as ParaView's Generate Surface Normals
+/// computes them (vtkPolyDataNormals without splitting: the mean of the unit normals of the polygons
+/// around a point, each polygon's normal the sum of its fan's (b - a) x (c - a); every strip triangle a
+/// polygon of its own), in double precision. At t = 1, where the positions are the Target's, they are
+/// the Target's mesh normals. The shell's normals, the chart normals turned with the shell, mix both
+/// sides of parts thinner than the node spacing (legs, tails, ears: on cat-reference -> cat-07 at t = 1,
+/// 617 of 7207 points were more than 60 degrees from the mesh's own). They stay where no polygon touches
+/// a point, and for point clouds (no polygons). normals: 3n, or empty (Method Linear), then zero where no
+/// polygon touches a point.
+void MeshNormals(const PointMorphTopology& topo, const std::vector<double>& xyz, std::vector<double>& normals)
+{
+  const std::size_t n = xyz.size() / 3;
+  std::vector<double> sums(3 * n, 0.0);
+  const vtkIdType stripsFrom = (topo.Verts ? topo.Verts->GetNumberOfCells() : 0) +
+    (topo.Lines ? topo.Lines->GetNumberOfCells() : 0) + (topo.Polys ? topo.Polys->GetNumberOfCells() : 0);
+  bool any = false;
+  vtkIdType open = -1;      // the polygon whose fan is being summed
+  double polygon[3] = { 0, 0, 0 };
+  std::vector<vtkIdType> corners;
+  auto close = [&]() {
+    const double length = std::sqrt(polygon[0] * polygon[0] + polygon[1] * polygon[1] + polygon[2] * polygon[2]);
+    if (length > 0.0 && std::isfinite(length))
+    {
+      for (const vtkIdType c : corners)
+      {
+        for (int k = 0; k < 3; ++k)
+        {
+          sums[3 * std::size_t(c) + std::size_t(k)] += polygon[k] / length;
+        }
+      }
+      any = true;
+    }
+    polygon[0] = polygon[1] = polygon[2] = 0.0;
+    corners.clear();
+  };
+  PointMorphForEachTriangle(topo, n, [&](vtkIdType a, vtkIdType b, vtkIdType c, bool flip, vtkIdType cell) {
+    if (cell != open || cell >= stripsFrom)
+    {
+      close();
+      open = cell;
+    }
+    const double* pa = &xyz[3 * a];
+    const double* pb = &xyz[3 * b];
+    const double* pc = &xyz[3 * c];
+    const double u[3] = { pb[0] - pa[0], pb[1] - pa[1], pb[2] - pa[2] };
+    const double v[3] = { pc[0] - pa[0], pc[1] - pa[1], pc[2] - pa[2] };
+    const double sign = flip ? -1.0 : 1.0;
+    polygon[0] += sign * (u[1] * v[2] - u[2] * v[1]);
+    polygon[1] += sign * (u[2] * v[0] - u[0] * v[2]);
+    polygon[2] += sign * (u[0] * v[1] - u[1] * v[0]);
+    for (const vtkIdType p : { a, b, c })
+    {
+      if (std::find(corners.begin(), corners.end(), p) == corners.end())
+      {
+        corners.push_back(p);
+      }
+    }
+  });
+  close();
+  if (!any)
+  {
+    return;
+  }
+  if (normals.size() != 3 * n)
+  {
+    normals.assign(3 * n, 0.0);
+  }
+  for (std::size_t i = 0; i < n; ++i)
+  {
+    const double* w = &sums[3 * i];
+    const double length = std::sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2]);
+    if (length > 0.0 && std::isfinite(length))
+    {
+      for (int k = 0; k < 3; ++k)
+      {
+        normals[3 * i + std::size_t(k)] = w[k] / length;
+      }
+    }
+  }
+}
+} // namespace
+
 //------------------------------------------------------------------------------
 void vtkPointMorphFilter::FillOutput(
   vtkPointSet* source, double t, pointmorph::Frame& frame, vtkPolyData* output)
 {
   const auto n = static_cast<std::size_t>(source->GetNumberOfPoints());
   const bool physical = this->Method == PHYSICAL;
+  const PointMorphTopology& topo = this->Internals->TopologyFor(source);
+  MeshNormals(topo, frame.positions, frame.normals);
   auto points = vtkSmartPointer<vtkPoints>::New();
   points->SetData(MoveToArray("Points", 3, std::move(frame.positions)));
   output->SetPoints(points);
-  const PointMorphTopology& topo = this->Internals->TopologyFor(source);
   output->SetVerts(topo.Verts);
   output->SetLines(topo.Lines);
   output->SetPolys(topo.Polys);
