@@ -249,9 +249,14 @@ void vtkPointMorphFilter::DistributedFrame(vtkMultiProcessController* controller
     // The plan spread over the processes: each builds and evaluates only its own points (and the
     // quadrature points), the global sums are reduced; the frame's arrays are this piece's.
     internals.SpreadOver(controller, internals.WholeSource);
-    if (this->PhysicalFrame(wholeSource, wholeTarget, t, frame) && source->GetNumberOfPoints() > 0)
+    // Collective from here: every process takes part in the normals' sum (FillOutput), its piece empty
+    // or not, so that none waits for one that returned.
+    const bool computed = this->PhysicalFrame(wholeSource, wholeTarget, t, frame);
+    int allComputed = 0, mine = computed ? 1 : 0;
+    controller->AllReduce(&mine, &allComputed, 1, vtkCommunicator::MIN_OP);
+    if (allComputed)
     {
-      this->FillOutput(source, t, frame, output);
+      this->FillOutput(source, t, frame, output, controller);
     }
     return;
   }

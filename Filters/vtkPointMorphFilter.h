@@ -321,7 +321,10 @@ private:
    * options change), UpdateSolverOptions, UpdateTarget (set when the target stamp or the
    * correspondence array changes) and MorphPlan::frame. TargetInSourceOrder: the target points
    * reordered by the correspondence (by index, by the correspondence array, or by global point ids).
-   * FillOutput: Core's arrays moved into the output.
+   * FillOutput: Core's arrays moved into the output; a mesh's normals are the frame mesh's own, and
+   * with sumOver (a plan spread over processes, each outputting its piece) the pieces' polygon normal
+   * sums are added by whole point before they are normalised, so a point where pieces meet gets the
+   * normal of the whole mesh.
    */
   double MorphTime(vtkInformation* outInfo, vtkDataObject* output);
   /// The global controller when there are several processes (each holding a piece), else nullptr.
@@ -343,7 +346,8 @@ private:
     vtkPointSet* source, const char* property, const char* name, std::vector<double>& values);
   bool UpdateTarget(vtkPointSet* source, vtkPointSet* target);
   bool TargetInSourceOrder(vtkPointSet* source, vtkPointSet* target, std::vector<double>& xyz);
-  void FillOutput(vtkPointSet* source, double t, pointmorph::Frame& frame, vtkPolyData* output);
+  void FillOutput(vtkPointSet* source, double t, pointmorph::Frame& frame, vtkPolyData* output,
+    vtkMultiProcessController* sumOver = nullptr);
   /// The SelfIntersections field value and SelfIntersecting cell array of the filled output.
   void AddSelfIntersections(vtkPolyData* output);
   ///@}

@@ -50,27 +50,32 @@ using namespace pointmorph::filters;
 
 namespace
 {
-/// A mesh's normals are its own: the frame's vertex normals as ParaView's Generate Surface Normals
-/// computes them (vtkPolyDataNormals without splitting: the mean of the unit normals of the polygons
-/// around a point, each polygon's normal the sum of its fan's (b - a) x (c - a); every strip triangle a
-/// polygon of its own), in double precision. At t = 1, where the positions are the Target's, they are
-/// the Target's mesh normals. The shell's normals, the chart normals turned with the shell, mix both
-/// sides of parts thinner than the node spacing (legs, tails, ears: on cat-reference -> cat-07 at t = 1,
-/// 617 of 7207 points were more than 60 degrees from the mesh's own). They stay where no polygon touches
-/// a point, and for point clouds (no polygons). normals: 3n, or empty (Method Linear), then zero where no
-/// polygon touches a point.
-void MeshNormals(const PointMorphTopology& topo, const std::vector<double>& xyz, std::vector<double>& normals)
+// A mesh's normals are its own: the frame's vertex normals as ParaView's Generate Surface Normals
+// computes them (vtkPolyDataNormals without splitting: the mean of the unit normals of the polygons
+// around a point, each polygon's normal the sum of its fan's (b - a) x (c - a); every strip triangle a
+// polygon of its own), in double precision. At t = 1, where the positions are the Target's, they are
+// the Target's mesh normals. The shell's normals, the chart normals turned with the shell, mix both
+// sides of parts thinner than the node spacing (legs, tails, ears: on cat-reference -> cat-07 at t = 1,
+// 617 of 7207 points were more than 60 degrees from the mesh's own). They stay where no polygon touches
+// a point, and for point clouds (no polygons). With Method Linear a
+// mesh gets them too (zero where no polygon touches a point).
+
+/// The sums over the polygons around each point of their unit normals (3n), each polygon's normal the sum
+/// of its fan's (b - a) x (c - a) (every strip triangle a polygon of its own); any: whether there was one.
+std::vector<double> PolygonNormalSums(
+  const PointMorphTopology& topo, const std::vector<double>& xyz, bool& any)
 {
   const std::size_t n = xyz.size() / 3;
   std::vector<double> sums(3 * n, 0.0);
   const vtkIdType stripsFrom = (topo.Verts ? topo.Verts->GetNumberOfCells() : 0) +
     (topo.Lines ? topo.Lines->GetNumberOfCells() : 0) + (topo.Polys ? topo.Polys->GetNumberOfCells() : 0);
-  bool any = false;
-  vtkIdType open = -1;      // the polygon whose fan is being summed
+  any = false;
+  vtkIdType open = -1; // the polygon whose fan is being summed
   double polygon[3] = { 0, 0, 0 };
   std::vector<vtkIdType> corners;
   auto close = [&]() {
-    const double length = std::sqrt(polygon[0] * polygon[0] + polygon[1] * polygon[1] + polygon[2] * polygon[2]);
+    const double length =
+      std::sqrt(polygon[0] * polygon[0] + polygon[1] * polygon[1] + polygon[2] * polygon[2]);
     if (length > 0.0 && std::isfinite(length))
     {
       for (const vtkIdType c : corners)
@@ -109,10 +114,14 @@ void MeshNormals(const PointMorphTopology& topo, const std::vector<double>& xyz,
     }
   });
   close();
-  if (!any)
-  {
-    return;
-  }
+  return sums;
+}
+
+/// normals (3n; resized and zero-filled when of another size) set to the unit sums where a sum is
+/// non-zero; left as they are elsewhere.
+void NormalizeInto(const std::vector<double>& sums, std::vector<double>& normals)
+{
+  const std::size_t n = sums.size() / 3;
   if (normals.size() != 3 * n)
   {
     normals.assign(3 * n, 0.0);
@@ -133,13 +142,49 @@ void MeshNormals(const PointMorphTopology& topo, const std::vector<double>& xyz,
 } // namespace
 
 //------------------------------------------------------------------------------
-void vtkPointMorphFilter::FillOutput(
-  vtkPointSet* source, double t, pointmorph::Frame& frame, vtkPolyData* output)
+void vtkPointMorphFilter::FillOutput(vtkPointSet* source, double t, pointmorph::Frame& frame,
+  vtkPolyData* output, vtkMultiProcessController* sumOver)
 {
   const auto n = static_cast<std::size_t>(source->GetNumberOfPoints());
   const bool physical = this->Method == PHYSICAL;
   const PointMorphTopology& topo = this->Internals->TopologyFor(source);
-  MeshNormals(topo, frame.positions, frame.normals);
+  bool anyPolygon = false;
+  std::vector<double> sums = PolygonNormalSums(topo, frame.positions, anyPolygon);
+  if (sumOver)
+  {
+    // Add the pieces' sums by whole point (each polygon lies in one piece; a point where pieces meet is
+    // in each of them): one AllReduce of three doubles a whole point.
+    const std::vector<vtkIdType>& whole = this->Internals->WholeSource.LocalToWhole();
+    const auto wholeCount =
+      static_cast<std::size_t>(this->Internals->WholeSource.Whole()->GetNumberOfPoints());
+    std::vector<double> mine(3 * wholeCount, 0.0), all(3 * wholeCount, 0.0);
+    for (std::size_t i = 0; i < whole.size() && 3 * i + 2 < sums.size(); ++i)
+    {
+      for (int k = 0; k < 3; ++k)
+      {
+        mine[3 * std::size_t(whole[i]) + std::size_t(k)] += sums[3 * i + std::size_t(k)];
+      }
+    }
+    int anyHere = anyPolygon ? 1 : 0, anyAnywhere = 0;
+    sumOver->AllReduce(&anyHere, &anyAnywhere, 1, vtkCommunicator::MAX_OP);
+    sumOver->AllReduce(mine.data(), all.data(), static_cast<vtkIdType>(mine.size()), vtkCommunicator::SUM_OP);
+    for (std::size_t i = 0; i < whole.size() && 3 * i + 2 < sums.size(); ++i)
+    {
+      for (int k = 0; k < 3; ++k)
+      {
+        sums[3 * i + std::size_t(k)] = all[3 * std::size_t(whole[i]) + std::size_t(k)];
+      }
+    }
+    anyPolygon = anyAnywhere != 0;
+  }
+  if (anyPolygon)
+  {
+    NormalizeInto(sums, frame.normals);
+  }
+  if (sumOver && n == 0)
+  {
+    return; // an empty piece: it took part in the sum, and outputs nothing
+  }
   auto points = vtkSmartPointer<vtkPoints>::New();
   points->SetData(MoveToArray("Points", 3, std::move(frame.positions)));
   output->SetPoints(points);
