@@ -13,8 +13,9 @@
         the Input index of each Target point. Method Linear gives the plain blend of positions
         for comparison.
 
-        Point arrays: Normals (the point normals of the morphed shell, unit length, oriented like
-        the Input's own normals or, without them, like its polygons), Displacement (position minus
+        Point arrays: Normals (unit length; for a mesh the frame mesh's own vertex normals, as
+        Generate Surface Normals gives them, so they are the Target's at t = 1; for a point cloud
+        the morphed shell's normals, oriented like the Input's own normals), Displacement (position minus
         Input position), StretchingEnergy and BendingEnergy (energy per unit area of the
         deformation away from the Input: membrane and bending parts) and ResidualEnergy (energy
         per unit area of the strain left against the target strain interpolated to t),
