@@ -7,6 +7,7 @@
 #include "vtkPointSet.h"
 #include "vtkPolyData.h"
 
+#include <algorithm>
 #include <cmath>
 #include <utility>
 
@@ -93,6 +94,24 @@ std::vector<double> PointMorphPointsOf(vtkPointSet* input)
   return xyz;
 }
 
+namespace
+{
+/// (b - a) x (c - a), negated for a flipped strip triangle: twice the triangle's area times its normal.
+void TriangleCross(
+  const std::vector<double>& xyz, vtkIdType a, vtkIdType b, vtkIdType c, bool flip, double w[3])
+{
+  const double* pa = &xyz[3 * a];
+  const double* pb = &xyz[3 * b];
+  const double* pc = &xyz[3 * c];
+  const double u[3] = { pb[0] - pa[0], pb[1] - pa[1], pb[2] - pa[2] };
+  const double v[3] = { pc[0] - pa[0], pc[1] - pa[1], pc[2] - pa[2] };
+  const double sign = flip ? -1.0 : 1.0;
+  w[0] = sign * (u[1] * v[2] - u[2] * v[1]);
+  w[1] = sign * (u[2] * v[0] - u[0] * v[2]);
+  w[2] = sign * (u[0] * v[1] - u[1] * v[0]);
+}
+} // namespace
+
 //------------------------------------------------------------------------------
 std::vector<double> PointMorphNormalSums(
   const PointMorphTopology& topo, const std::vector<double>& xyz, bool& any)
@@ -102,14 +121,8 @@ std::vector<double> PointMorphNormalSums(
   any = false;
   // (b - a) x (c - a) is twice the triangle's area times its unit normal: the sum weights by area.
   auto addTriangle = [&](vtkIdType a, vtkIdType b, vtkIdType c, bool flip, vtkIdType) {
-    const double* pa = &xyz[3 * a];
-    const double* pb = &xyz[3 * b];
-    const double* pc = &xyz[3 * c];
-    const double u[3] = { pb[0] - pa[0], pb[1] - pa[1], pb[2] - pa[2] };
-    const double v[3] = { pc[0] - pa[0], pc[1] - pa[1], pc[2] - pa[2] };
-    const double sign = flip ? -1.0 : 1.0;
-    const double w[3] = { sign * (u[1] * v[2] - u[2] * v[1]), sign * (u[2] * v[0] - u[0] * v[2]),
-      sign * (u[0] * v[1] - u[1] * v[0]) };
+    double w[3];
+    TriangleCross(xyz, a, b, c, flip, w);
     for (const vtkIdType p : { a, b, c })
     {
       for (int k = 0; k < 3; ++k)
@@ -162,12 +175,8 @@ std::vector<double> PointMorphAreaSums(
   std::vector<double> areas(n, 0.0);
   any = false;
   PointMorphForEachTriangle(topo, n, [&](vtkIdType a, vtkIdType b, vtkIdType c, bool, vtkIdType) {
-    const double* pa = &xyz[3 * a];
-    const double* pb = &xyz[3 * b];
-    const double* pc = &xyz[3 * c];
-    const double u[3] = { pb[0] - pa[0], pb[1] - pa[1], pb[2] - pa[2] };
-    const double v[3] = { pc[0] - pa[0], pc[1] - pa[1], pc[2] - pa[2] };
-    const double w[3] = { u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0] };
+    double w[3];
+    TriangleCross(xyz, a, b, c, false, w);
     const double third = 0.5 * std::sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2]) / 3.0;
     areas[a] += third;
     areas[b] += third;
@@ -193,4 +202,56 @@ std::vector<double> PointMorphUsableAreas(bool any, std::vector<double> areas)
     return {};
   }
   return areas;
+}
+
+//------------------------------------------------------------------------------
+std::vector<double> PointMorphPolygonNormalSums(
+  const PointMorphTopology& topo, const std::vector<double>& xyz, bool& any)
+{
+  const std::size_t n = xyz.size() / 3;
+  std::vector<double> sums(3 * n, 0.0);
+  const vtkIdType stripsFrom = (topo.Verts ? topo.Verts->GetNumberOfCells() : 0) +
+    (topo.Lines ? topo.Lines->GetNumberOfCells() : 0) + (topo.Polys ? topo.Polys->GetNumberOfCells() : 0);
+  any = false;
+  vtkIdType open = -1; // the polygon whose fan is being summed
+  double polygon[3] = { 0, 0, 0 };
+  std::vector<vtkIdType> corners;
+  auto close = [&]() {
+    const double length =
+      std::sqrt(polygon[0] * polygon[0] + polygon[1] * polygon[1] + polygon[2] * polygon[2]);
+    if (length > 0.0 && std::isfinite(length))
+    {
+      for (const vtkIdType c : corners)
+      {
+        for (int k = 0; k < 3; ++k)
+        {
+          sums[3 * std::size_t(c) + std::size_t(k)] += polygon[k] / length;
+        }
+      }
+      any = true;
+    }
+    polygon[0] = polygon[1] = polygon[2] = 0.0;
+    corners.clear();
+  };
+  PointMorphForEachTriangle(topo, n, [&](vtkIdType a, vtkIdType b, vtkIdType c, bool flip, vtkIdType cell) {
+    if (cell != open || cell >= stripsFrom)
+    {
+      close();
+      open = cell;
+    }
+    double w[3];
+    TriangleCross(xyz, a, b, c, flip, w);
+    polygon[0] += w[0];
+    polygon[1] += w[1];
+    polygon[2] += w[2];
+    for (const vtkIdType p : { a, b, c })
+    {
+      if (std::find(corners.begin(), corners.end(), p) == corners.end())
+      {
+        corners.push_back(p);
+      }
+    }
+  });
+  close();
+  return sums;
 }

@@ -84,6 +84,12 @@ void PointMorphForEachTriangle(const PointMorphTopology& topo, std::size_t n, Bo
 std::vector<double> PointMorphNormalSums(
   const PointMorphTopology& topo, const std::vector<double>& xyz, bool& any);
 
+/// The sums over the polygons around each point of their unit normals (3n), as vtkPolyDataNormals
+/// without splitting sums them: each polygon's normal the sum of its fan's (b - a) x (c - a), every strip
+/// triangle a polygon of its own; any says whether there was a polygon. Sums, so that pieces add up.
+std::vector<double> PointMorphPolygonNormalSums(
+  const PointMorphTopology& topo, const std::vector<double>& xyz, bool& any);
+
 /// The input's own point normals (three components, one tuple a point), or nullptr.
 vtkDataArray* PointMorphGivenNormals(vtkPointSet* input);
 

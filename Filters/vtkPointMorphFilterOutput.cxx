@@ -60,63 +60,6 @@ namespace
 // a point, and for point clouds (no polygons). With Method Linear a
 // mesh gets them too (zero where no polygon touches a point).
 
-/// The sums over the polygons around each point of their unit normals (3n), each polygon's normal the sum
-/// of its fan's (b - a) x (c - a) (every strip triangle a polygon of its own); any: whether there was one.
-std::vector<double> PolygonNormalSums(
-  const PointMorphTopology& topo, const std::vector<double>& xyz, bool& any)
-{
-  const std::size_t n = xyz.size() / 3;
-  std::vector<double> sums(3 * n, 0.0);
-  const vtkIdType stripsFrom = (topo.Verts ? topo.Verts->GetNumberOfCells() : 0) +
-    (topo.Lines ? topo.Lines->GetNumberOfCells() : 0) + (topo.Polys ? topo.Polys->GetNumberOfCells() : 0);
-  any = false;
-  vtkIdType open = -1; // the polygon whose fan is being summed
-  double polygon[3] = { 0, 0, 0 };
-  std::vector<vtkIdType> corners;
-  auto close = [&]() {
-    const double length =
-      std::sqrt(polygon[0] * polygon[0] + polygon[1] * polygon[1] + polygon[2] * polygon[2]);
-    if (length > 0.0 && std::isfinite(length))
-    {
-      for (const vtkIdType c : corners)
-      {
-        for (int k = 0; k < 3; ++k)
-        {
-          sums[3 * std::size_t(c) + std::size_t(k)] += polygon[k] / length;
-        }
-      }
-      any = true;
-    }
-    polygon[0] = polygon[1] = polygon[2] = 0.0;
-    corners.clear();
-  };
-  PointMorphForEachTriangle(topo, n, [&](vtkIdType a, vtkIdType b, vtkIdType c, bool flip, vtkIdType cell) {
-    if (cell != open || cell >= stripsFrom)
-    {
-      close();
-      open = cell;
-    }
-    const double* pa = &xyz[3 * a];
-    const double* pb = &xyz[3 * b];
-    const double* pc = &xyz[3 * c];
-    const double u[3] = { pb[0] - pa[0], pb[1] - pa[1], pb[2] - pa[2] };
-    const double v[3] = { pc[0] - pa[0], pc[1] - pa[1], pc[2] - pa[2] };
-    const double sign = flip ? -1.0 : 1.0;
-    polygon[0] += sign * (u[1] * v[2] - u[2] * v[1]);
-    polygon[1] += sign * (u[2] * v[0] - u[0] * v[2]);
-    polygon[2] += sign * (u[0] * v[1] - u[1] * v[0]);
-    for (const vtkIdType p : { a, b, c })
-    {
-      if (std::find(corners.begin(), corners.end(), p) == corners.end())
-      {
-        corners.push_back(p);
-      }
-    }
-  });
-  close();
-  return sums;
-}
-
 /// normals (3n; resized and zero-filled when of another size) set to the unit sums where a sum is
 /// non-zero; left as they are elsewhere.
 void NormalizeInto(const std::vector<double>& sums, std::vector<double>& normals)
@@ -149,7 +92,7 @@ void vtkPointMorphFilter::FillOutput(vtkPointSet* source, double t, pointmorph::
   const bool physical = this->Method == PHYSICAL;
   const PointMorphTopology& topo = this->Internals->TopologyFor(source);
   bool anyPolygon = false;
-  std::vector<double> sums = PolygonNormalSums(topo, frame.positions, anyPolygon);
+  std::vector<double> sums = PointMorphPolygonNormalSums(topo, frame.positions, anyPolygon);
   if (sumOver)
   {
     // Add the pieces' sums by whole point (each polygon lies in one piece; a point where pieces meet is

@@ -94,6 +94,23 @@ double wild(Rng& r, double ordinary)
   }
 }
 
+namespace
+{
+/// The points of p (xyz interleaved) in a random order (Fisher-Yates).
+void shufflePoints(Rng& r, std::vector<double>& p)
+{
+  const std::size_t k = p.size() / 3;
+  for (std::size_t i = k; i > 1; --i)
+  {
+    const std::size_t j = std::size_t(integer(r, 0, int(i) - 1));
+    for (int c = 0; c < 3; ++c)
+    {
+      std::swap(p[3 * (i - 1) + std::size_t(c)], p[3 * j + std::size_t(c)]);
+    }
+  }
+}
+} // namespace
+
 std::vector<double> makeSource(Rng& r)
 {
   // Sizes 0..400, mostly small so that 10^4 cases under the sanitizers stay within an hour or two.
@@ -241,17 +258,9 @@ std::vector<double> makeSource(Rng& r)
   {
     p[std::size_t(integer(r, 0, int(p.size()) - 1))] = chance(r, 0.5) ? std::nan("") : -INFINITY;
   }
-  if (chance(r, 0.3)) // shuffle the points
+  if (chance(r, 0.3))
   {
-    const std::size_t k = p.size() / 3;
-    for (std::size_t i = k; i > 1; --i)
-    {
-      const std::size_t j = std::size_t(integer(r, 0, int(i) - 1));
-      for (int c = 0; c < 3; ++c)
-      {
-        std::swap(p[3 * (i - 1) + std::size_t(c)], p[3 * j + std::size_t(c)]);
-      }
-    }
+    shufflePoints(r, p);
   }
   return p;
 }
@@ -424,15 +433,7 @@ std::vector<double> makeSurface(Rng& r, int points)
   }
   if (chance(r, 0.3))
   {
-    const std::size_t k = p.size() / 3;
-    for (std::size_t i = k; i > 1; --i)
-    {
-      const std::size_t j = std::size_t(integer(r, 0, int(i) - 1));
-      for (int c = 0; c < 3; ++c)
-      {
-        std::swap(p[3 * (i - 1) + std::size_t(c)], p[3 * j + std::size_t(c)]);
-      }
-    }
+    shufflePoints(r, p);
   }
   return p;
 }
