@@ -22,8 +22,8 @@ const char* driverName = "fuzz";
 void onAlarm(int)
 {
   char msg[128];
-  const int len =
-    std::snprintf(msg, sizeof msg, "%s: case %d hangs (> %u s)\n", driverName, int(currentCase), HangSeconds);
+  const int len = std::snprintf(
+    msg, sizeof msg, "%s: case %d hangs (> %u s)\n", driverName, int(currentCase), hangSeconds());
   if (len > 0)
   {
     const ssize_t ignored = write(2, msg, std::size_t(len));
@@ -32,6 +32,16 @@ void onAlarm(int)
   std::_Exit(3);
 }
 } // namespace
+
+unsigned hangSeconds()
+{
+  static const unsigned seconds = [] {
+    const char* given = std::getenv("FUZZ_HANG_SECONDS");
+    const long value = given ? std::atol(given) : 0;
+    return value > 0 ? unsigned(value) : 120u;
+  }();
+  return seconds;
+}
 
 void installHangAlarm(const char* driver)
 {
@@ -42,7 +52,7 @@ void installHangAlarm(const char* driver)
 void startCase(long i)
 {
   currentCase = int(i);
-  alarm(HangSeconds);
+  alarm(hangSeconds());
 }
 
 void endCase()

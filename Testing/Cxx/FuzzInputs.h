@@ -40,8 +40,10 @@ std::vector<double> makeTarget(Rng& r, const std::vector<double>& s);
 bool allFinite(const std::vector<double>& v);
 bool sameBits(const std::vector<double>& a, const std::vector<double>& b);
 
-/// SIGALRM after HangSeconds reports "<driver>: case i hangs" and exits with 3.
-constexpr unsigned HangSeconds = 120;
+/// SIGALRM after hangSeconds() reports "<driver>: case i hangs" and exits with 3.
+/// 120 s, or FUZZ_HANG_SECONDS: the sanitizers slow a case about tenfold, and a loaded machine more (the
+/// slowest case of the 300 of seed 1 takes 0.9 s plain, 29 s under ASan + UBSan beside another run).
+unsigned hangSeconds();
 void installHangAlarm(const char* driver);
 void startCase(long i); ///< arms the alarm for case i
 void endCase();         ///< disarms it
