@@ -281,11 +281,14 @@
       <DoubleVectorProperty name="Tolerance" command="SetTolerance" number_of_elements="1"
         default_values="0.001" panel_visibility="advanced">
         <DoubleRangeDomain name="range" min="0" max="0.1"/>
+        <!-- No unmatched square bracket in the help text ("(0, 0.1]"): ParaView 5.11 splits the
+             generated help page as a CMake list, which such a bracket stops, and the next filter's page
+             is lost. -->
         <Documentation
           short_help="The automatic model's tolerance: distance of every frame to the converged path, over the diagonal."
           long_help="With NumberOfNodes = 0: the wanted distance of every frame to the converged path, relative to the Input's bounding-box diagonal (default 1e-3).">
           With NumberOfNodes = 0 (the automatic model): the wanted distance of every frame to the
-          converged path, relative to the Input's bounding-box diagonal (default 1e-3, in (0, 0.1]).
+          converged path, relative to the Input's bounding-box diagonal (default 1e-3; above 0, at most 0.1).
           The plan chooses the continuation steps and the number of nodes to meet it; the field data
           EstimatedError of each frame is its estimate, in the same units. An articulated pose gets
           the articulated model whatever the tolerance, and no EstimatedError (see NumberOfNodes).
