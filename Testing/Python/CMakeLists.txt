@@ -148,3 +148,13 @@ if (POINTMORPH_MPIEXEC)
   pointmorph_python_test(PointMorph.ClientServer.TwoRanks "${_dir}/TestPointMorphClientServer.py"
     TIMEOUT 300 LABELS "ClientServer;MPI" ARGS --server-ranks 2)
 endif ()
+
+# The help behind the GUI's "?" button: one page a filter in the plugin's Qt help. ParaView 5.11 splits
+# the generated page list as a CMake list, and an unmatched square bracket in an XML's help text stops
+# the split, so that one filter's "?" shows another's page (Plugin/PointMorph.xml says where).
+if (NOT _pm_no_help)
+  add_test(NAME PointMorph.Help.OnePageAFilter
+    COMMAND /usr/bin/python3 "${_dir}/TestHelpPages.py"
+      "${CMAKE_BINARY_DIR}/Plugin/paraview_help/PointMorph.qhp" "Point Morph" "Point Correspondence")
+  set_tests_properties(PointMorph.Help.OnePageAFilter PROPERTIES TIMEOUT 60 LABELS "PointMorph;Python")
+endif ()
