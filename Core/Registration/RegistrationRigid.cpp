@@ -118,7 +118,7 @@ double symmetricResidual(const Points& placed, const TargetSurface& target, cons
   for (std::size_t i = 0; i < targetSamples.size(); ++i)
   {
     index.nearest(targetSamples[i], 1, idx, d2);
-    backward[i] = std::sqrt(d2[0]);
+    backward[i] = d2.empty() ? std::numeric_limits<double>::infinity() : std::sqrt(d2[0]); // none: NaN placed
   }
   return 0.5 * (trimmedMean(forward) + trimmedMean(backward)) / target.diagonal;
 }

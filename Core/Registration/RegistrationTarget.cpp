@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <string>
 
 namespace pointmorph
@@ -86,6 +87,13 @@ std::size_t TargetSurface::nearest(const Eigen::Vector3d& p, double& squaredDist
   std::vector<std::size_t> idx;
   std::vector<double> d2;
   index->nearest(p, 1, idx, d2);
+  if (idx.empty())
+  {
+    // A query that is not finite (a degenerate rigid candidate's placement) has no nearest point: an
+    // infinite distance, so that the candidate loses (read d2[0] of nothing before).
+    squaredDistance = std::numeric_limits<double>::infinity();
+    return 0;
+  }
   squaredDistance = d2[0];
   return idx[0];
 }
