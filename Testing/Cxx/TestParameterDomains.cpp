@@ -19,6 +19,21 @@ using namespace pointmorph;
 
 namespace
 {
+/// How the XML's help says a rule's range: as rangeText, but "(a, b]" in words ("above a, at most b").
+/// Its lone closing bracket would stop ParaView 5.11's help generator, which splits the generated page
+/// list as a CMake list, and the next filter's help page would be lost (PointMorph.Help.OnePageAFilter).
+std::string helpRangeText(const ParameterRule& rule)
+{
+  const std::string text = rangeText(rule);
+  if (!(rule.minimumExcluded && !rule.maximumExcluded && std::isfinite(rule.maximum)))
+  {
+    return text;
+  }
+  const std::size_t comma = text.find(", ");
+  return "above " + text.substr(1, comma - 1) + ", at most " +
+    text.substr(comma + 2, text.size() - comma - 3);
+}
+
 /// What the XML says about one property.
 struct XmlProperty
 {
@@ -109,9 +124,10 @@ TEST(ParameterDomains, XmlMatchesCore)
       if (p.hasMax)
       {
         EXPECT_EQ(p.max, rule->maximum) << name;
-        // The documentation says the range the way Core's messages do, open ends included.
-        EXPECT_NE(p.documentation.find(rangeText(*rule)), std::string::npos)
-          << name << ": the documentation should mention " << rangeText(*rule);
+        // The documentation says the range the way Core's messages do, open ends included, but for a
+        // range open below and closed above, said in words (helpRangeText).
+        EXPECT_NE(p.documentation.find(helpRangeText(*rule)), std::string::npos)
+          << name << ": the documentation should mention " << helpRangeText(*rule);
       }
     }
     else
