@@ -15,8 +15,9 @@
 //     -DPOINTMORPH_SANITIZE=ON
 //   cmake --build /tmp/pm-asan -j2 --target FuzzCore
 //   POINTMORPH_THREADS=2 /tmp/pm-asan/Testing/Cxx/FuzzCore 10000 1
-// (or two processes on disjoint ranges: `FuzzCore 5000 1 0` and `FuzzCore 5000 1 5000`; about 4 + 11 min on
-// 2 shared cores)
+// or, faster, several processes on disjoint ranges (`FuzzCore 2000 1 0`, `FuzzCore 2000 1 2000`, ...): the
+// 10^4 cases of seed 7 took about 0.7 s each under ASan + UBSan on one of 2 shared cores (a few steps-by-
+// need cases take minutes: FUZZ_HANG_SECONDS raises the 120 s hang limit); FuzzRegistration's took 1703 s.
 // (POINTMORPH_SANITIZE adds -fsanitize=address,undefined -fno-sanitize-recover=all to everything, so any
 // finding aborts with a report and a non-zero exit code.)
 #include "Geometry/DeformationMeasure.h"
