@@ -83,12 +83,13 @@ for kind, a, b in (("mesh", src, tgt), ("point cloud", cloud_src, cloud_tgt)):
         if kind == "mesh":
             own = angles(nrm, mesh_normals(d)).max()
             print("bar mesh t = %g: worst angle to the frame mesh's normals %.3e rad" % (t, own))
-            # vtkPolyDataNormals writes float normals: equal to about 1e-7.
-            ok.check(own < 1e-5, "bar mesh t = %g: the frame mesh's own normals (worst %.2e rad)" % (t, own))
+            # vtkPolyDataNormals writes float normals: equal to its float round-off (measured <= 1.1e-7).
+            ok.check(own < 1e-6, "bar mesh t = %g: the frame mesh's own normals (worst %.2e rad)" % (t, own))
             if t == 1.0:
                 worst = angles(nrm, target_mesh_normals).max()
                 print("bar mesh t = 1: worst angle to the Target's mesh normals %.3e rad" % worst)
-                ok.check(worst < 1e-6, "bar mesh t = 1: the Target's normals (worst %.2e rad)" % worst)
+                # The same sums on the same points: round-off (measured 6.7e-15).
+                ok.check(worst < 3e-12, "bar mesh t = 1: the Target's normals (worst %.2e rad)" % worst)
         if t == 0.5:
             continue
         exact = np.tile([0.0, 0.0, 1.0], (p.shape[0], 1)) if t == 0 else p - np.column_stack(
@@ -104,7 +105,7 @@ for kind, a, b in (("mesh", src, tgt), ("point cloud", cloud_src, cloud_tgt)):
         else:
             # The mesh's vertex normals on the 40 x 8 bar: exact in the plane; on the cylinder off by
             # half a facet's turn at the bar's two curved ends only (pi / 2 / 39 = 0.040 rad).
-            ok.check(a_exact.max() < (1e-12 if t == 0 else 0.045) and np.median(a_exact) < 1e-3,
+            ok.check(a_exact.max() < (1e-12 if t == 0 else 0.045) and np.median(a_exact) < 1e-12,
                      "bar mesh t = %g: analytic normals but at the ends (worst %.2e rad)" % (t, a_exact.max()))
     Delete(morph)
 
@@ -141,7 +142,7 @@ for name, inp in (("sphere with normals", sphere), ("sphere without normals", ba
                 "own %.1e" % (worst, mesh_worst, own)
             # The output's normals are the frame mesh's, whose vertex normals on the 32 x 32 sphere are off
             # the exact ones by half a facet's turn at most (measured 1.8e-2 rad at t = 0).
-            ok.check(own < 1e-5 and worst < 0.03, "%s t = %g: the mesh's normals (%.1e), within 0.03 rad of the "
+            ok.check(own < 1e-6 and worst < 0.03, "%s t = %g: the mesh's normals (%.1e), within 0.03 rad of the "
                      "exact ones (%.2e)" % (name, t, own, worst))
         print(line)
         # Measured min 0.767 at t = 1: an ellipsoid's normal leans off the radial direction, by up to
@@ -189,7 +190,8 @@ for name, a_file, b_file in pairs:
         if t == 1.0:
             worst = angles(nrm, target_normals).max()
             line += "; worst angle to the Target's normals %.2e rad" % worst
-            ok.check(worst < 1e-6, "%s t = 1: within 1e-6 rad of the Target's normals (%.2e)" % (name, worst))
+            # Round-off: the positions are the Target's to 1e-15 (measured 1.1e-13 - 2.7e-13 rad).
+            ok.check(worst < 3e-12, "%s t = 1: the Target's normals to round-off (%.2e)" % (name, worst))
         print(line)
     Delete(m)
 ok.exit()
