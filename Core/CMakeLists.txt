@@ -14,7 +14,7 @@ function(pointmorph_core_library name)
 endfunction()
 
 pointmorph_core_library(PointMorphNumerics
-  SOURCES Numerics/Parallel.cpp Numerics/SparseSystem.cpp)
+  SOURCES Numerics/Parallel.cpp Numerics/SparseSystem.cpp Numerics/SparseCholesky.cpp)
 target_link_libraries(PointMorphNumerics PRIVATE ${CHOLMOD_LIBRARY} ${SUITESPARSECONFIG_LIBRARY} ${CMAKE_DL_LIBS})
 
 pointmorph_core_library(PointMorphGeometry
@@ -29,7 +29,7 @@ pointmorph_core_library(PointMorphShell
 
 pointmorph_core_library(PointMorphMorph
   SOURCES Morph/PlanSetup.cpp Morph/Continuation.cpp Morph/StepControl.cpp Morph/ModelControl.cpp
-    Morph/PathCaches.cpp Morph/FrameEvaluation.cpp Morph/MorphPlan.cpp
+    Morph/PathCaches.cpp Morph/FrameEvaluation.cpp Morph/FineLevel.cpp Morph/MorphPlan.cpp
   USES PointMorphShell)
 
 pointmorph_core_library(PointMorphRegistration

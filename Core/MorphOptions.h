@@ -123,7 +123,11 @@ struct SolverOptions
   double frameCacheBudget = 256.0;
   UpdateRule update = UpdateRule::Residual;
   LinearSolver solver = LinearSolver::CholmodSupernodal;
-  bool detailOffsets = true;   ///< carry each surfel's offset from the node approximant in its frame
+  bool detailOffsets = true; ///< carry each surfel's offset from the node approximant in its frame
+  /// Refine every frame between the ends at the scale of the point spacing (Morph/FineLevel.h): each
+  /// short edge takes its interpolated vector turned by the shell's local rotation, in one sparse solve
+  /// per frame on a factor kept with the path. Off: the shell's surfels as they are (the paper's frame).
+  bool fineLevel = true;
   bool computeEnergies = true; ///< energy densities are computed only when asked
   /// Optional anchor mask (n values, nonzero = anchored): the rigid placement follows this region.
   std::vector<unsigned char> anchors;
@@ -151,7 +155,8 @@ inline bool operator==(const SolverOptions& a, const SolverOptions& b)
     a.iterationsPerStep == b.iterationsPerStep && a.finalIterations == b.finalIterations &&
     a.frameIterations == b.frameIterations && a.frameCache == b.frameCache &&
     a.frameCacheBudget == b.frameCacheBudget && a.update == b.update && a.solver == b.solver &&
-    a.detailOffsets == b.detailOffsets && a.computeEnergies == b.computeEnergies && a.anchors == b.anchors;
+    a.detailOffsets == b.detailOffsets && a.fineLevel == b.fineLevel &&
+    a.computeEnergies == b.computeEnergies && a.anchors == b.anchors;
 }
 inline bool operator!=(const GeometryOptions& a, const GeometryOptions& b)
 {

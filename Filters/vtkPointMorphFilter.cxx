@@ -461,6 +461,7 @@ bool vtkPointMorphFilter::UpdateSolverOptions(vtkPointSet* source)
   solver.iterationsPerStep = this->IterationsPerStep;
   solver.frameCacheBudget = this->FrameCacheBudget;
   solver.detailOffsets = this->DetailOffsets;
+  solver.fineLevel = this->FineLevel;
   solver.computeEnergies = this->ComputeEnergies;
   pointmorph::MorphPlan& plan = *this->Internals->Plan;
   // Core keeps the cached path when the options equal the current ones.
@@ -522,6 +523,7 @@ void vtkPointMorphFilter::PrintSelf(ostream& os, vtkIndent indent)
      << "\n";
   os << indent << "ComputeEnergies: " << this->ComputeEnergies << "\n";
   os << indent << "DetailOffsets: " << this->DetailOffsets << "\n";
+  os << indent << "FineLevel: " << this->FineLevel << "\n";
   os << indent << "Basis: " << (this->Basis == LINEAR_PAPER ? "Linear (paper)" : "Quadratic") << "\n";
   os << indent << "CountSelfIntersections: " << this->CountSelfIntersections << "\n";
 }

@@ -257,6 +257,17 @@ public:
   ///@}
 
   ///@{
+  /**
+   * Refine every in-between frame at the scale of the point spacing (default on): each short edge
+   * between neighbouring points takes its interpolated vector turned by the shell's local rotation, in
+   * one sparse solve per frame. Off: the shell's points as they are.
+   */
+  vtkSetMacro(FineLevel, bool);
+  vtkGetMacro(FineLevel, bool);
+  vtkBooleanMacro(FineLevel, bool);
+  ///@}
+
+  ///@{
   /** MLS basis: QUADRATIC (0, default) or LINEAR_PAPER (1, the paper's; for comparison). */
   vtkSetMacro(Basis, int);
   vtkGetMacro(Basis, int);
@@ -305,6 +316,7 @@ protected:
   char* ThicknessArrayName = nullptr;
   bool ComputeEnergies = true;
   bool DetailOffsets = true;
+  bool FineLevel = true;
   int Basis = QUADRATIC;
   bool CountSelfIntersections = false;
 

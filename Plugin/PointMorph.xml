@@ -403,6 +403,23 @@
         </Hints>
       </IntVectorProperty>
 
+      <IntVectorProperty name="FineLevel" command="SetFineLevel" number_of_elements="1"
+        default_values="1" panel_visibility="advanced">
+        <BooleanDomain name="bool"/>
+        <Documentation
+          short_help="Refine every in-between frame at the scale of the point spacing."
+          long_help="Refine every in-between frame at the scale of the point spacing: each short edge between neighbouring points takes its interpolated vector turned by the shell's local rotation.">
+          Refine every in-between frame at the scale of the point spacing: each short edge between
+          neighbouring points takes the vector interpolated between the inputs, turned by the shell's
+          local rotation, in one sparse solve per frame on a factor computed once per path. Bends
+          and areas then follow the inputs at the mesh's own scale. The ends stay exact. Off: the
+          shell's points as they are.
+        </Documentation>
+        <Hints>
+          <PropertyWidgetDecorator type="GenericDecorator" mode="visibility" property="Method" value="0"/>
+        </Hints>
+      </IntVectorProperty>
+
       <IntVectorProperty name="Basis" command="SetBasis" number_of_elements="1"
         default_values="0" panel_visibility="advanced">
         <EnumerationDomain name="enum">
@@ -460,6 +477,7 @@
         <Property name="NeighborhoodSize"/>
         <Property name="Basis"/>
         <Property name="DetailOffsets"/>
+        <Property name="FineLevel"/>
       </PropertyGroup>
       <PropertyGroup label="Solver">
         <Property name="IncrementalSteps"/>

@@ -109,6 +109,12 @@ Status MorphPlanImpl::frame(double t, Frame& out, const ProgressCallback& progre
     {
       return s;
     }
+    // The fine level before the placement: it is covariant under a rigid motion of the frame, and the
+    // placement then fits the refined frame (an anchor region's centroid stays on its path).
+    if (Status s = refineFrame(t, out); !s)
+    {
+      return s;
+    }
     placeRigidly(t, out);
     for (int c = 0; c < 2; ++c)
     {
@@ -302,6 +308,65 @@ void MorphPlanImpl::placeRigidly(double t, Frame& out) const
       out.normals[3 * j + c] = normal[c];
     }
   }
+}
+
+Status MorphPlanImpl::refineFrame(double t, Frame& out)
+{
+  // At the ends the surfels are the source and the target exactly, and so is the fine level's minimiser.
+  if (!solver.fineLevel || t <= 0.0 || t >= 1.0)
+  {
+    return Status::success();
+  }
+  const std::size_t n = plan.output.size(), P = plan.source.size();
+  if (!path.fine.ready())
+  {
+    if (Status s = path.fine.build(plan.source, target.points); !s)
+    {
+      return s;
+    }
+  }
+  // Every point's position: this process's own, summed over the processes (each point counted once).
+  const bool spread = static_cast<bool>(distribution.reduce);
+  Points y(P, Eigen::Vector3d::Zero());
+  std::vector<double> all;
+  if (spread)
+  {
+    all.assign(3 * P, 0.0);
+    for (std::size_t j = 0; j < n; ++j)
+    {
+      if (counts(j))
+      {
+        std::copy_n(&out.positions[3 * j], 3, &all[3 * plan.outputPoint(j)]);
+      }
+    }
+    reduce(all.data(), all.size(), ReduceOp::Sum);
+    for (std::size_t p = 0; p < P; ++p)
+    {
+      y[p] = Eigen::Vector3d(all[3 * p], all[3 * p + 1], all[3 * p + 2]);
+    }
+  }
+  else
+  {
+    if (n != P)
+    {
+      return Status::success(); // not every point in the frame: nothing to join them to
+    }
+    for (std::size_t j = 0; j < n; ++j)
+    {
+      y[plan.outputPoint(j)] =
+        Eigen::Vector3d(out.positions[3 * j], out.positions[3 * j + 1], out.positions[3 * j + 2]);
+    }
+  }
+  path.fine.refine(t, y);
+  for (std::size_t j = 0; j < n; ++j)
+  {
+    const Eigen::Vector3d& p = y[plan.outputPoint(j)];
+    for (int c = 0; c < 3; ++c)
+    {
+      out.positions[3 * j + c] = p[c];
+    }
+  }
+  return Status::success();
 }
 
 // Displacement, area-weighted totals and the finiteness check of a frame.

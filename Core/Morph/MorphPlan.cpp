@@ -200,9 +200,14 @@ Status MorphPlan::setReferenceNormals(const std::vector<double>& normals, bool e
 Status MorphPlan::setSolverOptions(const SolverOptions& options)
 {
   MorphPlanImpl& p = *Impl;
-  if (options == p.solver)
+  SolverOptions pathOptions = options;
+  pathOptions.fineLevel = p.solver.fineLevel;
+  if (pathOptions == p.solver)
   {
-    return Status::success(); // nothing changed: the cached path stays valid
+    // Nothing the path depends on changed: the cached path stays valid. The fine level is a stage of
+    // each frame only (its factor depends on the points alone and is kept).
+    p.solver.fineLevel = options.fineLevel;
+    return Status::success();
   }
   return guarded("setting the solver options", [&]() -> Status {
     if (Status s = checkSolverOptions(options, p.plan.source.size()); !s)

@@ -13,10 +13,12 @@
 //   ModelControl.cpp    the automatic model: the node count chosen for the tolerance (a posteriori loop)
 //   PathCaches.cpp      the frame cache's jets and the energy ranges over the path
 //   FrameEvaluation.cpp PathData at any t -> Frame (Hermite interpolation, surfels, rigid placement)
+//   FineLevel.cpp       the frame's mesh-scale level: one sparse solve on a factor kept with the path
 //   MorphPlan.cpp       the public API: validation, invalidation, exceptions
 #pragma once
 
 #include "Geometry/DeformationMeasure.h"
+#include "Morph/FineLevel.h"
 #include "MorphPlan.h"
 #include "Shell/ShellModel.h"
 
@@ -112,6 +114,7 @@ struct PathData
   RigidMotion endAlignment;                 // y(1) -> target
   double stretchingRange[2] = { 0.0, 0.0 }; // min and 99th percentile over the cached states
   double bendingRange[2] = { 0.0, 0.0 };
+  FineLevel fine; // the frames' mesh-scale level (SolverOptions::fineLevel), built at the first frame
 };
 
 /// The frames' normals, set by orient() from the caller's directions (setReferenceNormals) whenever the
@@ -287,6 +290,7 @@ public:
     path.segmentError.clear();
     path.stateError.clear();
     path.stateJets.clear();
+    path.fine.clear();
     stats.frameCacheBytes = 0;
     stats.endpointError = 0;
   }
@@ -301,6 +305,9 @@ public:
   void rigidFrame(double t, Frame& out) const;
   Status interpolatedFrame(double t, Frame& out, const ProgressCallback& progress);
   void placeRigidly(double t, Frame& out) const;
+  /// The fine level (FineLevel.h) on the unplaced frame, built at its first use; gathers every point's
+  /// position through the reduce when the plan is spread over processes.
+  Status refineFrame(double t, Frame& out);
   Status finishFrame(Frame& out) const;
   void evaluateFrame(const std::vector<Eigen::Vector3d>& x, double t, Frame& out) const;
   template <class JetAt>

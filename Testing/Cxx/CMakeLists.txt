@@ -27,7 +27,8 @@ set(core_tests
   TestSpectral
   TestParameterDomains
   TestRegistration
-  TestDistribution)
+  TestDistribution
+  TestFineLevel)
 foreach (t IN LISTS core_tests)
   add_executable(${t} ${t}.cpp)
   target_link_libraries(${t} PRIVATE PointMorphCore PointMorphTestShapes GTest::gtest_main)

@@ -36,7 +36,7 @@ struct PathCheck
 // the bar runs from x = -0.5 to 0.5).
 constexpr double Everywhere = -1e300;
 PathCheck checkPath(double angle, double tolerance, bool automatic = false, double stretch = 1.0,
-  double stretchFrom = Everywhere)
+  double stretchFrom = Everywhere, bool fineLevel = true)
 {
   const shapes::Mesh bar = shapes::barGrid(40, 8, 1.0, 0.2);
   shapes::Points stretched = bar.points;
@@ -53,8 +53,10 @@ PathCheck checkPath(double angle, double tolerance, bool automatic = false, doub
   const double diag = shapes::diagonal(bar.points);
   SolverOptions adaptive;
   adaptive.tolerance = tolerance;
+  adaptive.fineLevel = fineLevel;
   SolverOptions converged;
   converged.frameIterations = 8;
+  converged.fineLevel = fineLevel;
   PathCheck c;
   Status st;
   GeometryOptions geometry;
@@ -132,16 +134,24 @@ TEST(AdaptiveContinuation, HonoursTheToleranceWithAnHonestEstimate)
 {
   // The half cylinder (180 degrees). Measured: 1e-2: 1 step, error 1.6e-3; 1e-3: 2 steps, 7.9e-4; 1e-4:
   // 3 steps, 8.6e-5; estimates within 0.9-1.0 of the errors.
+  // The estimate is of the shell's path: checked on it with the fine level off. With the fine level (the
+  // default) both frames are refined, which brings them closer (measured at 1e-2, 1e-3, 1e-4, 1e-5:
+  // 3.3e-4, 1.9e-4, 2.3e-5, 6.8e-6 against the estimates 1.2e-3, 5.0e-4, 7.6e-5, 5.9e-6), so the
+  // estimate is no lower against them than against the shell's frames (7.0e-6 at 1e-5).
   int previousSteps = 0;
   for (double tolerance : { 1e-2, 1e-3, 1e-4, 1e-5 })
   {
-    const PathCheck c = checkPath(3.14159265358979323846, tolerance);
+    const PathCheck c = checkPath(3.14159265358979323846, tolerance, false, 1.0, Everywhere, false);
     EXPECT_LE(c.worstError, tolerance);
     EXPECT_GT(c.estimateAtWorst, c.worstError / 3.0);
     EXPECT_LT(c.estimateAtWorst, c.worstError * 3.0);
     EXPECT_GE(c.steps, previousSteps) << "a tighter tolerance took fewer steps";
     previousSteps = c.steps;
     EXPECT_LT(c.endpoint, morphtesting::ConvergedEndpoint);
+    const PathCheck f = checkPath(3.14159265358979323846, tolerance);
+    EXPECT_LE(f.worstError, tolerance);
+    EXPECT_GT(f.estimateAtWorst, f.worstError / 3.0);
+    EXPECT_LT(f.endpoint, morphtesting::ConvergedEndpoint);
   }
 }
 

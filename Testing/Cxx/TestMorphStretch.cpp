@@ -1,10 +1,12 @@
-// A strip stretched by 1.2: 1.2 at t = 1 and sqrt(1.22) at t = 0.5 (metric interpolated linearly).
+// A strip stretched by 1.2: 1.2 at t = 1, and at t = 0.5 sqrt(1.22) for the shell alone (metric
+// interpolated linearly), between that and the fine level's linear 1.1 with it (Morph/FineLevel.h).
 #include "MorphPlan.h"
 #include "Shapes.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 
 using namespace pointmorph;
 
@@ -33,6 +35,7 @@ TEST(MorphStretch, StripStretchedByOnePointTwo)
     auto plan = MorphPlan::build(strip.points, GeometryOptions(), st);
     SolverOptions s;
     s.update = rule;
+    s.fineLevel = false;
     ASSERT_TRUE(plan->setSolverOptions(s).ok());
     ASSERT_TRUE(plan->setTarget(target).ok());
     Frame end, mid;
@@ -57,4 +60,20 @@ TEST(MorphStretch, StripStretchedByOnePointTwo)
       EXPECT_GT(std::abs(s1 - 1.2), 1e-3);
     }
   }
+  // With the fine level (the default): its edges take lengths linear in t (1.1 at t = 0.5) and its weak
+  // pull to the shell's frame (sqrt(1.22)) keeps a little of the metric's. Measured 1.1018296; the end
+  // stays exact.
+  Status st;
+  auto plan = MorphPlan::build(strip.points, GeometryOptions(), st);
+  ASSERT_TRUE(plan->setTarget(target).ok());
+  Frame end, mid;
+  ASSERT_TRUE(plan->frame(1.0, end).ok());
+  ASSERT_TRUE(plan->frame(0.5, mid).ok());
+  const double sm = stretch(mid.positions, strip.points, nx, ny / 2);
+  std::printf(
+    "fine level: stretch at t=1 %.7f, at t=0.5 %.7f\n", stretch(end.positions, strip.points, nx, ny / 2), sm);
+  EXPECT_NEAR(stretch(end.positions, strip.points, nx, ny / 2), 1.2, 1e-12);
+  EXPECT_GT(sm, 1.1);
+  EXPECT_LT(sm, std::sqrt(1.22));
+  EXPECT_NEAR(sm, 1.1018296, 2e-4);
 }

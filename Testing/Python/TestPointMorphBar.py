@@ -75,9 +75,17 @@ length_physical = np.linalg.norm(np.diff(pm, axis=0), axis=1).sum()
 length_blend = np.linalg.norm(np.diff(blend, axis=0), axis=1).sum()
 print("centre line length at t = 0.5: physical %.7f, linear blend %.4f (rest 1.0)"
       % (length_physical, length_blend))
-# Measured 3.7e-6 too long (the blend: 10% short).
-ok.check(abs(length_physical - 1.0) < 4e-5, "physical morph keeps the length within 4e-5 (%.1e)"
+# Measured 3.2e-4 short (the blend: 10% short): the fine level's edges are chords of the bent bar, and
+# their lengths, set linear in t, are a little short of the chords of the arc at t.
+ok.check(abs(length_physical - 1.0) < 1e-3, "physical morph keeps the length within 1e-3 (%.1e)"
          % (length_physical - 1.0))
+# The shell alone (FineLevel off): measured 3.7e-6 too long.
+morph.FineLevel = 0
+shell = pmt.points_of(pmt.fetch(morph, 0.5)).reshape(8, 40, 3)[4]
+length_shell = np.linalg.norm(np.diff(shell, axis=0), axis=1).sum()
+ok.check(abs(length_shell - 1.0) < 4e-5, "the shell alone keeps the length within 4e-5 (%.1e)"
+         % (length_shell - 1.0))
+morph.FineLevel = 1
 
 # caching: the same t again (after t = 0.5 in between, so the filter executes again) is served from the
 # cached states: no plan, no target forms, no continuation (progress only at 0 and 1), no solve

@@ -1,0 +1,303 @@
+// PointMorph Core, stage 5b: the mesh-scale level of a frame (FineLevel.h says what it solves).
+//
+// The graph and weights, measured against ARAP-c (bend: the mean dihedral-angle error over t = 0.25, 0.5,
+// 0.75, as a ratio to ARAP-c's; Benchmarks/FIDELITY.md). On an emulation of the level in numpy with the
+// plain blend (1 - t) e0 + t R^T e1, fed the filter's own frames of horse_ref -> horse-01: 12 edge
+// neighbours 1.51x against 1.55x with 8 and 1.50x with 16 (each neighbour more costs a frame's solve);
+// the mesh's own edges instead of the point graph 1.51x (the level needs no triangles); rotations fitted
+// over 16 neighbours 1.51x against 1.57x over 8 and 1.53x over 32; weights 1 / |e0|^2 1.55x against 1.59x
+// with weight 1; rotations refitted on the refined frame (a local-global loop) 2% less per round, not
+// done. The anchor weight, on horse-01 / cat-05 / the SMPL arm raised 150 degrees with the metric's
+// lengths: 1e-2 1.55x / 1.62x / 1.82x, 1e-1 1.55x / 1.63x / 1.84x, 1 1.57x / 1.70x / 1.91x; in the
+// emulation 1e-3 and 1e-4 let the large scale drift from the shell's (edge 1.01x and 1.06x ARAP-c's
+// against 0.96x).
+#include "Morph/FineLevel.h"
+
+#include "Geometry/Neighborhoods.h"
+#include "Numerics/Parallel.h"
+
+#include <Eigen/Dense>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace pointmorph
+{
+
+Eigen::Matrix3d nearestRotation(const Eigen::Matrix3d& M)
+{
+  // The right singular vectors from the eigenvectors of M^T M (Eigen's closed form for 3 x 3, some 5x
+  // cheaper than a Jacobi SVD: the fits were 80% of a frame's fine level), the left ones from M v / sigma
+  // for the two largest singular values, and the third of each as the cross product of the first two,
+  // which gives det R = +1 without a sign test and needs no third singular value (a neighbourhood on a
+  // plane has none). Where the second is lost in round-off (a collinear or empty neighbourhood) the
+  // Jacobi SVD decides.
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig;
+  eig.computeDirect(M.transpose() * M);
+  const Eigen::Vector3d l = eig.eigenvalues(); // ascending
+  if (l[2] > 0.0 && l[1] > 1e-12 * l[2])
+  {
+    const Eigen::Vector3d v2 = eig.eigenvectors().col(2), v1 = eig.eigenvectors().col(1);
+    const Eigen::Vector3d u2 = (M * v2).normalized();
+    Eigen::Vector3d u1 = M * v1;
+    u1 = (u1 - u2.dot(u1) * u2).normalized();
+    const Eigen::Vector3d w1 = (v1 - v2.dot(v1) * v2).normalized();
+    Eigen::Matrix3d U, V;
+    U << u2, u1, u2.cross(u1);
+    V << v2, w1, v2.cross(w1);
+    if (U.allFinite() && V.allFinite())
+    {
+      return U * V.transpose();
+    }
+  }
+  const Eigen::JacobiSVD<Eigen::Matrix3d> svd(M, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  Eigen::Matrix3d U = svd.matrixU();
+  if ((U * svd.matrixV().transpose()).determinant() < 0.0)
+  {
+    U.col(2) = -U.col(2);
+  }
+  return U * svd.matrixV().transpose();
+}
+
+void FineLevel::clear()
+{
+  *this = FineLevel();
+}
+
+std::size_t FineLevel::bytes() const
+{
+  return Source.size() * sizeof(Eigen::Vector3d) + Neighbours.size() * sizeof(std::uint32_t) +
+    Twin.size() * (sizeof(std::uint32_t) + sizeof(Eigen::Matrix3d) + sizeof(Eigen::Vector3d)) +
+    EdgeI.size() * (2 * sizeof(std::uint32_t) + 3 * sizeof(double) + 3 * sizeof(Eigen::Vector3d));
+}
+
+Status FineLevel::build(const Points& source, const Points& target)
+{
+  clear();
+  const std::size_t n = source.size();
+  if (n < 3 || target.size() != n || n > std::numeric_limits<std::uint32_t>::max())
+  {
+    return Status::invalid("the fine level needs at least 3 source points and as many target points");
+  }
+  Source = source;
+  const int KR = int(std::min<std::size_t>(FineRotationNeighbours, n - 1));
+  const int KE = std::min(FineEdgeNeighbours, KR);
+  Neighbours.assign(n * std::size_t(KR), 0);
+  std::vector<std::vector<std::uint32_t>> edgesOf(n);
+  Twin.resize(n);
+  {
+    const PointIndex index(source);
+    parallelFor(n, 256, [&](std::size_t b, std::size_t e) {
+      std::vector<std::size_t> idx;
+      std::vector<double> d2;
+      for (std::size_t i = b; i < e; ++i)
+      {
+        index.nearest(source[i], KR + 1, idx, d2);
+        std::size_t k = 0;
+        for (std::size_t m = 0; m < idx.size() && k < std::size_t(KR); ++m)
+        {
+          if (idx[m] != i)
+          {
+            Neighbours[i * std::size_t(KR) + k++] = std::uint32_t(idx[m]);
+          }
+        }
+        for (; k < std::size_t(KR);
+             ++k) // fewer distinct points than asked: repeat the last (adds nothing new)
+        {
+          Neighbours[i * std::size_t(KR) + k] = Neighbours[i * std::size_t(KR) + (k ? k - 1 : 0)];
+        }
+        Twin[i] = std::uint32_t(i);
+        for (std::size_t m = 0; m < idx.size() && d2[m] == 0.0; ++m)
+        {
+          Twin[i] = std::min(Twin[i], std::uint32_t(idx[m]));
+        }
+        for (int m = 0; m < KE; ++m)
+        {
+          const std::uint32_t j = Neighbours[i * std::size_t(KR) + std::size_t(m)];
+          if ((source[j] - source[i]).squaredNorm() > 0.0) // a duplicate point has no edge direction
+          {
+            edgesOf[i].push_back(j);
+          }
+        }
+      }
+    });
+  }
+  // Undirected edges i < j, each once.
+  for (std::size_t i = 0; i < n; ++i)
+  {
+    for (const std::uint32_t j : edgesOf[i])
+    {
+      const bool mutual =
+        std::find(edgesOf[j].begin(), edgesOf[j].end(), std::uint32_t(i)) != edgesOf[j].end();
+      if (i < j || !mutual)
+      {
+        EdgeI.push_back(std::uint32_t(std::min<std::size_t>(i, j)));
+        EdgeJ.push_back(std::uint32_t(std::max<std::size_t>(i, j)));
+      }
+    }
+  }
+  std::vector<Eigen::Matrix3d> R1;
+  rotations(target, R1);
+  // Per point the stretch S of its neighbourhood (the symmetric part of the best linear map from the
+  // source's edges to the target's taken back by R1, in the tangent plane, 1 along the normal) and the
+  // eigen-decomposition of S^2, from which U(t) = sqrt((1 - t) I + t S^2) has U^T U = the linearly
+  // interpolated metric.
+  const std::size_t KRs = std::size_t(KR);
+  StretchAxes.resize(n);
+  StretchSquared.resize(n);
+  std::vector<Eigen::Matrix3d> S(n);
+  parallelFor(n, 256, [&](std::size_t b, std::size_t e) {
+    for (std::size_t i = b; i < e; ++i)
+    {
+      Eigen::Matrix3d cov = Eigen::Matrix3d::Zero(), cross = Eigen::Matrix3d::Zero();
+      for (std::size_t k = 0; k < KRs; ++k)
+      {
+        const std::size_t j = Neighbours[i * KRs + k];
+        const Eigen::Vector3d e0 = source[j] - source[i], e1 = R1[i].transpose() * (target[j] - target[i]);
+        cov += e0 * e0.transpose();
+        cross += e1 * e0.transpose();
+      }
+      Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> pca;
+      pca.computeDirect(cov);
+      const Eigen::Vector3d n0 = pca.eigenvectors().col(0);
+      const double scale = pca.eigenvalues()[2];
+      Eigen::Matrix3d Si = Eigen::Matrix3d::Identity();
+      if (scale > 0.0 && pca.eigenvalues()[1] > 1e-6 * scale)
+      {
+        const Eigen::Matrix3d P = Eigen::Matrix3d::Identity() - n0 * n0.transpose();
+        const Eigen::Matrix3d A = cross * (cov + scale * n0 * n0.transpose()).inverse();
+        Si = P * (0.5 * (A + A.transpose())) * P + n0 * n0.transpose();
+      }
+      if (!Si.allFinite())
+      {
+        Si.setIdentity();
+      }
+      S[i] = Si;
+      Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig;
+      eig.computeDirect(Si * Si);
+      StretchAxes[i] = eig.eigenvectors();
+      StretchSquared[i] = eig.eigenvalues().cwiseMax(0.0);
+    }
+  });
+  const std::size_t m = EdgeI.size();
+  Weight.resize(m);
+  E0.resize(m);
+  QI.resize(m);
+  QJ.resize(m);
+  Length0.resize(m);
+  Length1.resize(m);
+  for (std::size_t k = 0; k < m; ++k)
+  {
+    const std::size_t i = EdgeI[k], j = EdgeJ[k];
+    const Eigen::Vector3d e0 = source[j] - source[i], e1 = target[j] - target[i];
+    Length0[k] = e0.norm();
+    Length1[k] = e1.norm();
+    E0[k] = e0;
+    // What the neighbourhood's stretch does not explain (its bending, mostly), blended linearly.
+    QI[k] = R1[i].transpose() * e1 - S[i] * e0;
+    QJ[k] = R1[j].transpose() * e1 - S[j] * e0;
+    Weight[k] = 1.0 / e0.squaredNorm();
+  }
+  std::vector<double> sorted = Weight;
+  double median = 1.0;
+  if (!sorted.empty())
+  {
+    std::nth_element(sorted.begin(), sorted.begin() + std::ptrdiff_t(m / 2), sorted.end());
+    median = sorted[m / 2];
+  }
+  // A near-duplicate pair's edge would outweigh everything around it by (spacing / distance)^2 and
+  // leave the matrix ill-conditioned: held at FineWeightCap x the median (still tying the two points).
+  for (double& w : Weight)
+  {
+    w = std::min(w, FineWeightCap * median);
+  }
+  Lambda = FineAnchorWeight * median;
+  std::vector<Eigen::Triplet<double>> entries;
+  entries.reserve(n + 3 * m);
+  for (std::size_t i = 0; i < n; ++i)
+  {
+    entries.emplace_back(int(i), int(i), Lambda);
+  }
+  for (std::size_t k = 0; k < m; ++k)
+  {
+    const int i = int(EdgeI[k]), j = int(EdgeJ[k]);
+    entries.emplace_back(i, i, Weight[k]);
+    entries.emplace_back(j, j, Weight[k]);
+    entries.emplace_back(i, j, -Weight[k]);
+  }
+  if (Status s = Factor.factorize(n, entries); !s)
+  {
+    clear();
+    return s;
+  }
+  return Status::success();
+}
+
+void FineLevel::rotations(const Points& y, std::vector<Eigen::Matrix3d>& R) const
+{
+  const std::size_t n = Source.size(), KR = n ? Neighbours.size() / n : 0;
+  R.resize(n);
+  parallelFor(n, 512, [&](std::size_t b, std::size_t e) {
+    for (std::size_t i = b; i < e; ++i)
+    {
+      Eigen::Matrix3d M = Eigen::Matrix3d::Zero();
+      for (std::size_t k = 0; k < KR; ++k)
+      {
+        const std::size_t j = Neighbours[i * KR + k];
+        M += (y[j] - y[i]) * (Source[j] - Source[i]).transpose();
+      }
+      R[i] = nearestRotation(M);
+    }
+  });
+}
+
+void FineLevel::refine(double t, Points& y) const
+{
+  const std::size_t n = Source.size();
+  if (!ready() || y.size() != n)
+  {
+    return;
+  }
+  std::vector<Eigen::Matrix3d> R;
+  rotations(y, R);
+
+  Eigen::MatrixXd B(Eigen::Index(n), 3);
+  for (std::size_t i = 0; i < n; ++i)
+  {
+    B.row(Eigen::Index(i)) = Lambda * y[i].transpose();
+  }
+  // The edge at t in the source's orientation: U(t) e0 (the interpolated metric's) plus t times the
+  // rest, so that q(1) = R1^T e1 exactly; turned by the rotations of both ends, and given the length
+  // (1 - t) l0 + t l1. The length is set, not left to the sum: the two ends' rotations differ by the
+  // surface's bend over the edge, and their plain mean is a chord (a bar bent isometrically came out
+  // 6.6e-4 short at t = 0.5, 3.2e-4 with the length set). Why lengths linear in t, and not the metric's
+  // sqrt((1 - t) l0^2 + t l1^2): FineLevel.h.
+  std::vector<Eigen::Matrix3d> U(n);
+  parallelFor(n, 2048, [&](std::size_t b, std::size_t e) {
+    for (std::size_t i = b; i < e; ++i)
+    {
+      const Eigen::Vector3d root = ((1.0 - t) + t * StretchSquared[i].array()).sqrt().matrix();
+      U[i] = StretchAxes[i] * root.asDiagonal() * StretchAxes[i].transpose();
+    }
+  });
+  for (std::size_t k = 0; k < EdgeI.size(); ++k)
+  {
+    const std::size_t i = EdgeI[k], j = EdgeJ[k];
+    const double l = (1.0 - t) * Length0[k] + t * Length1[k];
+    const Eigen::Vector3d sum = R[i] * (U[i] * E0[k] + t * QI[k]) + R[j] * (U[j] * E0[k] + t * QJ[k]);
+    const double norm = sum.norm();
+    const Eigen::Vector3d b =
+      Weight[k] * (norm > 1e-12 * l ? Eigen::Vector3d(sum * (l / norm)) : Eigen::Vector3d(0.5 * sum));
+    B.row(Eigen::Index(i)) -= b.transpose();
+    B.row(Eigen::Index(j)) += b.transpose();
+  }
+  Eigen::MatrixXd X;
+  Factor.solve(B, X);
+  for (std::size_t i = 0; i < n; ++i)
+  {
+    y[i] = X.row(Eigen::Index(Twin[i])).transpose(); // a duplicate moves with its first
+  }
+}
+
+} // namespace pointmorph

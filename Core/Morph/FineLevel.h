@@ -1,0 +1,99 @@
+// PointMorph Core, Morph: the mesh-scale level of a frame (stage 5b, after FrameEvaluation's surfels).
+#pragma once
+
+#include "Geometry/Validation.h" // Points
+#include "Numerics/SparseCholesky.h"
+#include "Status.h"
+
+#include <Eigen/Core>
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+namespace pointmorph
+{
+
+// The fine level's graph and weights (FineLevel.cpp says why these values).
+constexpr int FineEdgeNeighbours = 12;     // each point's nearest source points joined by an edge
+constexpr int FineRotationNeighbours = 16; // the source points a point's local rotation is fitted over
+constexpr double FineAnchorWeight = 1e-2;  // the pull to the shell's frame, per median edge weight
+constexpr double FineWeightCap = 100.0;    // the largest edge weight, per median edge weight
+
+/// The rotation nearest to M (the rotation of its polar decomposition, det +1; for det M < 0 the one that
+/// flips the smallest singular direction). M of rank 2 (a neighbourhood on a plane) has one too.
+Eigen::Matrix3d nearestRotation(const Eigen::Matrix3d& M);
+
+/**
+ * @class FineLevel
+ * @brief A frame's points made to keep the mesh-scale shape the two inputs interpolate, turned by the
+ * shell's own local rotations: one sparse least-squares solve per frame on a factor computed once per
+ * path.
+ *
+ * The shell gives a frame y(t) (the node approximant plus each point's detail offset, placed rigidly).
+ * Its large scale is the shell's path; below the node spacing the offsets, blended linearly over an
+ * approximant whose supports change from point to point, do not bend as the surface does (docs/Design.md
+ * section 4). The fine level keeps y's large scale and rebuilds the small one from edges. Every point i
+ * is joined to its FineEdgeNeighbours nearest source points; edge ij has its source vector e0 and target
+ * vector e1. R_i(t), the rotation of the polar decomposition of the best linear fit of y's
+ * FineRotationNeighbours neighbourhood of i to the source's, is how the shell turns the surface there at
+ * t; R_i(1), fitted on the target, takes e1 back to the source's orientation. There S_i, the stretch
+ * of i's neighbourhood (the symmetric part of its best linear map e0 -> R_i(1)^T e1), gives the edge
+ * at t: q_ij(t) = U_i(t) e0 + t (R_i(1)^T e1 - S_i e0), U_i(t) = sqrt((1 - t) I + t S_i^2), so that
+ * U^T U is the linearly interpolated metric and q(1) = R_i(1)^T e1 exactly. This is the
+ * as-rigid-as-possible interpolation (Alexa 2000) with the shell's rotation in place of a per-triangle
+ * logarithm and the shell's metric in place of a linear stretch. The frame minimises
+ *
+ *   sum over edges w_ij |x_j - x_i - d_ij|^2 + lambda sum_i |x_i - y_i|^2,
+ *
+ * d_ij the direction of R_i q_ij^(i) + R_j q_ij^(j) with the length (1 - t) l0 + t l1,
+ * with w_ij = 1 / |e0|^2 (every edge counts by its relative change) and lambda = FineAnchorWeight x the
+ * median w. The matrix (the graph Laplacian plus lambda I) depends on the source only: factorised once.
+ *
+ * The lengths are linear in t, as in ARAP, not those of the linearly interpolated metric the shell's
+ * energy uses, sqrt((1 - t) l0^2 + t l1^2). Measured against ARAP-c (edge / edge' / bend / area, means over
+ * t = 0.25, 0.5, 0.75; Benchmarks/FIDELITY.md): horse-01 0.69 / 0.66 / 1.55 / 1.04 with linear lengths
+ * against 0.97 / 0.45 / 1.55 / 1.48 with the metric's; cat-05 0.82 / 0.78 / 1.57 / 1.18 against
+ * 1.07 / 0.61 / 1.62 / 1.68; the SMPL arm raised 150 degrees 1.25 / 0.85 / 1.85 / 1.33 against
+ * 1.25 / 0.44 / 1.82 / 1.65. Imposed on every edge of the point graph, the metric's lengths keep its own
+ * measure but change the areas by half again as much; linear lengths keep both measures of length below
+ * ARAP-c's. A strip stretched uniformly by 1.2 is then 1.1 long at t = 0.5, not the metric's sqrt(1.22).
+ * The plain blend (1 - t) e0 + t R^T e1, without the stretch and the set length, measured
+ * 0.92 / 0.90 / 1.51 / 0.97 (horse-01), 0.95 / 0.95 / 1.52 / 1.11 (cat-05), 1.34 / 1.05 / 1.87 / 1.42
+ * (arm), and bent a bar 6.6e-4 short.
+ *
+ * At t = 0 and t = 1 every term is met exactly by the source and the target, so the endpoints stay exact
+ * (the filter does not even solve there). No triangles are read: a point cloud gets the same level.
+ *
+ * @sa MorphPlanImpl::frame
+ */
+class FineLevel
+{
+public:
+  /// The graph of the source points, the target's rotations and the factor.
+  Status build(const Points& source, const Points& target);
+  bool ready() const { return Factor.ready(); }
+  void clear();
+  /// Refine y (every point's frame position, in source order) in place at t in (0, 1).
+  void refine(double t, Points& y) const;
+  /// Bytes kept (graph, vectors, not the factor).
+  std::size_t bytes() const;
+
+private:
+  /// Rotation of the polar decomposition of the fit of y's neighbourhood of every point to the source's.
+  void rotations(const Points& y, std::vector<Eigen::Matrix3d>& R) const;
+
+  Points Source;
+  std::vector<std::uint32_t> Neighbours;   // FineRotationNeighbours per point (itself excluded)
+  std::vector<std::uint32_t> EdgeI, EdgeJ; // i < j
+  std::vector<double> Weight;
+  std::vector<std::uint32_t> Twin;             // per point: the first point at exactly its position
+  std::vector<Eigen::Matrix3d> StretchAxes;    // per point: eigenvectors of S^2
+  std::vector<Eigen::Vector3d> StretchSquared; // and its eigenvalues
+  std::vector<Eigen::Vector3d> E0, QI, QJ;     // e0, R_i(1)^T e1 - S_i e0 and R_j(1)^T e1 - S_j e0 per edge
+  std::vector<double> Length0, Length1;        // |e0|, |e1|
+  double Lambda = 0.0;
+  SparseCholesky Factor;
+};
+
+} // namespace pointmorph

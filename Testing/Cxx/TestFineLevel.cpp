@@ -1,0 +1,223 @@
+// The fine level of a frame (Core/Morph/FineLevel.h): its rotation fit against the SVD's polar
+// decomposition, and the level against frames whose answer is known: the ends, a rigid motion (every
+// term of its energy met exactly) and a frame with mesh-scale noise on top of that motion.
+#include "MorphPlan.h"
+#include "Morph/FineLevel.h"
+#include "Shapes.h"
+
+#include <Eigen/Dense>
+#include <Eigen/Geometry>
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <random>
+
+using namespace pointmorph;
+
+namespace
+{
+Eigen::Matrix3d svdRotation(const Eigen::Matrix3d& M)
+{
+  const Eigen::JacobiSVD<Eigen::Matrix3d> svd(M, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  Eigen::Matrix3d U = svd.matrixU();
+  if ((U * svd.matrixV().transpose()).determinant() < 0.0)
+  {
+    U.col(2) = -U.col(2);
+  }
+  return U * svd.matrixV().transpose();
+}
+
+double maxDistance(const Points& a, const Points& b)
+{
+  double d = 0.0;
+  for (std::size_t i = 0; i < a.size(); ++i)
+  {
+    d = std::max(d, (a[i] - b[i]).norm());
+  }
+  return d;
+}
+
+// A rigid motion of the 1-radius sphere: turned by 110 degrees about a tilted axis and moved.
+struct RigidPair
+{
+  Points source, target;
+  Eigen::AngleAxisd turn{ 110.0 * M_PI / 180.0, Eigen::Vector3d(1.0, 2.0, 0.5).normalized() };
+  Eigen::Vector3d move{ 0.3, -1.2, 2.0 };
+  RigidPair()
+  {
+    const std::vector<double> xyz = shapes::sphere(1.0, 0.08);
+    for (std::size_t i = 0; i + 2 < xyz.size(); i += 3)
+    {
+      source.emplace_back(xyz[i], xyz[i + 1], xyz[i + 2]);
+    }
+    for (const auto& p : source)
+    {
+      target.push_back(turn * p + move);
+    }
+  }
+  Points at(double t) const
+  {
+    const Eigen::AngleAxisd r(t * turn.angle(), turn.axis());
+    Points y;
+    for (const auto& p : source)
+    {
+      y.push_back(r * p + t * move);
+    }
+    return y;
+  }
+};
+} // namespace
+
+TEST(TestFineLevel, NearestRotationIsThePolarRotation)
+{
+  std::mt19937 rng(3);
+  std::normal_distribution<double> g;
+  double worst = 0.0, worstDet = 0.0;
+  for (int k = 0; k < 3000; ++k)
+  {
+    Eigen::Matrix3d M;
+    for (int i = 0; i < 9; ++i)
+    {
+      M(i / 3, i % 3) = g(rng);
+    }
+    if (k % 3 == 1) // rank 2: a neighbourhood on a plane
+    {
+      const Eigen::Vector3d n = Eigen::Vector3d(g(rng), g(rng), g(rng)).normalized();
+      M = M * (Eigen::Matrix3d::Identity() - n * n.transpose());
+    }
+    else if (k % 3 == 2) // a rotation times a stretch close to isotropic (near-equal singular values)
+    {
+      const Eigen::Matrix3d R = Eigen::Quaterniond(g(rng), g(rng), g(rng), g(rng)).normalized().matrix();
+      M = R * (Eigen::Matrix3d::Identity() + 1e-3 * (M + M.transpose()));
+    }
+    const Eigen::Matrix3d R = nearestRotation(M);
+    worst = std::max(worst, (R - svdRotation(M)).norm());
+    worstDet = std::max(
+      worstDet, std::abs(R.determinant() - 1.0) + (R.transpose() * R - Eigen::Matrix3d::Identity()).norm());
+  }
+  // Measured 6.4e-10 (near-equal singular values: the closed-form eigenvectors are the least accurate
+  // there, and the rotation depends on them least) and 1.1e-15.
+  EXPECT_LT(worst, 1e-8);
+  EXPECT_LT(worstDet, 1e-13);
+  // Degenerate input: no direction at all, or one.
+  EXPECT_TRUE(nearestRotation(Eigen::Matrix3d::Zero()).allFinite());
+  const Eigen::Matrix3d line = Eigen::Vector3d(1, 2, 3) * Eigen::Vector3d(0, 1, 0).transpose();
+  const Eigen::Matrix3d Rl = nearestRotation(line);
+  EXPECT_NEAR(Rl.determinant(), 1.0, 1e-12);
+  EXPECT_NEAR((Rl * Eigen::Vector3d(0, 1, 0) - Eigen::Vector3d(1, 2, 3).normalized()).norm(), 0.0, 1e-12);
+}
+
+TEST(TestFineLevel, KeepsTheEndsAndARigidMotion)
+{
+  const RigidPair pair;
+  FineLevel fine;
+  ASSERT_TRUE(fine.build(pair.source, pair.target));
+  ASSERT_TRUE(fine.ready());
+  for (double t : { 1e-9, 0.25, 0.5, 0.75, 1.0 - 1e-9 })
+  {
+    Points y = pair.at(t);
+    const Points exact = y;
+    fine.refine(t, y);
+    // Every edge takes its rigidly turned vector and every anchor is met: measured up to 6e-15.
+    EXPECT_LT(maxDistance(y, exact), 1e-12) << "t = " << t;
+  }
+  Points y = pair.source;
+  fine.refine(0.0, y);
+  EXPECT_LT(maxDistance(y, pair.source), 1e-12);
+  y = pair.target;
+  fine.refine(1.0, y);
+  EXPECT_LT(maxDistance(y, pair.target), 1e-12);
+}
+
+TEST(TestFineLevel, RemovesMeshScaleNoiseFromAFrame)
+{
+  // The rigid frame at t = 0.4 with independent noise of 2% of the point spacing at every point (what
+  // offsets blended over a coarse approximant leave): the level takes most of it out, since the
+  // neighbourhoods' rotations still see the motion and the edges pull each point back.
+  const RigidPair pair;
+  FineLevel fine;
+  ASSERT_TRUE(fine.build(pair.source, pair.target));
+  std::mt19937 rng(5);
+  std::normal_distribution<double> g(0.0, 0.02 * 0.08);
+  const Points exact = pair.at(0.4);
+  Points y = exact;
+  for (auto& p : y)
+  {
+    p += Eigen::Vector3d(g(rng), g(rng), g(rng));
+  }
+  double before = 0.0, after = 0.0;
+  for (std::size_t i = 0; i < y.size(); ++i)
+  {
+    before += (y[i] - exact[i]).squaredNorm();
+  }
+  fine.refine(0.4, y);
+  for (std::size_t i = 0; i < y.size(); ++i)
+  {
+    after += (y[i] - exact[i]).squaredNorm();
+  }
+  // Measured: the rms distance falls to 0.17 of the noise's.
+  EXPECT_LT(std::sqrt(after / before), 0.35);
+}
+
+TEST(TestFineLevel, BadInputIsRefused)
+{
+  FineLevel fine;
+  EXPECT_FALSE(fine.build(Points(2, Eigen::Vector3d::Zero()), Points(2, Eigen::Vector3d::Zero())));
+  const RigidPair pair;
+  Points shorter(pair.target.begin(), pair.target.end() - 1);
+  EXPECT_FALSE(fine.build(pair.source, shorter));
+  EXPECT_FALSE(fine.ready());
+  // Every point at one place: no edge, only the anchors; the frame stays as it is.
+  const Points same(50, Eigen::Vector3d(1, 2, 3));
+  ASSERT_TRUE(fine.build(same, same));
+  Points y = same;
+  fine.refine(0.5, y);
+  EXPECT_LT(maxDistance(y, same), 1e-12);
+}
+
+TEST(TestFineLevel, IsAFrameStageThatKeepsThePath)
+{
+  // The bar 40 x 8 bent by 180 degrees. Turning the fine level off and on again re-solves nothing (no
+  // factorisation), changes the in-between frames only, and leaves both ends exact.
+  const shapes::Mesh bar = shapes::barGrid(40, 8, 1.0, 0.2);
+  const shapes::Points target = shapes::bendBar(bar.points, 3.14159265358979323846);
+  Status st;
+  auto plan = MorphPlan::build(bar.points, GeometryOptions(), st);
+  ASSERT_TRUE(plan) << st.message;
+  ASSERT_TRUE(plan->setTarget(target));
+  Frame withFine, end, start;
+  ASSERT_TRUE(plan->frame(0.5, withFine));
+  ASSERT_TRUE(plan->frame(1.0, end));
+  ASSERT_TRUE(plan->frame(0.0, start));
+  const int factorizations = plan->statistics().factorizations;
+  SolverOptions off;
+  off.fineLevel = false;
+  ASSERT_TRUE(plan->setSolverOptions(off));
+  Frame shell, endOff, startOff;
+  ASSERT_TRUE(plan->frame(0.5, shell));
+  ASSERT_TRUE(plan->frame(1.0, endOff));
+  ASSERT_TRUE(plan->frame(0.0, startOff));
+  EXPECT_EQ(plan->statistics().factorizations, factorizations);
+  EXPECT_EQ(end.positions, endOff.positions);
+  EXPECT_EQ(start.positions, startOff.positions);
+  double moved = 0.0, toTarget = 0.0;
+  for (std::size_t i = 0; i < shell.positions.size(); ++i)
+  {
+    moved = std::max(moved, std::abs(shell.positions[i] - withFine.positions[i]));
+    toTarget = std::max(toTarget, std::abs(end.positions[i] - target[i]));
+  }
+  const double diag = shapes::diagonal(bar.points);
+  // Measured: the fine level moves the mid-frame by 1.4e-4 of the diagonal; the end is the target to 5e-16.
+  std::printf("fine level moves the mid-frame by %.2g of the diagonal; end to target %.2g\n", moved / diag,
+    toTarget / diag);
+  EXPECT_GT(moved / diag, 1e-6);
+  EXPECT_LT(moved / diag, 1e-3);
+  EXPECT_LT(toTarget / diag, 1e-12);
+  ASSERT_TRUE(plan->setSolverOptions(SolverOptions()));
+  Frame again;
+  ASSERT_TRUE(plan->frame(0.5, again));
+  EXPECT_EQ(plan->statistics().factorizations, factorizations);
+  EXPECT_EQ(again.positions, withFine.positions);
+}
