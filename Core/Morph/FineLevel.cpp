@@ -262,35 +262,46 @@ void FineLevel::refine(double t, Points& y) const
   std::vector<Eigen::Matrix3d> R;
   rotations(y, R);
 
-  Eigen::MatrixXd B(Eigen::Index(n), 3);
-  for (std::size_t i = 0; i < n; ++i)
-  {
-    B.row(Eigen::Index(i)) = Lambda * y[i].transpose();
-  }
   // The edge at t in the source's orientation: U(t) e0 (the interpolated metric's) plus t times the
   // rest, so that q(1) = R1^T e1 exactly; turned by the rotations of both ends, and given the length
   // (1 - t) l0 + t l1. The length is set, not left to the sum: the two ends' rotations differ by the
   // surface's bend over the edge, and their plain mean is a chord (a bar bent isometrically came out
   // 6.6e-4 short at t = 0.5, 3.2e-4 with the length set). Why lengths linear in t, and not the metric's
   // sqrt((1 - t) l0^2 + t l1^2): FineLevel.h.
-  std::vector<Eigen::Matrix3d> U(n);
+  std::vector<Eigen::Matrix3d> RU(n); // R_i U_i(t)
   parallelFor(n, 2048, [&](std::size_t b, std::size_t e) {
     for (std::size_t i = b; i < e; ++i)
     {
       const Eigen::Vector3d root = ((1.0 - t) + t * StretchSquared[i].array()).sqrt().matrix();
-      U[i] = StretchAxes[i] * root.asDiagonal() * StretchAxes[i].transpose();
+      RU[i] = R[i] * (StretchAxes[i] * root.asDiagonal() * StretchAxes[i].transpose());
     }
   });
-  for (std::size_t k = 0; k < EdgeI.size(); ++k)
+  const std::size_t m = EdgeI.size();
+  std::vector<Eigen::Vector3d> d(m);
+  parallelFor(m, 8192, [&](std::size_t b, std::size_t e) {
+    for (std::size_t k = b; k < e; ++k)
+    {
+      const std::size_t i = EdgeI[k], j = EdgeJ[k];
+      const double l = (1.0 - t) * Length0[k] + t * Length1[k];
+      const Eigen::Vector3d sum = RU[i] * E0[k] + RU[j] * E0[k] + R[i] * (t * QI[k]) + R[j] * (t * QJ[k]);
+      const double norm = sum.norm();
+      d[k] = Weight[k] * (norm > 1e-12 * l ? Eigen::Vector3d(sum * (l / norm)) : Eigen::Vector3d(0.5 * sum));
+    }
+  });
+  std::vector<Eigen::Vector3d> rhs(n);
+  for (std::size_t i = 0; i < n; ++i)
   {
-    const std::size_t i = EdgeI[k], j = EdgeJ[k];
-    const double l = (1.0 - t) * Length0[k] + t * Length1[k];
-    const Eigen::Vector3d sum = R[i] * (U[i] * E0[k] + t * QI[k]) + R[j] * (U[j] * E0[k] + t * QJ[k]);
-    const double norm = sum.norm();
-    const Eigen::Vector3d b =
-      Weight[k] * (norm > 1e-12 * l ? Eigen::Vector3d(sum * (l / norm)) : Eigen::Vector3d(0.5 * sum));
-    B.row(Eigen::Index(i)) -= b.transpose();
-    B.row(Eigen::Index(j)) += b.transpose();
+    rhs[i] = Lambda * y[i];
+  }
+  for (std::size_t k = 0; k < m; ++k)
+  {
+    rhs[EdgeI[k]] -= d[k];
+    rhs[EdgeJ[k]] += d[k];
+  }
+  Eigen::MatrixXd B(Eigen::Index(n), 3);
+  for (std::size_t i = 0; i < n; ++i)
+  {
+    B.row(Eigen::Index(i)) = rhs[i].transpose();
   }
   Eigen::MatrixXd X;
   Factor.solve(B, X);
