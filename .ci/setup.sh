@@ -8,7 +8,8 @@ packages=(cmake g++ make pkg-config git ca-certificates
   paraview paraview-dev python3-paraview libopenmpi-dev openmpi-bin libdouble-conversion-dev
   libeigen3-dev libsuitesparse-dev libnanoflann-dev libspectra-dev libgtest-dev libopenblas0-pthread
   xvfb xauth python3-numpy python3-matplotlib
-  qttools5-dev qtxmlpatterns5-dev-tools) # the last two: the filter's help for the GUI's "?" button
+  qttools5-dev qtxmlpatterns5-dev-tools # these two: the filter's help for the GUI's "?" button
+  libqt5svg5) # the GUI's toolbar icons (SVG): without it Debian's ParaView draws none
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -83,6 +83,12 @@ int vtkPointMorphFilter::FillInputPortInformation(int port, vtkInformation* info
   if (port == 0 || port == 1)
   {
     info->Set(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), "vtkPointSet");
+    // The Target is required, but said so by the filter (CheckInputs: one line naming what to pick)
+    // rather than by the executive, which repeats its own message at every request.
+    if (port == 1)
+    {
+      info->Set(vtkAlgorithm::INPUT_IS_OPTIONAL(), 1);
+    }
     return 1;
   }
   return 0;
@@ -150,7 +156,7 @@ int vtkPointMorphFilter::RequestData(
   vtkPolyData* output = vtkPolyData::GetData(outInfo);
   if (!output)
   {
-    vtkErrorMacro("The output is not a vtkPolyData.");
+    vtkPointMorphSay(true, "The output is not a vtkPolyData.");
     return 1;
   }
   output->Initialize();
@@ -158,6 +164,8 @@ int vtkPointMorphFilter::RequestData(
 
   vtkPointSet* source = vtkPointSet::GetData(inputVector[0], 0);
   vtkPointSet* target = vtkPointSet::GetData(inputVector[1], 0);
+  this->Internals->RequestStamp =
+    std::max({ this->GetMTime(), source ? source->GetMTime() : 0, target ? target->GetMTime() : 0 });
   if (vtkMultiProcessController* controller = Distributed())
   {
     this->DistributedFrame(controller, source, target, t, output);
@@ -285,16 +293,40 @@ double vtkPointMorphFilter::MorphTime(vtkInformation* outInfo, vtkDataObject* ou
   }
   if (!std::isfinite(requested))
   {
-    vtkWarningMacro("Requested time " << requested << " is not finite; using t = 0.");
+    vtkPointMorphSay(false, "Requested time " << requested << " is not finite; using t = 0.");
     return 0.0;
   }
   const double t = std::min(1.0, std::max(0.0, requested));
   if (t != requested)
   {
-    vtkWarningMacro("Requested time " << requested << " is outside the morph range [0, 1]; "
-                                      << "clamped to " << t << ".");
+    vtkPointMorphSay(false,
+      "Requested time " << requested << " is outside the morph range [0, 1]; "
+                        << "clamped to " << t << ".");
   }
   return t;
+}
+
+//------------------------------------------------------------------------------
+void vtkPointMorphFilter::Say(bool error, const std::string& message)
+{
+  vtkInternals& in = *this->Internals;
+  if (in.SaidStamp != in.RequestStamp)
+  {
+    in.Said.clear();
+    in.SaidStamp = in.RequestStamp;
+  }
+  if (!in.Said.insert((error ? "E" : "W") + message).second)
+  {
+    return;
+  }
+  if (error)
+  {
+    vtkErrorMacro(<< message);
+  }
+  else
+  {
+    vtkWarningMacro(<< message);
+  }
 }
 
 //------------------------------------------------------------------------------
@@ -306,12 +338,12 @@ bool vtkPointMorphFilter::Succeeded(const pointmorph::Status& status, const char
   }
   if (status.code == pointmorph::Status::Code::Cancelled)
   {
-    vtkWarningMacro(<< stage << " cancelled; the output is empty.");
+    vtkPointMorphSay(false, stage << " cancelled; the output is empty.");
     return false;
   }
   const std::string& m = status.message;
   const bool sentence = !m.empty() && m.back() == '.';
-  vtkErrorMacro(<< stage << " failed: " << m << (sentence ? "" : ".") << " The output is empty.");
+  vtkPointMorphSay(true, stage << " failed: " << m << (sentence ? "" : ".") << " The output is empty.");
   return false;
 }
 
@@ -374,15 +406,16 @@ bool vtkPointMorphFilter::PhysicalFrame(
   if (computed && t == 1.0 && endpoint > pointmorph::MorphPlan::EndpointTolerance)
   {
     // Said at the last frame, where it shows: the frames are still the path's, but it ends elsewhere.
-    vtkWarningMacro("The morph did not reach the Target: at t = 1 a point is "
-      << endpoint << " of the bounding-box diagonal from its Target point (field data EndpointError). "
-      << "Gauss-Newton stopped in another minimum of the shell energy: a Target that passes through "
-         "itself, or a change too large for the continuation. "
-      << (this->NumberOfNodes == 0
-             ? "The automatic model (NumberOfNodes = 0) chooses its own steps: give NumberOfNodes > 0 "
-               "and raise IncrementalSteps or IterationsPerStep, "
-             : "Raise IncrementalSteps or IterationsPerStep, ")
-      << "or use a Target the surface can reach without passing through itself.");
+    vtkPointMorphSay(false,
+      "The morph did not reach the Target: at t = 1 a point is "
+        << endpoint << " of the bounding-box diagonal from its Target point (field data EndpointError). "
+        << "Gauss-Newton stopped in another minimum of the shell energy: a Target that passes through "
+           "itself, or a change too large for the continuation. "
+        << (this->NumberOfNodes == 0
+               ? "The automatic model (NumberOfNodes = 0) chooses its own steps: give NumberOfNodes > 0 "
+                 "and raise IncrementalSteps or IterationsPerStep, "
+               : "Raise IncrementalSteps or IterationsPerStep, ")
+        << "or use a Target the surface can reach without passing through itself.");
   }
   return computed;
 }

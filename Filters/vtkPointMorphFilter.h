@@ -324,6 +324,13 @@ private:
   vtkPointMorphFilter(const vtkPointMorphFilter&) = delete;
   void operator=(const vtkPointMorphFilter&) = delete;
 
+  /**
+   * Report an error (vtkErrorMacro) or a warning once per change of the inputs or the properties: a
+   * request for another time that fails the same way says nothing again (its output is empty all the
+   * same), so that scrubbing a broken morph does not raise the message window at every frame.
+   */
+  void Say(bool error, const std::string& message);
+
   ///@{
   /**
    * The steps of RequestData, each reporting its own errors (false: the output stays empty).

@@ -51,12 +51,21 @@ using namespace pointmorph::filters;
 //------------------------------------------------------------------------------
 bool vtkPointMorphFilter::CheckInputs(vtkPointSet* source, vtkPointSet* target)
 {
+  if (source && !target && this->GetNumberOfInputConnections(1) == 0)
+  {
+    vtkPointMorphSay(true,
+      "Point Morph needs a Target, the shape to morph the Input into: in the GUI pick it as "
+      "Target in the filter's input dialog (Filters > Point Morph with the Input "
+      "selected), in Python PointMorph(Input=source, Target=target). The output is empty.");
+    return false;
+  }
   if (!source || !target)
   {
-    vtkErrorMacro("Both inputs must be point sets (vtkPolyData, vtkUnstructuredGrid, ...): "
-      << (!source ? "Input" : "Target")
-      << " is missing or not a point set. For a multiblock data set apply Merge Blocks and "
-         "Extract Surface first. The output is empty.");
+    vtkPointMorphSay(true,
+      "Both inputs must be point sets (vtkPolyData, vtkUnstructuredGrid, ...): "
+        << (!source ? "Input" : "Target")
+        << " is missing or not a point set. For a multiblock data set apply Merge Blocks and "
+           "Extract Surface first. The output is empty.");
     return false;
   }
   return true;
@@ -115,18 +124,20 @@ bool vtkPointMorphFilter::TargetInSourceOrder(
     ids = target->GetPointData()->GetArray(idName.c_str());
     if (!ids)
     {
-      vtkErrorMacro("CorrespondenceArrayName is '"
-        << idName << "' but the Target has no numeric point array of that name (point arrays: "
-        << PointArrayNames(this->Internals->LocalTarget ? this->Internals->LocalTarget : target)
-        << "). Pick an existing id array or clear the name to correspond by index. The output is empty.");
+      vtkPointMorphSay(true,
+        "CorrespondenceArrayName is '"
+          << idName << "' but the Target has no numeric point array of that name (point arrays: "
+          << PointArrayNames(this->Internals->LocalTarget ? this->Internals->LocalTarget : target)
+          << "). Pick an existing id array or clear the name to correspond by index. The output is empty.");
       return false;
     }
   }
   if (ids->GetNumberOfComponents() != 1)
   {
-    vtkErrorMacro("Correspondence array '" << name << "' has " << ids->GetNumberOfComponents()
-                                           << " components; it must have one (the Input point index of "
-                                              "each Target point). The output is empty.");
+    vtkPointMorphSay(true,
+      "Correspondence array '" << name << "' has " << ids->GetNumberOfComponents()
+                               << " components; it must have one (the Input point index of "
+                                  "each Target point). The output is empty.");
     return false;
   }
   std::vector<std::size_t> order;
@@ -157,17 +168,19 @@ bool vtkPointMorphFilter::PerPointValues(
   vtkDataArray* array = source->GetPointData()->GetArray(arrayName.c_str());
   if (!array)
   {
-    vtkErrorMacro(<< property << " is '" << arrayName
-                  << "' but the Input has no numeric point array of that name (point arrays: "
-                  << PointArrayNames(this->Internals->LocalSource ? this->Internals->LocalSource : source)
-                  << "). Pick an existing array or choose (none) for a uniform material. The output is "
-                     "empty.");
+    vtkPointMorphSay(true,
+      property << " is '" << arrayName
+               << "' but the Input has no numeric point array of that name (point arrays: "
+               << PointArrayNames(this->Internals->LocalSource ? this->Internals->LocalSource : source)
+               << "). Pick an existing array or choose (none) for a uniform material. The output is "
+                  "empty.");
     return false;
   }
   if (array->GetNumberOfComponents() != 1)
   {
-    vtkErrorMacro(<< property << " '" << arrayName << "' has " << array->GetNumberOfComponents()
-                  << " components; it must have one (a value per Input point). The output is empty.");
+    vtkPointMorphSay(true,
+      property << " '" << arrayName << "' has " << array->GetNumberOfComponents()
+               << " components; it must have one (a value per Input point). The output is empty.");
     return false;
   }
   values = ValuesOf(array);

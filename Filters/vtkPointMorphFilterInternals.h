@@ -14,8 +14,19 @@
 #include "MorphPlan.h"
 
 #include <memory>
+#include <set>
+#include <sstream>
 #include <string>
 #include <vector>
+
+// An error (or a warning) said once per change of the inputs or the properties: vtkPointMorphFilter::Say.
+#define vtkPointMorphSay(error, x)                                                                           \
+  do                                                                                                         \
+  {                                                                                                          \
+    std::ostringstream pointMorphMessage;                                                                    \
+    pointMorphMessage << x;                                                                                  \
+    this->Say(error, pointMorphMessage.str());                                                               \
+  } while (false)
 
 using pointmorph::filters::InputStamp;
 using pointmorph::filters::StampOf;
@@ -34,6 +45,12 @@ public:
   PointMorphTopology Topology;
   // the topology that CountSelfIntersections last warned about (it has no triangles): once per source
   InputStamp NoTrianglesWarnedFor;
+  // What has been said (Say) since the inputs or the properties last changed: RequestStamp is the
+  // newest modification time among the filter and its inputs at this request, SaidStamp the one the
+  // messages in Said were said at.
+  vtkMTimeType RequestStamp = 0;
+  vtkMTimeType SaidStamp = 0;
+  std::set<std::string> Said;
 
   const PointMorphTopology& TopologyFor(vtkPointSet* source)
   {

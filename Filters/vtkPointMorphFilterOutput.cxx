@@ -223,11 +223,12 @@ void vtkPointMorphFilter::AddSelfIntersections(vtkPolyData* output)
   {
     if (!(internals.NoTrianglesWarnedFor == internals.TopologyStamp))
     {
-      vtkWarningMacro("CountSelfIntersections is on but the Input has no polygons or triangle strips (a "
-                      "point cloud): there are no triangles whose intersections could be counted, so the "
-                      "output has no SelfIntersections field data and no SelfIntersecting cell array. "
-                      "Mesh the Input first (for example with Delaunay 2D or a surface reconstruction) "
-                      "or turn CountSelfIntersections off.");
+      vtkPointMorphSay(false,
+        "CountSelfIntersections is on but the Input has no polygons or triangle strips (a "
+        "point cloud): there are no triangles whose intersections could be counted, so the "
+        "output has no SelfIntersections field data and no SelfIntersecting cell array. "
+        "Mesh the Input first (for example with Delaunay 2D or a surface reconstruction) "
+        "or turn CountSelfIntersections off.");
       internals.NoTrianglesWarnedFor = internals.TopologyStamp;
     }
     return;

@@ -160,6 +160,39 @@ ok.check(len(said) == 1 and "IncrementalSteps" in said[0],
          "unreachable target: t = 1 warns once, naming the way out")
 ok.check(not caught.errors, "unreachable target: no error (%s)" % caught.errors)
 Delete(m2)
+
+# One message per failed change of the inputs: scrubbing a morph whose counts differ fails at every
+# time, but says so once; a change of a property says it again, once; the fixed input is silent.
+few = pmt.producer(cloud(target[:300]))
+m3 = PointMorph(Input=src, Target=few)
+caught = pmt.ErrorCatcher(m3.GetClientSideObject())
+for t in (0.0, 0.25, 0.5, 0.75, 1.0):
+    d = pmt.fetch(m3, t)
+    ok.check(d.GetNumberOfPoints() == 0, "count mismatch at t = %g: empty output" % t)
+print("count mismatch over 5 times: %d error(s)" % len(caught.errors))
+ok.check(len(caught.errors) == 1 and "300" in caught.errors[0],
+         "count mismatch over 5 times: one error (%d)" % len(caught.errors))
+caught.clear()
+m3.Thickness = 0.02
+for t in (0.3, 0.6):
+    pmt.fetch(m3, t)
+ok.check(len(caught.errors) == 1, "after a property change: one error again (%d)" % len(caught.errors))
+caught.clear()
+m3.Target = tgt
+d = pmt.fetch(m3, 0.5)
+ok.check(d.GetNumberOfPoints() == 320 and not caught.errors, "the fixed input: a frame, no error")
+Delete(m3)
+
+# No Target at all: one line that says what to pick, not the executive's repeated complaint.
+m4 = PointMorph(Input=src)
+caught = pmt.ErrorCatcher(m4.GetClientSideObject())
+for t in (0.0, 0.5):
+    d = pmt.fetch(m4, t)
+    ok.check(d.GetNumberOfPoints() == 0, "no Target at t = %g: empty output" % t)
+print("no Target:", caught.errors)
+ok.check(len(caught.errors) == 1 and "needs a Target" in caught.errors[0] and "PointMorph(Input=" in caught.errors[0],
+         "no Target: one error naming what to pick (%d)" % len(caught.errors))
+Delete(m4)
 ok.check(np.array_equal(pmt.points_of(src_pd), source), "source points unchanged")
 ok.check(np.array_equal(pmt.points_of(tgt_pd), target), "target points unchanged")
 ok.exit()
