@@ -13,6 +13,8 @@
 
 #include <Eigen/Core>
 
+#include <algorithm>
+#include <cmath>
 #include <cstddef>
 #include <utility>
 #include <vector>
@@ -104,7 +106,38 @@ struct RegistrationResult
   std::size_t guides = 0;       ///< guides of the second non-rigid pass (0: one pass)
   std::size_t foldedPoints = 0; ///< output points found facing against the target (then smoothed out)
   std::vector<std::pair<std::size_t, std::size_t>> spectralMap; ///< ZoomOut's pairs (source id, target id)
+  /// The far tail of the coverage: the 99th percentile and the largest target point -> output distance,
+  /// over the target's diagonal. A missing horn or tail is a few percent of the points: invisible in the
+  /// mean and in targetCoverage, plain here.
+  double targetToOutput99 = 0.0, targetToOutputMax = 0.0;
+  /// n: the map's local stretch at each source point, the mean |ln(l_out / l_source) - ln s| over the
+  /// edges to its MapStretchNeighbours nearest source points (s: the median ratio, the map's scale); and
+  /// its median over the points.
+  std::vector<double> mapStretch;
+  double mapStretchMedian = 0.0;
 };
+
+/// The map's local stretch is measured over this many nearest source points (RegistrationResult).
+constexpr int MapStretchNeighbours = 8;
+/// Where a registration is implausible, measured (docs/Correspondence.md, "When the map is wrong"): the
+/// target resampled at 9000 points, in its own frame and turned at random, without landmarks, on every
+/// pose pair of ../shared/data (Testing/Python/TestCorrespondenceWarnings.py). The maps off by more than
+/// 5% of the diagonal on average (horse-01, -03, cat-01, -05, -07: 5.9% to 48%) left 1.77% to 8.4% of the
+/// diagonal as the 99th percentile of the target -> output distance (the far tail) and a median map
+/// stretch of 0.27 to 0.33; the maps within 2.1% (horse-08, the SMPL pair) 0.85% to 1.57% and 0.08 to
+/// 0.17. A far tail above ImplausibleFarTail says a part of the target was not reached, for any pair. The
+/// stretch alone does not judge a map: between different shapes it stretches by nature (sphere -> spot
+/// 0.24, -> armadillo 0.25); with the far tail it does: implausible where
+/// sqrt(farTail / ImplausibleFarTail x stretch / ImplausibleStretch) > 1 (horse-03 turned: 1.77% and
+/// 0.266, 1.09; horse-08: 1.57% and 0.170, 0.82; the SMPL pair 0.43).
+constexpr double ImplausibleFarTail = 0.018;
+constexpr double ImplausibleStretch = 0.22;
+/// The far tail and the stretch together (above 1: implausible; see ImplausibleFarTail).
+inline double implausibility(const RegistrationResult& r)
+{
+  return std::sqrt(
+    std::max(0.0, r.targetToOutput99 / ImplausibleFarTail * r.mapStretchMedian / ImplausibleStretch));
+}
 
 /**
  * Register the source (3n doubles) onto the target (3m doubles, any count and order): a rigid start

@@ -205,14 +205,66 @@ int vtkPointCorrespondenceFilter::RequestData(
     distance->SetValue(i, result.targetDistance[static_cast<std::size_t>(i)]);
     nearest->SetValue(i, static_cast<vtkIdType>(result.nearestTargetId[static_cast<std::size_t>(i)]));
   }
+  vtkNew<vtkDoubleArray> stretch;
+  stretch->SetName("MapStretch");
+  stretch->SetNumberOfTuples(n);
+  for (vtkIdType i = 0; i < n; ++i)
+  {
+    stretch->SetValue(i, result.mapStretch[static_cast<std::size_t>(i)]);
+  }
   output->GetPointData()->AddArray(distance);
   output->GetPointData()->AddArray(nearest);
+  output->GetPointData()->AddArray(stretch);
   AddField(output, "MeanResidual", result.meanResidual);
   AddField(output, "TargetCoverage", result.targetCoverage);
   AddField(output, "MeanTargetToOutput", result.meanTargetToOutput);
   // How many output points faced against the Target after the non-rigid stage (folds) and were
   // smoothed back onto it: a large count says the registration struggled there.
   AddField(output, "FoldedPoints", static_cast<double>(result.foldedPoints));
+  AddField(output, "TargetToOutput99", result.targetToOutput99);
+  AddField(output, "TargetToOutputMax", result.targetToOutputMax);
+  AddField(output, "MapStretchMedian", result.mapStretchMedian);
+  AddField(output, "Implausibility", pointmorph::implausibility(result));
+  // The rigid start as a 4 x 4 matrix (row major, as vtkMatrix4x4): x -> scale R (x - c) + t, so that
+  // it can be reused (Transform, a SlicerMorph-style alignment) or undone.
+  {
+    vtkNew<vtkDoubleArray> rigid;
+    rigid->SetName("RigidTransform");
+    rigid->SetNumberOfComponents(16);
+    double m[16] = { 0.0 };
+    const Eigen::Vector3d shift = result.translation - result.scale * result.rotation * result.sourceCentre;
+    for (int r = 0; r < 3; ++r)
+    {
+      for (int c = 0; c < 3; ++c)
+      {
+        m[4 * r + c] = result.scale * result.rotation(r, c);
+      }
+      m[4 * r + 3] = shift[r];
+    }
+    m[15] = 1.0;
+    rigid->InsertNextTuple(m);
+    output->GetFieldData()->AddArray(rigid);
+  }
+  const double diagonalPercent = 100.0;
+  if (result.targetToOutput99 > pointmorph::ImplausibleFarTail)
+  {
+    vtkWarningMacro("1% of the Target's points are more than "
+      << diagonalPercent * result.targetToOutput99 << "% of its diagonal from the output (the farthest "
+      << diagonalPercent * result.targetToOutputMax
+      << "%): a part of the Target (a horn, an ear, a tail, a limb) was not reached, or the map is wrong "
+         "(correct maps between poses of one shape leave at most about 1.6%). Give LandmarkPairs on both "
+         "surfaces (three or more, spread over the shape) to fix the map.");
+  }
+  else if (pointmorph::implausibility(result) > 1.0)
+  {
+    vtkWarningMacro("The map is implausible: it stretches the surface by a median of "
+      << result.mapStretchMedian << " (MapStretch) and leaves 1% of the Target's points more than "
+      << diagonalPercent * result.targetToOutput99
+      << "% of its diagonal from the output; correct maps between poses of one shape stay near 0.17 and "
+         "1.6% or below. It probably sends parts to the wrong places (head to tail, one leg to another). "
+         "Give LandmarkPairs on both surfaces (three or more, spread over the shape) to fix the map.");
+  }
+
   if (result.targetCoverage < 0.95)
   {
     vtkWarningMacro("Only " << 100.0 * result.targetCoverage << "% of the Target's points lie within "

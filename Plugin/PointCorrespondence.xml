@@ -19,13 +19,21 @@
         is finally projected onto the Target's tangent plane.
 
         Point arrays: TargetDistance (distance of each output point to the Target surface),
-        NearestTargetId (the Target point nearest it). Field data: MeanResidual (mean
+        NearestTargetId (the Target point nearest it), MapStretch (how much the map stretches
+        the surface around each point: the mean absolute log change of the lengths to its 8
+        nearest Input points, the map's overall scale taken out). Field data: MeanResidual (mean
         TargetDistance over the Target's bounding-box diagonal), TargetCoverage (fraction of
         Target points within CoverageRadius of the output), MeanTargetToOutput (mean distance
-        of the Target points to the output, over the diagonal) and FoldedPoints (output points
-        whose normal faced against the Target's after the non-rigid stage, a fold, and that were
-        smoothed back onto it). A coverage below 95% is reported as a warning: a region of the
-        Target was not reached.
+        of the Target points to the output, over the diagonal), TargetToOutput99 and
+        TargetToOutputMax (the 99th percentile and the largest of that distance: a missing horn
+        or tail shows here), MapStretchMedian, Implausibility (above 1 the map is implausible),
+        RigidTransform (the rigid start as a 4 x 4 matrix, row major: scale, rotation,
+        translation, to reuse or undo) and FoldedPoints (output points whose normal faced
+        against the Target's after the non-rigid stage, a fold, and that were smoothed back onto
+        it). Warnings, each naming LandmarkPairs as the fix: a coverage below 95%; a far tail
+        above 1.8% of the diagonal (a part of the Target not reached); an implausible map (it
+        stretches the surface and leaves a far tail as no correct map between poses of one shape
+        does: head sent to tail, one leg onto another).
       </Documentation>
 
       <InputProperty name="Input" command="SetInputConnection" port_index="0">

@@ -307,12 +307,67 @@ Status registerGuarded(const std::vector<double>& sourceXyz, const std::vector<d
   }
   result.targetCoverage = double(covered) / double(m);
   result.meanTargetToOutput = backSum / double(m) / target.diagonal;
+  // The far tail: a missing horn or tail is a few percent of the target's points, invisible in the mean.
+  std::vector<double> sortedBack = back;
+  const std::size_t p99 = std::min(m - 1, std::size_t(std::ceil(0.99 * double(m))) - 1);
+  std::nth_element(sortedBack.begin(), sortedBack.begin() + std::ptrdiff_t(p99), sortedBack.end());
+  result.targetToOutput99 = sortedBack[p99] / target.diagonal;
+  result.targetToOutputMax = *std::max_element(back.begin(), back.end()) / target.diagonal;
+  measureMapStretch(source, registered, result);
   result.rotation = start.rotation;
   result.sourceCentre = start.centre;
   result.translation = start.translation;
   return report(progress, 1.0, "registration") ? Status::success() : Status::cancelled();
 }
 } // namespace
+
+void measureMapStretch(const Points& source, const Points& output, RegistrationResult& result)
+{
+  // Per point: the mean |ln(l_out / l_source) - ln s| over the edges to its MapStretchNeighbours nearest
+  // source points, s the median ratio over all those edges (the map's overall scale).
+  const std::size_t n = source.size();
+  const int k = int(std::min<std::size_t>(MapStretchNeighbours, n > 0 ? n - 1 : 0));
+  result.mapStretch.assign(n, 0.0);
+  if (k < 1)
+  {
+    return;
+  }
+  std::vector<double> logs(n * std::size_t(k), 0.0);
+  const PointIndex index(source);
+  parallelFor(n, 256, [&](std::size_t begin, std::size_t end) {
+    std::vector<std::size_t> idx;
+    std::vector<double> d2;
+    for (std::size_t i = begin; i < end; ++i)
+    {
+      index.nearest(source[i], k + 1, idx, d2);
+      std::size_t e = 0;
+      for (std::size_t a = 0; a < idx.size() && e < std::size_t(k); ++a)
+      {
+        if (idx[a] == i)
+        {
+          continue;
+        }
+        const double l0 = std::sqrt(d2[a]), l1 = (output[idx[a]] - output[i]).norm();
+        logs[i * std::size_t(k) + e++] = l0 > 0.0 && l1 > 0.0 ? std::log(l1 / l0) : 0.0;
+      }
+    }
+  });
+  std::vector<double> sorted = logs;
+  std::nth_element(sorted.begin(), sorted.begin() + std::ptrdiff_t(sorted.size() / 2), sorted.end());
+  const double scale = sorted[sorted.size() / 2];
+  for (std::size_t i = 0; i < n; ++i)
+  {
+    double sum = 0.0;
+    for (int e = 0; e < k; ++e)
+    {
+      sum += std::abs(logs[i * std::size_t(k) + std::size_t(e)] - scale);
+    }
+    result.mapStretch[i] = sum / double(k);
+  }
+  sorted = result.mapStretch;
+  std::nth_element(sorted.begin(), sorted.begin() + std::ptrdiff_t(n / 2), sorted.end());
+  result.mapStretchMedian = sorted[n / 2];
+}
 
 Status registerSurfaces(const std::vector<double>& source, const std::vector<double>& sourceNormals,
   const std::vector<double>& target, const std::vector<double>& targetNormals,

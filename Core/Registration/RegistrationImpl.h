@@ -107,4 +107,8 @@ Status untangleFolds(const Points& rest, const Points& outNormals, const TargetS
 /// Bounding-box diagonal.
 double boundingDiagonal(const Points& points);
 
+/// The map's local stretch (Registration.cpp): result.mapStretch and mapStretchMedian from the source
+/// points and where they landed.
+void measureMapStretch(const Points& source, const Points& output, RegistrationResult& result);
+
 } // namespace pointmorph

@@ -87,6 +87,8 @@ pointmorph_python_test(PointMorph.Python.Pose "${_dir}/TestPointMorphPose.py" TI
   ARGS "${POINTMORPH_DATA_DIR}")
 pointmorph_python_test(PointMorph.Python.SelfIntersections "${_dir}/TestPointMorphSelfIntersections.py")
 pointmorph_python_test(PointMorph.Python.Correspondence "${_dir}/TestPointCorrespondence.py" TIMEOUT 600)
+pointmorph_python_test(PointMorph.Python.CorrespondenceWarnings "${_dir}/TestCorrespondenceWarnings.py" TIMEOUT 900
+  ARGS "${POINTMORPH_DATA_DIR}")
 pointmorph_python_test(PointMorph.Render.CorrespondenceFigure11 "${_dir}/TestCorrespondenceFigure11.py" RENDER
   TIMEOUT 600 ARGS "${POINTMORPH_DATA_DIR}/single/spot.obj")
 
