@@ -81,6 +81,12 @@ struct RegistrationOptions
   /// faces against the target's, with two rings of neighbours, smoothed on the target surface. 0: off.
   /// Needs oriented normals on both sides.
   int untangleIterations = 10;
+  /// The global choice: this many of the best rigid-start candidates (distinct placements, by their rigid
+  /// residual) are each carried through the whole registration, and the map that folds and stretches the
+  /// surface least wins (foldedPoints / n + mapStretchMedian). The rigid residual alone cannot tell a
+  /// horse's head from its tail. With landmarks their own fit decides and one is carried. 1: the rigid
+  /// residual's choice only. Each candidate costs a registration.
+  int globalCandidates = 3;
   /// Skip the rigid start (the source is already placed roughly on the target).
   bool skipRigidStart = false;
   /// Radius (over the target's diagonal) within which a target point counts as covered.
@@ -115,6 +121,8 @@ struct RegistrationResult
   /// its median over the points.
   std::vector<double> mapStretch;
   double mapStretchMedian = 0.0;
+  int globalCandidates = 0; ///< rigid candidates carried through the registration (the global choice)
+  int globalChoice = 0;     ///< which of them won (0: the rigid residual's own choice)
 };
 
 /// The map's local stretch is measured over this many nearest source points (RegistrationResult).

@@ -225,6 +225,7 @@ int vtkPointCorrespondenceFilter::RequestData(
   AddField(output, "TargetToOutputMax", result.targetToOutputMax);
   AddField(output, "MapStretchMedian", result.mapStretchMedian);
   AddField(output, "Implausibility", pointmorph::implausibility(result));
+  AddField(output, "GlobalCandidate", static_cast<double>(result.globalChoice));
   // The rigid start as a 4 x 4 matrix (row major, as vtkMatrix4x4): x -> scale R (x - c) + t, so that
   // it can be reused (Transform, a SlicerMorph-style alignment) or undone.
   {

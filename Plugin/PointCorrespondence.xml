@@ -27,6 +27,8 @@
         of the Target points to the output, over the diagonal), TargetToOutput99 and
         TargetToOutputMax (the 99th percentile and the largest of that distance: a missing horn
         or tail shows here), MapStretchMedian, Implausibility (above 1 the map is implausible),
+        GlobalCandidate (which of the three best rigid placements, each carried through the
+        whole registration, gave the map that folds and stretches the surface least),
         RigidTransform (the rigid start as a 4 x 4 matrix, row major: scale, rotation,
         translation, to reuse or undo) and FoldedPoints (output points whose normal faced
         against the Target's after the non-rigid stage, a fold, and that were smoothed back onto

@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <exception>
+#include <limits>
 #include <new>
 #include <set>
 #include <string>
@@ -28,6 +29,10 @@ Status checkOptions(const RegistrationOptions& o)
     !std::isfinite(o.stiffnessEnd))
   {
     return bad("stiffnessStart and stiffnessEnd must be positive and finite");
+  }
+  if (o.globalCandidates < 1 || o.globalCandidates > 24)
+  {
+    return bad("globalCandidates must be in [1, 24] (3 is the default)");
   }
   if (o.stiffnessStages < 1 || o.iterationsPerStage < 1 || o.rigidIterations < 0 ||
     o.untangleIterations < 0 || o.settleStages < 0)
@@ -106,6 +111,10 @@ Status resolveLandmarks(
   return Status::success();
 }
 
+Status registerFrom(const Similarity& start, const Points& source, const std::vector<double>& sourceNormals,
+  const TargetSurface& target, const std::vector<LandmarkPair>& landmarks, const RegistrationOptions& options,
+  RegistrationResult& result, const ProgressCallback& progress);
+
 Status registerGuarded(const std::vector<double>& sourceXyz, const std::vector<double>& sourceNormals,
   const std::vector<double>& targetXyz, const std::vector<double>& targetNormals,
   const RegistrationOptions& options, RegistrationResult& result, const ProgressCallback& progress)
@@ -156,16 +165,61 @@ Status registerGuarded(const std::vector<double>& sourceXyz, const std::vector<d
              double f, const char* stage) { return report(progress, lo + (hi - lo) * f, stage); };
   };
 
-  Similarity start;
+  // The global choice: the best rigid candidates (distinct placements, by their rigid residual), each
+  // carried through the whole registration; the map that folds and stretches the surface least wins (the
+  // share of its points found facing against the target plus its median stretch). Measured on the pose
+  // pairs of ../shared/data (docs/Correspondence.md): the rigid residual sent horse_ref's head onto
+  // horse-03's tail (45.8% of the diagonal off), its second candidate is right (3.9%) and folds 318
+  // points against 456; the far tail is no selector (on cat-05 the wrong candidate's is the smaller).
+  // With landmarks their own fit decides: one candidate.
+  std::vector<Similarity> starts(1);
   if (!options.skipRigidStart)
   {
-    if (Status s = rigidStart(source, target, landmarks, options, start, result.rigidResidual,
+    if (Status s = rigidStart(source, target, landmarks, options, starts, result.rigidResidual,
           result.rigidCandidates, share(0.0, 0.15));
         !s)
     {
       return s;
     }
   }
+  const std::size_t tries =
+    landmarks.empty() ? std::min<std::size_t>(starts.size(), std::size_t(options.globalCandidates)) : 1;
+  RegistrationResult best;
+  double bestScore = std::numeric_limits<double>::infinity();
+  for (std::size_t k = 0; k < tries; ++k)
+  {
+    RegistrationResult trial = result;
+    const double lo = 0.15 + 0.85 * double(k) / double(tries),
+                 hi = 0.15 + 0.85 * double(k + 1) / double(tries);
+    if (Status s = registerFrom(starts[k], source, sourceNormals, target, landmarks, options, trial,
+          [&progress, lo, hi](
+            double f, const char* stage) { return report(progress, lo + (hi - lo) * f, stage); });
+        !s)
+    {
+      return s;
+    }
+    const double score =
+      double(trial.foldedPoints) / double(std::max<std::size_t>(source.size(), 1)) + trial.mapStretchMedian;
+    if (score < bestScore)
+    {
+      bestScore = score;
+      best = std::move(trial);
+      best.globalChoice = int(k);
+    }
+  }
+  best.globalCandidates = int(tries);
+  result = std::move(best);
+  return report(progress, 1.0, "registration") ? Status::success() : Status::cancelled();
+}
+
+Status registerFrom(const Similarity& start, const Points& source, const std::vector<double>& sourceNormals,
+  const TargetSurface& target, const std::vector<LandmarkPair>& landmarks, const RegistrationOptions& options,
+  RegistrationResult& result, const ProgressCallback& progress)
+{
+  auto share = [&](double lo, double hi) -> ProgressCallback {
+    return [&progress, lo, hi](
+             double f, const char* stage) { return report(progress, lo + (hi - lo) * f, stage); };
+  };
   result.scale = start.scale;
   Points placed(source.size()), placedNormals;
   for (std::size_t i = 0; i < source.size(); ++i)
@@ -185,7 +239,7 @@ Status registerGuarded(const std::vector<double>& sourceXyz, const std::vector<d
   if (!options.isometric && !options.spectralStart)
   {
     if (Status s = nonrigidRegistration(placed, placedNormals, target, landmarks, {}, options, registered,
-          registeredNormals, result.nodes, result.factorizations, share(0.15, 0.93));
+          registeredNormals, result.nodes, result.factorizations, share(0, 0.9176));
         !s)
     {
       return s;
@@ -197,7 +251,7 @@ Status registerGuarded(const std::vector<double>& sourceXyz, const std::vector<d
     // shape is, for poses of one shape, the source at the scale of the areas placed onto the first pass.
     Points first, firstNormals;
     if (Status s = nonrigidRegistration(placed, placedNormals, target, landmarks, {}, options, first,
-          firstNormals, result.nodes, result.factorizations, share(0.15, 0.5));
+          firstNormals, result.nodes, result.factorizations, share(0, 0.4118));
         !s)
     {
       return s;
@@ -237,7 +291,7 @@ Status registerGuarded(const std::vector<double>& sourceXyz, const std::vector<d
     if (options.spectralStart)
     {
       if (Status s = spectralStart(
-            placed, placedNormals, first, target, options, guides, result.spectralMap, share(0.5, 0.6));
+            placed, placedNormals, first, target, options, guides, result.spectralMap, share(0.4118, 0.5294));
           !s)
       {
         return s;
@@ -253,7 +307,7 @@ Status registerGuarded(const std::vector<double>& sourceXyz, const std::vector<d
     result.guides = guides.size();
     int more = 0;
     if (Status s = nonrigidRegistration(rest, restNormals, target, landmarks, guides, options, registered,
-          registeredNormals, result.nodes, more, share(0.6, 0.93));
+          registeredNormals, result.nodes, more, share(0.5294, 0.9176));
         !s)
     {
       return s;
@@ -261,8 +315,8 @@ Status registerGuarded(const std::vector<double>& sourceXyz, const std::vector<d
     result.factorizations += more;
     finalRest = rest;
   }
-  if (Status s = untangleFolds(
-        finalRest, registeredNormals, target, options, registered, result.foldedPoints, share(0.93, 0.95));
+  if (Status s = untangleFolds(finalRest, registeredNormals, target, options, registered, result.foldedPoints,
+        share(0.9176, 0.9412));
       !s)
   {
     return s;
@@ -317,7 +371,7 @@ Status registerGuarded(const std::vector<double>& sourceXyz, const std::vector<d
   result.rotation = start.rotation;
   result.sourceCentre = start.centre;
   result.translation = start.translation;
-  return report(progress, 1.0, "registration") ? Status::success() : Status::cancelled();
+  return Status::success();
 }
 } // namespace
 

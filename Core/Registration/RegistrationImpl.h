@@ -77,9 +77,13 @@ double sampledArea(const Points& points);
 /// The rigid start (RegistrationRigid.cpp): candidates from the principal axes (sign flips with det +1,
 /// permutations where eigenvalues are close), the landmarks' Kabsch fit (three or more), scale from the
 /// second moments, each refined by rigid point-to-plane ICP; the lowest symmetric trimmed residual wins.
+/// ranked: the best candidates, at most options.globalCandidates placements that differ by more than
+/// DistinctPlacement, by their residual (the lowest first); residual: the first one's.
 Status rigidStart(const Points& source, const TargetSurface& target,
-  const std::vector<LandmarkPair>& landmarks, const RegistrationOptions& options, Similarity& best,
-  double& residual, int& candidates, const ProgressCallback& progress);
+  const std::vector<LandmarkPair>& landmarks, const RegistrationOptions& options,
+  std::vector<Similarity>& ranked, double& residual, int& candidates, const ProgressCallback& progress);
+/// Rigid candidates closer than this (radians) are one placement (rigidStart).
+constexpr double DistinctPlacement = 0.5;
 
 /// The spectral start (RegistrationSpectral.cpp): Laplace-Beltrami eigenfunctions of both sides, ZoomOut
 /// from the closest-point map of the placed source, and its pointwise map on spectralSamples source

@@ -14,6 +14,7 @@
 
 #include <algorithm>
 #include <array>
+#include <numeric>
 #include <cmath>
 #include <limits>
 
@@ -188,8 +189,8 @@ void refine(Similarity& s, const Points& samples, const TargetSurface& target, i
 } // namespace
 
 Status rigidStart(const Points& source, const TargetSurface& target,
-  const std::vector<LandmarkPair>& landmarks, const RegistrationOptions& options, Similarity& best,
-  double& residual, int& candidates, const ProgressCallback& progress)
+  const std::vector<LandmarkPair>& landmarks, const RegistrationOptions& options,
+  std::vector<Similarity>& ranked, double& residual, int& candidates, const ProgressCallback& progress)
 {
   Eigen::Vector3d cs, ct;
   Eigen::Matrix3d Cs, Ct;
@@ -299,28 +300,49 @@ Status rigidStart(const Points& source, const TargetSurface& target,
       }
     });
   }
-  for (std::size_t k = 0; k < starts.size(); ++k)
+  // The candidates by residual (the first on a tie), keeping only placements that differ from every one
+  // kept by more than DistinctPlacement: a candidate and its near copy would carry the same map twice.
+  std::vector<std::size_t> order(starts.size());
+  std::iota(order.begin(), order.end(), std::size_t(0));
+  std::stable_sort(
+    order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return residuals[a] < residuals[b]; });
+  ranked.clear();
+  const std::size_t wanted = std::size_t(std::max(1, options.globalCandidates));
+  for (const std::size_t k : order)
   {
-    if (residuals[k] < residual)
+    if (!std::isfinite(residuals[k]) || ranked.size() >= wanted)
     {
-      residual = residuals[k];
-      best = starts[k];
+      break;
+    }
+    bool distinct = true;
+    for (const Similarity& kept : ranked)
+    {
+      const double c = 0.5 * ((kept.rotation.transpose() * starts[k].rotation).trace() - 1.0);
+      distinct = distinct && std::acos(std::max(-1.0, std::min(1.0, c))) > DistinctPlacement;
+    }
+    if (distinct)
+    {
+      ranked.push_back(starts[k]);
     }
   }
-  if (!std::isfinite(residual))
+  if (ranked.empty())
   {
     return Status::numerical("the rigid start found no finite alignment: check the inputs for "
                              "degenerate (flat or collinear) point sets");
   }
-  if (options.scaleFromArea)
+  residual = residuals[order.front()];
+  for (Similarity& best : ranked)
   {
-    // Poses of one shape keep their area, not their spread: the winner is scaled by the ratio of the
-    // areas about where its centre landed, and refined with that scale held (ICP's own scale shrank
-    // cat-reference into cat-01 to 0.63; the area ratio gives 0.97).
-    best.translation = best.apply(best.centre);
-    best.scale = areaScale;
+    if (options.scaleFromArea)
+    {
+      // Poses of one shape keep their area, not their spread: the candidate is scaled by the ratio of
+      // the areas about where its centre landed, and refined with that scale held (ICP's own scale
+      // shrank cat-reference into cat-01 to 0.63; the area ratio gives 0.97).
+      best.translation = best.apply(best.centre);
+      best.scale = areaScale;
+    }
+    refine(best, samples, target, 2 * options.rigidIterations, options.pointToPoint, !options.scaleFromArea);
   }
-  refine(best, samples, target, 2 * options.rigidIterations, options.pointToPoint, !options.scaleFromArea);
   return report(progress, 1.0, "rigid start") ? Status::success() : Status::cancelled();
 }
 
