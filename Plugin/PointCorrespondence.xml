@@ -64,9 +64,11 @@
         </Documentation>
       </InputProperty>
 
-      <IntVectorProperty name="LandmarkPairs" command="AddLandmarkPair" clean_command="RemoveAllLandmarkPairs"
-        number_of_elements_per_command="2" repeat_command="1" number_of_elements="0">
-        <IntRangeDomain name="range" min="0 0"/>
+      <!-- no range domain: the list widget would show it as "Value Range: [, ]" (there is no upper
+           bound until the inputs are known); the filter checks the ids against both inputs -->
+      <IntVectorProperty name="LandmarkPairs" label="Landmark Pairs" command="AddLandmarkPair"
+        clean_command="RemoveAllLandmarkPairs" number_of_elements_per_command="2" repeat_command="1"
+        number_of_elements="0">
         <Documentation
           short_help="Pairs (Input point id, Target point id) that must land on each other."
           long_help="Optional landmark pairs, two ids each: an Input point id and the Target point id it must land on (ids from the spreadsheet view or hover). For symmetric shapes and large pose changes.">
