@@ -241,11 +241,23 @@ void FineLevel::rotations(const Points& y, std::vector<Eigen::Matrix3d>& R) cons
   parallelFor(n, 512, [&](std::size_t b, std::size_t e) {
     for (std::size_t i = b; i < e; ++i)
     {
-      Eigen::Matrix3d M = Eigen::Matrix3d::Zero();
+      // Kabsch about the neighbourhood's centroid, the point itself included (about the point alone,
+      // its own offset from the surface tilted the fit: bend 1.55x / 1.57x ARAP-c's on horse-01 /
+      // cat-05 against 1.53x / 1.48x about the centroid).
+      Eigen::Vector3d cy = y[i], cs = Source[i];
       for (std::size_t k = 0; k < KR; ++k)
       {
         const std::size_t j = Neighbours[i * KR + k];
-        M += (y[j] - y[i]) * (Source[j] - Source[i]).transpose();
+        cy += y[j];
+        cs += Source[j];
+      }
+      cy /= double(KR + 1);
+      cs /= double(KR + 1);
+      Eigen::Matrix3d M = (y[i] - cy) * (Source[i] - cs).transpose();
+      for (std::size_t k = 0; k < KR; ++k)
+      {
+        const std::size_t j = Neighbours[i * KR + k];
+        M += (y[j] - cy) * (Source[j] - cs).transpose();
       }
       R[i] = nearestRotation(M);
     }
