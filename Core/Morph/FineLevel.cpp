@@ -1,16 +1,16 @@
 // PointMorph Core, stage 5b: the mesh-scale level of a frame (FineLevel.h says what it solves).
 //
-// The graph and weights, measured against ARAP-c (bend: the mean dihedral-angle error over t = 0.25, 0.5,
-// 0.75, as a ratio to ARAP-c's; Benchmarks/FIDELITY.md). On an emulation of the level in numpy with the
-// plain blend (1 - t) e0 + t R^T e1, fed the filter's own frames of horse_ref -> horse-01: 12 edge
-// neighbours 1.51x against 1.55x with 8 and 1.50x with 16 (each neighbour more costs a frame's solve);
-// the mesh's own edges instead of the point graph 1.51x (the level needs no triangles); rotations fitted
-// over 16 neighbours 1.51x against 1.57x over 8 and 1.53x over 32; weights 1 / |e0|^2 1.55x against 1.59x
-// with weight 1; rotations refitted on the refined frame (a local-global loop) 2% less per round, not
-// done. The anchor weight, on horse-01 / cat-05 / the SMPL arm raised 150 degrees with the metric's
-// lengths: 1e-2 1.55x / 1.62x / 1.82x, 1e-1 1.55x / 1.63x / 1.84x, 1 1.57x / 1.70x / 1.91x; in the
-// emulation 1e-3 and 1e-4 let the large scale drift from the shell's (edge 1.01x and 1.06x ARAP-c's
-// against 0.96x).
+// The graph and weights (with the rotation fits about each point, before the centroid), measured against
+// ARAP-c (bend: the mean dihedral-angle error over t = 0.25, 0.5, 0.75, as a ratio to ARAP-c's;
+// Benchmarks/FIDELITY.md). On an emulation of the level in numpy with the plain blend (1 - t) e0 + t R^T e1,
+// fed the filter's own frames of horse_ref -> horse-01: 12 edge neighbours 1.51x against 1.55x with 8
+// and 1.50x with 16 (each neighbour more costs a frame's solve); the mesh's own edges instead of the point
+// graph 1.51x (the level needs no triangles); rotations fitted over 16 neighbours 1.51x against 1.57x over 8
+// and 1.53x over 32; weights 1 / |e0|^2 1.55x against 1.59x with weight 1; rotations refitted on the refined
+// frame (a local-global loop) 2% less per round, not done. The anchor weight, on horse-01 / cat-05 / the SMPL
+// arm raised 150 degrees with the metric's lengths: 1e-2 1.55x / 1.62x / 1.82x, 1e-1 1.55x / 1.63x / 1.84x,
+// 1 1.57x / 1.70x / 1.91x; in the emulation 1e-3 and 1e-4 let the large scale drift from the shell's
+// (edge 1.01x and 1.06x ARAP-c's against 0.96x).
 #include "Morph/FineLevel.h"
 
 #include "Geometry/Neighborhoods.h"
@@ -278,7 +278,7 @@ void FineLevel::refine(double t, Points& y) const
   // rest, so that q(1) = R1^T e1 exactly; turned by the rotations of both ends, and given the length
   // (1 - t) l0 + t l1. The length is set, not left to the sum: the two ends' rotations differ by the
   // surface's bend over the edge, and their plain mean is a chord (a bar bent isometrically came out
-  // 6.6e-4 short at t = 0.5, 3.2e-4 with the length set). Why lengths linear in t, and not the metric's
+  // 6.6e-4 short at t = 0.5, 2.8e-4 with the length set). Why lengths linear in t, and not the metric's
   // sqrt((1 - t) l0^2 + t l1^2): FineLevel.h.
   std::vector<Eigen::Matrix3d> RU(n); // R_i U_i(t)
   parallelFor(n, 2048, [&](std::size_t b, std::size_t e) {

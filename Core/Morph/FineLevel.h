@@ -51,16 +51,16 @@ Eigen::Matrix3d nearestRotation(const Eigen::Matrix3d& M);
  * median w. The matrix (the graph Laplacian plus lambda I) depends on the source only: factorised once.
  *
  * The lengths are linear in t, as in ARAP, not those of the linearly interpolated metric the shell's
- * energy uses, sqrt((1 - t) l0^2 + t l1^2). Measured against ARAP-c (edge / edge' / bend / area, means over
- * t = 0.25, 0.5, 0.75; Benchmarks/FIDELITY.md): horse-01 0.69 / 0.66 / 1.55 / 1.04 with linear lengths
- * against 0.97 / 0.45 / 1.55 / 1.48 with the metric's; cat-05 0.82 / 0.78 / 1.57 / 1.18 against
- * 1.07 / 0.61 / 1.62 / 1.68; the SMPL arm raised 150 degrees 1.25 / 0.85 / 1.85 / 1.33 against
+ * energy uses, sqrt((1 - t) l0^2 + t l1^2). Measured against ARAP-c (rotation fits about each point) (edge /
+ * edge' / bend / area, means over t = 0.25, 0.5, 0.75; Benchmarks/FIDELITY.md): horse-01 0.69 / 0.66 / 1.55
+ * / 1.04 with linear lengths against 0.97 / 0.45 / 1.55 / 1.48 with the metric's; cat-05 0.82 / 0.78 / 1.57
+ * / 1.18 against 1.07 / 0.61 / 1.62 / 1.68; the SMPL arm raised 150 degrees 1.25 / 0.85 / 1.85 / 1.33 against
  * 1.25 / 0.44 / 1.82 / 1.65. Imposed on every edge of the point graph, the metric's lengths keep its own
  * measure but change the areas by half again as much; linear lengths keep both measures of length below
  * ARAP-c's. A strip stretched uniformly by 1.2 is then 1.1 long at t = 0.5, not the metric's sqrt(1.22).
  * The plain blend (1 - t) e0 + t R^T e1, without the stretch and the set length, measured
  * 0.92 / 0.90 / 1.51 / 0.97 (horse-01), 0.95 / 0.95 / 1.52 / 1.11 (cat-05), 1.34 / 1.05 / 1.87 / 1.42
- * (arm), and bent a bar 6.6e-4 short.
+ * (arm), and bent a bar 6.6e-4 short (the default 2.8e-4).
  *
  * At t = 0 and t = 1 every term is met exactly by the source and the target, so the endpoints stay exact
  * (the filter does not even solve there). No triangles are read: a point cloud gets the same level.
