@@ -1,5 +1,7 @@
 #include "Geometry/Neighborhoods.h"
 
+#include "Numerics/Parallel.h"
+
 #include <nanoflann.hpp>
 
 #include <algorithm>
@@ -90,6 +92,40 @@ double PointIndex::kthDistance(const Eigen::Vector3d& q, int k) const
   d2.resize(kk);
   const std::size_t found = Impl->tree.knnSearch(q.data(), kk, idx.data(), d2.data());
   return found > 0 ? std::sqrt(*std::max_element(d2.begin(), d2.begin() + std::ptrdiff_t(found))) : 0.0;
+}
+
+void nearestOthers(const std::vector<Eigen::Vector3d>& points, int k, std::vector<std::size_t>& indices,
+  std::vector<double>& squaredDistances)
+{
+  const std::size_t n = points.size(), kk = std::size_t(std::max(k, 0));
+  indices.assign(n * kk, 0);
+  squaredDistances.assign(n * kk, 0.0);
+  if (n == 0 || kk == 0)
+  {
+    return;
+  }
+  const PointIndex index(points);
+  parallelFor(n, 256, [&](std::size_t begin, std::size_t end) {
+    std::vector<std::size_t> idx;
+    std::vector<double> d2;
+    for (std::size_t i = begin; i < end; ++i)
+    {
+      index.nearest(points[i], k + 1, idx, d2);
+      std::size_t c = 0;
+      for (std::size_t m = 0; m < idx.size() && c < kk; ++m)
+      {
+        if (idx[m] != i)
+        {
+          indices[i * kk + c] = idx[m];
+          squaredDistances[i * kk + c++] = d2[m];
+        }
+      }
+      for (; c < kk; ++c)
+      {
+        indices[i * kk + c] = i;
+      }
+    }
+  });
 }
 
 } // namespace pointmorph

@@ -37,4 +37,12 @@ private:
   std::unique_ptr<Tree> Impl;
 };
 
+/**
+ * Every point's k nearest other points (itself left out), nearest first (ties by index), in a flat
+ * n x k array, with their squared distances; where there are fewer than k others the rest is the point
+ * itself at distance 0. In parallel; the result does not depend on the thread count.
+ */
+void nearestOthers(const std::vector<Eigen::Vector3d>& points, int k, std::vector<std::size_t>& indices,
+  std::vector<double>& squaredDistances);
+
 } // namespace pointmorph

@@ -83,46 +83,30 @@ Status FineLevel::build(const Points& source, const Points& target)
   Source = source;
   const int KR = int(std::min<std::size_t>(FineRotationNeighbours, n - 1));
   const int KE = std::min(FineEdgeNeighbours, KR);
-  Neighbours.assign(n * std::size_t(KR), 0);
+  std::vector<std::size_t> nearest;
+  std::vector<double> d2;
+  nearestOthers(source, KR, nearest, d2);
+  Neighbours.assign(nearest.begin(), nearest.end());
   std::vector<std::vector<std::uint32_t>> edgesOf(n);
   Twin.resize(n);
-  {
-    const PointIndex index(source);
-    parallelFor(n, 256, [&](std::size_t b, std::size_t e) {
-      std::vector<std::size_t> idx;
-      std::vector<double> d2;
-      for (std::size_t i = b; i < e; ++i)
+  parallelFor(n, 1024, [&](std::size_t b, std::size_t e) {
+    for (std::size_t i = b; i < e; ++i)
+    {
+      Twin[i] = std::uint32_t(i);
+      for (std::size_t m = 0; m < std::size_t(KR) && d2[i * std::size_t(KR) + m] == 0.0; ++m)
       {
-        index.nearest(source[i], KR + 1, idx, d2);
-        std::size_t k = 0;
-        for (std::size_t m = 0; m < idx.size() && k < std::size_t(KR); ++m)
+        Twin[i] = std::min(Twin[i], Neighbours[i * std::size_t(KR) + m]);
+      }
+      for (int m = 0; m < KE; ++m)
+      {
+        const std::uint32_t j = Neighbours[i * std::size_t(KR) + std::size_t(m)];
+        if ((source[j] - source[i]).squaredNorm() > 0.0) // a duplicate point has no edge direction
         {
-          if (idx[m] != i)
-          {
-            Neighbours[i * std::size_t(KR) + k++] = std::uint32_t(idx[m]);
-          }
-        }
-        for (; k < std::size_t(KR);
-             ++k) // fewer distinct points than asked: repeat the last (adds nothing new)
-        {
-          Neighbours[i * std::size_t(KR) + k] = Neighbours[i * std::size_t(KR) + (k ? k - 1 : 0)];
-        }
-        Twin[i] = std::uint32_t(i);
-        for (std::size_t m = 0; m < idx.size() && d2[m] == 0.0; ++m)
-        {
-          Twin[i] = std::min(Twin[i], std::uint32_t(idx[m]));
-        }
-        for (int m = 0; m < KE; ++m)
-        {
-          const std::uint32_t j = Neighbours[i * std::size_t(KR) + std::size_t(m)];
-          if ((source[j] - source[i]).squaredNorm() > 0.0) // a duplicate point has no edge direction
-          {
-            edgesOf[i].push_back(j);
-          }
+          edgesOf[i].push_back(j);
         }
       }
-    });
-  }
+    }
+  });
   // Undirected edges i < j, each once.
   for (std::size_t i = 0; i < n; ++i)
   {

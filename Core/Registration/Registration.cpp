@@ -386,26 +386,16 @@ void measureMapStretch(const Points& source, const Points& output, RegistrationR
   {
     return;
   }
+  std::vector<std::size_t> nearest;
+  std::vector<double> d2;
+  nearestOthers(source, k, nearest, d2);
   std::vector<double> logs(n * std::size_t(k), 0.0);
-  const PointIndex index(source);
-  parallelFor(n, 256, [&](std::size_t begin, std::size_t end) {
-    std::vector<std::size_t> idx;
-    std::vector<double> d2;
-    for (std::size_t i = begin; i < end; ++i)
-    {
-      index.nearest(source[i], k + 1, idx, d2);
-      std::size_t e = 0;
-      for (std::size_t a = 0; a < idx.size() && e < std::size_t(k); ++a)
-      {
-        if (idx[a] == i)
-        {
-          continue;
-        }
-        const double l0 = std::sqrt(d2[a]), l1 = (output[idx[a]] - output[i]).norm();
-        logs[i * std::size_t(k) + e++] = l0 > 0.0 && l1 > 0.0 ? std::log(l1 / l0) : 0.0;
-      }
-    }
-  });
+  for (std::size_t e = 0; e < logs.size(); ++e)
+  {
+    const std::size_t i = e / std::size_t(k);
+    const double l0 = std::sqrt(d2[e]), l1 = (output[nearest[e]] - output[i]).norm();
+    logs[e] = l0 > 0.0 && l1 > 0.0 ? std::log(l1 / l0) : 0.0;
+  }
   std::vector<double> sorted = logs;
   std::nth_element(sorted.begin(), sorted.begin() + std::ptrdiff_t(sorted.size() / 2), sorted.end());
   const double scale = sorted[sorted.size() / 2];

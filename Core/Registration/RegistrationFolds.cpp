@@ -106,29 +106,10 @@ Status untangleFolds(const Points& rest, const Points& outNormals, const TargetS
     return report(progress, 1.0, "folds") ? Status::success() : Status::cancelled();
   }
   // The source's neighbourhoods (the output's connectivity is the source's).
-  std::vector<std::size_t> neighbours(n * FoldNeighbours);
+  std::vector<std::size_t> neighbours;
   {
-    const PointIndex index(rest);
-    parallelFor(n, 256, [&](std::size_t begin, std::size_t end) {
-      std::vector<std::size_t> idx;
-      std::vector<double> d2;
-      for (std::size_t i = begin; i < end; ++i)
-      {
-        index.nearest(rest[i], FoldNeighbours + 1, idx, d2);
-        std::size_t c = 0;
-        for (std::size_t k = 0; k < idx.size() && c < std::size_t(FoldNeighbours); ++k)
-        {
-          if (idx[k] != i)
-          {
-            neighbours[i * FoldNeighbours + c++] = idx[k];
-          }
-        }
-        for (; c < std::size_t(FoldNeighbours); ++c)
-        {
-          neighbours[i * FoldNeighbours + c] = i;
-        }
-      }
-    });
+    std::vector<double> d2;
+    nearestOthers(rest, int(FoldNeighbours), neighbours, d2);
   }
   // The fan normals' orientation: that of the non-rigid stage's normals on the output as it came.
   std::vector<double> orientation(n, 0.0);
