@@ -318,6 +318,10 @@ Status MorphPlanImpl::refineFrame(double t, Frame& out)
     return Status::success();
   }
   const std::size_t n = plan.output.size(), P = plan.source.size();
+  if (!distribution.reduce && n != P)
+  {
+    return Status::success(); // not every point in the frame: nothing to join them to
+  }
   if (!path.fine.ready())
   {
     if (Status s = path.fine.build(plan.source, target.points); !s)
@@ -325,13 +329,71 @@ Status MorphPlanImpl::refineFrame(double t, Frame& out)
       return s;
     }
   }
-  // Every point's position: this process's own, summed over the processes (each point counted once).
-  const bool spread = static_cast<bool>(distribution.reduce);
-  Points y(P, Eigen::Vector3d::Zero());
-  std::vector<double> all;
-  if (spread)
+  const int N = int(path.states.size()) - 1;
+  const bool iterated = solver.frameIterations > 0 && solver.update != UpdateRule::NaiveIncrement;
+  if (iterated || N < 1)
   {
-    all.assign(3 * P, 0.0);
+    // Frames iterated at their own t are no interpolation of the states: refined as they are.
+    Points y;
+    gatherFrame(out, y);
+    const Points before = y;
+    path.fine.refine(t, y);
+    addCorrection(out, y, before, 1.0);
+    return Status::success();
+  }
+  // The fine level's correction (refined minus unrefined frame) at every cached state, computed once
+  // per path, and between the states its cubic Hermite interpolation with Catmull-Rom tangents: the
+  // correction is as smooth in t as the path, and a frame then costs a blend instead of a solve.
+  if (path.fineCorrection.empty())
+  {
+    if (Status s = computeFineCorrections(); !s)
+    {
+      return s;
+    }
+  }
+  const auto timeOf = [&](int k) { return stepsByNeed() ? path.times[std::size_t(k)] : double(k) / N; };
+  int k = 0;
+  while (k + 1 < N && timeOf(k + 1) <= t)
+  {
+    ++k;
+  }
+  const double t0 = timeOf(k), t1 = timeOf(k + 1), h = t1 - t0, sv = (t - t0) / h;
+  const auto slope = [&](int i) {
+    const int a = std::max(i - 1, 0), b = std::min(i + 1, N);
+    return std::pair<int, double>(a, 1.0 / (timeOf(b) - timeOf(a)));
+  };
+  const double h00 = (2 * sv - 3) * sv * sv + 1, h01 = 1 - h00, h10 = ((sv - 2) * sv + 1) * sv * h,
+               h11 = (sv - 1) * sv * sv * h;
+  const auto [ka, ia] = slope(k);
+  const auto [kb, ib] = slope(k + 1);
+  const std::vector<Eigen::Vector3d>& D0 = path.fineCorrection[std::size_t(k)];
+  const std::vector<Eigen::Vector3d>& D1 = path.fineCorrection[std::size_t(k + 1)];
+  const std::vector<Eigen::Vector3d>& A0 = path.fineCorrection[std::size_t(ka)];
+  const std::vector<Eigen::Vector3d>& A1 = path.fineCorrection[std::size_t(std::min(k + 1, N))];
+  const std::vector<Eigen::Vector3d>& B0 = path.fineCorrection[std::size_t(kb)];
+  const std::vector<Eigen::Vector3d>& B1 = path.fineCorrection[std::size_t(std::min(k + 2, N))];
+  for (std::size_t j = 0; j < n; ++j)
+  {
+    const std::size_t p = plan.outputPoint(j);
+    const Eigen::Vector3d m0 = ia * (A1[p] - A0[p]), m1 = ib * (B1[p] - B0[p]);
+    const Eigen::Vector3d d = h00 * D0[p] + h01 * D1[p] + h10 * m0 + h11 * m1;
+    for (int c = 0; c < 3; ++c)
+    {
+      out.positions[3 * j + c] += d[c];
+    }
+  }
+  return Status::success();
+}
+
+// Every point's unplaced position in a frame of this process's points: its own, summed over the
+// processes when the plan is spread (each point counted once).
+void MorphPlanImpl::gatherFrame(const Frame& out, Points& y) const
+{
+  const std::size_t n = plan.output.size(), P = plan.source.size();
+  y.assign(P, Eigen::Vector3d::Zero());
+  if (distribution.reduce)
+  {
+    std::vector<double> all(3 * P, 0.0);
     for (std::size_t j = 0; j < n; ++j)
     {
       if (counts(j))
@@ -344,28 +406,58 @@ Status MorphPlanImpl::refineFrame(double t, Frame& out)
     {
       y[p] = Eigen::Vector3d(all[3 * p], all[3 * p + 1], all[3 * p + 2]);
     }
+    return;
   }
-  else
-  {
-    if (n != P)
-    {
-      return Status::success(); // not every point in the frame: nothing to join them to
-    }
-    for (std::size_t j = 0; j < n; ++j)
-    {
-      y[plan.outputPoint(j)] =
-        Eigen::Vector3d(out.positions[3 * j], out.positions[3 * j + 1], out.positions[3 * j + 2]);
-    }
-  }
-  path.fine.refine(t, y);
   for (std::size_t j = 0; j < n; ++j)
   {
-    const Eigen::Vector3d& p = y[plan.outputPoint(j)];
+    y[plan.outputPoint(j)] =
+      Eigen::Vector3d(out.positions[3 * j], out.positions[3 * j + 1], out.positions[3 * j + 2]);
+  }
+}
+
+// out.positions += weight (after - before) at this process's points.
+void MorphPlanImpl::addCorrection(Frame& out, const Points& after, const Points& before, double weight) const
+{
+  for (std::size_t j = 0; j < plan.output.size(); ++j)
+  {
+    const std::size_t p = plan.outputPoint(j);
+    const Eigen::Vector3d d = weight * (after[p] - before[p]);
     for (int c = 0; c < 3; ++c)
     {
-      out.positions[3 * j + c] = p[c];
+      out.positions[3 * j + c] += d[c];
     }
   }
+}
+
+// The fine level's correction at every cached state (zero at the ends, where the frames are exact).
+Status MorphPlanImpl::computeFineCorrections()
+{
+  const int N = int(path.states.size()) - 1;
+  const std::size_t P = plan.source.size();
+  std::vector<std::vector<Eigen::Vector3d>> corrections(
+    std::size_t(N + 1), std::vector<Eigen::Vector3d>(P, Eigen::Vector3d::Zero()));
+  const bool energies = solver.computeEnergies;
+  solver.computeEnergies = false; // the states' positions only
+  for (int k = 1; k < N; ++k)
+  {
+    const double tk = stepsByNeed() ? path.times[std::size_t(k)] : double(k) / N;
+    Frame state;
+    if (Status s = interpolatedFrame(tk, state, {}); !s)
+    {
+      solver.computeEnergies = energies;
+      return s;
+    }
+    Points y;
+    gatherFrame(state, y);
+    Points refined = y;
+    path.fine.refine(tk, refined);
+    for (std::size_t p = 0; p < P; ++p)
+    {
+      corrections[std::size_t(k)][p] = refined[p] - y[p];
+    }
+  }
+  solver.computeEnergies = energies;
+  path.fineCorrection = std::move(corrections);
   return Status::success();
 }
 

@@ -115,6 +115,9 @@ struct PathData
   double stretchingRange[2] = { 0.0, 0.0 }; // min and 99th percentile over the cached states
   double bendingRange[2] = { 0.0, 0.0 };
   FineLevel fine; // the frames' mesh-scale level (SolverOptions::fineLevel), built at the first frame
+  // Per cached state, per source point: the fine level's correction of the state's unplaced frame
+  // (refined minus unrefined; zero at the ends), computed at the first frame that needs it.
+  std::vector<std::vector<Eigen::Vector3d>> fineCorrection;
 };
 
 /// The frames' normals, set by orient() from the caller's directions (setReferenceNormals) whenever the
@@ -291,6 +294,7 @@ public:
     path.stateError.clear();
     path.stateJets.clear();
     path.fine.clear();
+    path.fineCorrection.clear();
     stats.frameCacheBytes = 0;
     stats.endpointError = 0;
   }
@@ -308,6 +312,9 @@ public:
   /// The fine level (FineLevel.h) on the unplaced frame, built at its first use; gathers every point's
   /// position through the reduce when the plan is spread over processes.
   Status refineFrame(double t, Frame& out);
+  void gatherFrame(const Frame& out, Points& y) const;
+  void addCorrection(Frame& out, const Points& after, const Points& before, double weight) const;
+  Status computeFineCorrections();
   Status finishFrame(Frame& out) const;
   void evaluateFrame(const std::vector<Eigen::Vector3d>& x, double t, Frame& out) const;
   template <class JetAt>

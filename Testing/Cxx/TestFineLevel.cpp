@@ -221,3 +221,71 @@ TEST(TestFineLevel, IsAFrameStageThatKeepsThePath)
   EXPECT_EQ(plan->statistics().factorizations, factorizations);
   EXPECT_EQ(again.positions, withFine.positions);
 }
+
+TEST(TestFineLevel, CorrectionsAreExactAtTheStatesAndInterpolatedBetween)
+{
+  // The bar 40 x 8 bent by 180 degrees, 5 continuation steps: at a state (t = 0.4) the frame is the fine
+  // level of the shell's frame exactly; at t = 0.5, between states, it is the Hermite interpolation of
+  // the states' corrections, close to the exact refinement. Compared centred (the rigid placement
+  // follows each frame's own centroid).
+  const shapes::Mesh bar = shapes::barGrid(40, 8, 1.0, 0.2);
+  const shapes::Points target = shapes::bendBar(bar.points, 3.14159265358979323846);
+  Status st;
+  auto plan = MorphPlan::build(bar.points, GeometryOptions(), st);
+  ASSERT_TRUE(plan) << st.message;
+  ASSERT_TRUE(plan->setTarget(target));
+  Points source, targetPoints;
+  for (std::size_t i = 0; i + 2 < bar.points.size(); i += 3)
+  {
+    source.emplace_back(bar.points[i], bar.points[i + 1], bar.points[i + 2]);
+    targetPoints.emplace_back(target[i], target[i + 1], target[i + 2]);
+  }
+  FineLevel fine;
+  ASSERT_TRUE(fine.build(source, targetPoints));
+  const auto points = [](const Frame& f) {
+    Points p;
+    for (std::size_t i = 0; i + 2 < f.positions.size(); i += 3)
+    {
+      p.emplace_back(f.positions[i], f.positions[i + 1], f.positions[i + 2]);
+    }
+    return p;
+  };
+  const auto centred = [](Points p) {
+    Eigen::Vector3d c = Eigen::Vector3d::Zero();
+    for (const auto& x : p)
+    {
+      c += x;
+    }
+    c /= double(p.size());
+    for (auto& x : p)
+    {
+      x -= c;
+    }
+    return p;
+  };
+  const double diag = shapes::diagonal(bar.points);
+  double offAt[2] = { 0.0, 0.0 }, correction[2] = { 0.0, 0.0 };
+  const double times[2] = { 0.4, 0.5 };
+  for (int k = 0; k < 2; ++k)
+  {
+    SolverOptions on, off;
+    off.fineLevel = false;
+    Frame shellFrame, fineFrame;
+    ASSERT_TRUE(plan->setSolverOptions(off));
+    ASSERT_TRUE(plan->frame(times[k], shellFrame));
+    ASSERT_TRUE(plan->setSolverOptions(on));
+    ASSERT_TRUE(plan->frame(times[k], fineFrame));
+    Points exact = points(shellFrame);
+    fine.refine(times[k], exact);
+    const Points a = centred(points(fineFrame)), b = centred(exact), c = centred(points(shellFrame));
+    offAt[k] = maxDistance(a, b) / diag;
+    correction[k] = maxDistance(b, c) / diag;
+  }
+  std::printf("fine level: at the state t = 0.4 %.2g of the diagonal from the exact refinement (correction "
+              "%.2g); between, at t = 0.5, %.2g (correction %.2g)\n",
+    offAt[0], correction[0], offAt[1], correction[1]);
+  // Measured: 5e-16 at the state, 3.3e-6 at t = 0.5 against a correction of 1.6e-4.
+  EXPECT_LT(offAt[0], 1e-12);
+  EXPECT_LT(offAt[1], 0.2 * correction[1]);
+  EXPECT_GT(correction[1], 1e-5);
+}
