@@ -125,8 +125,9 @@ struct SolverOptions
   LinearSolver solver = LinearSolver::CholmodSupernodal;
   bool detailOffsets = true; ///< carry each surfel's offset from the node approximant in its frame
   /// Refine every frame between the ends at the scale of the point spacing (Morph/FineLevel.h): each
-  /// short edge takes its interpolated vector turned by the shell's local rotation, in one sparse solve
-  /// per frame on a factor kept with the path. Off: the shell's surfels as they are (the paper's frame).
+  /// short edge takes its interpolated vector turned by the shell's local rotation: one sparse solve per
+  /// cached state on a factor kept with the path, the corrections interpolated between the states. Off:
+  /// the shell's surfels as they are (the paper's frame).
   bool fineLevel = true;
   bool computeEnergies = true; ///< energy densities are computed only when asked
   /// Optional anchor mask (n values, nonzero = anchored): the rigid placement follows this region.

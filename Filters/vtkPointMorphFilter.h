@@ -260,7 +260,8 @@ public:
   /**
    * Refine every in-between frame at the scale of the point spacing (default on): each short edge
    * between neighbouring points takes its interpolated vector turned by the shell's local rotation, in
-   * one sparse solve per frame. Off: the shell's points as they are.
+   * one sparse solve per cached continuation state, interpolated between them. Off: the shell's points
+   * as they are.
    */
   vtkSetMacro(FineLevel, bool);
   vtkGetMacro(FineLevel, bool);

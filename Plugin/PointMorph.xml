@@ -411,7 +411,8 @@
           long_help="Refine every in-between frame at the scale of the point spacing: each short edge between neighbouring points takes its interpolated vector turned by the shell's local rotation.">
           Refine every in-between frame at the scale of the point spacing: each short edge between
           neighbouring points takes the vector interpolated between the inputs, turned by the shell's
-          local rotation, in one sparse solve per frame on a factor computed once per path. Bends
+          local rotation (one sparse solve per cached continuation state, on a factor computed once
+          per path; between the states their corrections are interpolated). Bends
           and areas then follow the inputs at the mesh's own scale. The ends stay exact. Off: the
           shell's points as they are.
         </Documentation>

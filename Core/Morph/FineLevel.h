@@ -62,6 +62,9 @@ Eigen::Matrix3d nearestRotation(const Eigen::Matrix3d& M);
  * 0.92 / 0.90 / 1.51 / 0.97 (horse-01), 0.95 / 0.95 / 1.52 / 1.11 (cat-05), 1.34 / 1.05 / 1.87 / 1.42
  * (arm), and bent a bar 6.6e-4 short (the default 2.8e-4).
  *
+ * MorphPlanImpl refines the cached continuation states only and interpolates their corrections between
+ * them (FrameEvaluation.cpp, refineFrame).
+ *
  * At t = 0 and t = 1 every term is met exactly by the source and the target, so the endpoints stay exact
  * (the filter does not even solve there). No triangles are read: a point cloud gets the same level.
  *
