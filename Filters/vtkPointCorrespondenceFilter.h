@@ -102,6 +102,17 @@ public:
   vtkBooleanMacro(PosesOfOneShape, bool);
   ///@}
 
+  ///@{
+  /**
+   * How many of the best rigid placements (distinct orientations, by their rigid residual) are each
+   * carried through the whole registration, the map that folds and stretches the surface least kept
+   * (default 3; 1 to 24; field data GlobalCandidate says which won). More tries a symmetric shape's
+   * mirror placements too, at one registration each. With LandmarkPairs one is carried.
+   */
+  vtkSetClampMacro(PlacementsTried, int, 1, 24);
+  vtkGetMacro(PlacementsTried, int);
+  ///@}
+
 protected:
   vtkPointCorrespondenceFilter();
   ~vtkPointCorrespondenceFilter() override;
@@ -113,6 +124,7 @@ protected:
   double CoverageRadius = 0.02;
   bool ScaleFromArea = false;
   bool PosesOfOneShape = false;
+  int PlacementsTried = 3;
   std::vector<int> Landmarks; // i0, j0, i1, j1, ...
 
 private:

@@ -101,6 +101,22 @@
         </Documentation>
       </IntVectorProperty>
 
+      <IntVectorProperty name="PlacementsTried" command="SetPlacementsTried" number_of_elements="1"
+        default_values="3" panel_visibility="advanced">
+        <IntRangeDomain name="range" min="1" max="24"/>
+        <Documentation
+          short_help="How many of the best rigid placements are each carried through the registration."
+          long_help="How many of the best rigid placements (distinct orientations) are each carried through the whole registration; the map that folds and stretches the surface least is kept.">
+          How many of the best rigid placements (distinct orientations, ranked by their rigid
+          residual) are each carried through the whole registration; the map that folds and
+          stretches the surface least is kept (field data GlobalCandidate says which). The rigid
+          residual alone cannot tell a horse's head from its tail: with 3 (the default) horse_ref
+          onto horse-03 lands 3.9% of the diagonal off, with 1 it lands head to tail (45.8%). More
+          also tries a symmetric shape's mirror placements, at the cost of one registration each.
+          With Landmark Pairs one is carried: their fit decides.
+        </Documentation>
+      </IntVectorProperty>
+
       <IntVectorProperty name="NumberOfNodes" command="SetNumberOfNodes" number_of_elements="1"
         default_values="0" panel_visibility="advanced">
         <IntRangeDomain name="range" min="0"/>

@@ -68,4 +68,23 @@ for source_file, target_file in PAIRS:
             ok.check(not said, "%s: a map %.1f%% off does not warn" % (label, 100 * error))
         Delete(pc)
 print("maps off by more than 5%% that warned: %d" % warned_wrong)
+
+# The global choice (PlacementsTried): horse_ref -> horse-03 in its own frame. With one placement, the
+# rigid residual's, the map is head to tail (measured 45.8% of the diagonal off); with the default 3
+# the second placement, which folds and stretches less, wins (3.87%).
+src = OpenDataFile(os.path.join(data, "horse/horse_ref.obj"))
+target_pd = servermanager.Fetch(OpenDataFile(os.path.join(data, "horse/horse-03.obj")))
+truth = pmt.points_of(target_pd)
+diag = pmt.diagonal(truth)
+sampled = pmt.producer(pmt.resample_surface(target_pd, 9000, 11))
+errors = {}
+for tried in (1, 3):
+    pc = PointCorrespondence(Input=src, Target=sampled, PlacementsTried=tried)
+    out = servermanager.Fetch(pc)
+    errors[tried] = np.linalg.norm(pmt.points_of(out) - truth, axis=1).mean() / diag
+    print("horse-03, PlacementsTried %d: mean error %.2f%%, GlobalCandidate %s" % (
+        tried, 100 * errors[tried], pmt.field_value(out, "GlobalCandidate")))
+    Delete(pc)
+ok.check(errors[1] > 0.3 and errors[3] < 0.06, "horse-03: one placement is head to tail (%.1f%%), three find the map (%.1f%%)"
+         % (100 * errors[1], 100 * errors[3]))
 ok.exit()
