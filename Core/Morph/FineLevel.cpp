@@ -65,13 +65,6 @@ void FineLevel::clear()
   *this = FineLevel();
 }
 
-std::size_t FineLevel::bytes() const
-{
-  return Source.size() * sizeof(Eigen::Vector3d) + Neighbours.size() * sizeof(std::uint32_t) +
-    Twin.size() * (sizeof(std::uint32_t) + sizeof(Eigen::Matrix3d) + sizeof(Eigen::Vector3d)) +
-    EdgeI.size() * (2 * sizeof(std::uint32_t) + 3 * sizeof(double) + 3 * sizeof(Eigen::Vector3d));
-}
-
 Status FineLevel::build(const Points& source, const Points& target)
 {
   clear();

@@ -79,8 +79,6 @@ public:
   void clear();
   /// Refine y (every point's frame position, in source order) in place at t in (0, 1).
   void refine(double t, Points& y) const;
-  /// Bytes kept (graph, vectors, not the factor).
-  std::size_t bytes() const;
 
 private:
   /// Rotation of the polar decomposition of the fit of y's neighbourhood of every point to the source's.

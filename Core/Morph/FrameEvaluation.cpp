@@ -338,7 +338,7 @@ Status MorphPlanImpl::refineFrame(double t, Frame& out)
     gatherFrame(out, y);
     const Points before = y;
     path.fine.refine(t, y);
-    addCorrection(out, y, before, 1.0);
+    addCorrection(out, y, before);
     return Status::success();
   }
   // The fine level's correction (refined minus unrefined frame) at every cached state, computed once
@@ -415,13 +415,13 @@ void MorphPlanImpl::gatherFrame(const Frame& out, Points& y) const
   }
 }
 
-// out.positions += weight (after - before) at this process's points.
-void MorphPlanImpl::addCorrection(Frame& out, const Points& after, const Points& before, double weight) const
+// out.positions += after - before at this process's points.
+void MorphPlanImpl::addCorrection(Frame& out, const Points& after, const Points& before) const
 {
   for (std::size_t j = 0; j < plan.output.size(); ++j)
   {
     const std::size_t p = plan.outputPoint(j);
-    const Eigen::Vector3d d = weight * (after[p] - before[p]);
+    const Eigen::Vector3d d = after[p] - before[p];
     for (int c = 0; c < 3; ++c)
     {
       out.positions[3 * j + c] += d[c];
@@ -436,15 +436,20 @@ Status MorphPlanImpl::computeFineCorrections()
   const std::size_t P = plan.source.size();
   std::vector<std::vector<Eigen::Vector3d>> corrections(
     std::size_t(N + 1), std::vector<Eigen::Vector3d>(P, Eigen::Vector3d::Zero()));
-  const bool energies = solver.computeEnergies;
-  solver.computeEnergies = false; // the states' positions only
+  // The states' positions only: no energies (restored however the loop ends).
+  struct RestoreEnergies
+  {
+    bool& flag;
+    const bool value;
+    ~RestoreEnergies() { flag = value; }
+  } restore{ solver.computeEnergies, solver.computeEnergies };
+  solver.computeEnergies = false;
   for (int k = 1; k < N; ++k)
   {
     const double tk = stepsByNeed() ? path.times[std::size_t(k)] : double(k) / N;
     Frame state;
     if (Status s = interpolatedFrame(tk, state, {}); !s)
     {
-      solver.computeEnergies = energies;
       return s;
     }
     Points y;
@@ -456,7 +461,6 @@ Status MorphPlanImpl::computeFineCorrections()
       corrections[std::size_t(k)][p] = refined[p] - y[p];
     }
   }
-  solver.computeEnergies = energies;
   path.fineCorrection = std::move(corrections);
   return Status::success();
 }

@@ -313,7 +313,7 @@ public:
   /// position through the reduce when the plan is spread over processes.
   Status refineFrame(double t, Frame& out);
   void gatherFrame(const Frame& out, Points& y) const;
-  void addCorrection(Frame& out, const Points& after, const Points& before, double weight) const;
+  void addCorrection(Frame& out, const Points& after, const Points& before) const;
   Status computeFineCorrections();
   Status finishFrame(Frame& out) const;
   void evaluateFrame(const std::vector<Eigen::Vector3d>& x, double t, Frame& out) const;

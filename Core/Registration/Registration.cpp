@@ -191,9 +191,8 @@ Status registerGuarded(const std::vector<double>& sourceXyz, const std::vector<d
     RegistrationResult trial = result;
     const double lo = 0.15 + 0.85 * double(k) / double(tries),
                  hi = 0.15 + 0.85 * double(k + 1) / double(tries);
-    if (Status s = registerFrom(starts[k], source, sourceNormals, target, landmarks, options, trial,
-          [&progress, lo, hi](
-            double f, const char* stage) { return report(progress, lo + (hi - lo) * f, stage); });
+    if (Status s =
+          registerFrom(starts[k], source, sourceNormals, target, landmarks, options, trial, share(lo, hi));
         !s)
     {
       return s;

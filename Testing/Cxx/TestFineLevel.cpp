@@ -12,6 +12,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <memory>
 #include <random>
 
 using namespace pointmorph;
@@ -28,6 +29,33 @@ Eigen::Matrix3d svdRotation(const Eigen::Matrix3d& M)
   }
   return U * svd.matrixV().transpose();
 }
+
+Points toPoints(const std::vector<double>& xyz)
+{
+  Points p;
+  for (std::size_t i = 0; i + 2 < xyz.size(); i += 3)
+  {
+    p.emplace_back(xyz[i], xyz[i + 1], xyz[i + 2]);
+  }
+  return p;
+}
+
+// The bar 40 x 8 bent by 180 degrees, and its plan with the target set.
+struct BentBar
+{
+  shapes::Mesh bar = shapes::barGrid(40, 8, 1.0, 0.2);
+  shapes::Points target = shapes::bendBar(bar.points, 3.14159265358979323846);
+  std::unique_ptr<MorphPlan> plan;
+  BentBar()
+  {
+    Status st;
+    plan = MorphPlan::build(bar.points, GeometryOptions(), st);
+    if (plan && !plan->setTarget(target))
+    {
+      plan.reset();
+    }
+  }
+};
 
 double maxDistance(const Points& a, const Points& b)
 {
@@ -47,11 +75,7 @@ struct RigidPair
   Eigen::Vector3d move{ 0.3, -1.2, 2.0 };
   RigidPair()
   {
-    const std::vector<double> xyz = shapes::sphere(1.0, 0.08);
-    for (std::size_t i = 0; i + 2 < xyz.size(); i += 3)
-    {
-      source.emplace_back(xyz[i], xyz[i + 1], xyz[i + 2]);
-    }
+    source = toPoints(shapes::sphere(1.0, 0.08));
     for (const auto& p : source)
     {
       target.push_back(turn * p + move);
@@ -99,7 +123,7 @@ TEST(TestFineLevel, NearestRotationIsThePolarRotation)
   }
   // Measured 6.4e-10 (near-equal singular values: the closed-form eigenvectors are the least accurate
   // there, and the rotation depends on them least) and 1.1e-15.
-  EXPECT_LT(worst, 1e-8);
+  EXPECT_LT(worst, 5e-9);
   EXPECT_LT(worstDet, 1e-13);
   // Degenerate input: no direction at all, or one.
   EXPECT_TRUE(nearestRotation(Eigen::Matrix3d::Zero()).allFinite());
@@ -181,12 +205,10 @@ TEST(TestFineLevel, IsAFrameStageThatKeepsThePath)
 {
   // The bar 40 x 8 bent by 180 degrees. Turning the fine level off and on again re-solves nothing (no
   // factorisation), changes the in-between frames only, and leaves both ends exact.
-  const shapes::Mesh bar = shapes::barGrid(40, 8, 1.0, 0.2);
-  const shapes::Points target = shapes::bendBar(bar.points, 3.14159265358979323846);
-  Status st;
-  auto plan = MorphPlan::build(bar.points, GeometryOptions(), st);
-  ASSERT_TRUE(plan) << st.message;
-  ASSERT_TRUE(plan->setTarget(target));
+  const BentBar bent;
+  ASSERT_TRUE(bent.plan);
+  MorphPlan* plan = bent.plan.get();
+  const shapes::Points& target = bent.target;
   Frame withFine, end, start;
   ASSERT_TRUE(plan->frame(0.5, withFine));
   ASSERT_TRUE(plan->frame(1.0, end));
@@ -208,8 +230,8 @@ TEST(TestFineLevel, IsAFrameStageThatKeepsThePath)
     moved = std::max(moved, std::abs(shell.positions[i] - withFine.positions[i]));
     toTarget = std::max(toTarget, std::abs(end.positions[i] - target[i]));
   }
-  const double diag = shapes::diagonal(bar.points);
-  // Measured: the fine level moves the mid-frame by 1.4e-4 of the diagonal; the end is the target to 5e-16.
+  const double diag = shapes::diagonal(bent.bar.points);
+  // Measured: the fine level moves the mid-frame by 1.3e-4 of the diagonal; the end is the target to 5e-16.
   std::printf("fine level moves the mid-frame by %.2g of the diagonal; end to target %.2g\n", moved / diag,
     toTarget / diag);
   EXPECT_GT(moved / diag, 1e-6);
@@ -228,28 +250,12 @@ TEST(TestFineLevel, CorrectionsAreExactAtTheStatesAndInterpolatedBetween)
   // level of the shell's frame exactly; at t = 0.5, between states, it is the Hermite interpolation of
   // the states' corrections, close to the exact refinement. Compared centred (the rigid placement
   // follows each frame's own centroid).
-  const shapes::Mesh bar = shapes::barGrid(40, 8, 1.0, 0.2);
-  const shapes::Points target = shapes::bendBar(bar.points, 3.14159265358979323846);
-  Status st;
-  auto plan = MorphPlan::build(bar.points, GeometryOptions(), st);
-  ASSERT_TRUE(plan) << st.message;
-  ASSERT_TRUE(plan->setTarget(target));
-  Points source, targetPoints;
-  for (std::size_t i = 0; i + 2 < bar.points.size(); i += 3)
-  {
-    source.emplace_back(bar.points[i], bar.points[i + 1], bar.points[i + 2]);
-    targetPoints.emplace_back(target[i], target[i + 1], target[i + 2]);
-  }
+  const BentBar bent;
+  ASSERT_TRUE(bent.plan);
+  MorphPlan* plan = bent.plan.get();
   FineLevel fine;
-  ASSERT_TRUE(fine.build(source, targetPoints));
-  const auto points = [](const Frame& f) {
-    Points p;
-    for (std::size_t i = 0; i + 2 < f.positions.size(); i += 3)
-    {
-      p.emplace_back(f.positions[i], f.positions[i + 1], f.positions[i + 2]);
-    }
-    return p;
-  };
+  ASSERT_TRUE(fine.build(toPoints(bent.bar.points), toPoints(bent.target)));
+  const auto points = [](const Frame& f) { return toPoints(f.positions); };
   const auto centred = [](Points p) {
     Eigen::Vector3d c = Eigen::Vector3d::Zero();
     for (const auto& x : p)
@@ -263,7 +269,7 @@ TEST(TestFineLevel, CorrectionsAreExactAtTheStatesAndInterpolatedBetween)
     }
     return p;
   };
-  const double diag = shapes::diagonal(bar.points);
+  const double diag = shapes::diagonal(bent.bar.points);
   double offAt[2] = { 0.0, 0.0 }, correction[2] = { 0.0, 0.0 };
   const double times[2] = { 0.4, 0.5 };
   for (int k = 0; k < 2; ++k)
