@@ -2,6 +2,11 @@
 
 #include "vtkDataArray.h"
 #include "vtkFieldData.h"
+#include "vtkInformation.h"
+#include "vtkInformationDoubleVectorKey.h"
+#include "vtkInformationInformationVectorKey.h"
+#include "vtkInformationVector.h"
+#include "vtkNew.h"
 #include "vtkPointData.h"
 #include "vtkPointSet.h"
 
@@ -108,6 +113,34 @@ vtkSmartPointer<vtkDoubleArray> LogArray(const char* name, const std::vector<dou
     array->SetValue(static_cast<vtkIdType>(i), std::log10(std::max(values[i], floor)));
   }
   return array;
+}
+
+void ReportPathRange(vtkDataArray* array, double lo, double hi)
+{
+  if (array->GetNumberOfComponents() != 1 || !(lo <= hi))
+  {
+    return; // a single range is only meaningful for one component; a NaN range is not reported
+  }
+  double range[2] = { lo, hi };
+  const vtkIdType n = array->GetNumberOfTuples();
+  for (vtkIdType i = 0; i < n; ++i)
+  {
+    const double v = array->GetComponent(i, 0);
+    if (std::isfinite(v))
+    {
+      range[0] = std::min(range[0], v);
+      range[1] = std::max(range[1], v);
+    }
+  }
+  vtkInformation* info = array->GetInformation();
+  for (vtkInformationInformationVectorKey* key :
+    { vtkDataArray::PER_COMPONENT(), vtkDataArray::PER_FINITE_COMPONENT() })
+  {
+    vtkNew<vtkInformationVector> perComponent;
+    perComponent->SetNumberOfInformationObjects(1);
+    perComponent->GetInformationObject(0)->Set(vtkDataArray::COMPONENT_RANGE(), range, 2);
+    info->Set(key, perComponent);
+  }
 }
 
 void AddFieldRange(vtkFieldData* fd, const char* name, double lo, double hi)

@@ -34,6 +34,14 @@ double LogFloor(const double range[2]);
 /// log10(max(e, floor)) of each value.
 vtkSmartPointer<vtkDoubleArray> LogArray(const char* name, const std::vector<double>& values, double floor);
 
+/// Makes a one-component array report the path's range [lo, hi] as its range (vtkDataArray::GetRange
+/// and GetFiniteRange, so ParaView's colour maps, Information panel and range domains), widened to the
+/// array's own extremes where they lie outside. ParaView rescales a colour map to the range it is told
+/// at Apply, which is t = 0, where every energy is 0: with the path's range the colours hold over the
+/// whole morph without any step by the user. It seeds the cache VTK keeps for GetRange (the
+/// per-component range keys of the array's information); a later Modified() of the array clears it.
+void ReportPathRange(vtkDataArray* array, double lo, double hi);
+
 /// A field array of one tuple of two components (a range).
 void AddFieldRange(vtkFieldData* fd, const char* name, double lo, double hi);
 

@@ -156,17 +156,37 @@ void vtkPointMorphFilter::FillOutput(vtkPointSet* source, double t, pointmorph::
   const std::pair<const char*, std::vector<double>*> energies[] = { { "StretchingEnergy",
                                                                       &frame.stretchingEnergy },
     { "BendingEnergy", &frame.bendingEnergy }, { "ResidualEnergy", &frame.residualEnergy } };
+  // The energies report the path's range as their own (ReportPathRange), so that a colour map set at
+  // Apply (t = 0, where every energy is 0) spans the whole morph.
+  const std::pair<const char*, const double*> pathRanges[] = { { "StretchingEnergy",
+                                                                 frame.stretchingEnergyRange },
+    { "BendingEnergy", frame.bendingEnergyRange } };
   if (physical && this->ComputeEnergies && frame.stretchingEnergy.size() == n)
   {
-    outPD->AddArray(
-      LogArray("LogStretchingEnergy", frame.stretchingEnergy, LogFloor(frame.stretchingEnergyRange)));
-    outPD->AddArray(LogArray("LogBendingEnergy", frame.bendingEnergy, LogFloor(frame.bendingEnergyRange)));
+    const std::vector<double>* values[] = { &frame.stretchingEnergy, &frame.bendingEnergy };
+    for (int k = 0; k < 2; ++k)
+    {
+      const double* range = pathRanges[k].second;
+      const double floor = LogFloor(range);
+      auto logArray = LogArray((std::string("Log") + pathRanges[k].first).c_str(), *values[k], floor);
+      ReportPathRange(
+        logArray, std::log10(std::max(range[0], floor)), std::log10(std::max(range[1], floor)));
+      outPD->AddArray(logArray);
+    }
   }
   for (const auto& [name, values] : energies)
   {
     if (physical && this->ComputeEnergies && values->size() == n)
     {
-      outPD->AddArray(MoveToArray(name, 1, std::move(*values)));
+      auto array = MoveToArray(name, 1, std::move(*values));
+      for (const auto& [rangeName, range] : pathRanges)
+      {
+        if (std::string(rangeName) == name)
+        {
+          ReportPathRange(array, range[0], range[1]);
+        }
+      }
+      outPD->AddArray(array);
     }
   }
 
@@ -180,11 +200,8 @@ void vtkPointMorphFilter::FillOutput(vtkPointSet* source, double t, pointmorph::
       AddFieldValue(fd, "TotalStretchingEnergy", frame.totalStretchingEnergy);
       AddFieldValue(fd, "TotalBendingEnergy", frame.totalBendingEnergy);
       AddFieldValue(fd, "TotalResidualEnergy", frame.totalResidualEnergy);
-      // The path's range (the same in every frame): for a colour map that holds over the whole morph.
-      const std::pair<const char*, const double*> ranges[] = {
-        { "StretchingEnergy", frame.stretchingEnergyRange }, { "BendingEnergy", frame.bendingEnergyRange }
-      };
-      for (const auto& [name, range] : ranges)
+      // The path's range (the same in every frame), for scripts that set a colour map themselves.
+      for (const auto& [name, range] : pathRanges)
       {
         const double floor = LogFloor(range);
         AddFieldRange(fd, (std::string(name) + "Range").c_str(), range[0], range[1]);
