@@ -47,7 +47,9 @@
  * ComputeEnergies, TotalStretchingEnergy, TotalBendingEnergy and TotalResidualEnergy, and the path's ranges
  * StretchingEnergyRange, BendingEnergyRange (two components: the smallest value and the 99th percentile over
  * all points of the cached continuation states, the same in every frame: a colour range for the whole morph)
- * and LogStretchingEnergyRange, LogBendingEnergyRange (the same for the log arrays).
+ * and LogStretchingEnergyRange, LogBendingEnergyRange (the same for the log arrays). The four energy point
+ * arrays report the path's range as their data range (GetRange, widened to the frame's own extremes;
+ * ReportPathRange in PointMorphArrays.h), so that ParaView's colour map set at Apply, t = 0, spans the path.
  * With CountSelfIntersections (both methods, meshes only) also the field value SelfIntersections and
  * the cell array SelfIntersecting (see CountSelfIntersections).
  * The output's DATA_TIME_STEP is the requested time.

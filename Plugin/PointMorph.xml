@@ -33,7 +33,10 @@
         in every frame (a colour range for the whole morph, already known at t = 0 where every
         energy is 0; the percentile keeps a few hot spots from flattening the rest);
         LogStretchingEnergyRange and LogBendingEnergyRange, the same for the log arrays (six
-        decades up to the log of the top);
+        decades up to the log of the top). The four energy point arrays report these ranges as
+        their data ranges (widened to a frame's own extremes), so a colour map set at t = 0 spans
+        the morph. The line chart of Plot Global Variables Over Time shows the three totals by
+        default; the other field arrays are in its series list, unticked;
         Solves, the number of linear solves spent on this frame: 0 when it is served from the
         cached continuation path (the default: every frame after the first), positive only when
         a frame is refined by Gauss-Newton iterations at t. The continuation itself runs once,

@@ -1,7 +1,7 @@
 """README.md's pvpython block ("Using the plugin"), run exactly as written: it is taken from the
 README, not copied here, and run in a folder where `build` and `Data` are links to this build and
 to the sources' Data/, as they are at the repository root after the build. Afterwards the colour map
-holds the path's LogBendingEnergyRange, the screenshot exists and Plot Global Variables Over Time
+holds the path's LogBendingEnergyRange (set by ColorBy alone), the screenshot exists and Plot Global Variables Over Time
 has the totals for the 101 time steps."""
 import os
 import re
@@ -29,11 +29,14 @@ exec(compile(code, "README.md", "exec"), ns)
 
 r = ns["m"].FieldData["LogBendingEnergyRange"]
 lo, hi = r.GetRange(0)[0], r.GetRange(1)[0]
-points = ns["lut"].RGBPoints
+from paraview import simple  # noqa: E402
+
+points = simple.GetColorTransferFunction("LogBendingEnergy").RGBPoints
 print("LogBendingEnergyRange [%.4f, %.4f]; colour map [%.4f, %.4f]" % (lo, hi, points[0], points[-4]))
+# ColorBy alone: the array reports the path's range as its own (ParaView's view time is 0 there,
+# where every energy is 0, so the map is exactly the path's six decades).
 ok.check(hi - lo > 5.99 and points[0] == lo and points[-4] == hi,
-         "the colour map holds the path's six-decade log range")
-ok.check(ns["lut"].AutomaticRescaleRangeMode == "Never", "automatic rescale is off")
+         "ColorBy alone gives the colour map the path's six-decade log range")
 shot = os.path.join(root, "morph_t0.5.png")
 ok.check(os.path.exists(shot) and os.path.getsize(shot) > 1000, "wrote morph_t0.5.png")
 from paraview import servermanager  # noqa: E402
