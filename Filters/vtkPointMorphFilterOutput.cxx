@@ -158,9 +158,9 @@ void vtkPointMorphFilter::FillOutput(vtkPointSet* source, double t, pointmorph::
     { "BendingEnergy", &frame.bendingEnergy }, { "ResidualEnergy", &frame.residualEnergy } };
   // The energies report the path's range as their own (ReportPathRange), so that a colour map set at
   // Apply (t = 0, where every energy is 0) spans the whole morph.
-  const std::pair<const char*, const double*> pathRanges[] = { { "StretchingEnergy",
-                                                                 frame.stretchingEnergyRange },
-    { "BendingEnergy", frame.bendingEnergyRange } };
+  const std::pair<const char*, const double*> pathRanges[] = {
+    { "StretchingEnergy", frame.stretchingEnergyRange }, { "BendingEnergy", frame.bendingEnergyRange }
+  };
   if (physical && this->ComputeEnergies && frame.stretchingEnergy.size() == n)
   {
     const std::vector<double>* values[] = { &frame.stretchingEnergy, &frame.bendingEnergy };
@@ -169,8 +169,7 @@ void vtkPointMorphFilter::FillOutput(vtkPointSet* source, double t, pointmorph::
       const double* range = pathRanges[k].second;
       const double floor = LogFloor(range);
       auto logArray = LogArray((std::string("Log") + pathRanges[k].first).c_str(), *values[k], floor);
-      ReportPathRange(
-        logArray, std::log10(std::max(range[0], floor)), std::log10(std::max(range[1], floor)));
+      ReportPathRange(logArray, std::log10(std::max(range[0], floor)), std::log10(std::max(range[1], floor)));
       outPD->AddArray(logArray);
     }
   }

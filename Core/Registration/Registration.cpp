@@ -208,6 +208,10 @@ Status registerGuarded(const std::vector<double>& sourceXyz, const std::vector<d
   }
   best.globalCandidates = int(tries);
   result = std::move(best);
+  if (landmarks.empty())
+  {
+    untwistSymmetricSource(source, target, options, result);
+  }
   return report(progress, 1.0, "registration") ? Status::success() : Status::cancelled();
 }
 
@@ -321,7 +325,57 @@ Status registerFrom(const Similarity& start, const Points& source, const std::ve
     return s;
   }
 
-  // Measures: distance of each output point to the target, nearest target id, coverage.
+  measureMap(source, registered, target, options, result);
+  result.rotation = start.rotation;
+  result.sourceCentre = start.centre;
+  result.translation = start.translation;
+  return Status::success();
+}
+} // namespace
+
+void measureMapStretch(const Points& source, const Points& output, RegistrationResult& result)
+{
+  // Per point: the mean |ln(l_out / l_source) - ln s| over the edges to its MapStretchNeighbours nearest
+  // source points, s the median ratio over all those edges (the map's overall scale).
+  const std::size_t n = source.size();
+  const int k = int(std::min<std::size_t>(MapStretchNeighbours, n > 0 ? n - 1 : 0));
+  result.mapStretch.assign(n, 0.0);
+  if (k < 1)
+  {
+    return;
+  }
+  std::vector<std::size_t> nearest;
+  std::vector<double> d2;
+  nearestOthers(source, k, nearest, d2);
+  std::vector<double> logs(n * std::size_t(k), 0.0);
+  for (std::size_t e = 0; e < logs.size(); ++e)
+  {
+    const std::size_t i = e / std::size_t(k);
+    const double l0 = std::sqrt(d2[e]), l1 = (output[nearest[e]] - output[i]).norm();
+    logs[e] = l0 > 0.0 && l1 > 0.0 ? std::log(l1 / l0) : 0.0;
+  }
+  std::vector<double> sorted = logs;
+  std::nth_element(sorted.begin(), sorted.begin() + std::ptrdiff_t(sorted.size() / 2), sorted.end());
+  const double scale = sorted[sorted.size() / 2];
+  for (std::size_t i = 0; i < n; ++i)
+  {
+    double sum = 0.0;
+    for (int e = 0; e < k; ++e)
+    {
+      sum += std::abs(logs[i * std::size_t(k) + std::size_t(e)] - scale);
+    }
+    result.mapStretch[i] = sum / double(k);
+  }
+  sorted = result.mapStretch;
+  std::nth_element(sorted.begin(), sorted.begin() + std::ptrdiff_t(n / 2), sorted.end());
+  result.mapStretchMedian = sorted[n / 2];
+}
+
+/// The map's measures (RegistrationResult): each output point's distance to the target and nearest
+/// target id, coverage and its far tail, the map's stretch. The output positions are copied in.
+void measureMap(const Points& source, const Points& registered, const TargetSurface& target,
+  const RegistrationOptions& options, RegistrationResult& result)
+{
   const std::size_t n = source.size(), m = target.points.size();
   result.positions.resize(3 * n);
   result.targetDistance.resize(n);
@@ -367,49 +421,83 @@ Status registerFrom(const Similarity& start, const Points& source, const std::ve
   result.targetToOutput99 = sortedBack[p99] / target.diagonal;
   result.targetToOutputMax = *std::max_element(back.begin(), back.end()) / target.diagonal;
   measureMapStretch(source, registered, result);
-  result.rotation = start.rotation;
-  result.sourceCentre = start.centre;
-  result.translation = start.translation;
-  return Status::success();
 }
-} // namespace
 
-void measureMapStretch(const Points& source, const Points& output, RegistrationResult& result)
+bool untwistSymmetricSource(const Points& source, const TargetSurface& target,
+  const RegistrationOptions& options, RegistrationResult& result)
 {
-  // Per point: the mean |ln(l_out / l_source) - ln s| over the edges to its MapStretchNeighbours nearest
-  // source points, s the median ratio over all those edges (the map's overall scale).
+  const Eigen::Matrix3d& R = result.rotation;
+  const double angle = std::acos(std::max(-1.0, std::min(1.0, 0.5 * (R.trace() - 1.0))));
   const std::size_t n = source.size();
-  const int k = int(std::min<std::size_t>(MapStretchNeighbours, n > 0 ? n - 1 : 0));
-  result.mapStretch.assign(n, 0.0);
-  if (k < 1)
+  if (!(angle > UntwistAngle) || n < 16 || result.positions.size() != 3 * n)
   {
-    return;
+    return false;
   }
-  std::vector<std::size_t> nearest;
+  const PointIndex index(source);
+  // The turn about the placement's centre, inverted: where source point i must be read for the map
+  // to carry no turn.
+  Points at(n);
+  double spacing = 0.0, off = 0.0;
+  std::vector<std::size_t> idx;
   std::vector<double> d2;
-  nearestOthers(source, k, nearest, d2);
-  std::vector<double> logs(n * std::size_t(k), 0.0);
-  for (std::size_t e = 0; e < logs.size(); ++e)
-  {
-    const std::size_t i = e / std::size_t(k);
-    const double l0 = std::sqrt(d2[e]), l1 = (output[nearest[e]] - output[i]).norm();
-    logs[e] = l0 > 0.0 && l1 > 0.0 ? std::log(l1 / l0) : 0.0;
-  }
-  std::vector<double> sorted = logs;
-  std::nth_element(sorted.begin(), sorted.begin() + std::ptrdiff_t(sorted.size() / 2), sorted.end());
-  const double scale = sorted[sorted.size() / 2];
   for (std::size_t i = 0; i < n; ++i)
   {
-    double sum = 0.0;
-    for (int e = 0; e < k; ++e)
-    {
-      sum += std::abs(logs[i * std::size_t(k) + std::size_t(e)] - scale);
-    }
-    result.mapStretch[i] = sum / double(k);
+    at[i] = result.sourceCentre + R.transpose() * (source[i] - result.sourceCentre);
+    index.nearest(source[i], 2, idx, d2);
+    spacing += std::sqrt(d2.back());
+    index.nearest(at[i], 1, idx, d2);
+    off += std::sqrt(d2[0]);
   }
-  sorted = result.mapStretch;
-  std::nth_element(sorted.begin(), sorted.begin() + std::ptrdiff_t(n / 2), sorted.end());
-  result.mapStretchMedian = sorted[n / 2];
+  if (!(off <= UntwistFit * spacing))
+  {
+    return false; // the turned source is not the source: its orientation is a property of its shape
+  }
+  // The map read at the turned points by a weighted linear fit over the 8 nearest source points, in
+  // their tangent plane (a weighted mean alone flattens the map between samples: on the sphere ->
+  // spot the median stretch rose from 0.24 to 0.32), then put back on the target's tangent plane.
+  Points composed(n);
+  for (std::size_t i = 0; i < n; ++i)
+  {
+    index.nearest(at[i], 8, idx, d2);
+    const std::size_t k = idx.size();
+    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+    for (const std::size_t j : idx)
+    {
+      mean += source[j];
+    }
+    mean /= double(k);
+    Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
+    for (const std::size_t j : idx)
+    {
+      scatter += (source[j] - mean) * (source[j] - mean).transpose();
+    }
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> tangent(scatter);
+    const Eigen::Vector3d e1 = tangent.eigenvectors().col(2), e2 = tangent.eigenvectors().col(1);
+    const double h2 = std::max(d2.back(), 1e-300);
+    Eigen::Matrix3d A = Eigen::Matrix3d::Zero();
+    Eigen::Matrix3d B = Eigen::Matrix3d::Zero(); // rows: 1, u, v; columns: x, y, z of the map
+    for (std::size_t m = 0; m < k; ++m)
+    {
+      const Eigen::Vector3d d = source[idx[m]] - at[i];
+      const Eigen::Vector3d basis(1.0, d.dot(e1), d.dot(e2));
+      const double w = std::exp(-d2[m] / h2);
+      A += w * basis * basis.transpose();
+      B += w * basis * Eigen::Vector3d(&result.positions[3 * idx[m]]).transpose();
+    }
+    A.diagonal().tail<2>().array() += 1e-9 * h2 * (A(0, 0) + 1e-300);
+    Eigen::Vector3d y = A.ldlt().solve(B).row(0).transpose(); // the fit at u = v = 0: at[i] itself
+    if (!y.allFinite())
+    {
+      y = Eigen::Vector3d(&result.positions[3 * idx[0]]);
+    }
+    double dd;
+    const std::size_t j = target.nearest(y, dd);
+    const Eigen::Vector3d nt = target.normals[j];
+    composed[i] = y - (y - target.points[j]).dot(nt) * nt;
+  }
+  measureMap(source, composed, target, options, result);
+  result.rotation.setIdentity();
+  return true;
 }
 
 Status registerSurfaces(const std::vector<double>& source, const std::vector<double>& sourceNormals,

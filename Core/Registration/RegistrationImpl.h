@@ -114,5 +114,22 @@ double boundingDiagonal(const Points& points);
 /// The map's local stretch (Registration.cpp): result.mapStretch and mapStretchMedian from the source
 /// points and where they landed.
 void measureMapStretch(const Points& source, const Points& output, RegistrationResult& result);
+/// Every measure of a map (Registration.cpp): distances and nearest ids to the target, coverage and its
+/// far tail, the stretch; copies the output positions into result.
+void measureMap(const Points& source, const Points& registered, const TargetSurface& target,
+  const RegistrationOptions& options, RegistrationResult& result);
+/// A source that its placement's rotation maps onto itself (a sphere: its rotation is not a property
+/// of its shape, and ICP turns it freely, by which sample lands where) gets the map composed with the
+/// inverse turn: output point i becomes the map's value where the turn takes source point i, read by
+/// inverse-distance weights from the nearest source points. The image is the same surface; the morph
+/// then has no turn to interpolate that the shapes did not ask for. Measured on a 96 x 96 sphere ->
+/// spot: the body turned 117 degrees over the path. A source the turn does not map onto itself (its
+/// turned points farther than UntwistFit of its point spacing from it, on average) keeps its map.
+/// Returns whether it composed.
+bool untwistSymmetricSource(const Points& source, const TargetSurface& target,
+  const RegistrationOptions& options, RegistrationResult& result);
+constexpr double UntwistFit = 1.0;
+/// Turns below this (radians) are left alone.
+constexpr double UntwistAngle = 0.05;
 
 } // namespace pointmorph

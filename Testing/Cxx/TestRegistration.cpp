@@ -5,6 +5,8 @@
 #include "Registration.h"
 #include "Shapes.h"
 
+#include <Eigen/LU>
+#include <Eigen/SVD>
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -222,15 +224,43 @@ TEST(Registration, SphereToSpot)
   POINTMORPH_REQUIRE_DATA(shapes::readObj(shapes::dataPath("single/spot.obj"), spot), "single/spot.obj");
   RegistrationResult r;
   const double agreement = sphereOnto(spot, {}, r);
-  EXPECT_LE(r.meanResidual, 1e-3);       // the bound (measured 2.4e-4)
-  EXPECT_LE(r.meanTargetToOutput, 0.01); // the bound (measured 6.3e-3)
-  EXPECT_GE(agreement, 0.99);            // the bound (measured 1.0000)
+  EXPECT_LE(r.meanResidual, 1e-3);       // the bound (measured 2.6e-4)
+  EXPECT_LE(r.meanTargetToOutput, 0.01); // the bound (measured 6.4e-3)
+  EXPECT_GE(agreement, 0.99);            // the bound (measured 0.9998)
+  // A sphere has no orientation of its own: the map carries no turn (untwistSymmetricSource), so the
+  // morph does not swing. The best rotation from the sphere onto the output (Kabsch about the
+  // centroids), measured 0.72 degrees; the rigid start's own turn was 97 degrees (1.68 rad).
+  const shapes::Mesh sphere = shapes::cubeSphere(30);
+  const std::size_t n = sphere.points.size() / 3;
+  Eigen::Vector3d ca = Eigen::Vector3d::Zero(), cb = Eigen::Vector3d::Zero();
+  for (std::size_t i = 0; i < n; ++i)
+  {
+    ca += Eigen::Vector3d(&sphere.points[3 * i]) / double(n);
+    cb += Eigen::Vector3d(&r.positions[3 * i]) / double(n);
+  }
+  Eigen::Matrix3d cross = Eigen::Matrix3d::Zero();
+  for (std::size_t i = 0; i < n; ++i)
+  {
+    cross +=
+      (Eigen::Vector3d(&r.positions[3 * i]) - cb) * (Eigen::Vector3d(&sphere.points[3 * i]) - ca).transpose();
+  }
+  const Eigen::JacobiSVD<Eigen::Matrix3d> svd(cross, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  Eigen::Matrix3d turn = svd.matrixU() * svd.matrixV().transpose();
+  if (turn.determinant() < 0.0)
+  {
+    turn = svd.matrixU() * Eigen::Vector3d(1, 1, -1).asDiagonal() * svd.matrixV().transpose();
+  }
+  const double degrees = std::acos(std::max(-1.0, std::min(1.0, 0.5 * (turn.trace() - 1.0)))) * 180.0 / M_PI;
+  std::printf("sphere -> spot: the map turns the sphere by %.2f degrees\n", degrees);
+  EXPECT_TRUE(r.rotation.isIdentity(0.0));
+  EXPECT_LE(degrees, 5.0);
 }
 
 // A sphere onto the bunny: the non-rigid stage leaves folds at the ears' roots and the neck (normals
 // agree at 98.13%, 38 points facing against every nearest target normal); the fold removal smooths
-// them out on the target: 99.02%, the 99% (target-to-output 6.2e-3 -> 6.8e-3, coverage 97.4% ->
-// 96.2%). The bound holds the measured level; the gain (0.89 points) must stay.
+// them out on the target: 99.24% (99.02% before the map lost its turn, Correspondence.md), the 99%
+// (target-to-output 6.2e-3 -> 6.8e-3, coverage 97.4% -> 96.2%). The bound holds the measured level; the gain
+// (0.89 points) must stay.
 TEST(Registration, SphereToBunnyFoldRemoval)
 {
   shapes::Mesh bunny;
