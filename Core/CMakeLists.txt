@@ -29,7 +29,7 @@ pointmorph_core_library(PointMorphShell
 
 pointmorph_core_library(PointMorphMorph
   SOURCES Morph/PlanSetup.cpp Morph/Continuation.cpp Morph/StepControl.cpp Morph/ModelControl.cpp
-    Morph/PathCaches.cpp Morph/FrameEvaluation.cpp Morph/FineLevel.cpp Morph/MorphPlan.cpp
+    Morph/PathCaches.cpp Morph/FrameEvaluation.cpp Morph/FineLevel.cpp Morph/MorphPlan.cpp Morph/KeyframeTiming.cpp
   USES PointMorphShell)
 
 pointmorph_core_library(PointMorphRegistration

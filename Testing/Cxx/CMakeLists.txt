@@ -28,7 +28,8 @@ set(core_tests
   TestParameterDomains
   TestRegistration
   TestDistribution
-  TestFineLevel)
+  TestFineLevel
+  TestKeyframeTiming)
 foreach (t IN LISTS core_tests)
   add_executable(${t} ${t}.cpp)
   target_link_libraries(${t} PRIVATE PointMorphCore PointMorphTestShapes GTest::gtest_main)
