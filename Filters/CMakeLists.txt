@@ -10,7 +10,7 @@
 # vtkPointMorphFilterOutput.cxx).
 vtk_module_add_module(PointMorph::Filters
   FORCE_STATIC
-  CLASSES vtkPointMorphFilter vtkPointCorrespondenceFilter
+  CLASSES vtkPointMorphFilter vtkPointCorrespondenceFilter vtkPhysicalTemporalInterpolator
   SOURCES vtkPointMorphFilterInputs.cxx vtkPointMorphFilterOutput.cxx PointMorphArrays.cxx PointMorphMesh.cxx
     PointMorphPieces.cxx vtkPointMorphSelfIntersections.cxx
   PRIVATE_HEADERS vtkPointMorphFilterInternals.h PointMorphArrays.h PointMorphInputStamp.h PointMorphProgress.h

@@ -17,7 +17,7 @@ paraview_add_plugin(PointMorph
   VERSION "${PROJECT_VERSION}"
   MODULES PointMorph::Filters
   MODULE_FILES "${CMAKE_CURRENT_SOURCE_DIR}/../Filters/vtk.module"
-  SERVER_MANAGER_XML PointMorph.xml PointCorrespondence.xml
+  SERVER_MANAGER_XML PointMorph.xml PointCorrespondence.xml PhysicalTemporalInterpolator.xml
   SOURCES ${_pm_chart_defaults}
   XML_DOCUMENTATION ON) # unless the top-level CMakeLists.txt found no Qt help tools
 if (_pm_chart_defaults)

@@ -78,6 +78,8 @@ pointmorph_python_test(PointMorph.Python.Plugin "${_dir}/TestPointMorphPlugin.py
 pointmorph_python_test(PointMorph.Python.Bar "${_dir}/TestPointMorphBar.py")
 pointmorph_python_test(PointMorph.Python.Normals "${_dir}/TestPointMorphNormals.py")
 pointmorph_python_test(PointMorph.Python.Materials "${_dir}/TestPointMorphMaterials.py")
+# The Physical Temporal Interpolator on strip series with exact in-betweens; its bad inputs (issue 26).
+pointmorph_python_test(PointMorph.Python.TemporalInterpolator "${_dir}/TestPhysicalTemporalInterpolator.py")
 pointmorph_python_test(PointMorph.Python.Linear "${_dir}/TestPointMorphLinear.py")
 pointmorph_python_test(PointMorph.Python.BadInput "${_dir}/TestPointMorphBadInput.py")
 pointmorph_python_test(PointMorph.Python.Caching "${_dir}/TestPointMorphCaching.py")

@@ -1,0 +1,396 @@
+// vtkPhysicalTemporalInterpolator: a keyframe series morphed segment by segment (one vtkPointMorphFilter
+// each), each segment's time warped so that the motion is continuous through the keyframes (Core's
+// keyframeWarps). The filter converts times and delegates: the morph is Point Morph's.
+#include "vtkPhysicalTemporalInterpolator.h"
+
+#include "vtkCallbackCommand.h"
+#include "vtkDataObject.h"
+#include "vtkDoubleArray.h"
+#include "vtkFieldData.h"
+#include "vtkInformation.h"
+#include "vtkInformationVector.h"
+#include "vtkIntArray.h"
+#include "vtkObjectFactory.h"
+#include "vtkPointMorphFilter.h"
+#include "vtkPointSet.h"
+#include "vtkPoints.h"
+#include "vtkPolyData.h"
+#include "vtkSmartPointer.h"
+#include "vtkStreamingDemandDrivenPipeline.h"
+
+#include "PointMorphArrays.h"
+
+#include "Morph/KeyframeTiming.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <string>
+#include <vector>
+
+using namespace pointmorph::filters;
+
+namespace
+{
+// The parameter step of the finite differences that give each segment's velocity at its ends (a
+// frame from the cached path costs about a millisecond; the path's Hermite interpolation is smooth
+// there, so the one-sided difference is first-order accurate: 1e-3 of the rate).
+constexpr double VelocityStep = 1e-3;
+} // namespace
+
+struct vtkPhysicalTemporalInterpolator::vtkInternals
+{
+  std::vector<double> Times;                             // the input's time steps (the keyframes' times)
+  std::vector<vtkSmartPointer<vtkDataObject>> Keyframes; // the inputs the segments were built from
+  std::vector<vtkMTimeType> KeyframeTimes;               // and their modification times
+  std::vector<vtkSmartPointer<vtkPointMorphFilter>> Segments;
+  std::vector<pointmorph::SegmentWarp> Warps;
+  vtkMTimeType WarpsBuilt = 0; // this->GetMTime() when the warps were computed
+  std::string LastError;       // said once per change (as Point Morph's messages)
+};
+
+vtkStandardNewMacro(vtkPhysicalTemporalInterpolator);
+
+vtkPhysicalTemporalInterpolator::vtkPhysicalTemporalInterpolator()
+  : Internals(new vtkInternals)
+{
+  this->SetNumberOfInputPorts(1);
+  this->SetNumberOfOutputPorts(1);
+  this->CacheData = true; // scrubbing re-reads no keyframe
+}
+
+vtkPhysicalTemporalInterpolator::~vtkPhysicalTemporalInterpolator() = default;
+
+int vtkPhysicalTemporalInterpolator::FillInputPortInformation(int, vtkInformation* info)
+{
+  info->Set(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), "vtkPointSet");
+  return 1;
+}
+
+int vtkPhysicalTemporalInterpolator::FillOutputPortInformation(int, vtkInformation* info)
+{
+  info->Set(vtkDataObject::DATA_TYPE_NAME(), "vtkPolyData");
+  return 1;
+}
+
+int vtkPhysicalTemporalInterpolator::RequestDataObject(
+  vtkInformation*, vtkInformationVector**, vtkInformationVector* outputVector)
+{
+  vtkInformation* outInfo = outputVector->GetInformationObject(0);
+  if (!vtkPolyData::SafeDownCast(outInfo->Get(vtkDataObject::DATA_OBJECT())))
+  {
+    auto output = vtkSmartPointer<vtkPolyData>::New();
+    outInfo->Set(vtkDataObject::DATA_OBJECT(), output);
+  }
+  return 1;
+}
+
+int vtkPhysicalTemporalInterpolator::RequestInformation(
+  vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
+{
+  vtkInformation* inInfo = inputVector[0]->GetInformationObject(0);
+  vtkInformation* outInfo = outputVector->GetInformationObject(0);
+  std::vector<double>& times = this->Internals->Times;
+  times.clear();
+  if (inInfo->Has(vtkStreamingDemandDrivenPipeline::TIME_STEPS()))
+  {
+    const double* steps = inInfo->Get(vtkStreamingDemandDrivenPipeline::TIME_STEPS());
+    times.assign(steps, steps + inInfo->Length(vtkStreamingDemandDrivenPipeline::TIME_STEPS()));
+  }
+  outInfo->Remove(vtkStreamingDemandDrivenPipeline::TIME_STEPS());
+  outInfo->Remove(vtkStreamingDemandDrivenPipeline::TIME_RANGE());
+  if (times.size() < 2 || !std::is_sorted(times.begin(), times.end()) ||
+    std::adjacent_find(times.begin(), times.end()) != times.end())
+  {
+    return 1; // Execute says what is wrong, once it has the data
+  }
+  this->NumberOfCacheEntries = static_cast<unsigned int>(times.size());
+  const double range[2] = { times.front(), times.back() };
+  outInfo->Set(vtkStreamingDemandDrivenPipeline::TIME_RANGE(), range, 2);
+  std::vector<double> steps;
+  if (this->DiscreteTimeStepInterval > 0.0)
+  {
+    const double span = range[1] - range[0];
+    const long long count = std::min<long long>(
+      100000, static_cast<long long>(std::floor(span / this->DiscreteTimeStepInterval + 1e-9)));
+    for (long long i = 0; i <= count; ++i)
+    {
+      steps.push_back(range[0] + static_cast<double>(i) * this->DiscreteTimeStepInterval);
+    }
+  }
+  else if (this->ResampleFactor > 0)
+  {
+    for (std::size_t k = 0; k + 1 < times.size(); ++k)
+    {
+      for (int i = 0; i < this->ResampleFactor; ++i)
+      {
+        steps.push_back(times[k] + (times[k + 1] - times[k]) * static_cast<double>(i) / this->ResampleFactor);
+      }
+    }
+    steps.push_back(times.back());
+  }
+  if (!steps.empty())
+  {
+    outInfo->Set(
+      vtkStreamingDemandDrivenPipeline::TIME_STEPS(), steps.data(), static_cast<int>(steps.size()));
+  }
+  return 1;
+}
+
+int vtkPhysicalTemporalInterpolator::RequestUpdateExtent(
+  vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector*)
+{
+  // Every keyframe, whatever time is shown: the base class fetches them one by one, once, and serves
+  // them from its cache afterwards. A non-temporal input is asked for what it has.
+  vtkInformation* inInfo = inputVector[0]->GetInformationObject(0);
+  std::vector<double> wanted = this->Internals->Times;
+  if (wanted.empty())
+  {
+    wanted.push_back(0.0);
+  }
+  inInfo->Set(vtkMultiTimeStepAlgorithm::UPDATE_TIME_STEPS(), wanted.data(), static_cast<int>(wanted.size()));
+  return 1;
+}
+
+bool vtkPhysicalTemporalInterpolator::BuildSegments(const std::vector<vtkSmartPointer<vtkDataObject>>& inputs)
+{
+  vtkInternals& in = *this->Internals;
+  bool same = in.Keyframes.size() == inputs.size() && !in.Segments.empty();
+  for (std::size_t k = 0; same && k < inputs.size(); ++k)
+  {
+    same = in.Keyframes[k] == inputs[k] && in.KeyframeTimes[k] == inputs[k]->GetMTime();
+  }
+  if (same)
+  {
+    return true;
+  }
+  in.Segments.clear();
+  in.Keyframes.clear();
+  in.KeyframeTimes.clear();
+  in.Warps.clear();
+  std::vector<vtkSmartPointer<vtkPointSet>> copies;
+  for (const auto& input : inputs)
+  {
+    vtkPointSet* points = vtkPointSet::SafeDownCast(input);
+    if (!points)
+    {
+      return false;
+    }
+    vtkSmartPointer<vtkPointSet> copy;
+    copy.TakeReference(points->NewInstance());
+    copy->ShallowCopy(points); // the segments' inputs: the keyframes as they are now
+    copies.push_back(copy);
+  }
+  for (std::size_t k = 0; k + 1 < copies.size(); ++k)
+  {
+    auto segment = vtkSmartPointer<vtkPointMorphFilter>::New();
+    segment->SetInputData(copies[k]);
+    segment->SetTargetData(copies[k + 1]);
+    in.Segments.push_back(segment);
+  }
+  in.Keyframes = inputs;
+  for (const auto& input : inputs)
+  {
+    in.KeyframeTimes.push_back(input->GetMTime());
+  }
+  return true;
+}
+
+bool vtkPhysicalTemporalInterpolator::ComputeWarps()
+{
+  vtkInternals& in = *this->Internals;
+  const std::size_t segments = in.Segments.size();
+  std::vector<double> durations;
+  std::vector<std::vector<double>> startVelocity, endVelocity;
+  auto positions = [](vtkPointMorphFilter* f, double s, std::vector<double>& xyz) {
+    f->UpdateTimeStep(s);
+    vtkPolyData* out = f->GetOutput();
+    const vtkIdType n = out->GetNumberOfPoints();
+    xyz.resize(static_cast<std::size_t>(3 * n));
+    for (vtkIdType i = 0; i < n; ++i)
+    {
+      out->GetPoint(i, &xyz[static_cast<std::size_t>(3 * i)]);
+    }
+    return n > 0;
+  };
+  for (std::size_t k = 0; k < segments; ++k)
+  {
+    if (this->GetAbortExecute())
+    {
+      return false;
+    }
+    vtkPointMorphFilter* f = in.Segments[k];
+    std::vector<double> a0, a1, b0, b1;
+    // The first frame solves the segment's path (its progress is the filter's, scaled).
+    const bool solved = positions(f, VelocityStep, a1) && positions(f, 0.0, a0) &&
+      positions(f, 1.0 - VelocityStep, b0) && positions(f, 1.0, b1);
+    if (!solved || a0.size() != a1.size() || b0.size() != b1.size())
+    {
+      std::ostringstream message;
+      message << "the morph from keyframe " << k << " (time " << in.Times[k] << ") to keyframe " << k + 1
+              << " (time " << in.Times[k + 1] << ") failed: Point Morph's message above says why";
+      vtkErrorMacro(<< message.str());
+      return false;
+    }
+    for (std::size_t i = 0; i < a0.size(); ++i)
+    {
+      a1[i] = (a1[i] - a0[i]) / VelocityStep;
+      b1[i] = (b1[i] - b0[i]) / VelocityStep;
+    }
+    // The velocities relative to their mean: the warps match the rates of deformation (and of turn).
+    // A segment moves its centroid at one speed along its path (Point Morph's rigid placement), which
+    // is no property of the deformation; with it the fit left a 4.7% jump in the bend rate of the
+    // non-uniform strip series, without it 0.06% (TestPhysicalTemporalInterpolator).
+    for (std::vector<double>* v : { &a1, &b1 })
+    {
+      const std::size_t n = v->size() / 3;
+      for (int c = 0; c < 3 && n > 0; ++c)
+      {
+        double mean = 0.0;
+        for (std::size_t i = 0; i < n; ++i)
+        {
+          mean += (*v)[3 * i + c] / static_cast<double>(n);
+        }
+        for (std::size_t i = 0; i < n; ++i)
+        {
+          (*v)[3 * i + c] -= mean;
+        }
+      }
+    }
+    startVelocity.push_back(std::move(a1));
+    endVelocity.push_back(std::move(b1));
+    durations.push_back(in.Times[k + 1] - in.Times[k]);
+    this->UpdateProgress(0.95 * static_cast<double>(k + 1) / static_cast<double>(segments));
+  }
+  in.Warps = pointmorph::keyframeWarps(durations, startVelocity, endVelocity);
+  in.WarpsBuilt = this->GetMTime();
+  return true;
+}
+
+int vtkPhysicalTemporalInterpolator::Execute(vtkInformation*,
+  const std::vector<vtkSmartPointer<vtkDataObject>>& inputs, vtkInformationVector* outputVector)
+{
+  vtkInformation* outInfo = outputVector->GetInformationObject(0);
+  vtkPolyData* output = vtkPolyData::SafeDownCast(outInfo->Get(vtkDataObject::DATA_OBJECT()));
+  if (!output)
+  {
+    return 0;
+  }
+  output->Initialize();
+  vtkInternals& in = *this->Internals;
+  // The input as a series: two or more increasing times, point sets of one size.
+  std::ostringstream problem;
+  const std::vector<double>& times = in.Times;
+  if (times.size() < 2)
+  {
+    problem << "the Input has " << (times.empty() ? "no time steps (it is not temporal)" : "one time step")
+            << "; Physical Temporal Interpolator needs a series of two or more keyframes: open a file "
+               "series, a .pvd or another temporal reader, or use Point Morph for two shapes";
+  }
+  else if (!std::is_sorted(times.begin(), times.end()) ||
+    std::adjacent_find(times.begin(), times.end()) != times.end())
+  {
+    problem << "the Input's time steps are not strictly increasing; give each keyframe its own time";
+  }
+  else if (inputs.size() != times.size())
+  {
+    problem << "the Input gave " << inputs.size() << " data sets for " << times.size() << " time steps";
+  }
+  else
+  {
+    for (std::size_t k = 0; k < inputs.size() && problem.str().empty(); ++k)
+    {
+      vtkPointSet* points = vtkPointSet::SafeDownCast(inputs[k]);
+      vtkPointSet* first = vtkPointSet::SafeDownCast(inputs[0]);
+      if (!points || !first)
+      {
+        problem << "the keyframe at time " << times[k]
+                << " is not a point set (a polydata, an unstructured grid): extract a surface first";
+      }
+      else if (points->GetNumberOfPoints() != first->GetNumberOfPoints())
+      {
+        problem << "the keyframe at time " << times[k] << " has " << points->GetNumberOfPoints()
+                << " points, the first " << first->GetNumberOfPoints()
+                << ": every keyframe must have the same points in the same order (use Point Correspondence "
+                   "to bring a keyframe into the first's order)";
+      }
+    }
+  }
+  if (!problem.str().empty())
+  {
+    if (problem.str() != in.LastError)
+    {
+      vtkErrorMacro(<< problem.str());
+      in.LastError = problem.str();
+    }
+    return 1; // empty output
+  }
+  in.LastError.clear();
+  if (!this->BuildSegments(inputs))
+  {
+    return 1;
+  }
+  for (vtkPointMorphFilter* f : in.Segments)
+  {
+    f->SetNumberOfNodes(this->NumberOfNodes);
+    f->SetTolerance(this->Tolerance);
+    f->SetNeighborhoodSize(this->NeighborhoodSize);
+    f->SetYoungsModulus(this->YoungsModulus);
+    f->SetPoissonRatio(this->PoissonRatio);
+    f->SetThickness(this->Thickness);
+    f->SetIncrementalSteps(this->IncrementalSteps);
+    f->SetIterationsPerStep(this->IterationsPerStep);
+    f->SetFineLevel(this->FineLevel);
+    f->SetComputeEnergies(this->ComputeEnergies);
+  }
+  if (in.Warps.size() != in.Segments.size() || in.WarpsBuilt != this->GetMTime())
+  {
+    if (!this->ComputeWarps())
+    {
+      in.Warps.clear();
+      return 1;
+    }
+  }
+  // The requested time, clamped to the series; its segment and the warped parameter there.
+  double tau = outInfo->Has(vtkStreamingDemandDrivenPipeline::UPDATE_TIME_STEP())
+    ? outInfo->Get(vtkStreamingDemandDrivenPipeline::UPDATE_TIME_STEP())
+    : times.front();
+  tau = std::min(times.back(), std::max(times.front(), tau));
+  const std::size_t k = std::min<std::size_t>(times.size() - 2,
+    static_cast<std::size_t>(std::upper_bound(times.begin(), times.end(), tau) - times.begin()) - 1);
+  const double u = (tau - times[k]) / (times[k + 1] - times[k]);
+  // At a keyframe the segment's own end: the keyframe itself.
+  const double s = tau == times[k] ? 0.0 : tau == times[k + 1] ? 1.0 : in.Warps[k].at(u);
+  vtkPointMorphFilter* segment = in.Segments[k];
+  segment->UpdateTimeStep(s);
+  output->ShallowCopy(segment->GetOutput());
+  if (output->GetNumberOfPoints() == 0)
+  {
+    vtkErrorMacro(<< "the morph from keyframe " << k << " to keyframe " << k + 1
+                  << " gave no frame: Point Morph's message above says why");
+    return 1;
+  }
+  // The segment's field arrays are its own objects: replace, do not modify them.
+  auto fd = vtkSmartPointer<vtkFieldData>::New();
+  fd->ShallowCopy(output->GetFieldData());
+  output->SetFieldData(fd);
+  AddFieldValue(fd, "SeriesTime", tau);
+  auto keyframe = vtkSmartPointer<vtkIntArray>::New();
+  keyframe->SetName("Keyframe");
+  keyframe->SetNumberOfTuples(1);
+  keyframe->SetValue(0, static_cast<int>(k));
+  fd->AddArray(keyframe);
+  output->GetInformation()->Set(vtkDataObject::DATA_TIME_STEP(), tau);
+  this->UpdateProgress(1.0);
+  return 1;
+}
+
+void vtkPhysicalTemporalInterpolator::PrintSelf(ostream& os, vtkIndent indent)
+{
+  this->Superclass::PrintSelf(os, indent);
+  os << indent << "DiscreteTimeStepInterval: " << this->DiscreteTimeStepInterval << "\n";
+  os << indent << "ResampleFactor: " << this->ResampleFactor << "\n";
+  os << indent << "NumberOfNodes: " << this->NumberOfNodes << "\n";
+  os << indent << "Tolerance: " << this->Tolerance << "\n";
+  os << indent << "Keyframes: " << this->Internals->Times.size() << "\n";
+}
