@@ -4,6 +4,7 @@
 #include "vtkPhysicalTemporalInterpolator.h"
 
 #include "vtkCallbackCommand.h"
+#include "vtkCommand.h"
 #include "vtkDataObject.h"
 #include "vtkDoubleArray.h"
 #include "vtkFieldData.h"
@@ -213,6 +214,25 @@ bool vtkPhysicalTemporalInterpolator::ComputeWarps()
     }
     return n > 0;
   };
+  // A segment's own progress (its plan, forms and path: the first frame) as this filter's share k.
+  struct Share
+  {
+    vtkPhysicalTemporalInterpolator* Self;
+    double Low, Width, Reached;
+  } share{ this, 0.0, 0.0, 0.0 };
+  auto forward = vtkSmartPointer<vtkCallbackCommand>::New();
+  forward->SetClientData(&share);
+  forward->SetCallback([](vtkObject* caller, unsigned long, void* clientData, void*) {
+    auto* s = static_cast<Share*>(clientData);
+    const double p = vtkAlgorithm::SafeDownCast(caller)->GetProgress();
+    // A segment's later frames start their own progress at 0 again: never report backwards.
+    s->Reached = std::max(s->Reached, s->Low + s->Width * p);
+    s->Self->UpdateProgress(s->Reached);
+    if (s->Self->GetAbortExecute())
+    {
+      vtkAlgorithm::SafeDownCast(caller)->SetAbortExecute(1); // honoured inside the segment's solve
+    }
+  });
   for (std::size_t k = 0; k < segments; ++k)
   {
     if (this->GetAbortExecute())
@@ -220,10 +240,19 @@ bool vtkPhysicalTemporalInterpolator::ComputeWarps()
       return false;
     }
     vtkPointMorphFilter* f = in.Segments[k];
+    share.Low = 0.95 * static_cast<double>(k) / static_cast<double>(segments);
+    share.Width = 0.95 / static_cast<double>(segments);
+    const unsigned long tag = f->AddObserver(vtkCommand::ProgressEvent, forward);
     std::vector<double> a0, a1, b0, b1;
     // The first frame solves the segment's path (its progress is the filter's, scaled).
     const bool solved = positions(f, VelocityStep, a1) && positions(f, 0.0, a0) &&
       positions(f, 1.0 - VelocityStep, b0) && positions(f, 1.0, b1);
+    f->RemoveObserver(tag);
+    f->SetAbortExecute(0);
+    if (this->GetAbortExecute())
+    {
+      return false;
+    }
     if (!solved || a0.size() != a1.size() || b0.size() != b1.size())
     {
       std::ostringstream message;
@@ -260,7 +289,8 @@ bool vtkPhysicalTemporalInterpolator::ComputeWarps()
     startVelocity.push_back(std::move(a1));
     endVelocity.push_back(std::move(b1));
     durations.push_back(in.Times[k + 1] - in.Times[k]);
-    this->UpdateProgress(0.95 * static_cast<double>(k + 1) / static_cast<double>(segments));
+    share.Reached = 0.95 * static_cast<double>(k + 1) / static_cast<double>(segments);
+    this->UpdateProgress(share.Reached);
   }
   in.Warps = pointmorph::keyframeWarps(durations, startVelocity, endVelocity);
   in.WarpsBuilt = this->GetMTime();

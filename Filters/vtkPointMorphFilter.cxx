@@ -417,6 +417,36 @@ bool vtkPointMorphFilter::PhysicalFrame(
                : "Raise IncrementalSteps or IterationsPerStep, ")
         << "or use a Target the surface can reach without passing through itself.");
   }
+  if (computed && this->NumberOfNodes == 0)
+  {
+    // The automatic model says where it cannot meet Tolerance (once per change, as every message).
+    const pointmorph::PlanStatistics& stats = this->Internals->Plan->statistics();
+    const double estimate = frame.diagnostics.estimatedError;
+    if (stats.articulatedModel)
+    {
+      vtkPointMorphSay(false,
+        "Tolerance " << this->Tolerance
+                     << " is not checked: the automatic model (NumberOfNodes = 0) found an articulated "
+                        "scene (parts turn against each other while the surface stretches at the joints), "
+                        "where no path converges to a tolerance on positions, and took its articulated "
+                        "model ("
+                     << stats.nodes
+                     << " nodes, a few steps), whose frames carry no EstimatedError. For the fixed model's "
+                        "accuracy give NumberOfNodes 2048; DetectArticulation off makes the model loop "
+                        "for Tolerance anyway.");
+    }
+    else if (estimate > this->Tolerance)
+    {
+      const vtkIdType n = source->GetNumberOfPoints();
+      vtkPointMorphSay(false,
+        "Frames of this path have an EstimatedError (field data) above Tolerance "
+          << this->Tolerance << ": the automatic model stopped at " << stats.nodes
+          << (static_cast<vtkIdType>(stats.nodes) >= n ? " nodes, every point of the Input"
+                                                       : " nodes, its node limit")
+          << ", and cannot refine further. A denser Input (more points where it bends), or a larger "
+             "Tolerance, is what it needs.");
+    }
+  }
   return computed;
 }
 
@@ -491,6 +521,13 @@ bool vtkPointMorphFilter::UpdateSolverOptions(vtkPointSet* source)
   }
   solver.incrementalSteps = this->IncrementalSteps;
   solver.tolerance = this->NumberOfNodes == 0 ? this->Tolerance : 0.0; // steps by need: the automatic model
+  if (this->NumberOfNodes > 0 && this->Tolerance != 1e-3)
+  {
+    vtkPointMorphSay(false,
+      "Tolerance " << this->Tolerance << " has no effect with NumberOfNodes = " << this->NumberOfNodes
+                   << " (the fixed model): only the automatic model (NumberOfNodes = 0) chooses its nodes "
+                      "and steps for Tolerance. Set NumberOfNodes to 0 to use it.");
+  }
   solver.iterationsPerStep = this->IterationsPerStep;
   solver.frameCacheBudget = this->FrameCacheBudget;
   solver.detailOffsets = this->DetailOffsets;

@@ -160,6 +160,7 @@ endif ()
 if (NOT _pm_no_help)
   add_test(NAME PointMorph.Help.OnePageAFilter
     COMMAND /usr/bin/python3 "${_dir}/TestHelpPages.py"
-      "${CMAKE_BINARY_DIR}/Plugin/paraview_help/PointMorph.qhp" "Point Morph" "Point Correspondence")
+      "${CMAKE_BINARY_DIR}/Plugin/paraview_help/PointMorph.qhp" "Point Morph" "Point Correspondence"
+      "Physical Temporal Interpolator")
   set_tests_properties(PointMorph.Help.OnePageAFilter PROPERTIES TIMEOUT 60 LABELS "PointMorph;Python")
 endif ()

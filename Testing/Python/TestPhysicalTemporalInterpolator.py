@@ -9,8 +9,8 @@ A strip (40 x 8 on 1 x 0.2) bent isometrically about the y axis by 0, 100 and 12
   differences) differ by at most 5% (a chain of two-shape morphs turns at 100 then 20 degrees per unit
   time; measured 0.06% on both series, at 59.9 and 46.7 degrees per unit time, the parabolas' 60 and
   46.7), and with ResampleFactor 4 the output has 4 steps per interval.
-Bad input: a non-temporal input, one time step and point counts that differ each give one clear error
-and an empty output."""
+The set-up reports progress. Bad input: a non-temporal input, one time step and point counts that
+differ each give one clear error and an empty output."""
 import math
 import os
 import sys
@@ -80,6 +80,13 @@ for label, times in (("uniform", (0.0, 1.0, 2.0)), ("non-uniform", (0.0, 1.5, 2.
     keys = [bent(0.0), bent(100.0), bent(120.0)]
     reader = simple.PVDReader(FileName=write_series(os.path.join(root, label), list(zip(times, keys))))
     series = simple.PhysicalTemporalInterpolator(Input=reader)
+    # The first frame solves both segments and reports progress on the way, never backwards.
+    progress = pmt.ProgressRecorder(series.GetClientSideObject())
+    series.UpdatePipeline(0.5 * (times[0] + times[1]))
+    inside = progress.inside()
+    ok.check(len(inside) >= 4 and all(b >= a for a, b in zip(inside, inside[1:])),
+             "%s: the set-up reports progress, never backwards (%d values in (0, 1))" % (label, len(inside)))
+    progress.remove()
     # Keyframes exact.
     worst_key = max(np.abs(frame(series, t) - key).max() for t, key in zip(times, keys)) / diag
     ok.check(worst_key < 1e-12, "%s: the output at the keyframe times is the keyframes (largest "

@@ -154,8 +154,28 @@ est = pmt.field_value(auto, "EstimatedError")
 ok.check(est is not None and 1e-5 < est < 3e-2, "the automatic model: EstimatedError %s at Tolerance 1e-2" % est)
 end = pmt.points_of(pmt.fetch(morph, 1.0))
 ok.check(np.linalg.norm(end - target, axis=1).max() / diag < 1e-6, "the automatic model lands on the target")
+# Where the automatic model cannot meet Tolerance it says so: at 1e-5 the loop ends with every point a
+# node and frames whose EstimatedError is above it.
+caught = pmt.ErrorCatcher(morph.GetClientSideObject())
+morph.Tolerance = 1e-5
+tight = pmt.fetch(morph, 0.37)
+est = pmt.field_value(tight, "EstimatedError")
+said = [w for w in caught.warnings if "above Tolerance" in w]
+ok.check(est is not None and est > 1e-5 and len(said) == 1 and "every point of the Input" in said[0],
+         "Tolerance 1e-5: EstimatedError %s, one warning that names every point as the limit (%r)"
+         % (est, said[0][-160:] if said else None))
+pmt.fetch(morph, 0.41)
+ok.check(len([w for w in caught.warnings if "above Tolerance" in w]) == 1, "said once while scrubbing")
+# A Tolerance with the fixed model does nothing: said so.
+caught.clear()
 morph.NumberOfNodes = 2048
 mask = pmt.point_array(pmt.fetch(morph, 0.37), "SimulationNode")
+ok.check(any("has no effect with NumberOfNodes = 2048" in w for w in caught.warnings),
+         "Tolerance with NumberOfNodes 2048: a warning says it has no effect")
+morph.Tolerance = 1e-3
+caught.clear()
+mask = pmt.point_array(pmt.fetch(morph, 0.38), "SimulationNode")
+ok.check(not caught.warnings, "the default Tolerance with the fixed model: no warning")
 ok.check(mask is not None and int(mask.sum()) == n, "back to the default model: the mask follows the new "
          "plan (%s)" % (None if mask is None else int(mask.sum())))
 morph.ComputeEnergies = 0
