@@ -11,6 +11,7 @@
 #include "vtkInformation.h"
 #include "vtkInformationVector.h"
 #include "vtkIntArray.h"
+#include "vtkNew.h"
 #include "vtkObjectFactory.h"
 #include "vtkPointMorphFilter.h"
 #include "vtkPointSet.h"
@@ -58,6 +59,17 @@ vtkPhysicalTemporalInterpolator::vtkPhysicalTemporalInterpolator()
   this->SetNumberOfInputPorts(1);
   this->SetNumberOfOutputPorts(1);
   this->CacheData = true; // scrubbing re-reads no keyframe
+  vtkNew<vtkPointMorphFilter> defaults;
+  this->NumberOfNodes = defaults->GetNumberOfNodes();
+  this->Tolerance = defaults->GetTolerance();
+  this->NeighborhoodSize = defaults->GetNeighborhoodSize();
+  this->YoungsModulus = defaults->GetYoungsModulus();
+  this->PoissonRatio = defaults->GetPoissonRatio();
+  this->Thickness = defaults->GetThickness();
+  this->IncrementalSteps = defaults->GetIncrementalSteps();
+  this->IterationsPerStep = defaults->GetIterationsPerStep();
+  this->FineLevel = defaults->GetFineLevel();
+  this->ComputeEnergies = defaults->GetComputeEnergies();
 }
 
 vtkPhysicalTemporalInterpolator::~vtkPhysicalTemporalInterpolator() = default;

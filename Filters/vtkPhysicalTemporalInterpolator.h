@@ -91,16 +91,17 @@ protected:
 
   double DiscreteTimeStepInterval = 0.0;
   int ResampleFactor = 0;
-  vtkIdType NumberOfNodes = 2048;
-  double Tolerance = 1e-3;
-  int NeighborhoodSize = 24;
-  double YoungsModulus = 1.0;
-  double PoissonRatio = 0.3;
-  double Thickness = 0.0;
-  int IncrementalSteps = 5;
-  int IterationsPerStep = 2;
-  bool FineLevel = true;
-  bool ComputeEnergies = true;
+  // Point Morph's properties: its defaults, read from a vtkPointMorphFilter in the constructor.
+  vtkIdType NumberOfNodes;
+  double Tolerance;
+  int NeighborhoodSize;
+  double YoungsModulus;
+  double PoissonRatio;
+  double Thickness;
+  int IncrementalSteps;
+  int IterationsPerStep;
+  bool FineLevel;
+  bool ComputeEnergies;
 
 private:
   vtkPhysicalTemporalInterpolator(const vtkPhysicalTemporalInterpolator&) = delete;
