@@ -38,7 +38,8 @@ foreach (t IN LISTS core_tests)
 endforeach ()
 # The parameter rules of Core against the domains of the server-manager XML.
 target_compile_definitions(TestParameterDomains PRIVATE
-  POINTMORPH_XML="${PROJECT_SOURCE_DIR}/Plugin/PointMorph.xml")
+  POINTMORPH_XML="${PROJECT_SOURCE_DIR}/Plugin/PointMorph.xml"
+  POINTMORPH_TEMPORAL_XML="${PROJECT_SOURCE_DIR}/Plugin/PhysicalTemporalInterpolator.xml")
 
 # Seeded random fuzz drivers (plain executables): the morph (FuzzCore) and the correspondence
 # (FuzzRegistration), on the random inputs of FuzzInputs. A short run of each in every build; .ci/run

@@ -53,13 +53,13 @@ std::string attribute(const std::string& tag, const char* name)
 }
 
 /// The Int/DoubleVectorProperty elements of the XML, by name (a small regex reader: the file is ours).
-std::map<std::string, XmlProperty> readXml()
+std::map<std::string, XmlProperty> readXml(const char* path = POINTMORPH_XML)
 {
-  std::ifstream in(POINTMORPH_XML);
+  std::ifstream in(path);
   std::stringstream buffer;
   buffer << in.rdbuf();
   const std::string xml = buffer.str();
-  EXPECT_FALSE(xml.empty()) << "cannot read " << POINTMORPH_XML;
+  EXPECT_FALSE(xml.empty()) << "cannot read " << path;
   std::map<std::string, XmlProperty> properties;
   const std::regex block("<(Int|Double)VectorProperty\\b([^>]*)>([\\s\\S]*?)</\\1VectorProperty>");
   for (auto it = std::sregex_iterator(xml.begin(), xml.end(), block); it != std::sregex_iterator(); ++it)
@@ -157,6 +157,36 @@ TEST(ParameterDomains, XmlMatchesCore)
       EXPECT_TRUE(it->second.hasRange || !it->second.entries.empty()) << rule.name << " has no domain";
     }
   }
+}
+
+// The Physical Temporal Interpolator passes Point Morph's properties to every segment: each of them
+// with a Core rule has the same domain and a default that the rule accepts.
+TEST(ParameterDomains, TemporalInterpolatorXmlMatchesCore)
+{
+  const auto xml = readXml(POINTMORPH_TEMPORAL_XML);
+  int checked = 0;
+  for (const auto& [name, p] : xml)
+  {
+    const ParameterRule* rule = findParameterRule(name.c_str());
+    if (!rule)
+    {
+      EXPECT_TRUE(name == "DiscreteTimeStepInterval" || name == "ResampleFactor" || !p.hasRange)
+        << name << " has a domain but is neither Point Morph's nor the interpolator's own";
+      continue;
+    }
+    EXPECT_TRUE(p.hasRange && p.hasMin) << name;
+    EXPECT_EQ(p.integer, rule->integer) << name;
+    EXPECT_EQ(p.min, rule->minimum) << name;
+    EXPECT_EQ(p.hasMax, std::isfinite(rule->maximum)) << name;
+    if (p.hasMax)
+    {
+      EXPECT_EQ(p.max, rule->maximum) << name;
+    }
+    EXPECT_TRUE(checkParameter(name.c_str(), std::strtod(p.defaultValue.c_str(), nullptr)).ok()) << name;
+    ++checked;
+  }
+  // NumberOfNodes, Tolerance, NeighborhoodSize, E, nu, h, steps, iterations
+  EXPECT_EQ(checked, 8);
 }
 
 TEST(ParameterDomains, RulesAreEnforcedAtTheirBounds)
