@@ -5,6 +5,7 @@
 
 #include "vtkCallbackCommand.h"
 #include "vtkCommand.h"
+#include "vtkCommunicator.h"
 #include "vtkDataObject.h"
 #include "vtkDoubleArray.h"
 #include "vtkFieldData.h"
@@ -12,6 +13,7 @@
 #include "vtkInformationVector.h"
 #include "vtkIntArray.h"
 #include "vtkNew.h"
+#include "vtkMultiProcessController.h"
 #include "vtkObjectFactory.h"
 #include "vtkPointMorphFilter.h"
 #include "vtkPointSet.h"
@@ -25,6 +27,7 @@
 #include "Morph/KeyframeTiming.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <sstream>
 #include <string>
@@ -38,6 +41,43 @@ namespace
 // frame from the cached path costs about a millisecond; the path's Hermite interpolation is smooth
 // there, so the one-sided difference is first-order accurate: 1e-3 of the rate).
 constexpr double VelocityStep = 1e-3;
+
+// Spread over MPI processes (pvbatch under mpiexec, a pvserver on several): each process holds its
+// piece of every keyframe and each segment's Point Morph is collective (it gathers the whole and
+// outputs each process's own points). Every decision that could end the request early is therefore
+// agreed by all processes, and the warps come from global sums, so that no process waits in a
+// collective that another left.
+vtkMultiProcessController* Spread()
+{
+  vtkMultiProcessController* c = vtkMultiProcessController::GetGlobalController();
+  return c && c->GetNumberOfProcesses() > 1 ? c : nullptr;
+}
+
+/// ok on every process.
+bool Everywhere(bool ok)
+{
+  vtkMultiProcessController* c = Spread();
+  if (!c)
+  {
+    return ok;
+  }
+  int mine = ok ? 1 : 0, all = 0;
+  c->AllReduce(&mine, &all, 1, vtkCommunicator::MIN_OP);
+  return all != 0;
+}
+
+/// The sums over every process, in place.
+void SumEverywhere(std::vector<double>& values)
+{
+  vtkMultiProcessController* c = Spread();
+  if (!c || values.empty())
+  {
+    return;
+  }
+  std::vector<double> sums(values.size());
+  c->AllReduce(values.data(), sums.data(), static_cast<vtkIdType>(values.size()), vtkCommunicator::SUM_OP);
+  values = sums;
+}
 } // namespace
 
 struct vtkPhysicalTemporalInterpolator::vtkInternals
@@ -247,7 +287,7 @@ bool vtkPhysicalTemporalInterpolator::ComputeWarps()
   });
   for (std::size_t k = 0; k < segments; ++k)
   {
-    if (this->GetAbortExecute())
+    if (!Everywhere(!this->GetAbortExecute()))
     {
       return false;
     }
@@ -256,21 +296,26 @@ bool vtkPhysicalTemporalInterpolator::ComputeWarps()
     share.Width = 0.95 / static_cast<double>(segments);
     const unsigned long tag = f->AddObserver(vtkCommand::ProgressEvent, forward);
     std::vector<double> a0, a1, b0, b1;
-    // The first frame solves the segment's path (its progress is the filter's, scaled).
-    const bool solved = positions(f, VelocityStep, a1) && positions(f, 0.0, a0) &&
-      positions(f, 1.0 - VelocityStep, b0) && positions(f, 1.0, b1);
+    // The first frame solves the segment's path (its progress is the filter's, scaled). Every process
+    // asks for the same four frames (collective with several); a process with an empty piece gets
+    // empty frames.
+    positions(f, VelocityStep, a1);
+    positions(f, 0.0, a0);
+    positions(f, 1.0 - VelocityStep, b0);
+    positions(f, 1.0, b1);
     f->RemoveObserver(tag);
     f->SetAbortExecute(0);
-    if (this->GetAbortExecute())
+    const bool consistent = a0.size() == a1.size() && b0.size() == b1.size() && a0.size() == b0.size();
+    std::vector<double> count{ static_cast<double>(consistent ? a0.size() / 3 : 0) };
+    SumEverywhere(count);
+    if (!Everywhere(consistent && !this->GetAbortExecute()) || count[0] == 0.0)
     {
-      return false;
-    }
-    if (!solved || a0.size() != a1.size() || b0.size() != b1.size())
-    {
-      std::ostringstream message;
-      message << "the morph from keyframe " << k << " (time " << in.Times[k] << ") to keyframe " << k + 1
-              << " (time " << in.Times[k + 1] << ") failed: Point Morph's message above says why";
-      vtkErrorMacro(<< message.str());
+      if (!this->GetAbortExecute())
+      {
+        vtkErrorMacro(<< "the morph from keyframe " << k << " (time " << in.Times[k] << ") to keyframe "
+                      << k + 1 << " (time " << in.Times[k + 1]
+                      << ") failed: Point Morph's message above says why");
+      }
       return false;
     }
     for (std::size_t i = 0; i < a0.size(); ++i)
@@ -282,21 +327,17 @@ bool vtkPhysicalTemporalInterpolator::ComputeWarps()
     // A segment moves its centroid at one speed along its path (Point Morph's rigid placement), which
     // is no property of the deformation; with it the fit left a 4.7% jump in the bend rate of the
     // non-uniform strip series, without it 0.06% (TestPhysicalTemporalInterpolator).
-    for (std::vector<double>* v : { &a1, &b1 })
+    std::vector<double> sums(6, 0.0);
+    for (std::size_t i = 0; i < a1.size(); ++i)
     {
-      const std::size_t n = v->size() / 3;
-      for (int c = 0; c < 3 && n > 0; ++c)
-      {
-        double mean = 0.0;
-        for (std::size_t i = 0; i < n; ++i)
-        {
-          mean += (*v)[3 * i + c] / static_cast<double>(n);
-        }
-        for (std::size_t i = 0; i < n; ++i)
-        {
-          (*v)[3 * i + c] -= mean;
-        }
-      }
+      sums[i % 3] += a1[i];
+      sums[3 + i % 3] += b1[i];
+    }
+    SumEverywhere(sums);
+    for (std::size_t i = 0; i < a1.size(); ++i)
+    {
+      a1[i] -= sums[i % 3] / count[0];
+      b1[i] -= sums[3 + i % 3] / count[0];
     }
     startVelocity.push_back(std::move(a1));
     endVelocity.push_back(std::move(b1));
@@ -304,7 +345,27 @@ bool vtkPhysicalTemporalInterpolator::ComputeWarps()
     share.Reached = 0.95 * static_cast<double>(k + 1) / static_cast<double>(segments);
     this->UpdateProgress(share.Reached);
   }
-  in.Warps = pointmorph::keyframeWarps(durations, startVelocity, endVelocity);
+  // The warps from the velocities' inner products at the interior keyframes, summed over the processes.
+  std::vector<double> flat;
+  for (std::size_t j = 1; j < segments; ++j)
+  {
+    const std::vector<double>&e = endVelocity[j - 1], &v = startVelocity[j];
+    double ee = 0.0, ev = 0.0, vv = 0.0;
+    for (std::size_t i = 0; i < std::min(e.size(), v.size()); ++i)
+    {
+      ee += e[i] * e[i];
+      ev += e[i] * v[i];
+      vv += v[i] * v[i];
+    }
+    flat.insert(flat.end(), { ee, ev, vv });
+  }
+  SumEverywhere(flat);
+  std::vector<std::array<double, 3>> products;
+  for (std::size_t j = 0; j + 2 < flat.size(); j += 3)
+  {
+    products.push_back({ flat[j], flat[j + 1], flat[j + 2] });
+  }
+  in.Warps = pointmorph::keyframeWarpsFromProducts(durations, products);
   in.WarpsBuilt = this->GetMTime();
   return true;
 }
@@ -358,17 +419,17 @@ int vtkPhysicalTemporalInterpolator::Execute(vtkInformation*,
       }
     }
   }
-  if (!problem.str().empty())
+  if (!Everywhere(problem.str().empty()))
   {
-    if (problem.str() != in.LastError)
+    if (!problem.str().empty() && problem.str() != in.LastError)
     {
       vtkErrorMacro(<< problem.str());
       in.LastError = problem.str();
     }
-    return 1; // empty output
+    return 1; // empty output (on every process: one's piece was wrong)
   }
   in.LastError.clear();
-  if (!this->BuildSegments(inputs))
+  if (!Everywhere(this->BuildSegments(inputs)))
   {
     return 1;
   }
@@ -385,7 +446,7 @@ int vtkPhysicalTemporalInterpolator::Execute(vtkInformation*,
     f->SetFineLevel(this->FineLevel);
     f->SetComputeEnergies(this->ComputeEnergies);
   }
-  if (in.Warps.size() != in.Segments.size() || in.WarpsBuilt != this->GetMTime())
+  if (!Everywhere(in.Warps.size() == in.Segments.size() && in.WarpsBuilt == this->GetMTime()))
   {
     if (!this->ComputeWarps())
     {
@@ -406,7 +467,9 @@ int vtkPhysicalTemporalInterpolator::Execute(vtkInformation*,
   vtkPointMorphFilter* segment = in.Segments[k];
   segment->UpdateTimeStep(s);
   output->ShallowCopy(segment->GetOutput());
-  if (output->GetNumberOfPoints() == 0)
+  std::vector<double> shown{ static_cast<double>(output->GetNumberOfPoints()) };
+  SumEverywhere(shown); // a process's piece may be empty; the frame may not
+  if (shown[0] == 0.0)
   {
     vtkErrorMacro(<< "the morph from keyframe " << k << " to keyframe " << k + 1
                   << " gave no frame: Point Morph's message above says why");

@@ -21,8 +21,10 @@
  * first keyframe index) and MorphTime (the segment's parameter after the warp). Scrubbing costs a frame:
  * the keyframes are cached (vtkMultiTimeStepAlgorithm), each segment's path is solved once.
  *
- * The material and model properties are Point Morph's, applied to every segment. Runs on one process
- * (each segment's plan is serial here).
+ * The material and model properties are Point Morph's, applied to every segment. Spread over MPI
+ * processes each segment's Point Morph is collective and each process outputs its own piece; every
+ * early return is agreed by all processes and the warps come from global sums (no process waits in a
+ * collective another left; TestPhysicalTemporalParallel).
  *
  * @sa vtkPointMorphFilter pointmorph::keyframeWarps
  */

@@ -33,47 +33,38 @@ double dot(const std::vector<double>& a, const std::vector<double>& b)
   return s;
 }
 
-/// The slope that scales velocity g (per unit time at the uniform timing) closest to the aim v.
-double fitSlope(const std::vector<double>& g, const std::vector<double>& v)
+/// The slope that scales a velocity g (per unit time at the uniform timing) closest to the aim v, from
+/// g.v and g.g; 1 where g is zero (no motion: any slope moves nothing).
+double fitSlope(double gv, double gg)
 {
-  const double gg = dot(g, g);
-  if (!(gg > 0.0) || !std::isfinite(gg))
+  if (!(gg > 0.0) || !std::isfinite(gg) || !std::isfinite(gv))
   {
-    return 1.0; // no motion there: any slope moves nothing
+    return 1.0;
   }
-  return std::min(MaxWarpSlope, std::max(0.0, dot(g, v) / gg));
+  return std::min(MaxWarpSlope, std::max(0.0, gv / gg));
 }
 } // namespace
 
-std::vector<SegmentWarp> keyframeWarps(const std::vector<double>& durations,
-  const std::vector<std::vector<double>>& startVelocity, const std::vector<std::vector<double>>& endVelocity)
+std::vector<SegmentWarp> keyframeWarpsFromProducts(
+  const std::vector<double>& durations, const std::vector<std::array<double, 3>>& products)
 {
   const std::size_t m = durations.size();
   std::vector<SegmentWarp> warps(m);
-  if (m < 2 || startVelocity.size() != m || endVelocity.size() != m)
+  if (m < 2 || products.size() != m - 1)
   {
     return warps;
   }
-  // Interior keyframe j (between segments j - 1 and j): the velocities per unit time at the uniform
-  // timing, and the parabola's tangent through the three keyframes as the aim.
+  // Interior keyframe j (between segments j - 1 and j): with e, s the velocities per unit s and
+  // dl, dr the durations, the velocities per unit time at the uniform timing are gl = e / dl and
+  // gr = s / dr, and the parabola's tangent through the three keyframes, the aim, is
+  // v = (dr gl + dl gr) / (dl + dr). Each slope is g.v / g.g.
   for (std::size_t j = 1; j < m; ++j)
   {
     const double dl = durations[j - 1], dr = durations[j];
-    std::vector<double> gl = endVelocity[j - 1], gr = startVelocity[j];
-    for (double& x : gl)
-    {
-      x /= dl;
-    }
-    for (double& x : gr)
-    {
-      x /= dr;
-    }
-    std::vector<double> aim(std::min(gl.size(), gr.size()));
-    for (std::size_t i = 0; i < aim.size(); ++i)
-    {
-      aim[i] = (dr * gl[i] + dl * gr[i]) / (dl + dr);
-    }
-    double end = fitSlope(gl, aim), start = fitSlope(gr, aim);
+    const double ee = products[j - 1][0], es = products[j - 1][1], ss = products[j - 1][2];
+    const double glgl = ee / (dl * dl), grgr = ss / (dr * dr), glgr = es / (dl * dr);
+    const double glv = (dr * glgl + dl * glgr) / (dl + dr), grv = (dr * glgr + dl * grgr) / (dl + dr);
+    double end = fitSlope(glv, glgl), start = fitSlope(grv, grgr);
     if (end == 0.0 || start == 0.0)
     {
       end = start = 0.0; // one side moves against the aim (the motion reverses): rest at the keyframe
@@ -94,6 +85,23 @@ std::vector<SegmentWarp> keyframeWarps(const std::vector<double>& durations,
     }
   }
   return warps;
+}
+
+std::vector<SegmentWarp> keyframeWarps(const std::vector<double>& durations,
+  const std::vector<std::vector<double>>& startVelocity, const std::vector<std::vector<double>>& endVelocity)
+{
+  const std::size_t m = durations.size();
+  if (m < 2 || startVelocity.size() != m || endVelocity.size() != m)
+  {
+    return std::vector<SegmentWarp>(m);
+  }
+  std::vector<std::array<double, 3>> products;
+  for (std::size_t j = 1; j < m; ++j)
+  {
+    const std::vector<double>&e = endVelocity[j - 1], &s = startVelocity[j];
+    products.push_back({ dot(e, e), dot(e, s), dot(s, s) });
+  }
+  return keyframeWarpsFromProducts(durations, products);
 }
 
 } // namespace pointmorph

@@ -19,6 +19,7 @@
 // of a continuation over the whole series.
 #pragma once
 
+#include <array>
 #include <cstddef>
 #include <vector>
 
@@ -49,6 +50,13 @@ struct SegmentWarp
 /// segment keeps the uniform time (both slopes 1).
 std::vector<SegmentWarp> keyframeWarps(const std::vector<double>& durations,
   const std::vector<std::vector<double>>& startVelocity, const std::vector<std::vector<double>>& endVelocity);
+
+/// The same from the velocities' inner products, for a series whose points are spread over processes
+/// (each sums its own points' products, and every process gets the same warps from the global sums).
+/// products[j - 1], for interior keyframe j: (e.e, e.s, s.s) with e the end velocity of segment j - 1 and
+/// s the start velocity of segment j (per unit of each segment's own parameter, as above).
+std::vector<SegmentWarp> keyframeWarpsFromProducts(
+  const std::vector<double>& durations, const std::vector<std::array<double, 3>>& products);
 
 /// Slopes above this make a cubic warp overshoot: keyframeWarps keeps start^2 + end^2 <= MaxWarpSlope^2.
 constexpr double MaxWarpSlope = 3.0;

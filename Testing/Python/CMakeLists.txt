@@ -130,6 +130,8 @@ if (POINTMORPH_MPIEXEC)
   # Each process outputs its own piece of a two-piece .pvtp and of Redistribute DataSet's pieces; the
   # union equals the serial frame (issue 12).
   pointmorph_mpi_test(Pieces "${_dir}/TestPointMorphPieces.py")
+  # The Physical Temporal Interpolator spread over two processes: the serial frames, no hang.
+  pointmorph_mpi_test(Series "${_dir}/TestPhysicalTemporalParallel.py")
 endif ()
 
 # GUI smoke test: the paraview client under xvfb auto-loads the plugin from PV_PLUGIN_PATH and runs
