@@ -89,6 +89,14 @@ struct RegistrationOptions
   int globalCandidates = 3;
   /// Skip the rigid start (the source is already placed roughly on the target).
   bool skipRigidStart = false;
+  /// The map composed with the source's mirror symmetry (the filter's Symmetric Flip): for a source whose
+  /// left and right are mirror images, a map that came out with them swapped (the left leg on the
+  /// target's right leg) is swapped back: output point i becomes the map's value at the mirror image of
+  /// source point i. The mirror plane: each of the three through the source's centroid, normal to a
+  /// principal axis, refined to bisect the points and their mirror images' nearest points; the one whose
+  /// mirror image of the source lies closest to it. A source whose mirror image
+  /// lies farther than MirrorFit of its point spacing from it on average has none (an error).
+  bool mirrorMap = false;
   /// Radius (over the target's diagonal) within which a target point counts as covered.
   double coverageRadius = 0.02;
 };
@@ -124,6 +132,13 @@ struct RegistrationResult
   int globalCandidates = 0; ///< rigid candidates carried through the registration (the global choice)
   int globalChoice = 0;     ///< which of them won (0: the rigid residual's own choice)
 };
+
+/// RegistrationOptions::mirrorMap: the largest mean distance (in point spacings) of a source's mirror
+/// image from the source for which the source counts as mirror-symmetric (measured: the SMPL man 0.46,
+/// the bunny 1.58).
+constexpr double MirrorFit = 1.0;
+/// Refinements of each candidate mirror plane (RegistrationOptions::mirrorMap).
+constexpr int MirrorIterations = 8;
 
 /// The map's local stretch is measured over this many nearest source points (RegistrationResult).
 constexpr int MapStretchNeighbours = 8;

@@ -143,6 +143,7 @@ int vtkPointCorrespondenceFilter::RequestData(
   options.scaleFromArea = this->ScaleFromArea;
   options.isometric = this->PosesOfOneShape;
   options.globalCandidates = this->PlacementsTried;
+  options.mirrorMap = this->SymmetricFlip;
   for (std::size_t k = 0; k + 1 < this->Landmarks.size(); k += 2)
   {
     options.landmarks.emplace_back(this->Landmarks[k], this->Landmarks[k + 1]);
@@ -284,6 +285,7 @@ void vtkPointCorrespondenceFilter::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "NumberOfNodes: " << this->NumberOfNodes << "\n";
   os << indent << "CoverageRadius: " << this->CoverageRadius << "\n";
   os << indent << "PlacementsTried: " << this->PlacementsTried << "\n";
+  os << indent << "SymmetricFlip: " << this->SymmetricFlip << "\n";
   os << indent << "ScaleFromArea: " << this->ScaleFromArea << "\n";
   os << indent << "PosesOfOneShape: " << this->PosesOfOneShape << "\n";
   os << indent << "LandmarkPairs: " << this->GetNumberOfLandmarkPairs() << "\n";

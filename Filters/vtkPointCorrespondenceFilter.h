@@ -113,6 +113,18 @@ public:
   vtkGetMacro(PlacementsTried, int);
   ///@}
 
+  ///@{
+  /**
+   * Swap the map's left and right: for an Input whose left and right are mirror images, a map that came
+   * out with them swapped (the left leg on the Target's right leg) is swapped back (output point i is
+   * the map's value at the mirror image of Input point i). An Input with no mirror symmetry is an
+   * error. Off by default.
+   */
+  vtkSetMacro(SymmetricFlip, bool);
+  vtkGetMacro(SymmetricFlip, bool);
+  vtkBooleanMacro(SymmetricFlip, bool);
+  ///@}
+
 protected:
   vtkPointCorrespondenceFilter();
   ~vtkPointCorrespondenceFilter() override;
@@ -125,6 +137,7 @@ protected:
   bool ScaleFromArea = false;
   bool PosesOfOneShape = false;
   int PlacementsTried = 3;
+  bool SymmetricFlip = false;
   std::vector<int> Landmarks; // i0, j0, i1, j1, ...
 
 private:

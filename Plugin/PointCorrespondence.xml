@@ -117,6 +117,21 @@
         </Documentation>
       </IntVectorProperty>
 
+      <IntVectorProperty name="SymmetricFlip" label="Symmetric Flip" command="SetSymmetricFlip"
+        number_of_elements="1" default_values="0" panel_visibility="advanced">
+        <BooleanDomain name="bool"/>
+        <Documentation
+          short_help="Swap the map's left and right (an Input whose left and right are mirror images)."
+          long_help="For an Input whose left and right are mirror images: a map that came out with them swapped (the left leg on the Target's right leg) is swapped back. An Input with no mirror symmetry is an error.">
+          For an Input whose left and right are mirror images (a body, an animal): a map that came
+          out with them swapped, the left leg on the Target's right leg, is swapped back. Output
+          point i becomes the map's value at the mirror image of Input point i, across the plane
+          through the Input's centroid, normal to a principal axis, that mirrors it best. An Input
+          whose mirror image lies more than one point spacing from it on average has no mirror
+          symmetry: an error says so. Off by default.
+        </Documentation>
+      </IntVectorProperty>
+
       <IntVectorProperty name="NumberOfNodes" command="SetNumberOfNodes" number_of_elements="1"
         default_values="0" panel_visibility="advanced">
         <IntRangeDomain name="range" min="0"/>

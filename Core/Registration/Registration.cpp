@@ -10,6 +10,7 @@
 #include <cmath>
 #include <exception>
 #include <limits>
+#include <sstream>
 #include <new>
 #include <set>
 #include <string>
@@ -211,6 +212,19 @@ Status registerGuarded(const std::vector<double>& sourceXyz, const std::vector<d
   if (landmarks.empty())
   {
     untwistSymmetricSource(source, target, options, result);
+  }
+  if (options.mirrorMap)
+  {
+    double fit = 0.0;
+    if (!mirrorSource(source, target, options, result, fit))
+    {
+      std::ostringstream message;
+      message << "Symmetric Flip (mirrorMap) needs a source whose left and right are mirror images: its best "
+                 "mirror image (across a plane through its centroid, normal to a principal axis) lies "
+              << fit << " point spacings from it on average (at most " << MirrorFit
+              << "); turn it off, or give LandmarkPairs that pair the sides as wanted";
+      return Status::invalid(message.str());
+    }
   }
   return report(progress, 1.0, "registration") ? Status::success() : Status::cancelled();
 }
@@ -423,6 +437,131 @@ void measureMap(const Points& source, const Points& registered, const TargetSurf
   measureMapStretch(source, registered, result);
 }
 
+/// The map (positions: 3n, the output of each source point) read at points `at` on the source surface
+/// by a weighted linear fit over the 8 nearest source points, in their tangent plane (a weighted mean
+/// alone flattens the map between samples: on the sphere -> spot the median stretch rose from 0.24 to
+/// 0.32), then put back on the target's tangent plane.
+Points readMapAt(const Points& source, const PointIndex& index, const std::vector<double>& positions,
+  const Points& at, const TargetSurface& target)
+{
+  const std::size_t n = at.size();
+  std::vector<std::size_t> idx;
+  std::vector<double> d2;
+  Points composed(n);
+  for (std::size_t i = 0; i < n; ++i)
+  {
+    index.nearest(at[i], 8, idx, d2);
+    const std::size_t k = idx.size();
+    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+    for (const std::size_t j : idx)
+    {
+      mean += source[j];
+    }
+    mean /= double(k);
+    Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
+    for (const std::size_t j : idx)
+    {
+      scatter += (source[j] - mean) * (source[j] - mean).transpose();
+    }
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> tangent(scatter);
+    const Eigen::Vector3d e1 = tangent.eigenvectors().col(2), e2 = tangent.eigenvectors().col(1);
+    const double h2 = std::max(d2.back(), 1e-300);
+    Eigen::Matrix3d A = Eigen::Matrix3d::Zero();
+    Eigen::Matrix3d B = Eigen::Matrix3d::Zero(); // rows: 1, u, v; columns: x, y, z of the map
+    for (std::size_t m = 0; m < k; ++m)
+    {
+      const Eigen::Vector3d d = source[idx[m]] - at[i];
+      const Eigen::Vector3d basis(1.0, d.dot(e1), d.dot(e2));
+      const double w = std::exp(-d2[m] / h2);
+      A += w * basis * basis.transpose();
+      B += w * basis * Eigen::Vector3d(&positions[3 * idx[m]]).transpose();
+    }
+    A.diagonal().tail<2>().array() += 1e-9 * h2 * (A(0, 0) + 1e-300);
+    Eigen::Vector3d y = A.ldlt().solve(B).row(0).transpose(); // the fit at u = v = 0: at[i] itself
+    if (!y.allFinite())
+    {
+      y = Eigen::Vector3d(&positions[3 * idx[0]]);
+    }
+    double dd;
+    const std::size_t j = target.nearest(y, dd);
+    const Eigen::Vector3d nt = target.normals[j];
+    composed[i] = y - (y - target.points[j]).dot(nt) * nt;
+  }
+  return composed;
+}
+
+bool mirrorSource(const Points& source, const TargetSurface& target, const RegistrationOptions& options,
+  RegistrationResult& result, double& fit)
+{
+  const std::size_t n = source.size();
+  fit = std::numeric_limits<double>::infinity();
+  if (n < 16 || result.positions.size() != 3 * n)
+  {
+    return false;
+  }
+  Eigen::Vector3d c = Eigen::Vector3d::Zero();
+  for (const auto& p : source)
+  {
+    c += p / double(n);
+  }
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+  for (const auto& p : source)
+  {
+    cov += (p - c) * (p - c).transpose();
+  }
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> axes(cov);
+  const PointIndex index(source);
+  std::vector<std::size_t> idx;
+  std::vector<double> d2;
+  double spacing = 0.0;
+  for (const auto& p : source)
+  {
+    index.nearest(p, 2, idx, d2);
+    spacing += std::sqrt(d2.back()) / double(n);
+  }
+  // Each principal plane through the centroid, refined as a symmetry plane: the plane that bisects
+  // every point and its mirror image's nearest source point (its normal the mean of their differences,
+  // its centre the mean of their midpoints); the best refined plane is the source's mirror.
+  Points best;
+  for (int k = 0; k < 3; ++k)
+  {
+    Eigen::Vector3d normal = axes.eigenvectors().col(k), centre = c;
+    Points mirrored(n);
+    double off = 0.0;
+    for (int iteration = 0; iteration <= MirrorIterations; ++iteration)
+    {
+      Eigen::Vector3d direction = Eigen::Vector3d::Zero(), middle = Eigen::Vector3d::Zero();
+      off = 0.0;
+      for (std::size_t i = 0; i < n; ++i)
+      {
+        mirrored[i] = source[i] - 2.0 * (source[i] - centre).dot(normal) * normal;
+        index.nearest(mirrored[i], 1, idx, d2);
+        off += std::sqrt(d2[0]) / double(n);
+        const Eigen::Vector3d d = source[i] - source[idx[0]];
+        direction += d.dot(normal) >= 0.0 ? d : Eigen::Vector3d(-d);
+        middle += 0.5 * (source[i] + source[idx[0]]) / double(n);
+      }
+      if (iteration == MirrorIterations || !(direction.norm() > 0.0))
+      {
+        break;
+      }
+      normal = direction.normalized();
+      centre = middle;
+    }
+    if (off / std::max(spacing, 1e-300) < fit)
+    {
+      fit = off / std::max(spacing, 1e-300);
+      best = std::move(mirrored);
+    }
+  }
+  if (!(fit <= MirrorFit))
+  {
+    return false;
+  }
+  measureMap(source, readMapAt(source, index, result.positions, best, target), target, options, result);
+  return true;
+}
+
 bool untwistSymmetricSource(const Points& source, const TargetSurface& target,
   const RegistrationOptions& options, RegistrationResult& result)
 {
@@ -452,50 +591,7 @@ bool untwistSymmetricSource(const Points& source, const TargetSurface& target,
   {
     return false; // the turned source is not the source: its orientation is a property of its shape
   }
-  // The map read at the turned points by a weighted linear fit over the 8 nearest source points, in
-  // their tangent plane (a weighted mean alone flattens the map between samples: on the sphere ->
-  // spot the median stretch rose from 0.24 to 0.32), then put back on the target's tangent plane.
-  Points composed(n);
-  for (std::size_t i = 0; i < n; ++i)
-  {
-    index.nearest(at[i], 8, idx, d2);
-    const std::size_t k = idx.size();
-    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-    for (const std::size_t j : idx)
-    {
-      mean += source[j];
-    }
-    mean /= double(k);
-    Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
-    for (const std::size_t j : idx)
-    {
-      scatter += (source[j] - mean) * (source[j] - mean).transpose();
-    }
-    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> tangent(scatter);
-    const Eigen::Vector3d e1 = tangent.eigenvectors().col(2), e2 = tangent.eigenvectors().col(1);
-    const double h2 = std::max(d2.back(), 1e-300);
-    Eigen::Matrix3d A = Eigen::Matrix3d::Zero();
-    Eigen::Matrix3d B = Eigen::Matrix3d::Zero(); // rows: 1, u, v; columns: x, y, z of the map
-    for (std::size_t m = 0; m < k; ++m)
-    {
-      const Eigen::Vector3d d = source[idx[m]] - at[i];
-      const Eigen::Vector3d basis(1.0, d.dot(e1), d.dot(e2));
-      const double w = std::exp(-d2[m] / h2);
-      A += w * basis * basis.transpose();
-      B += w * basis * Eigen::Vector3d(&result.positions[3 * idx[m]]).transpose();
-    }
-    A.diagonal().tail<2>().array() += 1e-9 * h2 * (A(0, 0) + 1e-300);
-    Eigen::Vector3d y = A.ldlt().solve(B).row(0).transpose(); // the fit at u = v = 0: at[i] itself
-    if (!y.allFinite())
-    {
-      y = Eigen::Vector3d(&result.positions[3 * idx[0]]);
-    }
-    double dd;
-    const std::size_t j = target.nearest(y, dd);
-    const Eigen::Vector3d nt = target.normals[j];
-    composed[i] = y - (y - target.points[j]).dot(nt) * nt;
-  }
-  measureMap(source, composed, target, options, result);
+  measureMap(source, readMapAt(source, index, result.positions, at, target), target, options, result);
   result.rotation.setIdentity();
   return true;
 }

@@ -126,6 +126,14 @@ void measureMap(const Points& source, const Points& registered, const TargetSurf
 /// spot: the body turned 117 degrees over the path. A source the turn does not map onto itself (its
 /// turned points farther than UntwistFit of its point spacing from it, on average) keeps its map.
 /// Returns whether it composed.
+/// RegistrationOptions::mirrorMap (Registration.cpp): the map composed with the source's mirror
+/// symmetry; false (the map unchanged) where the source has none. fit: the mean distance of the best
+/// mirror image from the source, in point spacings.
+bool mirrorSource(const Points& source, const TargetSurface& target, const RegistrationOptions& options,
+  RegistrationResult& result, double& fit);
+/// The map read at points on the source surface (Registration.cpp, readMapAt says how).
+Points readMapAt(const Points& source, const PointIndex& index, const std::vector<double>& positions,
+  const Points& at, const TargetSurface& target);
 bool untwistSymmetricSource(const Points& source, const TargetSurface& target,
   const RegistrationOptions& options, RegistrationResult& result);
 constexpr double UntwistFit = 1.0;

@@ -84,6 +84,61 @@ TEST(Registration, HumanManToWomanResampled)
   EXPECT_LE(clouds.error, 0.005);
 }
 
+// Symmetric Flip (RegistrationOptions::mirrorMap) on the SMPL pair, whose left and right are mirror
+// images: the map swaps them, so each man's point lands near the woman's point of its mirror partner
+// (the man's vertex nearest its reflection across x = the centroid's x) and far from its own. Measured:
+// 0.32% from the mirrored truth (0.27% unflipped from the truth), 23.6% from the truth; the man's mirror
+// fit 0.46 point spacings. A source with no mirror symmetry (the bunny: 1.58 spacings) is
+// an error that names the fit.
+TEST(Registration, SymmetricFlip)
+{
+  shapes::Mesh man, woman;
+  POINTMORPH_REQUIRE_DATA(shapes::readObj(shapes::dataPath("human/human_man.obj"), man) &&
+      shapes::readObj(shapes::dataPath("human/human_woman.obj"), woman),
+    "human/human_man.obj and human/human_woman.obj");
+  RegistrationOptions flip;
+  flip.mirrorMap = true;
+  const Outcome o = registerResampled(man, woman, 8000, 11, flip, false, "human, symmetric flip");
+  ASSERT_TRUE(o.status) << o.status.message;
+  const std::size_t n = man.points.size() / 3;
+  double cx = 0.0;
+  for (std::size_t i = 0; i < n; ++i)
+  {
+    cx += man.points[3 * i] / double(n);
+  }
+  shapes::Points mirroredTruth(3 * n);
+  for (std::size_t i = 0; i < n; ++i)
+  {
+    const Eigen::Vector3d m(2.0 * cx - man.points[3 * i], man.points[3 * i + 1], man.points[3 * i + 2]);
+    std::size_t best = 0;
+    double bestD = 1e300;
+    for (std::size_t j = 0; j < n; ++j)
+    {
+      const double d = (Eigen::Vector3d(&man.points[3 * j]) - m).squaredNorm();
+      if (d < bestD)
+      {
+        bestD = d;
+        best = j;
+      }
+    }
+    for (int c = 0; c < 3; ++c)
+    {
+      mirroredTruth[3 * i + std::size_t(c)] = woman.points[3 * best + std::size_t(c)];
+    }
+  }
+  const double mirrored = shapes::meanPointError(o.result.positions, mirroredTruth);
+  std::printf(
+    "symmetric flip: %.4g of the diagonal from the mirrored truth, %.4g from the truth\n", mirrored, o.error);
+  EXPECT_LE(mirrored, 0.01);
+  EXPECT_GE(o.error, 0.03);
+
+  shapes::Mesh bunny;
+  POINTMORPH_REQUIRE_DATA(shapes::readObj(shapes::dataPath("single/bunny.obj"), bunny), "single/bunny.obj");
+  const Outcome asymmetric = registerResampled(bunny, bunny, 6000, 3, flip, false, "bunny, symmetric flip");
+  EXPECT_EQ(asymmetric.status.code, Status::Code::InvalidInput);
+  EXPECT_NE(asymmetric.status.message.find("mirror images"), std::string::npos) << asymmetric.status.message;
+}
+
 // Measured (9000 samples, seed 21): 3.78% without landmarks (4.3% of the points more than 10% of the
 // diagonal off: the hind leg lands on the wrong place), 2.45% with six landmark pairs at the four paws, the
 // tail's tip and the nose (0.03% that far off; 2.75% with extremeLandmarks' six, which take two paws, the

@@ -128,4 +128,22 @@ poses_error = mean_error(poses)
 print("PosesOfOneShape: mean error %.4g" % poses_error)
 ok.check(poses.GetNumberOfPoints() == 6890, "PosesOfOneShape gives the Input's point count")
 ok.check(poses_error <= 0.005, "with PosesOfOneShape: at most 0.5%% (%.4g)" % poses_error)
+
+# Symmetric Flip: the man's left and right swapped (Core's Registration.SymmetricFlip measures the
+# mirrored truth: 0.32%); here the plumbing: far from the truth (measured 23.6%), and an Input without
+# mirror symmetry (the sampled woman as a point cloud has one; a cut-off half of the man has none) is
+# an error with an empty output.
+corr.PosesOfOneShape = 0
+corr.LandmarkPairs = []
+corr.ScaleFromArea = 0
+corr.SymmetricFlip = 1
+flipped_error = mean_error(pmt.fetch(corr, 0.0))
+print("SymmetricFlip: mean error %.4g from the unflipped truth" % flipped_error)
+ok.check(flipped_error > 0.05, "SymmetricFlip swaps left and right: %.3g of the diagonal from the truth" % flipped_error)
+man_pd = servermanager.Fetch(man)
+xyz = pmt.points_of(man_pd)
+half_pd = pmt.point_set(xyz[xyz[:, 0] > 0.05])
+half = PointCorrespondence(Input=pmt.producer(half_pd), Target=sampled, SymmetricFlip=1)
+expect_error("SymmetricFlip on an Input without mirror symmetry", half, ["mirror images", "point spacings"])
+Delete(half)
 ok.exit()
