@@ -193,6 +193,7 @@ Case makeCase(Rng& r)
   o.scaleFromArea = chance(r, 0.2);
   o.isometric = chance(r, 0.2);
   o.skipRigidStart = chance(r, 0.1);
+  o.mirrorMap = chance(r, 0.15);
   if (chance(r, 0.2))
   {
     o.spectralStart = true;
