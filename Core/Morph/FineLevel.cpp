@@ -10,7 +10,10 @@
 // frame (a local-global loop) 2% less per round, not done. The anchor weight, on horse-01 / cat-05 / the SMPL
 // arm raised 150 degrees with the metric's lengths: 1e-2 1.55x / 1.62x / 1.82x, 1e-1 1.55x / 1.63x / 1.84x,
 // 1 1.57x / 1.70x / 1.91x; in the emulation 1e-3 and 1e-4 let the large scale drift from the shell's
-// (edge 1.01x and 1.06x ARAP-c's against 0.96x).
+// (edge 1.01x and 1.06x ARAP-c's against 0.96x). In the filter, with the lengths linear in t, the weak
+// pull wins instead (Benchmarks/FIDELITY.md, "The current default"): 1e-4 against 1e-2, edge / area on
+// the SMPL arm raised 150 degrees 0.88 / 0.85 of ARAP-c's against 1.25 / 1.31, on cat-05 0.73 / 1.06
+// against 0.79 / 1.15, the bend unchanged; below 1e-4 nothing changes.
 #include "Morph/FineLevel.h"
 
 #include "Geometry/Neighborhoods.h"

@@ -144,15 +144,17 @@ TEST(TestFineLevel, KeepsTheEndsAndARigidMotion)
     Points y = pair.at(t);
     const Points exact = y;
     fine.refine(t, y);
-    // Every edge takes its rigidly turned vector and every anchor is met: measured up to 6e-15.
-    EXPECT_LT(maxDistance(y, exact), 1e-12) << "t = " << t;
+    // Every edge takes its rigidly turned vector and every anchor is met: measured up to 1.2e-12, the
+    // round-off of a system whose weak anchor (FineAnchorWeight 1e-4 of the median edge weight) leaves
+    // it conditioned about 1e4 times the edges' Laplacian's nonzero modes.
+    EXPECT_LT(maxDistance(y, exact), 1e-10) << "t = " << t;
   }
   Points y = pair.source;
   fine.refine(0.0, y);
-  EXPECT_LT(maxDistance(y, pair.source), 1e-12);
+  EXPECT_LT(maxDistance(y, pair.source), 1e-10); // measured 1.2e-12
   y = pair.target;
   fine.refine(1.0, y);
-  EXPECT_LT(maxDistance(y, pair.target), 1e-12);
+  EXPECT_LT(maxDistance(y, pair.target), 1e-10);
 }
 
 TEST(TestFineLevel, RemovesMeshScaleNoiseFromAFrame)

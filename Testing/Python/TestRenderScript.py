@@ -159,7 +159,7 @@ for model in models:
             ok.check(abs(lengths[1] - expected) < 1e-9,
                      "arm: the blend shortens the arm to %.4f at t = 0.5 (%.4f)" % (expected, lengths[1]))
         else:
-            # measured 0.999 / 0.996 / 0.996: within 1.5% of the length at every quarter time
+            # measured 0.993 / 0.991 / 0.993: within 1.5% of the length at every quarter time
             ok.check(min(lengths) > 0.985 and max(lengths) < 1.015,
                      "arm: the physical morph keeps the arm's length within 1.5%")
         simple.Delete(morph)
