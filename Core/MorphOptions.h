@@ -25,7 +25,8 @@ enum class NodePlacement
   /// The model chosen for the scene (ModelControl.cpp). At setTarget the deformation is measured on the
   /// points (DeformationMeasure.h): an articulated scene (parts turn by more than 0.75 rad against each
   /// other while the metric changes at the joints only) gets the articulated model, 2048 nodes by shape
-  /// (at most numberOfNodes) with at most 16 neighbours and 2 steps of 3 iterations (3 steps where the
+  /// (at most numberOfNodes) with at most 16 neighbours and steps of 3 iterations (at least 2, one per
+  /// ArticulatedTurn of the measured turn; one more where the
   /// middle state does not settle, Continuation.cpp), with no estimatedError: there no path converges
   /// to a tolerance on positions. Its first step checks the measure: where the energy falls to nearly
   /// nothing (compatible forms after all) the scene goes to the node loop below. Any other scene gets the

@@ -128,7 +128,8 @@ public:
    * 2048 points, 2048 nodes above; at least NeighborhoodSize + 1), with IncrementalSteps fixed steps.
    * 0: the automatic model, whose nodes and continuation steps are chosen for Tolerance; an
    * articulated pose (parts turn against each other while the surface stretches) gets 2048 nodes with
-   * at most 16 neighbours and 2 or 3 steps of 3 iterations instead, without EstimatedError.
+   * at most 16 neighbours and steps of 3 iterations (at least 2, one per 0.75 rad of the parts' turn, one
+   * more where a state does not settle) instead, without EstimatedError.
    */
   vtkSetMacro(NumberOfNodes, vtkIdType);
   vtkGetMacro(NumberOfNodes, vtkIdType);

@@ -256,7 +256,8 @@
           continuation steps so that every frame is within Tolerance of the converged path (faster
           where only part of the surface deforms; an articulated pose, where parts turn against each
           other while the surface stretches and no path converges to a tolerance on positions, gets
-          2048 nodes with at most 16 neighbours and 2 or 3 steps of 3 iterations, without EstimatedError,
+          2048 nodes with at most 16 neighbours and steps of 3 iterations (at least 2, one per 0.75 rad
+          of turn, one more where a state does not settle), without EstimatedError,
           Benchmarks/REPORT.md).
         </Documentation>
         <Hints>
@@ -311,7 +312,7 @@
           long_help="With NumberOfNodes = 0: measure the scene first and give an articulated pose (parts turning against each other while the surface stretches at the joints) the articulated model, without EstimatedError. Off: always solve for Tolerance first.">
           With NumberOfNodes = 0: measure the scene first, and give an articulated pose (parts that
           turn against each other while the surface stretches at the joints) the articulated model
-          at once: 2048 nodes, at most 16 neighbours, 2 or 3 steps, no EstimatedError (about 2x
+          at once: 2048 nodes, at most 16 neighbours, 2 or more steps, no EstimatedError (about 2x
           faster than the default on the horse and cat poses). Off: always solve the node loop for
           Tolerance first, and take the articulated model only where its steps stall (the first
           step of the articulated model already sends a scene that is not a pose after all, such as

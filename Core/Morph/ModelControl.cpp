@@ -283,7 +283,14 @@ Status MorphPlanImpl::solveArticulatedModel(const ProgressCallback& progress)
     reached = start + (1.0 - start) * f;
     return report(progress, reached, stage);
   };
-  for (automatic.articulatedSteps = ArticulatedSteps; automatic.articulatedSteps <= ArticulatedMaxSteps;
+  // Each step turns the parts by at most ArticulatedTurn, the turn that makes a scene articulated
+  // (DeformationMeasure::turn over the steps): the horse and cat poses up to 1.5 rad take
+  // ArticulatedSteps, the SMPL arm raised 150 degrees (turn 2.6) 4, where 2 left the arm's bend 10x
+  // the fixed model's (Benchmarks/REPORT.md, "The automatic model").
+  const int byTurn = int(std::ceil(automatic.measure.turn / ArticulatedTurn - 1e-9));
+  const int firstSteps = std::max(ArticulatedSteps, byTurn);
+  const int lastSteps = std::max(ArticulatedMaxSteps, firstSteps + 1);
+  for (automatic.articulatedSteps = firstSteps; automatic.articulatedSteps <= lastSteps;
        ++automatic.articulatedSteps)
   {
     automatic.moreSteps = false;

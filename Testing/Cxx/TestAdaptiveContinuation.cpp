@@ -12,6 +12,7 @@
 #include <cmath>
 #include <cstdio>
 #include <memory>
+#include <string>
 
 using namespace pointmorph;
 
@@ -376,16 +377,17 @@ TEST(AdaptiveContinuation, AutomaticModelTakesTheArticulatedModelOnPoses)
   EXPECT_EQ(a.positions, b.positions);
 }
 
-// The articulated model's steps by need (ArticulatedSettle): on cat-reference -> cat-07 the state at
-// t = 1/2 has not settled after its 3 iterations (the energy fell 0.959 of what the quadratic model
-// predicted over the last update, off by more than 0.03), so the path is solved again with 3 steps (the
-// most), with progress that goes on from the abandoned try: the frames of the fixed 2048-node, K 16, 3 x 3
-// model bit for bit, in its 8 factorisations plus the 3 of the unsettled try. Measured
-// (Benchmarks/AUTOMATIC_MODEL.md): with 2 steps cat-07 had 1.23x the fixed default's edge distortion, with 3
-// 0.99x.
+// The articulated model's steps: at least one per ArticulatedTurn of the measured turn, and one more
+// where a state does not settle (ArticulatedSettle). cat-reference -> cat-05: its 2 steps' state at
+// t = 1/2 has not settled after its 3 iterations, so the path is solved again with 3 steps (the most for
+// a 2-step start), with progress that goes on from the abandoned try: the frames of the fixed 2048-node,
+// K 16, 3 x 3 model bit for bit, in its 8 factorisations plus the 3 of the unsettled try (it does not
+// settle with 3 either: its first state 0.897; 3 is the most, so it ends there). cat-07 turns by more
+// than 2 x ArticulatedTurn, so it starts at 3 steps and settles there: the same frames in 8
+// factorisations (with 2 steps first: 8 + 3). Measured (Benchmarks/AUTOMATIC_MODEL.md): with 2 steps
+// cat-07 had 1.23x the fixed default's edge distortion, with 3 0.99x.
 TEST(AdaptiveContinuation, ArticulatedModelTakesAStepMoreWhereAStateDoesNotSettle)
 {
-  // cat-05 does not settle with 3 steps either (its first state: 0.897): 3 is the most, so it ends there.
   for (const char* pose : { "cat/cat-07.obj", "cat/cat-05.obj" })
   {
     shapes::Mesh src, tgt;
@@ -410,7 +412,7 @@ TEST(AdaptiveContinuation, ArticulatedModelTakesAStepMoreWhereAStateDoesNotSettl
     EXPECT_TRUE(s.articulatedModel);
     EXPECT_EQ(s.continuationSteps, 3);
     EXPECT_EQ(fixed->statistics().factorizations, 8);
-    EXPECT_EQ(s.factorizations, 8 + 3);
+    EXPECT_EQ(s.factorizations, std::string(pose) == "cat/cat-07.obj" ? 8 : 8 + 3);
     EXPECT_EQ(a.positions, b.positions);
     ASSERT_FALSE(fractions.empty());
     EXPECT_TRUE(std::is_sorted(fractions.begin(), fractions.end())) << "progress ran backwards on the retry";
