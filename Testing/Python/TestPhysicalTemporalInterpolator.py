@@ -24,20 +24,11 @@ import pointmorph_testing as pmt
 
 pmt.load_plugin(vars(simple))
 ok = pmt.Checker()
-NU, NV, LENGTH, WIDTH = 40, 8, 1.0, 0.2
-flat = pmt.bar_points(NU, NV, LENGTH, WIDTH)
-flat[:, 0] -= LENGTH / 2
+NU, NV, LENGTH = pmt.STRIP_NU, pmt.STRIP_NV, 1.0
+flat = pmt.flat_strip()
 diag = pmt.diagonal(flat)
-
-
-def bent(degrees):
-    """The strip bent about the y axis into an arc of the given angle (isometric)."""
-    theta = math.radians(degrees)
-    if abs(theta) < 1e-12:
-        return flat.copy()
-    radius = LENGTH / theta
-    phi = flat[:, 0] / radius
-    return np.column_stack([radius * np.sin(phi), flat[:, 1], radius * (1 - np.cos(phi))])
+bent = pmt.bent_strip
+write_series = pmt.write_series
 
 
 def angle_of(xyz):
@@ -55,20 +46,6 @@ def max_after_alignment(a, b):
     d = np.sign(np.linalg.det(u @ vt))
     r = u @ np.diag([1, 1, d]) @ vt
     return float(np.linalg.norm((a - ca) @ r - (b - cb), axis=1).max())
-
-
-def write_series(directory, frames):
-    """frames: (time, points); a .pvd of one .vtp a time step."""
-    os.makedirs(directory, exist_ok=True)
-    entries = []
-    for k, (time, points) in enumerate(frames):
-        nu = NU if len(points) == NU * NV else len(points) // NV
-        path = pmt.write_vtp(pmt.grid_polydata(points, nu, NV), os.path.join(directory, "key%d.vtp" % k))
-        entries.append('<DataSet timestep="%r" file="%s"/>' % (time, os.path.basename(path)))
-    pvd = os.path.join(directory, "series.pvd")
-    with open(pvd, "w") as f:
-        f.write('<VTKFile type="Collection" version="0.1"><Collection>%s</Collection></VTKFile>' % "".join(entries))
-    return pvd
 
 
 def frame(proxy, t):
@@ -135,7 +112,7 @@ single = pmt.write_vtp(pmt.grid_polydata(flat, NU, NV), os.path.join(root, "sing
 expect_error("a non-temporal input", simple.XMLPolyDataReader(FileName=[single]), ["not temporal", "two or more"])
 expect_error("one time step", simple.PVDReader(FileName=write_series(os.path.join(root, "one"), [(0.0, flat)])),
              ["one time step", "two or more"])
-short = pmt.bar_points(NU - 1, NV, LENGTH, WIDTH)
+short = pmt.bar_points(NU - 1, NV, LENGTH, 0.2)
 expect_error("point counts that differ",
              simple.PVDReader(FileName=write_series(os.path.join(root, "counts"), [(0.0, flat), (1.0, short)])),
              ["312", "320", "same points"])

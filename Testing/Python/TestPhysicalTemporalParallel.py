@@ -10,7 +10,6 @@ The series is the strip of TestPhysicalTemporalInterpolator (0, 100, 120 degrees
 one-piece .vtp files: process 0 reads them whole and outputs the whole frame, process 1 an empty piece.
 """
 import argparse
-import math
 import os
 import sys
 import tempfile
@@ -28,29 +27,11 @@ pmt.load_plugin(vars(simple))
 ok = pmt.Checker()
 ranks = servermanager.vtkProcessModule.GetProcessModule().GetNumberOfLocalPartitions()
 print("processes:", ranks)
-NU, NV = 40, 8
-flat = pmt.bar_points(NU, NV, 1.0, 0.2)
-flat[:, 0] -= 0.5
-
-
-def bent(degrees):
-    theta = math.radians(degrees)
-    if theta == 0.0:
-        return flat.copy()
-    radius = 1.0 / theta
-    phi = flat[:, 0] / radius
-    return np.column_stack([radius * np.sin(phi), flat[:, 1], radius * (1 - np.cos(phi))])
-
-
+NU, NV = pmt.STRIP_NU, pmt.STRIP_NV
 directory = os.path.join(os.environ.get("POINTMORPH_TEST_OUTPUT", tempfile.gettempdir()), "series-parallel")
-os.makedirs(directory, exist_ok=True)
-entries = []
-for k, (time, degrees) in enumerate(((0, 0.0), (1, 100.0), (2, 120.0))):
-    pmt.write_vtp(pmt.grid_polydata(bent(degrees), NU, NV), os.path.join(directory, "key%d.vtp" % k))
-    entries.append('<DataSet timestep="%d" file="key%d.vtp"/>' % (time, k))
-with open(os.path.join(directory, "series.pvd"), "w") as f:
-    f.write('<VTKFile type="Collection" version="0.1"><Collection>%s</Collection></VTKFile>' % "".join(entries))
-series = simple.PhysicalTemporalInterpolator(Input=simple.PVDReader(FileName=os.path.join(directory, "series.pvd")))
+pvd = pmt.write_series(directory, [(0.0, pmt.bent_strip(0.0)), (1.0, pmt.bent_strip(100.0)),
+                                   (2.0, pmt.bent_strip(120.0))])
+series = simple.PhysicalTemporalInterpolator(Input=simple.PVDReader(FileName=pvd))
 frames = {}
 for t in (0.0, 0.37, 1.0, 1.5, 2.0):
     frames["t%.2f" % t] = pmt.points_of(pmt.fetch(series, t))

@@ -367,3 +367,39 @@ def resample_surface(data, count, seed):
     normals.SetName("Normals")
     pd.GetPointData().SetNormals(normals)
     return pd
+
+
+# The keyframe series of the Physical Temporal Interpolator's tests: a strip (STRIP_NU x STRIP_NV points
+# on 1 x 0.2, centred on x = 0) bent isometrically about the y axis.
+STRIP_NU, STRIP_NV = 40, 8
+
+
+def flat_strip():
+    flat = bar_points(STRIP_NU, STRIP_NV, 1.0, 0.2)
+    flat[:, 0] -= 0.5
+    return flat
+
+
+def bent_strip(degrees, flat=None):
+    """The strip bent about the y axis into an arc of the given angle (isometric: the exact in-between
+    of a bend, at its own angle)."""
+    flat = flat_strip() if flat is None else flat
+    theta = math.radians(degrees)
+    if abs(theta) < 1e-12:
+        return flat.copy()
+    radius = 1.0 / theta
+    phi = flat[:, 0] / radius
+    return np.column_stack([radius * np.sin(phi), flat[:, 1], radius * (1 - np.cos(phi))])
+
+
+def write_series(directory, frames, nv=STRIP_NV):
+    """frames: (time, points of an nu x nv grid); a .pvd of one .vtp a time step, as a file series is."""
+    os.makedirs(directory, exist_ok=True)
+    entries = []
+    for k, (time, points) in enumerate(frames):
+        path = write_vtp(grid_polydata(points, len(points) // nv, nv), os.path.join(directory, "key%d.vtp" % k))
+        entries.append('<DataSet timestep="%r" file="%s"/>' % (time, os.path.basename(path)))
+    pvd = os.path.join(directory, "series.pvd")
+    with open(pvd, "w") as f:
+        f.write('<VTKFile type="Collection" version="0.1"><Collection>%s</Collection></VTKFile>' % "".join(entries))
+    return pvd
