@@ -13,7 +13,6 @@ The set-up reports progress. Bad input: a non-temporal input, one time step and 
 differ each give one clear error and an empty output."""
 import math
 import os
-import sys
 import tempfile
 
 import numpy as np
