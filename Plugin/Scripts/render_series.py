@@ -95,22 +95,23 @@ def main(argv):
     hand = int(source[:, 0].argmax())
     rows, frames = [], []
     views = []
-    for proxy, title in ((linear, "Temporal Interpolator (linear)"), (physical, "Physical Temporal Interpolator")):
+    for proxy, title in ((linear, "Temporal Interpolator"), (physical, "Physical Temporal Interpolator")):
         view = simple.CreateRenderView()
         view.ViewSize = list(args.size)
         view.OrientationAxesVisibility = 0
-        view.Background = [1, 1, 1]
         try:
             view.UseColorPaletteForBackground = 0
         except AttributeError:
             pass
-        display = simple.Show(proxy, view)
-        display.DiffuseColor = [0.55, 0.65, 0.8] if proxy is linear else [0.85, 0.6, 0.45]
-        text = simple.Text(Text=title)
-        simple.Show(text, view).FontSize = 14
-        view.CameraPosition, view.CameraFocalPoint, view.CameraViewUp = [0, 1.2, 4.0], [0, 1.2, 0], [0, 1, 0]
+        view.Background = [1, 1, 1]
+        # Both lit by the frame mesh's own smooth normals, as the main job's panels are.
+        display = simple.Show(simple.GenerateSurfaceNormals(Input=proxy, Splitting=0), view)
+        display.AmbientColor = display.DiffuseColor = [0.55, 0.65, 0.8] if proxy is linear else [0.85, 0.6, 0.45]
+        render_morph.caption(view, title, "Upper Center", 16)
+        simple.Render(view)  # the first render resets the camera: set it after
+        view.CameraPosition, view.CameraFocalPoint, view.CameraViewUp = [0, 1.05, 5.0], [0, 1.05, 0], [0, 1, 0]
         view.CameraParallelProjection = 1
-        view.CameraParallelScale = 1.05
+        view.CameraParallelScale = 1.2
         views.append(view)
     for i, t in enumerate(steps):
         lengths = []
