@@ -81,6 +81,7 @@ pointmorph_python_test(PointMorph.Python.Materials "${_dir}/TestPointMorphMateri
 # The Physical Temporal Interpolator on strip series with exact in-betweens; its bad inputs (issue 26).
 pointmorph_python_test(PointMorph.Python.TemporalInterpolator "${_dir}/TestPhysicalTemporalInterpolator.py")
 pointmorph_python_test(PointMorph.Python.TemporalPoses "${_dir}/TestPhysicalTemporalPoses.py" RENDER)
+pointmorph_python_test(PointMorph.Render.Series "${_dir}/TestRenderSeries.py" RENDER)
 pointmorph_python_test(PointMorph.Python.Linear "${_dir}/TestPointMorphLinear.py")
 pointmorph_python_test(PointMorph.Python.BadInput "${_dir}/TestPointMorphBadInput.py")
 pointmorph_python_test(PointMorph.Python.Caching "${_dir}/TestPointMorphCaching.py")
