@@ -11,7 +11,9 @@ Checked, for StretchingEnergy, BendingEnergy, LogStretchingEnergy and LogBending
 Screenshots coloured by LogBendingEnergy at t = 0.25, 0.5, 0.75 are compared: the horse is not one
 solid colour (as it was when t = 0's degenerate range was used), and the three frames differ (the
 colours move over the path under one map). The default line chart of Plot Global Variables Over Time
-shows the energy totals and nothing else. The point normals are unit vectors at every t.
+shows the energy totals and nothing else. The Physical Temporal Interpolator, applied to a strip series,
+plays in the animation scene and shows the keyframe at its time. The point normals are unit vectors at
+every t.
 
 Run with `POINTMORPH_GUI_QUIT=1 paraview --dr --script=<this>` (--test-script does not run Python
 here). The verdict is written to $POINTMORPH_TEST_OUTPUT/gui-smoke.txt (the client's exit code does
@@ -144,6 +146,30 @@ try:
     lines.append("Plot Global Variables Over Time draws: %s" % series)
     simple.Delete(plot)
     simple.SetActiveView(view)
+
+    # The Physical Temporal Interpolator in the client: a strip series (0, 100, 120 degrees at
+    # t = 0, 1, 2) from the Temporal menu's filter, played by the animation scene.
+    series_pvd = pmt.write_series(os.path.join(out_dir, "gui-series"), [
+        (0.0, pmt.bent_strip(0.0)), (1.0, pmt.bent_strip(100.0)), (2.0, pmt.bent_strip(120.0))])
+    keys = simple.PVDReader(FileName=series_pvd)
+    series = simple.PhysicalTemporalInterpolator(Input=keys, ResampleFactor=4)
+    series_view = simple.CreateView("RenderView")
+    simple.Show(series, series_view)
+    simple.SetActiveView(series_view)
+    scene.UpdateAnimationUsingDataTimeSteps()
+    scene.PlayMode = "Snap To TimeSteps"
+    scene.Play()
+    played = list(simple.GetTimeKeeper().TimestepValues)
+    series.UpdatePipeline(1.0)
+    at_key = numpy_support.vtk_to_numpy(servermanager.Fetch(series).GetPoints().GetData())
+    key_error = float(np.abs(at_key - pmt.bent_strip(100.0)).max())
+    series_ok = 9 <= len(played) and scene.AnimationTime == played[-1] and key_error < 1e-12
+    good = good and series_ok
+    lines.append("Physical Temporal Interpolator played %d time steps to t = %s; at t = 1 it is the keyframe "
+                 "to %.1e: %s" % (len(played), scene.AnimationTime, key_error, "ok" if series_ok else "WRONG"))
+    simple.Delete(series_view)
+    simple.SetActiveView(view)
+    scene.UpdateAnimationUsingDataTimeSteps()
 
     normals = []
     for t in (0.0, 0.5, 1.0):
