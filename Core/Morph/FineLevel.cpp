@@ -13,7 +13,12 @@
 // (edge 1.01x and 1.06x ARAP-c's against 0.96x). In the filter, with the lengths linear in t, the weak
 // pull wins instead (Benchmarks/FIDELITY.md, "The current default"): 1e-4 against 1e-2, edge / area on
 // the SMPL arm raised 150 degrees 0.88 / 0.85 of ARAP-c's against 1.25 / 1.31, on cat-05 0.73 / 1.06
-// against 0.79 / 1.15, the bend unchanged; below 1e-4 nothing changes.
+// against 0.79 / 1.15, the bend unchanged; below 1e-4 nothing changes. With that pull the rotation fit
+// wants a wider neighbourhood than the emulation found (the shell's frame is noisy at the node spacing):
+// 96 points against 16, bend 1.45 / 1.30 / 1.61x ARAP-c's on horse-01 / cat-05 / arm-150 against 1.53 /
+// 1.48 / 1.86x, edge and area still below ARAP-c's; 160 points turn edge and area up again. Capped by
+// FineFitRadius, so that along a strip two or three points wide the fit does not span a long bend
+// (TestHardCases' narrow strips: 0.029 of the diagonal off in edge length without the cap).
 #include "Morph/FineLevel.h"
 
 #include "Geometry/Neighborhoods.h"
@@ -83,6 +88,18 @@ Status FineLevel::build(const Points& source, const Points& target)
   std::vector<double> d2;
   nearestOthers(source, KR, nearest, d2);
   Neighbours.assign(nearest.begin(), nearest.end());
+  const int core = std::min(FineFitCore, KR);
+  FitCount.assign(n, std::uint8_t(KR));
+  for (std::size_t i = 0; i < n; ++i)
+  {
+    const double limit = FineFitRadius * FineFitRadius * d2[i * std::size_t(KR) + std::size_t(core - 1)];
+    int count = core;
+    while (count < KR && d2[i * std::size_t(KR) + std::size_t(count)] <= limit)
+    {
+      ++count;
+    }
+    FitCount[i] = std::uint8_t(count);
+  }
   std::vector<std::vector<std::uint32_t>> edgesOf(n);
   Twin.resize(n);
   parallelFor(n, 1024, [&](std::size_t b, std::size_t e) {
@@ -131,7 +148,7 @@ Status FineLevel::build(const Points& source, const Points& target)
     for (std::size_t i = b; i < e; ++i)
     {
       Eigen::Matrix3d cov = Eigen::Matrix3d::Zero(), cross = Eigen::Matrix3d::Zero();
-      for (std::size_t k = 0; k < KRs; ++k)
+      for (std::size_t k = 0; k < FitCount[i]; ++k)
       {
         const std::size_t j = Neighbours[i * KRs + k];
         const Eigen::Vector3d e0 = source[j] - source[i], e1 = R1[i].transpose() * (target[j] - target[i]);
@@ -224,17 +241,18 @@ void FineLevel::rotations(const Points& y, std::vector<Eigen::Matrix3d>& R) cons
       // Kabsch about the neighbourhood's centroid, the point itself included (about the point alone,
       // its own offset from the surface tilted the fit: bend 1.55x / 1.57x ARAP-c's on horse-01 /
       // cat-05 against 1.53x / 1.48x about the centroid).
+      const std::size_t count = FitCount[i];
       Eigen::Vector3d cy = y[i], cs = Source[i];
-      for (std::size_t k = 0; k < KR; ++k)
+      for (std::size_t k = 0; k < count; ++k)
       {
         const std::size_t j = Neighbours[i * KR + k];
         cy += y[j];
         cs += Source[j];
       }
-      cy /= double(KR + 1);
-      cs /= double(KR + 1);
+      cy /= double(count + 1);
+      cs /= double(count + 1);
       Eigen::Matrix3d M = (y[i] - cy) * (Source[i] - cs).transpose();
-      for (std::size_t k = 0; k < KR; ++k)
+      for (std::size_t k = 0; k < count; ++k)
       {
         const std::size_t j = Neighbours[i * KR + k];
         M += (y[j] - cy) * (Source[j] - cs).transpose();

@@ -16,10 +16,16 @@ namespace pointmorph
 
 // The fine level's graph and weights (FineLevel.cpp says why these values).
 constexpr int FineEdgeNeighbours = 12;     // each point's nearest source points joined by an edge
-constexpr int FineRotationNeighbours = 16; // the source points a point's local rotation is fitted over
-constexpr double FineAnchorWeight = 1e-4;  // the pull to the shell's frame, per median edge weight (weak:
-                                           // the shell gives rotations, the edges the shape; FIDELITY.md)
-constexpr double FineWeightCap = 100.0;    // the largest edge weight, per median edge weight
+constexpr int FineRotationNeighbours = 96; // the source points a point's local rotation is fitted over
+                                           // (wide: the shell's frame is noisy at the node spacing)
+// ... at most this far: FineFitRadius x the distance of the FineFitCore-th nearest point (on a surface
+// about all 96; along a strip two or three points wide, where 96 points would reach far along a bend,
+// the nearer ones only), and at least FineFitCore points.
+constexpr int FineFitCore = 16;
+constexpr double FineFitRadius = 2.5;
+constexpr double FineAnchorWeight = 1e-4; // the pull to the shell's frame, per median edge weight (weak:
+                                          // the shell gives rotations, the edges the shape; FIDELITY.md)
+constexpr double FineWeightCap = 100.0;   // the largest edge weight, per median edge weight
 
 /// The rotation nearest to M (the rotation of its polar decomposition, det +1; for det M < 0 the one that
 /// flips the smallest singular direction). M of rank 2 (a neighbourhood on a plane) has one too.
@@ -61,7 +67,7 @@ Eigen::Matrix3d nearestRotation(const Eigen::Matrix3d& M);
  * ARAP-c's. A strip stretched uniformly by 1.2 is then 1.1 long at t = 0.5, not the metric's sqrt(1.22).
  * The plain blend (1 - t) e0 + t R^T e1, without the stretch and the set length, measured
  * 0.92 / 0.90 / 1.51 / 0.97 (horse-01), 0.95 / 0.95 / 1.52 / 1.11 (cat-05), 1.34 / 1.05 / 1.87 / 1.42
- * (arm), and bent a bar 6.6e-4 short (the default 3.1e-4).
+ * (arm), and bent a bar 6.6e-4 short (the default 3.3e-4).
  *
  * MorphPlanImpl refines the cached continuation states only and interpolates their corrections between
  * them (FrameEvaluation.cpp, refineFrame).
@@ -87,6 +93,7 @@ private:
 
   Points Source;
   std::vector<std::uint32_t> Neighbours;   // FineRotationNeighbours per point (itself excluded)
+  std::vector<std::uint8_t> FitCount;      // per point: how many of them the fits use (FineFitRadius)
   std::vector<std::uint32_t> EdgeI, EdgeJ; // i < j
   std::vector<double> Weight;
   std::vector<std::uint32_t> Twin;             // per point: the first point at exactly its position

@@ -61,7 +61,7 @@ TEST(MorphStretch, StripStretchedByOnePointTwo)
     }
   }
   // With the fine level (the default): its edges take lengths linear in t (1.1 at t = 0.5) and its weak
-  // pull to the shell's frame (sqrt(1.22)) keeps a little of the metric's. Measured 1.1011555 (1.1018296
+  // pull to the shell's frame (sqrt(1.22)) keeps a little of the metric's. Measured 1.1011566 (1.1018296
   // with the pull 1e-2 of the median edge weight, FineAnchorWeight now 1e-4); the end stays exact.
   Status st;
   auto plan = MorphPlan::build(strip.points, GeometryOptions(), st);
@@ -75,5 +75,5 @@ TEST(MorphStretch, StripStretchedByOnePointTwo)
   EXPECT_NEAR(stretch(end.positions, strip.points, nx, ny / 2), 1.2, 1e-12);
   EXPECT_GT(sm, 1.1);
   EXPECT_LT(sm, std::sqrt(1.22));
-  EXPECT_NEAR(sm, 1.1011555, 2e-4);
+  EXPECT_NEAR(sm, 1.1011566, 2e-4);
 }

@@ -74,7 +74,7 @@ for label, times in (("uniform", (0.0, 1.0, 2.0)), ("non-uniform", (0.0, 1.5, 2.
         a = angle_of(x)
         angles.append(a)
         worst_arc = max(worst_arc, max_after_alignment(x, bent(a)) / diag)
-    # Measured 3.4e-5.
+    # Measured 7.6e-5.
     ok.check(worst_arc < 1e-3, "%s: every frame is an isometric arc, within %.1e of the diagonal of the "
              "exact arc of its angle (bound 1e-3)" % (label, worst_arc))
     ok.check(all(b >= a - 1e-6 for a, b in zip(angles, angles[1:])),

@@ -3,10 +3,10 @@ code (0, 50, 100, 150 degrees at t = 0, 1, 2, 3; Plugin/Scripts/render_series.py
 read by ParaView's PVD reader, Physical Temporal Interpolator with ResampleFactor 4 shown in a render
 view and played by the animation scene (Snap To TimeSteps), beside ParaView's Temporal Interpolator.
 Checked: 13 time steps; at t = 0, 1, 2, 3 the output is the keyframe (round-off); the hand stays at the
-arm's length (at least 0.99 of the source's at every step; measured 0.994) where the Temporal
+arm's length (at least 0.99 of the source's at every step; measured 0.996) where the Temporal
 Interpolator's shortens it (measured 0.907); the hand's angle about the shoulder rises monotonically
 and its rate is continuous through t = 1 and 2 (one-sided second-order differences within 5%; measured
-0.7% and 0.6%); scrubbing again re-reads no keyframe."""
+0.8% and 0.5%); scrubbing again re-reads no keyframe."""
 import os
 import tempfile
 

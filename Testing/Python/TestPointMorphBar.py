@@ -75,7 +75,7 @@ length_physical = np.linalg.norm(np.diff(pm, axis=0), axis=1).sum()
 length_blend = np.linalg.norm(np.diff(blend, axis=0), axis=1).sum()
 print("centre line length at t = 0.5: physical %.7f, linear blend %.4f (rest 1.0)"
       % (length_physical, length_blend))
-# Measured 3.1e-4 short (the blend: 10% short): the fine level's edges are chords of the bent bar, and
+# Measured 3.3e-4 short (the blend: 10% short): the fine level's edges are chords of the bent bar, and
 # their lengths, set linear in t, are a little short of the chords of the arc at t.
 ok.check(abs(length_physical - 1.0) < 1e-3, "physical morph keeps the length within 1e-3 (%.1e)"
          % (length_physical - 1.0))

@@ -1,7 +1,7 @@
 """The main job's keyframe series render (Plugin/Scripts/render_series.py) runs as the main job runs it,
 into a fresh folder: 13 frames, the contact sheet and the arm table, whose numbers say what the render
 shows (the Physical Temporal Interpolator keeps the arm's length: at least 0.99 of the source's; the
-Temporal Interpolator shortens it below 0.95; measured 0.994 and 0.907)."""
+Temporal Interpolator shortens it below 0.95; measured 0.996 and 0.907)."""
 import os
 import tempfile
 
