@@ -115,7 +115,7 @@ vtkSmartPointer<vtkDoubleArray> LogArray(const char* name, const std::vector<dou
   return array;
 }
 
-void ReportPathRange(vtkDataArray* array, double lo, double hi)
+void ReportPathRange(vtkDoubleArray* array, double lo, double hi)
 {
   if (array->GetNumberOfComponents() != 1 || !(lo <= hi))
   {
@@ -123,9 +123,10 @@ void ReportPathRange(vtkDataArray* array, double lo, double hi)
   }
   double range[2] = { lo, hi };
   const vtkIdType n = array->GetNumberOfTuples();
+  const double* values = array->GetPointer(0); // every frame: no virtual call per value
   for (vtkIdType i = 0; i < n; ++i)
   {
-    const double v = array->GetComponent(i, 0);
+    const double v = values[i];
     if (std::isfinite(v))
     {
       range[0] = std::min(range[0], v);

@@ -40,7 +40,7 @@ vtkSmartPointer<vtkDoubleArray> LogArray(const char* name, const std::vector<dou
 /// at Apply, which is t = 0, where every energy is 0: with the path's range the colours hold over the
 /// whole morph without any step by the user. It seeds the cache VTK keeps for GetRange (the
 /// per-component range keys of the array's information); a later Modified() of the array clears it.
-void ReportPathRange(vtkDataArray* array, double lo, double hi);
+void ReportPathRange(vtkDoubleArray* array, double lo, double hi);
 
 /// A field array of one tuple of two components (a range).
 void AddFieldRange(vtkFieldData* fd, const char* name, double lo, double hi);

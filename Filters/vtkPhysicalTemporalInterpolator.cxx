@@ -254,7 +254,10 @@ bool vtkPhysicalTemporalInterpolator::ComputeWarps()
   vtkInternals& in = *this->Internals;
   const std::size_t segments = in.Segments.size();
   std::vector<double> durations;
-  std::vector<std::vector<double>> startVelocity, endVelocity;
+  // The velocities' inner products at each interior keyframe (e.e, e.s, s.s with e the end velocity of
+  // the segment before it and s the start velocity of the one after), summed over the processes; only
+  // the last segment's end velocity is kept.
+  std::vector<double> products, lastEnd;
   auto positions = [](vtkPointMorphFilter* f, double s, std::vector<double>& xyz) {
     f->UpdateTimeStep(s);
     vtkPolyData* out = f->GetOutput();
@@ -339,33 +342,29 @@ bool vtkPhysicalTemporalInterpolator::ComputeWarps()
       a1[i] -= sums[i % 3] / count[0];
       b1[i] -= sums[3 + i % 3] / count[0];
     }
-    startVelocity.push_back(std::move(a1));
-    endVelocity.push_back(std::move(b1));
+    if (k > 0)
+    {
+      double ee = 0.0, es = 0.0, ss = 0.0;
+      for (std::size_t i = 0; i < std::min(lastEnd.size(), a1.size()); ++i)
+      {
+        ee += lastEnd[i] * lastEnd[i];
+        es += lastEnd[i] * a1[i];
+        ss += a1[i] * a1[i];
+      }
+      products.insert(products.end(), { ee, es, ss });
+    }
+    lastEnd = std::move(b1);
     durations.push_back(in.Times[k + 1] - in.Times[k]);
     share.Reached = 0.95 * static_cast<double>(k + 1) / static_cast<double>(segments);
     this->UpdateProgress(share.Reached);
   }
-  // The warps from the velocities' inner products at the interior keyframes, summed over the processes.
-  std::vector<double> flat;
-  for (std::size_t j = 1; j < segments; ++j)
+  SumEverywhere(products);
+  std::vector<std::array<double, 3>> perKeyframe;
+  for (std::size_t j = 0; j + 2 < products.size(); j += 3)
   {
-    const std::vector<double>&e = endVelocity[j - 1], &v = startVelocity[j];
-    double ee = 0.0, ev = 0.0, vv = 0.0;
-    for (std::size_t i = 0; i < std::min(e.size(), v.size()); ++i)
-    {
-      ee += e[i] * e[i];
-      ev += e[i] * v[i];
-      vv += v[i] * v[i];
-    }
-    flat.insert(flat.end(), { ee, ev, vv });
+    perKeyframe.push_back({ products[j], products[j + 1], products[j + 2] });
   }
-  SumEverywhere(flat);
-  std::vector<std::array<double, 3>> products;
-  for (std::size_t j = 0; j + 2 < flat.size(); j += 3)
-  {
-    products.push_back({ flat[j], flat[j + 1], flat[j + 2] });
-  }
-  in.Warps = pointmorph::keyframeWarpsFromProducts(durations, products);
+  in.Warps = pointmorph::keyframeWarpsFromProducts(durations, perKeyframe);
   in.WarpsBuilt = this->GetMTime();
   return true;
 }

@@ -153,40 +153,38 @@ void vtkPointMorphFilter::FillOutput(vtkPointSet* source, double t, pointmorph::
   {
     outPD->AddArray(this->Internals->NodeMaskFor(*this->Internals->Plan, static_cast<vtkIdType>(n)));
   }
-  const std::pair<const char*, std::vector<double>*> energies[] = { { "StretchingEnergy",
-                                                                      &frame.stretchingEnergy },
-    { "BendingEnergy", &frame.bendingEnergy }, { "ResidualEnergy", &frame.residualEnergy } };
-  // The energies report the path's range as their own (ReportPathRange), so that a colour map set at
-  // Apply (t = 0, where every energy is 0) spans the whole morph.
-  const std::pair<const char*, const double*> pathRanges[] = {
-    { "StretchingEnergy", frame.stretchingEnergyRange }, { "BendingEnergy", frame.bendingEnergyRange }
-  };
-  if (physical && this->ComputeEnergies && frame.stretchingEnergy.size() == n)
+  // The energies with a path range (stretching, bending) report it as their own (ReportPathRange), and
+  // so do their log arrays, so that a colour map set at Apply (t = 0, where every energy is 0) spans the
+  // whole morph.
+  struct Energy
   {
-    const std::vector<double>* values[] = { &frame.stretchingEnergy, &frame.bendingEnergy };
-    for (int k = 0; k < 2; ++k)
+    const char* name;
+    std::vector<double>* values;
+    const double* pathRange; // nullptr: none
+  };
+  const Energy energies[] = { { "StretchingEnergy", &frame.stretchingEnergy, frame.stretchingEnergyRange },
+    { "BendingEnergy", &frame.bendingEnergy, frame.bendingEnergyRange },
+    { "ResidualEnergy", &frame.residualEnergy, nullptr } };
+  for (const Energy& e : energies)
+  {
+    if (!physical || !this->ComputeEnergies || e.values->size() != n)
     {
-      const double* range = pathRanges[k].second;
-      const double floor = LogFloor(range);
-      auto logArray = LogArray((std::string("Log") + pathRanges[k].first).c_str(), *values[k], floor);
-      ReportPathRange(logArray, std::log10(std::max(range[0], floor)), std::log10(std::max(range[1], floor)));
+      continue;
+    }
+    if (e.pathRange)
+    {
+      const double floor = LogFloor(e.pathRange);
+      auto logArray = LogArray((std::string("Log") + e.name).c_str(), *e.values, floor);
+      ReportPathRange(
+        logArray, std::log10(std::max(e.pathRange[0], floor)), std::log10(std::max(e.pathRange[1], floor)));
       outPD->AddArray(logArray);
     }
-  }
-  for (const auto& [name, values] : energies)
-  {
-    if (physical && this->ComputeEnergies && values->size() == n)
+    auto array = MoveToArray(e.name, 1, std::move(*e.values));
+    if (e.pathRange)
     {
-      auto array = MoveToArray(name, 1, std::move(*values));
-      for (const auto& [rangeName, range] : pathRanges)
-      {
-        if (std::string(rangeName) == name)
-        {
-          ReportPathRange(array, range[0], range[1]);
-        }
-      }
-      outPD->AddArray(array);
+      ReportPathRange(array, e.pathRange[0], e.pathRange[1]);
     }
+    outPD->AddArray(array);
   }
 
   vtkFieldData* fd = output->GetFieldData();
@@ -200,6 +198,9 @@ void vtkPointMorphFilter::FillOutput(vtkPointSet* source, double t, pointmorph::
       AddFieldValue(fd, "TotalBendingEnergy", frame.totalBendingEnergy);
       AddFieldValue(fd, "TotalResidualEnergy", frame.totalResidualEnergy);
       // The path's range (the same in every frame), for scripts that set a colour map themselves.
+      const std::pair<const char*, const double*> pathRanges[] = {
+        { "StretchingEnergy", frame.stretchingEnergyRange }, { "BendingEnergy", frame.bendingEnergyRange }
+      };
       for (const auto& [name, range] : pathRanges)
       {
         const double floor = LogFloor(range);
