@@ -147,14 +147,14 @@ TEST(TestFineLevel, KeepsTheEndsAndARigidMotion)
     // Every edge takes its rigidly turned vector and every anchor is met: measured up to 1.2e-12, the
     // round-off of a system whose weak anchor (FineAnchorWeight 1e-4 of the median edge weight) leaves
     // it conditioned about 1e4 times the edges' Laplacian's nonzero modes.
-    EXPECT_LT(maxDistance(y, exact), 1e-10) << "t = " << t;
+    EXPECT_LT(maxDistance(y, exact), 1e-11) << "t = " << t;
   }
   Points y = pair.source;
   fine.refine(0.0, y);
-  EXPECT_LT(maxDistance(y, pair.source), 1e-10); // measured 1.2e-12
+  EXPECT_LT(maxDistance(y, pair.source), 1e-11); // measured 1.2e-12
   y = pair.target;
   fine.refine(1.0, y);
-  EXPECT_LT(maxDistance(y, pair.target), 1e-10);
+  EXPECT_LT(maxDistance(y, pair.target), 1e-11);
 }
 
 TEST(TestFineLevel, RemovesMeshScaleNoiseFromAFrame)
