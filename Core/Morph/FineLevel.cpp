@@ -25,13 +25,22 @@
 #include "Numerics/Parallel.h"
 
 #include <Eigen/Dense>
+#include <Eigen/Geometry>
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
+#include <numeric>
+#include <tuple>
 
 namespace pointmorph
 {
+
+namespace
+{
+constexpr double Pi = 3.14159265358979323846;
+}
 
 Eigen::Matrix3d nearestRotation(const Eigen::Matrix3d& M)
 {
@@ -59,6 +68,11 @@ Eigen::Matrix3d nearestRotation(const Eigen::Matrix3d& M)
       return U * V.transpose();
     }
   }
+  return polarRotation(M);
+}
+
+Eigen::Matrix3d polarRotation(const Eigen::Matrix3d& M)
+{
   const Eigen::JacobiSVD<Eigen::Matrix3d> svd(M, Eigen::ComputeFullU | Eigen::ComputeFullV);
   Eigen::Matrix3d U = svd.matrixU();
   if ((U * svd.matrixV().transpose()).determinant() < 0.0)
@@ -73,13 +87,17 @@ void FineLevel::clear()
   *this = FineLevel();
 }
 
-Status FineLevel::build(const Points& source, const Points& target)
+Status FineLevel::build(const Points& source, const Points& target, const std::vector<double>& stiffness)
 {
   clear();
   const std::size_t n = source.size();
   if (n < 3 || target.size() != n || n > std::numeric_limits<std::uint32_t>::max())
   {
     return Status::invalid("the fine level needs at least 3 source points and as many target points");
+  }
+  if (!stiffness.empty() && stiffness.size() != n)
+  {
+    return Status::invalid("the fine level needs one stiffness per source point, or none");
   }
   Source = source;
   const int KR = int(std::min<std::size_t>(FineRotationNeighbours, n - 1));
@@ -100,6 +118,7 @@ Status FineLevel::build(const Points& source, const Points& target)
     }
     FitCount[i] = std::uint8_t(count);
   }
+  keepNeighbours(target, d2, KR);
   std::vector<std::vector<std::uint32_t>> edgesOf(n);
   Twin.resize(n);
   parallelFor(n, 1024, [&](std::size_t b, std::size_t e) {
@@ -120,6 +139,7 @@ Status FineLevel::build(const Points& source, const Points& target)
       }
     }
   });
+  linkComponents(d2, KR, edgesOf);
   // Undirected edges i < j, each once.
   for (std::size_t i = 0; i < n; ++i)
   {
@@ -134,8 +154,20 @@ Status FineLevel::build(const Points& source, const Points& target)
       }
     }
   }
-  std::vector<Eigen::Matrix3d> R1;
-  rotations(target, R1);
+  // R1 = L_i, the local turn; W(1) the wide one, to which the shell's wide fits are referred.
+  std::vector<Eigen::Matrix3d> R1, W1;
+  // Once per path: by the Jacobi SVD, which keeps a rigid motion to round-off where the closed form
+  // loses 1e-9 on a neighbourhood with near-equal extents (and the kinematic turn carries it to t).
+  rotations(target, W1, FineRotationNeighbours, true);
+  rotations(target, R1, FineFitCore, true);
+  LocalTurn.resize(n);
+  Turn.resize(n);
+  for (std::size_t i = 0; i < n; ++i)
+  {
+    const Eigen::AngleAxisd local(Eigen::Matrix3d(W1[i].transpose() * R1[i])), turn(R1[i]);
+    LocalTurn[i] = local.angle() * local.axis();
+    Turn[i] = turn.angle() * turn.axis();
+  }
   // Per point the stretch S of its neighbourhood (the symmetric part of the best linear map from the
   // source's edges to the target's taken back by R1, in the tangent plane, 1 along the normal) and the
   // eigen-decomposition of S^2, from which U(t) = sqrt((1 - t) I + t S^2) has U^T U = the linearly
@@ -209,6 +241,17 @@ Status FineLevel::build(const Points& source, const Points& target)
   {
     w = std::min(w, FineWeightCap * median);
   }
+  if (!stiffness.empty())
+  {
+    // The material's stiffness on top (relative to its median, so that the pull keeps its weight).
+    std::vector<double> k = stiffness;
+    std::nth_element(k.begin(), k.begin() + std::ptrdiff_t(n / 2), k.end());
+    const double typical = k[n / 2] > 0.0 ? k[n / 2] : 1.0;
+    for (std::size_t e = 0; e < m; ++e)
+    {
+      Weight[e] *= 0.5 * (stiffness[EdgeI[e]] + stiffness[EdgeJ[e]]) / typical;
+    }
+  }
   Lambda = FineAnchorWeight * median;
   std::vector<Eigen::Triplet<double>> entries;
   entries.reserve(n + 3 * m);
@@ -231,7 +274,121 @@ Status FineLevel::build(const Points& source, const Points& target)
   return Status::success();
 }
 
-void FineLevel::rotations(const Points& y, std::vector<Eigen::Matrix3d>& R) const
+// Reorder each point's neighbours: those that are neighbours in the target as well first (a distance
+// within FineKeepRatio of the source's), then the rest beyond the fit, then the dropped ones, which
+// leave the fit and the edges. On the poses (ratios to ARAP-c, edge / edge' / bend / area,
+// Benchmarks/FIDELITY.md): cat-05 0.69 / 0.74 / 1.31 / 0.96 -> 0.61 / 0.64 / 1.24 / 0.95 and horse-01
+// 0.66 / 0.71 / 1.46 / 0.97 -> 0.63 / 0.66 / 1.43 / 0.99 with the shell's rotations alone; a ratio of
+// 1.5 bent less still but raised the arm's area to 1.13, and a test against the neighbourhood's median
+// ratio (a stretch relative to the local one) gained nothing: it is the pairs that separate or close
+// that do harm, whatever the stretch around them. A point that would lose more than FineKeepShare of
+// its fit (a region stretched or squeezed by more than the ratio as a whole) keeps them all.
+void FineLevel::keepNeighbours(const Points& target, std::vector<double>& d2, int KR)
+{
+  const std::size_t n = Source.size(), K = std::size_t(KR);
+  parallelFor(n, 512, [&](std::size_t b, std::size_t e) {
+    std::vector<std::pair<std::uint32_t, double>> keep, drop;
+    for (std::size_t i = b; i < e; ++i)
+    {
+      keep.clear();
+      drop.clear();
+      const std::size_t base = i * K;
+      for (std::size_t k = 0; k < K; ++k)
+      {
+        const std::uint32_t j = Neighbours[base + k];
+        const double l0 = std::sqrt(d2[base + k]), l1 = (target[j] - target[i]).norm();
+        const bool near = l1 <= FineKeepRatio * l0 && l0 <= FineKeepRatio * l1; // true for a twin too
+        (near || k >= FitCount[i] ? keep : drop).emplace_back(j, d2[base + k]);
+      }
+      const double kept = double(FitCount[i]) - double(drop.size());
+      if (drop.empty() || kept < std::max(double(FineFitCore) / 2.0, FineKeepShare * FitCount[i]))
+      {
+        continue;
+      }
+      FitCount[i] = std::uint8_t(kept);
+      keep.insert(keep.end(), drop.begin(), drop.end());
+      for (std::size_t k = 0; k < K; ++k)
+      {
+        Neighbours[base + k] = keep[k].first;
+        d2[base + k] = keep[k].second;
+      }
+    }
+  });
+}
+
+// A cluster of points denser than its surroundings (an eye, a nostril, a small separate part) can have
+// all its nearest neighbours inside: a component of the edge graph that only the weak pull places, and
+// whose rim tears wherever the edges turn the surface away from the shell's frame (horse_ref has one of
+// 366 points: with the as-rigid-as-possible rotations alone it folded there, 0.2% of the edges holding
+// 72% of the excess bend). Each such component is tied to the rest by its FineEdgeNeighbours shortest
+// links to points outside it (from the fit neighbourhoods), until the graph is connected or no
+// neighbourhood reaches out of a component.
+void FineLevel::linkComponents(
+  const std::vector<double>& d2, int KR, std::vector<std::vector<std::uint32_t>>& edgesOf) const
+{
+  const std::size_t n = edgesOf.size(), K = std::size_t(KR);
+  std::vector<std::uint32_t> parent(n);
+  std::iota(parent.begin(), parent.end(), std::uint32_t(0));
+  const auto find = [&](std::uint32_t a) {
+    while (parent[a] != a)
+    {
+      a = parent[a] = parent[parent[a]];
+    }
+    return a;
+  };
+  const auto unite = [&](std::uint32_t a, std::uint32_t b) {
+    a = find(a);
+    b = find(b);
+    if (a != b)
+    {
+      parent[std::max(a, b)] = std::min(a, b);
+    }
+  };
+  for (std::size_t i = 0; i < n; ++i)
+  {
+    for (const std::uint32_t j : edgesOf[i])
+    {
+      unite(std::uint32_t(i), j);
+    }
+  }
+  using Link = std::tuple<double, std::uint32_t, std::uint32_t>; // squared distance, i, j
+  for (;;)
+  {
+    // Per component (by its root), every point's nearest neighbour outside it.
+    std::map<std::uint32_t, std::vector<Link>> out;
+    for (std::size_t i = 0; i < n; ++i)
+    {
+      const std::uint32_t root = find(std::uint32_t(i));
+      for (std::size_t k = 0; k < K; ++k)
+      {
+        const std::uint32_t j = Neighbours[i * K + k];
+        if (find(j) != root)
+        {
+          out[root].emplace_back(d2[i * K + k], std::uint32_t(i), j);
+          break;
+        }
+      }
+    }
+    if (out.empty())
+    {
+      return; // connected, or no neighbourhood reaches out of any component
+    }
+    std::vector<Link> chosen;
+    for (auto& [root, links] : out)
+    {
+      std::sort(links.begin(), links.end());
+      links.resize(std::min<std::size_t>(links.size(), FineEdgeNeighbours));
+      chosen.insert(chosen.end(), links.begin(), links.end());
+    }
+    for (const auto& [dd, i, j] : chosen)
+    {
+      edgesOf[i].push_back(j);
+      unite(i, j);
+    }
+  }
+}
+
+void FineLevel::rotations(const Points& y, std::vector<Eigen::Matrix3d>& R, int most, bool precise) const
 {
   const std::size_t n = Source.size(), KR = n ? Neighbours.size() / n : 0;
   R.resize(n);
@@ -241,7 +398,7 @@ void FineLevel::rotations(const Points& y, std::vector<Eigen::Matrix3d>& R) cons
       // Kabsch about the neighbourhood's centroid, the point itself included (about the point alone,
       // its own offset from the surface tilted the fit: bend 1.55x / 1.57x ARAP-c's on horse-01 /
       // cat-05 against 1.53x / 1.48x about the centroid).
-      const std::size_t count = FitCount[i];
+      const std::size_t count = std::min<std::size_t>(FitCount[i], std::size_t(most));
       Eigen::Vector3d cy = y[i], cs = Source[i];
       for (std::size_t k = 0; k < count; ++k)
       {
@@ -257,12 +414,67 @@ void FineLevel::rotations(const Points& y, std::vector<Eigen::Matrix3d>& R) cons
         const std::size_t j = Neighbours[i * KR + k];
         M += (y[j] - cy) * (Source[j] - cs).transpose();
       }
-      R[i] = nearestRotation(M);
+      R[i] = precise ? polarRotation(M) : nearestRotation(M);
     }
   });
 }
 
-void FineLevel::refine(double t, Points& y) const
+// R_i(t) from the shell's wide fits W_i(t): the shell's local turn W_i(t) exp(t log(W_i(1)^T L_i)) and the
+// as-rigid-as-possible turn exp(t (theta + 2 pi k) a) of L_i = exp(theta a), with the k whose turn is
+// nearest the shell's, and their mean. Measured on the poses (ratios to ARAP-c, edge / edge' /
+// bend / area, with FineKeepRatio and the components linked; Benchmarks/FIDELITY.md):
+//   the shell's wide turn W_i(t) alone          horse-01 0.63 / 0.66 / 1.43 / 0.99, cat-05 0.61 / 0.64 /
+//                                               1.24 / 0.95, arm-150 0.83 / 0.60 / 1.58 / 1.00;
+//   as rigid as possible alone                  horse-01 0.75 / 0.77 / 1.37 / 1.00, cat-05 0.71 / 0.72 /
+//                                               1.13 / 0.98, arm-150 1.14 / 1.05 / 1.39 / 1.23;
+//   their mean, wide fits                       horse-01 0.60 / 0.67 / 1.35 / 0.93, cat-05 0.58 / 0.63 /
+//                                               1.11 / 0.90, arm-150 0.77 / 0.73 / 1.32 / 0.91;
+//   their mean, local fits L (the default)      horse-01 0.62 / 0.69 / 1.30 / 0.96, cat-05 0.61 / 0.64 /
+//                                               1.08 / 0.97, arm-150 0.79 / 0.76 / 1.27 / 0.94.
+// The shell's turn keeps lengths and areas (its frame is a surface), the kinematic one follows each
+// point's own turn where the shell's frame lags at a joint. Weights 0.3 / 0.7 instead of the mean: bend
+// geometric means 1.27 / 1.23 against 1.24 over the four poses, edge 0.64 / 0.72 against 0.66.
+// Refitting the turns on the refined frame (a local-global loop) gained 1% in bend and lost 8% in edge.
+void FineLevel::turnsAt(double t, const Eigen::Matrix3d& unplace, std::vector<Eigen::Matrix3d>& W) const
+{
+  parallelFor(W.size(), 1024, [&](std::size_t b, std::size_t e) {
+    for (std::size_t i = b; i < e; ++i)
+    {
+      const double local = LocalTurn[i].norm();
+      if (local > 0.0)
+      {
+        W[i] = W[i] * Eigen::AngleAxisd(t * local, LocalTurn[i] / local).toRotationMatrix();
+      }
+      Eigen::Matrix3d best = unplace;
+      const double theta = Turn[i].norm();
+      if (theta > 0.0)
+      {
+        const Eigen::Vector3d axis = Turn[i] / theta;
+        // The branch by the angle between the turns (a trace would not tell them apart near t = 0, where
+        // they differ by t 2 pi), k = 0 unless another is nearer.
+        double nearest = std::numeric_limits<double>::infinity();
+        for (const int k : { 0, -1, 1, -2, 2 })
+        {
+          const Eigen::Matrix3d turn =
+            unplace * Eigen::AngleAxisd(t * (theta + 2.0 * Pi * k), axis).toRotationMatrix();
+          const Eigen::Quaterniond q(Eigen::Matrix3d(turn.transpose() * W[i]));
+          const double angle = std::atan2(q.vec().norm(), std::abs(q.w()));
+          if (angle < nearest)
+          {
+            nearest = angle;
+            best = turn;
+          }
+        }
+      }
+      // The geodesic midpoint (exact for equal turns, where a projection of their sum would lose 1e-9
+      // in the polar decomposition of a multiple of a rotation).
+      const Eigen::AngleAxisd between(Eigen::Matrix3d(W[i].transpose() * best));
+      W[i] = W[i] * Eigen::AngleAxisd(0.5 * between.angle(), between.axis()).toRotationMatrix();
+    }
+  });
+}
+
+void FineLevel::refine(double t, Points& y, const Eigen::Matrix3d& placed) const
 {
   const std::size_t n = Source.size();
   if (!ready() || y.size() != n)
@@ -271,6 +483,7 @@ void FineLevel::refine(double t, Points& y) const
   }
   std::vector<Eigen::Matrix3d> R;
   rotations(y, R);
+  turnsAt(t, placed.transpose(), R);
 
   // The edge at t in the source's orientation: U(t) e0 (the interpolated metric's) plus t times the
   // rest, so that q(1) = R1^T e1 exactly; turned by the rotations of both ends, and given the length

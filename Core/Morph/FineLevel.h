@@ -23,6 +23,12 @@ constexpr int FineRotationNeighbours = 96; // the source points a point's local 
 // the nearer ones only), and at least FineFitCore points.
 constexpr int FineFitCore = 16;
 constexpr double FineFitRadius = 2.5;
+// A neighbour whose distance changes by more than this factor between the source and the target is no
+// neighbour on the surface (a gap that opens or closes: legs, lips, an armpit) and joins neither the
+// fits nor the edges; unless more than FineKeepShare of a point's fit neighbours would go, which is a
+// real stretch, and then all stay.
+constexpr double FineKeepRatio = 2.0;
+constexpr double FineKeepShare = 0.5;
 constexpr double FineAnchorWeight = 1e-4; // the pull to the shell's frame, per median edge weight (weak:
                                           // the shell gives rotations, the edges the shape; FIDELITY.md)
 constexpr double FineWeightCap = 100.0;   // the largest edge weight, per median edge weight
@@ -30,6 +36,8 @@ constexpr double FineWeightCap = 100.0;   // the largest edge weight, per median
 /// The rotation nearest to M (the rotation of its polar decomposition, det +1; for det M < 0 the one that
 /// flips the smallest singular direction). M of rank 2 (a neighbourhood on a plane) has one too.
 Eigen::Matrix3d nearestRotation(const Eigen::Matrix3d& M);
+/// The same rotation by the Jacobi SVD: some 5x the cost, accurate to round-off for any M.
+Eigen::Matrix3d polarRotation(const Eigen::Matrix3d& M);
 
 /**
  * @class FineLevel
@@ -42,19 +50,25 @@ Eigen::Matrix3d nearestRotation(const Eigen::Matrix3d& M);
  * approximant whose supports change from point to point, do not bend as the surface does (docs/Design.md
  * section 4). The fine level keeps y's large scale and rebuilds the small one from edges. Every point i
  * is joined to its FineEdgeNeighbours nearest source points; edge ij has its source vector e0 and target
- * vector e1. R_i(t), the rotation of the polar decomposition of the best linear fit of y's
- * FineRotationNeighbours neighbourhood of i to the source's, is how the shell turns the surface there at
- * t; R_i(1), fitted on the target, takes e1 back to the source's orientation. There S_i, the stretch
- * of i's neighbourhood (the symmetric part of its best linear map e0 -> R_i(1)^T e1), gives the edge
- * at t: q_ij(t) = U_i(t) e0 + t (R_i(1)^T e1 - S_i e0), U_i(t) = sqrt((1 - t) I + t S_i^2), so that
- * U^T U is the linearly interpolated metric and q(1) = R_i(1)^T e1 exactly. This is the
- * as-rigid-as-possible interpolation (Alexa 2000) with the shell's rotation in place of a per-triangle
- * logarithm and the shell's metric in place of a linear stretch. The frame minimises
+ * vector e1 (neighbours are points near each other in both inputs: FineKeepRatio). L_i, the rotation of
+ * the polar decomposition of the best linear fit of the target's FineFitCore neighbourhood of i to the
+ * source's, is how the surface there turns from source to target. Its path at t, R_i(t), is the
+ * geodesic mean of two estimates: the shell's, W_i(t) exp(t log(W_i(1)^T L_i)) with W_i(t) the rotation
+ * of y's wider FineRotationNeighbours neighbourhood (wide, because the shell's frame is noisy at the
+ * node spacing), and the as-rigid-as-possible one, exp(t log L_i) (Alexa 2000), with the logarithm's
+ * branch (its angle plus a multiple of 2 pi) the one nearest the shell's: a turn past 180 degrees is
+ * taken the way the shell takes it, as ARAP-c's spanning tree would take it, with no tree.
+ * S_i, the stretch of i's neighbourhood (the symmetric part of its best linear map e0 -> L_i^T e1),
+ * gives the edge at t: q_ij(t) = U_i(t) e0 + t (L_i^T e1 - S_i e0), U_i(t) = sqrt((1 - t) I + t S_i^2),
+ * so that U^T U is the linearly interpolated metric and q(1) = L_i^T e1 exactly. This is the
+ * as-rigid-as-possible interpolation with rotations per point, steered by the shell, and the shell's
+ * metric in place of a linear stretch. The frame minimises
  *
  *   sum over edges w_ij |x_j - x_i - d_ij|^2 + lambda sum_i |x_i - y_i|^2,
  *
  * d_ij the direction of R_i q_ij^(i) + R_j q_ij^(j) with the length (1 - t) l0 + t l1,
- * with w_ij = 1 / |e0|^2 (every edge counts by its relative change) and lambda = FineAnchorWeight x the
+ * with w_ij = k_ij / |e0|^2 (every edge counts by its relative change, k_ij the mean of its ends' membrane
+ * stiffness E h, relative) and lambda = FineAnchorWeight x the
  * median w. The matrix (the graph Laplacian plus lambda I) depends on the source only: factorised once.
  *
  * The lengths are linear in t, as in ARAP, not those of the linearly interpolated metric the shell's
@@ -80,16 +94,31 @@ Eigen::Matrix3d nearestRotation(const Eigen::Matrix3d& M);
 class FineLevel
 {
 public:
-  /// The graph of the source points, the target's rotations and the factor.
-  Status build(const Points& source, const Points& target);
+  /// The graph of the source points, the target's rotations and the factor. `stiffness`: per point, the
+  /// material's membrane stiffness (any common scale; empty = uniform): an edge weighs the mean of its
+  /// ends', so that a stiff part keeps its interpolated shape and a soft one takes the misfit, as in the
+  /// shell.
+  Status build(const Points& source, const Points& target, const std::vector<double>& stiffness = {});
   bool ready() const { return Factor.ready(); }
   void clear();
-  /// Refine y (every point's frame position, in source order) in place at t in (0, 1).
-  void refine(double t, Points& y) const;
+  /// Refine y (every point's frame position, in source order) in place at t in (0, 1). `placed`: the turn
+  /// the frame will be given after (the rigid placement's), so that the kinematic turns, the target's,
+  /// are those of the placed frame.
+  void refine(double t, Points& y, const Eigen::Matrix3d& placed = Eigen::Matrix3d::Identity()) const;
 
 private:
-  /// Rotation of the polar decomposition of the fit of y's neighbourhood of every point to the source's.
-  void rotations(const Points& y, std::vector<Eigen::Matrix3d>& R) const;
+  /// Rotation of the polar decomposition of the fit of y's neighbourhood of every point (at most `most`
+  /// of its fit neighbours) to the source's.
+  void rotations(const Points& y, std::vector<Eigen::Matrix3d>& R, int most = FineRotationNeighbours,
+    bool precise = false) const;
+  /// Move the neighbours that are no neighbours in the target (FineKeepRatio) behind the fit's.
+  void keepNeighbours(const Points& target, std::vector<double>& d2, int KR);
+  /// Join the edge graph's components by their shortest links out (FineLevel.cpp says why).
+  void linkComponents(
+    const std::vector<double>& d2, int KR, std::vector<std::vector<std::uint32_t>>& edgesOf) const;
+  /// R_i(t) of every point from the shell's wide fits W (FineLevel says how); `unplace` takes the
+  /// kinematic turns to the frame's.
+  void turnsAt(double t, const Eigen::Matrix3d& unplace, std::vector<Eigen::Matrix3d>& W) const;
 
   Points Source;
   std::vector<std::uint32_t> Neighbours;   // FineRotationNeighbours per point (itself excluded)
@@ -99,7 +128,9 @@ private:
   std::vector<std::uint32_t> Twin;             // per point: the first point at exactly its position
   std::vector<Eigen::Matrix3d> StretchAxes;    // per point: eigenvectors of S^2
   std::vector<Eigen::Vector3d> StretchSquared; // and its eigenvalues
-  std::vector<Eigen::Vector3d> E0, QI, QJ;     // e0, R_i(1)^T e1 - S_i e0 and R_j(1)^T e1 - S_j e0 per edge
+  std::vector<Eigen::Vector3d> LocalTurn;      // per point: log(W_i(1)^T L_i), a rotation vector
+  std::vector<Eigen::Vector3d> Turn;           // per point: log L_i
+  std::vector<Eigen::Vector3d> E0, QI, QJ;     // e0, L_i^T e1 - S_i e0 and L_j^T e1 - S_j e0 per edge
   std::vector<double> Length0, Length1;        // |e0|, |e1|
   double Lambda = 0.0;
   SparseCholesky Factor;

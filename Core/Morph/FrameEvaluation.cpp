@@ -164,9 +164,11 @@ Status MorphPlanImpl::interpolatedFrame(double t, Frame& out, const ProgressCall
   double s = 0.0, dt = 1.0 / N;
   if (stepsByNeed())
   {
-    // Steps by need: the segment [t_k, t_k+1] holding t, and the estimated distance to the converged path
-    // (the Hermite error peaks at the midpoint with the segment's estimate, as 16 s^2 (1 - s)^2; plus the
-    // states' own convergence).
+    // Steps by need: the segment [t_k, t_k+1] holding t, and the estimated distance to the converged path:
+    // the segment's estimate (the Hermite error's at the midpoint) all along the segment, plus the states'
+    // own convergence. Not shaped as the interpolation error, 16 s^2 (1 - s)^2: away from the midpoint the
+    // frames are no closer (the bar bent by 180 degrees at 1e-5: 5.5e-6 from the converged path at
+    // t = 0.15, where the shaped estimate said 4.2e-7).
     k = int(std::upper_bound(path.times.begin(), path.times.end(), t) - path.times.begin()) - 1;
     k = std::min(std::max(k, 0), N);
     between = k < N && t > path.times[std::size_t(k)];
@@ -176,11 +178,10 @@ Status MorphPlanImpl::interpolatedFrame(double t, Frame& out, const ProgressCall
       s = (t - path.times[std::size_t(k)]) / dt;
     }
     out.diagnostics.nearestCachedStep = s < 0.5 ? k : k + 1;
-    const double bubble = 16.0 * s * s * (1.0 - s) * (1.0 - s);
     const double converged =
       (1.0 - s) * path.stateError[std::size_t(k)] + (between ? s * path.stateError[std::size_t(k) + 1] : 0.0);
     out.diagnostics.estimatedError =
-      ((between ? bubble * path.segmentError[std::size_t(k)] : 0.0) + converged + automatic.errorAt(t)) /
+      ((between ? path.segmentError[std::size_t(k)] : 0.0) + converged + automatic.errorAt(t)) /
       stats.diagonal;
   }
   else
@@ -251,9 +252,9 @@ Status MorphPlanImpl::interpolatedFrame(double t, Frame& out, const ProgressCall
   return Status::success();
 }
 
-// Place the frame rigidly: R(t) = slerp(I, R1, t) about its centroid, or the anchor region following the
-// interpolated rigid motion of its source and target positions.
-void MorphPlanImpl::placeRigidly(double t, Frame& out) const
+// The frame's rigid placement: R(t) = slerp(I, R1, t) about its centroid, or the anchor region following
+// the interpolated rigid motion of its source and target positions.
+RigidMotion MorphPlanImpl::placement(double t, const Frame& out) const
 {
   const std::size_t n = plan.output.size();
   Points y(n);
@@ -297,9 +298,16 @@ void MorphPlanImpl::placeRigidly(double t, Frame& out) const
     }
     place = kabsch(ay, a0, w, all);
   }
-  for (std::size_t j = 0; j < n; ++j)
+  return place;
+}
+
+void MorphPlanImpl::placeRigidly(double t, Frame& out) const
+{
+  const RigidMotion place = placement(t, out);
+  for (std::size_t j = 0; j < plan.output.size(); ++j)
   {
-    const Eigen::Vector3d p = place.apply(y[j]);
+    const Eigen::Vector3d p =
+      place.apply(Eigen::Vector3d(out.positions[3 * j], out.positions[3 * j + 1], out.positions[3 * j + 2]));
     const Eigen::Vector3d normal =
       place.rotation * Eigen::Vector3d(out.normals[3 * j], out.normals[3 * j + 1], out.normals[3 * j + 2]);
     for (int c = 0; c < 3; ++c)
@@ -310,77 +318,127 @@ void MorphPlanImpl::placeRigidly(double t, Frame& out) const
   }
 }
 
-Status MorphPlanImpl::refineFrame(double t, Frame& out)
+bool MorphPlanImpl::refines(double t) const
 {
-  // At the ends the surfels are the source and the target exactly, and so is the fine level's minimiser.
-  if (!solver.fineLevel || t <= 0.0 || t >= 1.0)
+  // At the ends the surfels are the source and the target exactly, and so is the fine level's minimiser;
+  // a frame without every point (and no processes to gather them from) has nothing to join them to.
+  return solver.fineLevel && t > 0.0 && t < 1.0 &&
+    (distribution.reduce || plan.output.size() == plan.source.size());
+}
+
+Status MorphPlanImpl::buildFineLevel()
+{
+  if (path.fine.ready())
   {
     return Status::success();
   }
-  const std::size_t n = plan.output.size(), P = plan.source.size();
-  if (!distribution.reduce && n != P)
+  // The edges weigh the material's membrane stiffness E h, as the shell's stretching does.
+  const Material& m = solver.material;
+  const std::size_t P = plan.source.size();
+  std::vector<double> stiffness;
+  if (!m.youngsModulusScale.empty() || !m.thicknessPerPoint.empty())
   {
-    return Status::success(); // not every point in the frame: nothing to join them to
-  }
-  if (!path.fine.ready())
-  {
-    if (Status s = path.fine.build(plan.source, target.points); !s)
+    stiffness.assign(P, 1.0);
+    for (std::size_t p = 0; p < P; ++p)
     {
-      return s;
+      stiffness[p] = (m.youngsModulusScale.empty() ? 1.0 : m.youngsModulusScale[p]) *
+        (m.thicknessPerPoint.empty() ? 1.0 : m.thicknessPerPoint[p]);
     }
   }
-  const int N = int(path.states.size()) - 1;
-  const bool iterated = solver.frameIterations > 0 && solver.update != UpdateRule::NaiveIncrement;
-  if (iterated || N < 1)
+  return path.fine.build(plan.source, target.points, stiffness);
+}
+
+// The frame refined at its own t: one solve.
+Status MorphPlanImpl::refineExactly(double t, Frame& out)
+{
+  if (!refines(t))
   {
-    // Frames iterated at their own t are no interpolation of the states: refined as they are.
-    Points y;
-    gatherFrame(out, y);
-    const Points before = y;
-    path.fine.refine(t, y);
-    addCorrection(out, y, before);
     return Status::success();
+  }
+  if (Status s = buildFineLevel(); !s)
+  {
+    return s;
+  }
+  Points y;
+  gatherFrame(out, y);
+  const Points before = y;
+  path.fine.refine(t, y, placement(t, out).rotation);
+  addCorrection(out, y, before);
+  return Status::success();
+}
+
+MorphPlanImpl::CorrectionWeights MorphPlanImpl::correctionWeights(double t) const
+{
+  const int N = int(path.fineTimes.size()) - 1;
+  const auto timeOf = [&](int k) { return path.fineTimes[std::size_t(k)]; };
+  CorrectionWeights w;
+  while (w.k + 1 < N && timeOf(w.k + 1) <= t)
+  {
+    ++w.k;
+  }
+  const double t0 = timeOf(w.k), h = timeOf(w.k + 1) - t0;
+  w.s = (t - t0) / h;
+  const double s = w.s;
+  const auto slope = [&](int i, int& a, int& b, double& inv) {
+    a = std::max(i - 1, 0);
+    b = std::min(i + 1, N);
+    inv = 1.0 / (timeOf(b) - timeOf(a));
+  };
+  slope(w.k, w.a0, w.a1, w.ia);
+  slope(w.k + 1, w.b0, w.b1, w.ib);
+  w.h00 = (2 * s - 3) * s * s + 1;
+  w.h01 = 1 - w.h00;
+  w.h10 = ((s - 2) * s + 1) * s * h;
+  w.h11 = (s - 1) * s * s * h;
+  return w;
+}
+
+Eigen::Vector3d MorphPlanImpl::correctionAt(const CorrectionWeights& w, std::size_t p) const
+{
+  const auto& C = path.fineCorrection;
+  const Eigen::Vector3d m0 = w.ia * (C[std::size_t(w.a1)][p] - C[std::size_t(w.a0)][p]);
+  const Eigen::Vector3d m1 = w.ib * (C[std::size_t(w.b1)][p] - C[std::size_t(w.b0)][p]);
+  return w.h00 * C[std::size_t(w.k)][p] + w.h01 * C[std::size_t(w.k + 1)][p] + w.h10 * m0 + w.h11 * m1;
+}
+
+Status MorphPlanImpl::refineFrame(double t, Frame& out)
+{
+  if (!refines(t))
+  {
+    return Status::success();
+  }
+  const int N = int(path.states.size()) - 1;
+  if ((solver.frameIterations > 0 && solver.update != UpdateRule::NaiveIncrement) || N < 1)
+  {
+    return refineExactly(t, out); // frames iterated at their own t are no interpolation of the states
   }
   // The fine level's correction (refined minus unrefined frame) at every cached state, computed once
   // per path, and between the states its cubic Hermite interpolation with Catmull-Rom tangents: the
   // correction is as smooth in t as the path, and a frame then costs a blend instead of a solve.
   if (path.fineCorrection.empty())
   {
+    if (Status s = buildFineLevel(); !s)
+    {
+      return s;
+    }
     if (Status s = computeFineCorrections(); !s)
     {
       return s;
     }
   }
-  const auto timeOf = [&](int k) { return stepsByNeed() ? path.times[std::size_t(k)] : double(k) / N; };
-  int k = 0;
-  while (k + 1 < N && timeOf(k + 1) <= t)
+  const CorrectionWeights w = correctionWeights(t);
+  for (std::size_t j = 0; j < plan.output.size(); ++j)
   {
-    ++k;
-  }
-  const double t0 = timeOf(k), t1 = timeOf(k + 1), h = t1 - t0, sv = (t - t0) / h;
-  const auto slope = [&](int i) {
-    const int a = std::max(i - 1, 0), b = std::min(i + 1, N);
-    return std::pair<int, double>(a, 1.0 / (timeOf(b) - timeOf(a)));
-  };
-  const double h00 = (2 * sv - 3) * sv * sv + 1, h01 = 1 - h00, h10 = ((sv - 2) * sv + 1) * sv * h,
-               h11 = (sv - 1) * sv * sv * h;
-  const auto [ka, ia] = slope(k);
-  const auto [kb, ib] = slope(k + 1);
-  const std::vector<Eigen::Vector3d>& D0 = path.fineCorrection[std::size_t(k)];
-  const std::vector<Eigen::Vector3d>& D1 = path.fineCorrection[std::size_t(k + 1)];
-  const std::vector<Eigen::Vector3d>& A0 = path.fineCorrection[std::size_t(ka)];
-  const std::vector<Eigen::Vector3d>& A1 = path.fineCorrection[std::size_t(std::min(k + 1, N))];
-  const std::vector<Eigen::Vector3d>& B0 = path.fineCorrection[std::size_t(kb)];
-  const std::vector<Eigen::Vector3d>& B1 = path.fineCorrection[std::size_t(std::min(k + 2, N))];
-  for (std::size_t j = 0; j < n; ++j)
-  {
-    const std::size_t p = plan.outputPoint(j);
-    const Eigen::Vector3d m0 = ia * (A1[p] - A0[p]), m1 = ib * (B1[p] - B0[p]);
-    const Eigen::Vector3d d = h00 * D0[p] + h01 * D1[p] + h10 * m0 + h11 * m1;
+    const Eigen::Vector3d d = correctionAt(w, plan.outputPoint(j));
     for (int c = 0; c < 3; ++c)
     {
       out.positions[3 * j + c] += d[c];
     }
+  }
+  if (!path.fineSegmentError.empty())
+  {
+    // The interpolated correction's own error, as the path's: its segment's at the midpoint.
+    out.diagnostics.estimatedError += path.fineSegmentError[std::size_t(w.k)] / stats.diagonal;
   }
   return Status::success();
 }
@@ -429,10 +487,28 @@ void MorphPlanImpl::addCorrection(Frame& out, const Points& after, const Points&
   }
 }
 
-// The fine level's correction at every cached state (zero at the ends, where the frames are exact).
+// The fine level's correction at the cached states and between them (zero at the ends, where the frames are
+// exact).
 Status MorphPlanImpl::computeFineCorrections()
 {
-  const int N = int(path.states.size()) - 1;
+  // The times: the states', with every segment longer than FineCorrectionStep split evenly (the
+  // articulated model's two or three steps left the correction at a quarter of the path to the Hermite
+  // curve between zero at an end and the state at its middle: horse-01's edge distortion 1.41x the
+  // fixed model's against 0.98x with the split).
+  const int states = int(path.states.size()) - 1;
+  const auto stateTime = [&](
+                           int k) { return stepsByNeed() ? path.times[std::size_t(k)] : double(k) / states; };
+  path.fineTimes.assign(1, 0.0);
+  for (int k = 0; k < states; ++k)
+  {
+    const double a = stateTime(k), b = stateTime(k + 1);
+    const int parts = std::max(1, int(std::ceil((b - a) / FineCorrectionStep - 1e-9)));
+    for (int q = 1; q <= parts; ++q)
+    {
+      path.fineTimes.push_back(q == parts ? b : a + (b - a) * q / parts);
+    }
+  }
+  const int N = int(path.fineTimes.size()) - 1;
   const std::size_t P = plan.source.size();
   std::vector<std::vector<Eigen::Vector3d>> corrections(
     std::size_t(N + 1), std::vector<Eigen::Vector3d>(P, Eigen::Vector3d::Zero()));
@@ -446,7 +522,7 @@ Status MorphPlanImpl::computeFineCorrections()
   solver.computeEnergies = false;
   for (int k = 1; k < N; ++k)
   {
-    const double tk = stepsByNeed() ? path.times[std::size_t(k)] : double(k) / N;
+    const double tk = path.fineTimes[std::size_t(k)];
     Frame state;
     if (Status s = interpolatedFrame(tk, state, {}); !s)
     {
@@ -455,13 +531,39 @@ Status MorphPlanImpl::computeFineCorrections()
     Points y;
     gatherFrame(state, y);
     Points refined = y;
-    path.fine.refine(tk, refined);
+    path.fine.refine(tk, refined, placement(tk, state).rotation);
     for (std::size_t p = 0; p < P; ++p)
     {
       corrections[std::size_t(k)][p] = refined[p] - y[p];
     }
   }
   path.fineCorrection = std::move(corrections);
+  if (stepsByNeed())
+  {
+    // With an estimate to give: the correction refined exactly at each segment's midpoint against its
+    // interpolation (where the Hermite error peaks), so that EstimatedError covers the fine level too.
+    path.fineSegmentError.assign(std::size_t(N), 0.0);
+    for (int k = 0; k < N; ++k)
+    {
+      const double tm = 0.5 * (path.fineTimes[std::size_t(k)] + path.fineTimes[std::size_t(k) + 1]);
+      Frame mid;
+      if (Status s = interpolatedFrame(tm, mid, {}); !s)
+      {
+        return s;
+      }
+      Points y;
+      gatherFrame(mid, y);
+      Points refined = y;
+      path.fine.refine(tm, refined, placement(tm, mid).rotation);
+      const CorrectionWeights w = correctionWeights(tm);
+      double worst = 0.0;
+      for (std::size_t p = 0; p < P; ++p)
+      {
+        worst = std::max(worst, (refined[p] - y[p] - correctionAt(w, p)).norm());
+      }
+      path.fineSegmentError[std::size_t(k)] = worst;
+    }
+  }
   return Status::success();
 }
 

@@ -199,12 +199,19 @@ Status MorphPlanImpl::chooseModel(const ProgressCallback& progress)
     }
     // The shapes at the check times (the frames before their rigid placement, which follows the shape):
     // two models are compared after the rigid motion that best fits one onto the other, as a shape
-    // error is measured (the bar against its exact arcs).
+    // error is measured (the bar against its exact arcs). Refined as the frames are (at their own t):
+    // half the fine level's turns are the kinematic ones, the same for every model, so the shells'
+    // frames differ by about twice as much as the frames a user gets (the bar at 1e-3: an estimate
+    // 4.2x the error on the shells' frames).
     std::vector<Points> current;
     for (double t : CheckTimes)
     {
       Frame f;
       if (Status s = interpolatedFrame(t, f, {}); !s)
+      {
+        return s;
+      }
+      if (Status s = refineExactly(t, f); !s)
       {
         return s;
       }

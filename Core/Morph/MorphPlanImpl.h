@@ -43,6 +43,9 @@ constexpr std::size_t ParallelWork = 100000;
 // The last continuation step jumps onto the target's nodes where they are downhill (landOnTarget), else
 // iterates until its update is below FinalTolerance x diagonal (at most MaxExtraFinalIterations more),
 // so that t = 1 lands on the target (Continuation.cpp, StepControl.cpp).
+// The fine level's corrections are computed at most this far apart in t (FrameEvaluation.cpp,
+// computeFineCorrections): the default 5 steps' states, and between the articulated model's.
+constexpr double FineCorrectionStep = 0.2;
 constexpr double FinalTolerance = 1e-6;
 constexpr int MaxExtraFinalIterations = 20;
 // The automatic model shares the tolerance: this part for the nodes (ModelControl.cpp), the rest for the
@@ -118,6 +121,11 @@ struct PathData
   // Per cached state, per source point: the fine level's correction of the state's unplaced frame
   // (refined minus unrefined; zero at the ends), computed at the first frame that needs it.
   std::vector<std::vector<Eigen::Vector3d>> fineCorrection;
+  std::vector<double>
+    fineTimes; // the times of fineCorrection: the states' and between them (FineCorrectionStep)
+  // With steps by need, per segment: the interpolated correction's largest distance at the midpoint from
+  // the exact refinement there (part of EstimatedError).
+  std::vector<double> fineSegmentError;
 };
 
 /// The frames' normals, set by orient() from the caller's directions (setReferenceNormals) whenever the
@@ -295,6 +303,8 @@ public:
     path.stateJets.clear();
     path.fine.clear();
     path.fineCorrection.clear();
+    path.fineSegmentError.clear();
+    path.fineTimes.clear();
     stats.frameCacheBytes = 0;
     stats.endpointError = 0;
   }
@@ -309,9 +319,24 @@ public:
   void rigidFrame(double t, Frame& out) const;
   Status interpolatedFrame(double t, Frame& out, const ProgressCallback& progress);
   void placeRigidly(double t, Frame& out) const;
+  /// The rigid motion placeRigidly gives the (unplaced) frame at t.
+  RigidMotion placement(double t, const Frame& out) const;
   /// The fine level (FineLevel.h) on the unplaced frame, built at its first use; gathers every point's
   /// position through the reduce when the plan is spread over processes.
   Status refineFrame(double t, Frame& out);
+  /// Whether a frame at t is refined at all, the fine level built (once per path), and a frame refined
+  /// at its own t (one solve).
+  bool refines(double t) const;
+  Status buildFineLevel();
+  Status refineExactly(double t, Frame& out);
+  /// The Hermite interpolation of the states' corrections at t: its segment, weights and tangents' ends.
+  struct CorrectionWeights
+  {
+    int k = 0, a0 = 0, a1 = 0, b0 = 0, b1 = 0;
+    double s = 0.0, h00 = 1.0, h01 = 0.0, h10 = 0.0, h11 = 0.0, ia = 0.0, ib = 0.0;
+  };
+  CorrectionWeights correctionWeights(double t) const;
+  Eigen::Vector3d correctionAt(const CorrectionWeights& w, std::size_t p) const;
   void gatherFrame(const Frame& out, Points& y) const;
   void addCorrection(Frame& out, const Points& after, const Points& before) const;
   Status computeFineCorrections();

@@ -135,10 +135,10 @@ TEST(AdaptiveContinuation, HonoursTheToleranceWithAnHonestEstimate)
 {
   // The half cylinder (180 degrees). Measured: 1e-2: 1 step, error 1.6e-3; 1e-3: 2 steps, 7.9e-4; 1e-4:
   // 3 steps, 8.6e-5; estimates within 0.9-1.0 of the errors.
-  // The estimate is of the shell's path: checked on it with the fine level off. With the fine level (the
-  // default) both frames are refined, which brings them closer (measured at 1e-2, 1e-3, 1e-4, 1e-5:
-  // 3.3e-4, 1.9e-4, 2.3e-5, 6.8e-6 against the estimates 1.2e-3, 5.0e-4, 7.6e-5, 5.9e-6), so the
-  // estimate is no lower against them than against the shell's frames (7.0e-6 at 1e-5).
+  // Checked on the shell's path with the fine level off, and with it (the default) on the refined frames,
+  // whose estimate adds the interpolated corrections' error at each segment's midpoint (measured at 1e-2,
+  // 1e-3, 1e-4, 1e-5: 1.4e-3, 6.7e-4, 7.3e-5, 5.5e-6 against the estimates 2.9e-3, 1.4e-3, 1.4e-4,
+  // 4.6e-6; the shell's alone 1.4e-3, 6.8e-4, 9.7e-5, 7.0e-6 against 1.4e-3, 7.1e-4, 9.9e-5, 6.0e-6).
   int previousSteps = 0;
   for (double tolerance : { 1e-2, 1e-3, 1e-4, 1e-5 })
   {

@@ -297,3 +297,97 @@ TEST(TestFineLevel, CorrectionsAreExactAtTheStatesAndInterpolatedBetween)
   EXPECT_LT(offAt[1], 0.2 * correction[1]);
   EXPECT_GT(correction[1], 1e-5);
 }
+
+TEST(TestFineLevel, TurnsPastHalfATurnTheWayTheFrameTurns)
+{
+  // A narrow bar (1 x 0.04, its long edges nearly straight helices) twisted by 3 pi end to end: its ends
+  // turn by 270 degrees, which a logarithm takes as 90 degrees the other way. The kinematic turn takes
+  // the branch nearest the frame's own turn, so the exact half twist (3 pi / 2) is kept up to the
+  // twist's misfit: measured 1.2e-3 of the diagonal (2.9e-2 with the logarithm's branch alone).
+  const auto flat = shapes::barGrid(80, 4, 1.0, 0.04);
+  FineLevel fine;
+  ASSERT_TRUE(fine.build(toPoints(flat.points), toPoints(shapes::twistBar(flat.points, 1.0, 3.0 * M_PI))));
+  const Points half = toPoints(shapes::twistBar(flat.points, 1.0, 1.5 * M_PI));
+  Points y = half;
+  fine.refine(0.5, y);
+  const double diag = shapes::diagonal(flat.points);
+  std::printf("twist 3 pi, exact half twist refined: %.3g of the diagonal\n", maxDistance(y, half) / diag);
+  EXPECT_LT(maxDistance(y, half) / diag, 6e-3);
+}
+
+TEST(TestFineLevel, PointsThatPartAreNoNeighbours)
+{
+  // Two strips 2.5 spacings apart; the target lifts the upper one away by 20 spacings. Points of the two
+  // strips are near in the source only: they leave each other's fits (FineKeepRatio), so the frame that
+  // moves each strip rigidly (the lower one still, the upper one half way) is kept: measured 1.8e-12 of
+  // the diagonal (with the ratio test off, the fits across the gap shear both: 5.8e-3).
+  const auto strip = shapes::barGrid(30, 8, 1.0, 0.25);
+  const double spacing = 1.0 / 29.0;
+  Points source, target, mid;
+  for (int s = 0; s < 2; ++s)
+  {
+    for (const auto& p : toPoints(strip.points))
+    {
+      const Eigen::Vector3d q = p + Eigen::Vector3d(0.0, 0.0, 2.5 * spacing * s);
+      const Eigen::Vector3d lift(0.0, 0.0, 20.0 * spacing * s);
+      source.push_back(q);
+      target.push_back(q + lift);
+      mid.push_back(q + 0.5 * lift);
+    }
+  }
+  FineLevel fine;
+  ASSERT_TRUE(fine.build(source, target));
+  Points y = mid;
+  fine.refine(0.5, y);
+  const double diag = 1.0;
+  std::printf("two strips parting: the rigid in-between refined %.3g of the diagonal away\n",
+    maxDistance(y, mid) / diag);
+  EXPECT_LT(maxDistance(y, mid) / diag, 1e-10);
+}
+
+TEST(TestFineLevel, ADenseClusterIsJoinedToTheSurface)
+{
+  // A cluster of 20 points 1/100 of the grid spacing apart, 2.5 spacings above a 30 x 30 grid (an eye
+  // over a head): their nearest neighbours are each other, and no grid point has them among its nearest,
+  // a component of the edge graph of its own. Joined to the rest by its shortest links, a frame whose
+  // cluster lags (moved by 0.3 spacings, as a shell's frame can be off at the node spacing) is refined
+  // back to the surface's motion: measured 0.12 of the lag left (the fits about the cluster see it);
+  // unjoined, all of it (only the weak pull places the cluster).
+  Points source;
+  const double h = 1.0 / 29.0;
+  for (int i = 0; i < 30; ++i)
+  {
+    for (int j = 0; j < 30; ++j)
+    {
+      source.emplace_back(i * h, j * h, 0.0);
+    }
+  }
+  const std::size_t first = source.size();
+  for (int c = 0; c < 20; ++c)
+  {
+    source.emplace_back(0.5 + 0.01 * h * (c % 5), 0.5 + 0.01 * h * (c / 5), 2.5 * h);
+  }
+  const Eigen::AngleAxisd turn(0.6, Eigen::Vector3d(1.0, 2.0, 0.0).normalized());
+  Points target;
+  for (const auto& p : source)
+  {
+    target.push_back(turn * p);
+  }
+  FineLevel fine;
+  ASSERT_TRUE(fine.build(source, target));
+  const Eigen::AngleAxisd half(0.3, turn.axis());
+  Points exact, y;
+  for (std::size_t i = 0; i < source.size(); ++i)
+  {
+    exact.push_back(half * source[i]);
+    y.push_back(exact.back() + (i >= first ? Eigen::Vector3d(0.0, 0.0, 0.3 * h) : Eigen::Vector3d::Zero()));
+  }
+  fine.refine(0.5, y);
+  double lag = 0.0;
+  for (std::size_t i = first; i < source.size(); ++i)
+  {
+    lag = std::max(lag, (y[i] - exact[i]).norm() / (0.3 * h));
+  }
+  std::printf("dense cluster: %.3g of its lag left after refining\n", lag);
+  EXPECT_LT(lag, 0.3);
+}

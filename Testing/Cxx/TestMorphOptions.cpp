@@ -124,8 +124,10 @@ TEST(MorphOptions, HeterogeneousMaterial)
   // Measured 2.8e-14: the scale changes the arithmetic only, and the mid-frame (two iterations a step)
   // carries that rounding through the solves.
   EXPECT_LT(maxDiff(fs.positions, fu.positions) / diag, 3e-13);
-  // Measured 5.9e-5: the stiff half keeps its interpolated strains, the soft half takes the misfit.
-  EXPECT_GT(maxDiff(fm.positions, fu.positions) / diag, 2e-5);
+  // Measured 4.0e-4: the stiff half keeps its interpolated strains, the soft half takes the misfit, in
+  // the shell and in the fine level, whose edges weigh the same stiffness (with uniform edge weights
+  // 1.7e-5: the fine level's kinematic turns know no material).
+  EXPECT_GT(maxDiff(fm.positions, fu.positions) / diag, 1e-4);
   // Measured 1.3e-15 (max).
   EXPECT_LT(maxDiff(em.positions, target) / diag, morphtesting::ConvergedEndpoint);
 }
