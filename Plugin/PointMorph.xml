@@ -412,12 +412,14 @@
         <BooleanDomain name="bool"/>
         <Documentation
           short_help="Refine every in-between frame at the scale of the point spacing."
-          long_help="Refine every in-between frame at the scale of the point spacing: each short edge between neighbouring points takes its interpolated vector turned by the shell's local rotation.">
+          long_help="Refine every in-between frame at the scale of the point spacing: each short edge between neighbouring points takes its interpolated vector, turned half by the shell's local rotation and half as rigidly as possible.">
           Refine every in-between frame at the scale of the point spacing: each short edge between
-          neighbouring points takes the vector interpolated between the inputs, turned by the shell's
-          local rotation (one sparse solve per cached continuation state, on a factor computed once
-          per path; between the states their corrections are interpolated). Bends
-          and areas then follow the inputs at the mesh's own scale. The ends stay exact. Off: the
+          points that are neighbours in both inputs takes the vector interpolated between them, turned
+          half by the shell's local rotation and half as rigidly as possible (the point's own turn from
+          source to target, taken the way the shell turns); one sparse solve at most every 0.2 in time,
+          on a factor computed once per path, the corrections interpolated between. Bends and areas
+          then follow the inputs at the mesh's own scale; a heterogeneous material (Young's Modulus
+          Scale Array Name, Thickness Array Name) weighs the edges as it weighs the shell. The ends stay exact. Off: the
           shell's points as they are.
         </Documentation>
         <Hints>

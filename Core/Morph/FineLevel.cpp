@@ -11,7 +11,7 @@
 // arm raised 150 degrees with the metric's lengths: 1e-2 1.55x / 1.62x / 1.82x, 1e-1 1.55x / 1.63x / 1.84x,
 // 1 1.57x / 1.70x / 1.91x; in the emulation 1e-3 and 1e-4 let the large scale drift from the shell's
 // (edge 1.01x and 1.06x ARAP-c's against 0.96x). In the filter, with the lengths linear in t, the weak
-// pull wins instead (Benchmarks/FIDELITY.md, "The current default"): 1e-4 against 1e-2, edge / area on
+// pull wins instead (Benchmarks/FIDELITY.md, "Before: a weak pull"): 1e-4 against 1e-2, edge / area on
 // the SMPL arm raised 150 degrees 0.88 / 0.85 of ARAP-c's against 1.25 / 1.31, on cat-05 0.73 / 1.06
 // against 0.79 / 1.15, the bend unchanged; below 1e-4 nothing changes. With that pull the rotation fit
 // wants a wider neighbourhood than the emulation found (the shell's frame is noisy at the node spacing):
@@ -429,12 +429,16 @@ void FineLevel::rotations(const Points& y, std::vector<Eigen::Matrix3d>& R, int 
 //                                               1.13 / 0.98, arm-150 1.14 / 1.05 / 1.39 / 1.23;
 //   their mean, wide fits                       horse-01 0.60 / 0.67 / 1.35 / 0.93, cat-05 0.58 / 0.63 /
 //                                               1.11 / 0.90, arm-150 0.77 / 0.73 / 1.32 / 0.91;
-//   their mean, local fits L (the default)      horse-01 0.62 / 0.69 / 1.30 / 0.96, cat-05 0.61 / 0.64 /
-//                                               1.08 / 0.97, arm-150 0.79 / 0.76 / 1.27 / 0.94.
+//   their mean, local fits L (the default)      horse-01 0.62 / 0.69 / 1.30 / 0.96, cat-05 0.68 / 0.69 /
+//                                               1.09 / 0.98, arm-150 0.79 / 0.76 / 1.27 / 0.94.
 // The shell's turn keeps lengths and areas (its frame is a surface), the kinematic one follows each
 // point's own turn where the shell's frame lags at a joint. Weights 0.3 / 0.7 instead of the mean: bend
-// geometric means 1.27 / 1.23 against 1.24 over the four poses, edge 0.64 / 0.72 against 0.66.
+// geometric means 1.27 / 1.23 against 1.19 over the four poses, edge 0.64 / 0.72 against 0.69.
 // Refitting the turns on the refined frame (a local-global loop) gained 1% in bend and lost 8% in edge.
+// The kinematic turn is the placed frame's, taken back by the placement's turn (`unplace`): taken in the
+// unplaced frame instead, a shell path that drifts about another axis tilted it (the bar of density
+// 1 : 10 drifts 2.6 degrees about its long axis: its half bend 1.1e-3 of the diagonal from the arc against
+// 3.1e-5), and taken with the target's global turn it bent horse-01 1.65x ARAP-c's against 1.37x.
 void FineLevel::turnsAt(double t, const Eigen::Matrix3d& unplace, std::vector<Eigen::Matrix3d>& W) const
 {
   parallelFor(W.size(), 1024, [&](std::size_t b, std::size_t e) {
