@@ -487,6 +487,26 @@ void MorphPlanImpl::addCorrection(Frame& out, const Points& after, const Points&
   }
 }
 
+// The fine level's correction of the unrefined frame at t (refined minus unrefined, every source point).
+Status MorphPlanImpl::exactCorrection(double t, std::vector<Eigen::Vector3d>& correction)
+{
+  Frame frame;
+  if (Status s = interpolatedFrame(t, frame, {}); !s)
+  {
+    return s;
+  }
+  Points y;
+  gatherFrame(frame, y);
+  Points refined = y;
+  path.fine.refine(t, refined, placement(t, frame).rotation);
+  correction.resize(y.size());
+  for (std::size_t p = 0; p < y.size(); ++p)
+  {
+    correction[p] = refined[p] - y[p];
+  }
+  return Status::success();
+}
+
 // The fine level's correction at the cached states and between them (zero at the ends, where the frames are
 // exact).
 Status MorphPlanImpl::computeFineCorrections()
@@ -522,19 +542,9 @@ Status MorphPlanImpl::computeFineCorrections()
   solver.computeEnergies = false;
   for (int k = 1; k < N; ++k)
   {
-    const double tk = path.fineTimes[std::size_t(k)];
-    Frame state;
-    if (Status s = interpolatedFrame(tk, state, {}); !s)
+    if (Status s = exactCorrection(path.fineTimes[std::size_t(k)], corrections[std::size_t(k)]); !s)
     {
       return s;
-    }
-    Points y;
-    gatherFrame(state, y);
-    Points refined = y;
-    path.fine.refine(tk, refined, placement(tk, state).rotation);
-    for (std::size_t p = 0; p < P; ++p)
-    {
-      corrections[std::size_t(k)][p] = refined[p] - y[p];
     }
   }
   path.fineCorrection = std::move(corrections);
@@ -546,20 +556,16 @@ Status MorphPlanImpl::computeFineCorrections()
     for (int k = 0; k < N; ++k)
     {
       const double tm = 0.5 * (path.fineTimes[std::size_t(k)] + path.fineTimes[std::size_t(k) + 1]);
-      Frame mid;
-      if (Status s = interpolatedFrame(tm, mid, {}); !s)
+      std::vector<Eigen::Vector3d> exact;
+      if (Status s = exactCorrection(tm, exact); !s)
       {
         return s;
       }
-      Points y;
-      gatherFrame(mid, y);
-      Points refined = y;
-      path.fine.refine(tm, refined, placement(tm, mid).rotation);
       const CorrectionWeights w = correctionWeights(tm);
       double worst = 0.0;
       for (std::size_t p = 0; p < P; ++p)
       {
-        worst = std::max(worst, (refined[p] - y[p] - correctionAt(w, p)).norm());
+        worst = std::max(worst, (exact[p] - correctionAt(w, p)).norm());
       }
       path.fineSegmentError[std::size_t(k)] = worst;
     }

@@ -329,6 +329,7 @@ public:
   bool refines(double t) const;
   Status buildFineLevel();
   Status refineExactly(double t, Frame& out);
+  Status exactCorrection(double t, std::vector<Eigen::Vector3d>& correction);
   /// The Hermite interpolation of the states' corrections at t: its segment, weights and tangents' ends.
   struct CorrectionWeights
   {
