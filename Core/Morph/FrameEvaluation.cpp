@@ -111,7 +111,7 @@ Status MorphPlanImpl::frame(double t, Frame& out, const ProgressCallback& progre
     }
     // The fine level before the placement: it is covariant under a rigid motion of the frame, and the
     // placement then fits the refined frame (an anchor region's centroid stays on its path).
-    if (Status s = refineFrame(t, out); !s)
+    if (Status s = refineFrame(t, out, progress); !s)
     {
       return s;
     }
@@ -318,6 +318,16 @@ void MorphPlanImpl::placeRigidly(double t, Frame& out) const
   }
 }
 
+namespace
+{
+// The fine level's part of a frame's progress: it follows the continuation's (which ends at 1), so it
+// takes the last 5% (the frame's bar does not run back).
+bool reportFine(const ProgressCallback& progress, double fraction)
+{
+  return report(progress, 0.95 + 0.05 * fraction, "fine level");
+}
+} // namespace
+
 bool MorphPlanImpl::refines(double t) const
 {
   // At the ends the surfels are the source and the target exactly, and so is the fine level's minimiser;
@@ -326,11 +336,15 @@ bool MorphPlanImpl::refines(double t) const
     (distribution.reduce || plan.output.size() == plan.source.size());
 }
 
-Status MorphPlanImpl::buildFineLevel()
+Status MorphPlanImpl::buildFineLevel(const ProgressCallback& progress)
 {
   if (path.fine.ready())
   {
     return Status::success();
+  }
+  if (!reportFine(progress, 0.0))
+  {
+    return Status::cancelled();
   }
   // The edges weigh the material's membrane stiffness E h, as the shell's stretching does.
   const Material& m = solver.material;
@@ -345,17 +359,21 @@ Status MorphPlanImpl::buildFineLevel()
         (m.thicknessPerPoint.empty() ? 1.0 : m.thicknessPerPoint[p]);
     }
   }
-  return path.fine.build(plan.source, target.points, stiffness);
+  if (Status s = path.fine.build(plan.source, target.points, stiffness); !s)
+  {
+    return s;
+  }
+  return reportFine(progress, 0.5) ? Status::success() : Status::cancelled();
 }
 
 // The frame refined at its own t: one solve.
-Status MorphPlanImpl::refineExactly(double t, Frame& out)
+Status MorphPlanImpl::refineExactly(double t, Frame& out, const ProgressCallback& progress)
 {
   if (!refines(t))
   {
     return Status::success();
   }
-  if (Status s = buildFineLevel(); !s)
+  if (Status s = buildFineLevel(progress); !s)
   {
     return s;
   }
@@ -401,7 +419,7 @@ Eigen::Vector3d MorphPlanImpl::correctionAt(const CorrectionWeights& w, std::siz
   return w.h00 * C[std::size_t(w.k)][p] + w.h01 * C[std::size_t(w.k + 1)][p] + w.h10 * m0 + w.h11 * m1;
 }
 
-Status MorphPlanImpl::refineFrame(double t, Frame& out)
+Status MorphPlanImpl::refineFrame(double t, Frame& out, const ProgressCallback& progress)
 {
   if (!refines(t))
   {
@@ -410,18 +428,18 @@ Status MorphPlanImpl::refineFrame(double t, Frame& out)
   const int N = int(path.states.size()) - 1;
   if ((solver.frameIterations > 0 && solver.update != UpdateRule::NaiveIncrement) || N < 1)
   {
-    return refineExactly(t, out); // frames iterated at their own t are no interpolation of the states
+    return refineExactly(t, out, progress); // frames iterated at their own t: no interpolation of the states
   }
   // The fine level's correction (refined minus unrefined frame) at every cached state, computed once
   // per path, and between the states its cubic Hermite interpolation with Catmull-Rom tangents: the
   // correction is as smooth in t as the path, and a frame then costs a blend instead of a solve.
   if (path.fineCorrection.empty())
   {
-    if (Status s = buildFineLevel(); !s)
+    if (Status s = buildFineLevel(progress); !s)
     {
       return s;
     }
-    if (Status s = computeFineCorrections(); !s)
+    if (Status s = computeFineCorrections(progress); !s)
     {
       return s;
     }
@@ -509,7 +527,7 @@ Status MorphPlanImpl::exactCorrection(double t, std::vector<Eigen::Vector3d>& co
 
 // The fine level's correction at the cached states and between them (zero at the ends, where the frames are
 // exact).
-Status MorphPlanImpl::computeFineCorrections()
+Status MorphPlanImpl::computeFineCorrections(const ProgressCallback& progress)
 {
   // The times: the states', with every segment longer than FineCorrectionStep split evenly (the
   // articulated model's two or three steps left the correction at a quarter of the path to the Hermite
@@ -546,19 +564,30 @@ Status MorphPlanImpl::computeFineCorrections()
     {
       return s;
     }
+    if (!reportFine(progress, 0.5 + 0.25 * k / N))
+    {
+      return Status::cancelled();
+    }
   }
   path.fineCorrection = std::move(corrections);
   if (stepsByNeed())
   {
     // With an estimate to give: the correction refined exactly at each segment's midpoint against its
     // interpolation (where the Hermite error peaks), so that EstimatedError covers the fine level too.
-    path.fineSegmentError.assign(std::size_t(N), 0.0);
+    // (Kept only when complete: a cancel leaves no corrections, and the next frame computes them.)
+    std::vector<double> segmentError(std::size_t(N), 0.0);
     for (int k = 0; k < N; ++k)
     {
+      if (!reportFine(progress, 0.75 + 0.25 * k / N))
+      {
+        path.fineCorrection.clear();
+        return Status::cancelled();
+      }
       const double tm = 0.5 * (path.fineTimes[std::size_t(k)] + path.fineTimes[std::size_t(k) + 1]);
       std::vector<Eigen::Vector3d> exact;
       if (Status s = exactCorrection(tm, exact); !s)
       {
+        path.fineCorrection.clear();
         return s;
       }
       const CorrectionWeights w = correctionWeights(tm);
@@ -567,8 +596,9 @@ Status MorphPlanImpl::computeFineCorrections()
       {
         worst = std::max(worst, (exact[p] - correctionAt(w, p)).norm());
       }
-      path.fineSegmentError[std::size_t(k)] = worst;
+      segmentError[std::size_t(k)] = worst;
     }
+    path.fineSegmentError = std::move(segmentError);
   }
   return Status::success();
 }

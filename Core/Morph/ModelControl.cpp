@@ -211,7 +211,7 @@ Status MorphPlanImpl::chooseModel(const ProgressCallback& progress)
       {
         return s;
       }
-      if (Status s = refineExactly(t, f); !s)
+      if (Status s = refineExactly(t, f, scaled); !s)
       {
         return s;
       }

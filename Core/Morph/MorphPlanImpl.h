@@ -323,12 +323,12 @@ public:
   RigidMotion placement(double t, const Frame& out) const;
   /// The fine level (FineLevel.h) on the unplaced frame, built at its first use; gathers every point's
   /// position through the reduce when the plan is spread over processes.
-  Status refineFrame(double t, Frame& out);
+  Status refineFrame(double t, Frame& out, const ProgressCallback& progress);
   /// Whether a frame at t is refined at all, the fine level built (once per path), and a frame refined
   /// at its own t (one solve).
   bool refines(double t) const;
-  Status buildFineLevel();
-  Status refineExactly(double t, Frame& out);
+  Status buildFineLevel(const ProgressCallback& progress);
+  Status refineExactly(double t, Frame& out, const ProgressCallback& progress);
   Status exactCorrection(double t, std::vector<Eigen::Vector3d>& correction);
   /// The Hermite interpolation of the states' corrections at t: its segment, weights and tangents' ends.
   struct CorrectionWeights
@@ -340,7 +340,7 @@ public:
   Eigen::Vector3d correctionAt(const CorrectionWeights& w, std::size_t p) const;
   void gatherFrame(const Frame& out, Points& y) const;
   void addCorrection(Frame& out, const Points& after, const Points& before) const;
-  Status computeFineCorrections();
+  Status computeFineCorrections(const ProgressCallback& progress);
   Status finishFrame(Frame& out) const;
   void evaluateFrame(const std::vector<Eigen::Vector3d>& x, double t, Frame& out) const;
   template <class JetAt>
