@@ -53,9 +53,16 @@ print("t = 0.37 after %.3f s, %s solve(s)" % (elapsed, pmt.field_value(d, "Solve
 ok.check(np.isfinite(p).all(), "t = 0.37 is finite")
 # (How fast is the benchmark's business: here, that the cached states serve the new time.)
 solves = pmt.field_value(d, "Solves")
-ok.check(progress.values and not progress.inside(),
-         "a new time reuses the plan and the cached states: no stage runs (progress %s)" % progress.values)
+# The first time between the ends builds the fine level once (its progress: the frame's last 5%, from
+# 0.6 + 0.4 x 0.95 = 0.98); no plan, target or continuation stage runs.
+ok.check(progress.values and not progress.inside(0.0, 0.98 - 1e-9),
+         "a new time reuses the plan and the cached states: no stage but the fine level's runs (progress %s)"
+         % progress.values)
 ok.check(solves == 0, "a new time costs no solve (%s)" % solves)
+progress.clear()
+pmt.fetch(morph, 0.61)
+ok.check(progress.values and not progress.inside(),
+         "another new time: no stage runs at all (progress %s)" % progress.values)
 progress.remove()
 for name in ("StretchingEnergy", "BendingEnergy", "ResidualEnergy"):
     a = pmt.point_array(d, name)
