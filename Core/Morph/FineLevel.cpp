@@ -354,6 +354,15 @@ void FineLevel::linkComponents(
   using Link = std::tuple<double, std::uint32_t, std::uint32_t>; // squared distance, i, j
   for (;;)
   {
+    std::size_t components = 0;
+    for (std::size_t i = 0; i < n; ++i)
+    {
+      components += find(std::uint32_t(i)) == i ? 1 : 0;
+    }
+    if (components <= 1)
+    {
+      return; // connected (the common case: no neighbourhood scanned)
+    }
     // Per component (by its root), every point's nearest neighbour outside it.
     std::map<std::uint32_t, std::vector<Link>> out;
     for (std::size_t i = 0; i < n; ++i)
@@ -371,7 +380,7 @@ void FineLevel::linkComponents(
     }
     if (out.empty())
     {
-      return; // connected, or no neighbourhood reaches out of any component
+      return; // no neighbourhood reaches out of any component
     }
     std::vector<Link> chosen;
     for (auto& [root, links] : out)

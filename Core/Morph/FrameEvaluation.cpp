@@ -301,6 +301,11 @@ RigidMotion MorphPlanImpl::placement(double t, const Frame& out) const
   return place;
 }
 
+Eigen::Matrix3d MorphPlanImpl::placementTurn(double t, const Frame& out) const
+{
+  return solver.anchors.empty() ? interpolate(path.endAlignment, t).rotation : placement(t, out).rotation;
+}
+
 void MorphPlanImpl::placeRigidly(double t, Frame& out) const
 {
   const RigidMotion place = placement(t, out);
@@ -380,7 +385,7 @@ Status MorphPlanImpl::refineExactly(double t, Frame& out, const ProgressCallback
   Points y;
   gatherFrame(out, y);
   const Points before = y;
-  path.fine.refine(t, y, placement(t, out).rotation);
+  path.fine.refine(t, y, placementTurn(t, out));
   addCorrection(out, y, before);
   return Status::success();
 }
@@ -516,7 +521,7 @@ Status MorphPlanImpl::exactCorrection(double t, std::vector<Eigen::Vector3d>& co
   Points y;
   gatherFrame(frame, y);
   Points refined = y;
-  path.fine.refine(t, refined, placement(t, frame).rotation);
+  path.fine.refine(t, refined, placementTurn(t, frame));
   correction.resize(y.size());
   for (std::size_t p = 0; p < y.size(); ++p)
   {

@@ -43,11 +43,11 @@ constexpr std::size_t ParallelWork = 100000;
 // The last continuation step jumps onto the target's nodes where they are downhill (landOnTarget), else
 // iterates until its update is below FinalTolerance x diagonal (at most MaxExtraFinalIterations more),
 // so that t = 1 lands on the target (Continuation.cpp, StepControl.cpp).
+constexpr double FinalTolerance = 1e-6;
+constexpr int MaxExtraFinalIterations = 20;
 // The fine level's corrections are computed at most this far apart in t (FrameEvaluation.cpp,
 // computeFineCorrections): the default 5 steps' states, and between the articulated model's.
 constexpr double FineCorrectionStep = 0.2;
-constexpr double FinalTolerance = 1e-6;
-constexpr int MaxExtraFinalIterations = 20;
 // The automatic model shares the tolerance: this part for the nodes (ModelControl.cpp), the rest for the
 // continuation steps (StepControl.cpp).
 constexpr double AutomaticNodeShare = 0.5;
@@ -118,11 +118,11 @@ struct PathData
   double stretchingRange[2] = { 0.0, 0.0 }; // min and 99th percentile over the cached states
   double bendingRange[2] = { 0.0, 0.0 };
   FineLevel fine; // the frames' mesh-scale level (SolverOptions::fineLevel), built at the first frame
-  // Per cached state, per source point: the fine level's correction of the state's unplaced frame
-  // (refined minus unrefined; zero at the ends), computed at the first frame that needs it.
+  // Per correction time (fineTimes: the states' and between them, at most FineCorrectionStep apart), per
+  // source point: the fine level's correction of the unplaced frame (refined minus unrefined; zero at the
+  // ends), computed at the first frame that needs it.
   std::vector<std::vector<Eigen::Vector3d>> fineCorrection;
-  std::vector<double>
-    fineTimes; // the times of fineCorrection: the states' and between them (FineCorrectionStep)
+  std::vector<double> fineTimes;
   // With steps by need, per segment: the interpolated correction's largest distance at the midpoint from
   // the exact refinement there (part of EstimatedError).
   std::vector<double> fineSegmentError;
@@ -319,8 +319,10 @@ public:
   void rigidFrame(double t, Frame& out) const;
   Status interpolatedFrame(double t, Frame& out, const ProgressCallback& progress);
   void placeRigidly(double t, Frame& out) const;
-  /// The rigid motion placeRigidly gives the (unplaced) frame at t.
+  /// The rigid motion placeRigidly gives the (unplaced) frame at t, and its turn alone (without anchors
+  /// it does not depend on the frame: no centroid, no reduce).
   RigidMotion placement(double t, const Frame& out) const;
+  Eigen::Matrix3d placementTurn(double t, const Frame& out) const;
   /// The fine level (FineLevel.h) on the unplaced frame, built at its first use; gathers every point's
   /// position through the reduce when the plan is spread over processes.
   Status refineFrame(double t, Frame& out, const ProgressCallback& progress);

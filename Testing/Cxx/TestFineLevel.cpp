@@ -342,7 +342,8 @@ TEST(TestFineLevel, PointsThatPartAreNoNeighbours)
   const double diag = 1.0;
   std::printf("two strips parting: the rigid in-between refined %.3g of the diagonal away\n",
     maxDistance(y, mid) / diag);
-  EXPECT_LT(maxDistance(y, mid) / diag, 1e-10);
+  EXPECT_LT(
+    maxDistance(y, mid) / diag, 1e-11); // round-off of the weak pull's conditioning (TestFineLevel above)
 }
 
 TEST(TestFineLevel, ADenseClusterIsJoinedToTheSurface)
