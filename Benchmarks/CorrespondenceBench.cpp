@@ -43,6 +43,13 @@ int main(int argc, char** argv)
     shapes::readObj(shapes::dataPath("cat/cat-reference.obj"), src);
     shapes::readObj(shapes::dataPath(name == "cat" ? "cat/cat-01.obj" : "cat/cat-05.obj"), tgt);
   }
+  else if (name == "horse01" || name == "horse03" || name == "horse08" || name == "cat07")
+  {
+    const bool horse = name.compare(0, 5, "horse") == 0;
+    shapes::readObj(shapes::dataPath(horse ? "horse/horse_ref.obj" : "cat/cat-reference.obj"), src);
+    shapes::readObj(
+      shapes::dataPath(horse ? "horse/horse-" + name.substr(5) + ".obj" : "cat/cat-07.obj"), tgt);
+  }
   else if (name == "spot" || name == "bunny")
   {
     src = shapes::cubeSphere(int(num("m", 30)));
@@ -120,6 +127,8 @@ int main(int argc, char** argv)
   o.guideWeightEnd = num("guideEnd", o.guideWeightEnd);
   o.untangleIterations = int(num("untangle", o.untangleIterations));
   o.settleStages = int(num("settle", o.settleStages));
+  o.globalCandidates = int(num("candidates", o.globalCandidates));
+  o.intrinsicStart = num("intrinsic", 1) != 0;
   RegistrationResult r;
   const auto t0 = std::chrono::steady_clock::now();
   // nonormals=1: neither side's normals (a point cloud: Core estimates unoriented ones).
@@ -190,13 +199,15 @@ int main(int argc, char** argv)
   std::printf("case=%s points=%zu targetPoints=%zu turn=%d landmarks=%zu nodes=%zu stages=%d iterations=%d "
               "seconds=%.3f error=%.5f residual=%.2e coverage=%.4f targetToOutput=%.2e normalsAgree=%.4f "
               "far=%.4f rigidResidual=%.4f rigidError=%.4f scale=%.4f candidates=%d factorizations=%d "
-              "spectral=%d isometric=%d spectralError=%.5f untangle=%d folded=%zu placement=%s\n",
+              "spectral=%d isometric=%d spectralError=%.5f untangle=%d folded=%zu placement=%s choice=%d/%d "
+              "intrinsic=%.3f stretch=%.3f\n",
     name.c_str(), src.points.size() / 3, count, int(num("turn", 0)), o.landmarks.size(), r.nodes,
     o.stiffnessStages, o.iterationsPerStage, seconds,
     truthKnown ? shapes::meanPointError(r.positions, truth) : -1.0, r.meanResidual, r.targetCoverage,
     r.meanTargetToOutput, double(agree) / double(r.nearestTargetId.size()),
     double(far) / double(r.nearestTargetId.size()), r.rigidResidual, rigidError, r.scale, r.rigidCandidates,
     r.factorizations, o.spectralStart ? 1 : 0, o.isometric ? 1 : 0, spectralError, o.untangleIterations,
-    r.foldedPoints, placement.c_str());
+    r.foldedPoints, placement.c_str(), r.globalChoice, r.globalCandidates, r.intrinsicAgreement,
+    r.mapStretchMedian);
   return 0;
 }

@@ -34,7 +34,7 @@ pointmorph_core_library(PointMorphMorph
 
 pointmorph_core_library(PointMorphRegistration
   SOURCES Registration/Registration.cpp Registration/RegistrationTarget.cpp Registration/RegistrationRigid.cpp
-    Registration/RegistrationNonrigid.cpp Registration/RegistrationFolds.cpp Registration/RegistrationSpectral.cpp
+    Registration/RegistrationNonrigid.cpp Registration/RegistrationFolds.cpp Registration/RegistrationSpectral.cpp Registration/RegistrationIntrinsic.cpp
   USES PointMorphShell)
 
 # The whole of Core, as the filters, tests and benchmarks link it.

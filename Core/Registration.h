@@ -81,12 +81,18 @@ struct RegistrationOptions
   /// faces against the target's, with two rings of neighbours, smoothed on the target surface. 0: off.
   /// Needs oriented normals on both sides.
   int untangleIterations = 10;
-  /// The global choice: this many of the best rigid-start candidates (distinct placements, by their rigid
-  /// residual) are each carried through the whole registration, and the map that folds and stretches the
-  /// surface least wins (foldedPoints / n + mapStretchMedian). The rigid residual alone cannot tell a
-  /// horse's head from its tail. With landmarks their own fit decides and one is carried. 1: the rigid
-  /// residual's choice only. Each candidate costs a registration.
-  int globalCandidates = 3;
+  /// The global choice: this many placements are each carried through the whole registration, and the
+  /// map that folds and stretches the surface least wins (foldedPoints / n + mapStretchMedian): first
+  /// the intrinsic placement (intrinsicStart), then the best rigid-start candidates (distinct placements,
+  /// by their rigid residual). The rigid residual alone cannot tell a horse's head from its tail. With
+  /// landmarks their own fit decides and one is carried. 1: the intrinsic placement alone (the rigid
+  /// residual's choice without it). Each candidate costs a registration.
+  int globalCandidates = 4;
+  /// The intrinsic placement (docs/Correspondence.md): wave kernel signatures of both surfaces matched
+  /// and a similarity fitted to the matches by RANSAC, refined by ICP like the principal-axis
+  /// candidates and carried first among the globalCandidates. Without landmarks only. Measured: horse-01,
+  /// which no principal-axis placement brings to the right map (47.9% of the diagonal off), 3.0%.
+  bool intrinsicStart = true;
   /// Skip the rigid start (the source is already placed roughly on the target).
   bool skipRigidStart = false;
   /// The map composed with the source's mirror symmetry (the filter's Symmetric Flip): for a source whose
@@ -130,7 +136,9 @@ struct RegistrationResult
   std::vector<double> mapStretch;
   double mapStretchMedian = 0.0;
   int globalCandidates = 0; ///< rigid candidates carried through the registration (the global choice)
-  int globalChoice = 0;     ///< which of them won (0: the rigid residual's own choice)
+  int globalChoice = 0;     ///< which of them won (0: the first: the intrinsic placement, if tried)
+  /// The intrinsic placement's share of source samples whose signature match agrees with it (0: not tried).
+  double intrinsicAgreement = 0.0;
 };
 
 /// RegistrationOptions::mirrorMap: the largest mean distance (in point spacings) of a source's mirror

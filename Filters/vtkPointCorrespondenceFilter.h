@@ -104,10 +104,12 @@ public:
 
   ///@{
   /**
-   * How many of the best rigid placements (distinct orientations, by their rigid residual) are each
-   * carried through the whole registration, the map that folds and stretches the surface least kept
-   * (default 3; 1 to 24; field data GlobalCandidate says which won). More tries a symmetric shape's
-   * mirror placements too, at one registration each. With LandmarkPairs one is carried.
+   * How many rigid placements are each carried through the whole registration, the map that folds and
+   * stretches the surface least kept (default 4; 1 to 24; field data GlobalCandidate says which won):
+   * first the intrinsic placement (the two surfaces' wave kernel signatures matched, a placement fitted
+   * to the matches), then the best principal-axis placements (distinct orientations, by their rigid
+   * residual). More tries a symmetric shape's mirror placements too, at one registration each. With
+   * LandmarkPairs one is carried: their fit.
    */
   vtkSetClampMacro(PlacementsTried, int, 1, 24);
   vtkGetMacro(PlacementsTried, int);
@@ -136,7 +138,7 @@ protected:
   double CoverageRadius = 0.02;
   bool ScaleFromArea = false;
   bool PosesOfOneShape = false;
-  int PlacementsTried = 3;
+  int PlacementsTried = 4;
   bool SymmetricFlip = false;
   std::vector<int> Landmarks; // i0, j0, i1, j1, ...
 

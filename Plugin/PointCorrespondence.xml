@@ -27,8 +27,9 @@
         of the Target points to the output, over the diagonal), TargetToOutput99 and
         TargetToOutputMax (the 99th percentile and the largest of that distance: a missing horn
         or tail shows here), MapStretchMedian, Implausibility (above 1 the map is implausible),
-        GlobalCandidate (which of the three best rigid placements, each carried through the
-        whole registration, gave the map that folds and stretches the surface least),
+        GlobalCandidate (which of the placements tried, each carried through the whole
+        registration, gave the map that folds and stretches the surface least: 0 the intrinsic
+        placement, 1 to 3 the best principal-axis placements),
         RigidTransform (the rigid start as a 4 x 4 matrix, row major: scale, rotation,
         translation, to reuse or undo) and FoldedPoints (output points whose normal faced
         against the Target's after the non-rigid stage, a fold, and that were smoothed back onto
@@ -102,18 +103,21 @@
       </IntVectorProperty>
 
       <IntVectorProperty name="PlacementsTried" command="SetPlacementsTried" number_of_elements="1"
-        default_values="3" panel_visibility="advanced">
+        default_values="4" panel_visibility="advanced">
         <IntRangeDomain name="range" min="1" max="24"/>
         <Documentation
-          short_help="How many of the best rigid placements are each carried through the registration."
-          long_help="How many of the best rigid placements (distinct orientations) are each carried through the whole registration; the map that folds and stretches the surface least is kept.">
-          How many of the best rigid placements (distinct orientations, ranked by their rigid
-          residual) are each carried through the whole registration; the map that folds and
-          stretches the surface least is kept (field data GlobalCandidate says which). The rigid
-          residual alone cannot tell a horse's head from its tail: with 3 (the default) horse_ref
-          onto horse-03 lands 3.9% of the diagonal off, with 1 it lands head to tail (45.8%). More
-          also tries a symmetric shape's mirror placements, at the cost of one registration each.
-          With Landmark Pairs one is carried: their fit decides.
+          short_help="How many rigid placements are each carried through the registration."
+          long_help="How many rigid placements are each carried through the whole registration: the intrinsic placement, then the best principal-axis placements; the map that folds and stretches the surface least is kept.">
+          How many rigid placements are each carried through the whole registration; the map that
+          folds and stretches the surface least is kept (field data GlobalCandidate says which).
+          First the intrinsic placement: each surface's wave kernel signature (a description of
+          its shape about each point that bending does not change) matched between the two, and
+          the placement most matches agree on. Then the best principal-axis placements (distinct
+          orientations, ranked by their rigid residual), which alone cannot tell a horse's head
+          from its tail: horse_ref onto a rearing horse-01 lands 3% of the diagonal off with the
+          intrinsic placement, 48% (head to tail) with the principal axes alone. More also tries a
+          symmetric shape's mirror placements, at the cost of one registration each. With Landmark
+          Pairs one is carried: their fit decides.
         </Documentation>
       </IntVectorProperty>
 

@@ -173,18 +173,36 @@ Status registerGuarded(const std::vector<double>& sourceXyz, const std::vector<d
   // horse-03's tail (45.8% of the diagonal off), its second candidate is right (3.9%) and folds 318
   // points against 456; the far tail is no selector (on cat-05 the wrong candidate's is the smaller).
   // With landmarks their own fit decides: one candidate.
-  std::vector<Similarity> starts(1);
+  std::vector<Similarity> starts(1), intrinsic;
+  if (!options.skipRigidStart && options.intrinsicStart && landmarks.empty())
+  {
+    Points normals;
+    for (std::size_t i = 0; 3 * i + 2 < sourceNormals.size(); ++i)
+    {
+      normals.emplace_back(sourceNormals[3 * i], sourceNormals[3 * i + 1], sourceNormals[3 * i + 2]);
+    }
+    Similarity placement;
+    if (Status s =
+          intrinsicPlacement(source, normals, target, placement, result.intrinsicAgreement, share(0.0, 0.05));
+        s)
+    {
+      intrinsic.push_back(placement);
+    }
+    else if (s.code == Status::Code::Cancelled)
+    {
+      return s;
+    }
+  }
   if (!options.skipRigidStart)
   {
-    if (Status s = rigidStart(source, target, landmarks, options, starts, result.rigidResidual,
-          result.rigidCandidates, share(0.0, 0.15));
+    if (Status s = rigidStart(source, target, landmarks, options, intrinsic, starts, result.rigidResidual,
+          result.rigidCandidates, share(0.05, 0.15));
         !s)
     {
       return s;
     }
   }
-  const std::size_t tries =
-    landmarks.empty() ? std::min<std::size_t>(starts.size(), std::size_t(options.globalCandidates)) : 1;
+  const std::size_t tries = landmarks.empty() ? starts.size() : 1;
   RegistrationResult best;
   double bestScore = std::numeric_limits<double>::infinity();
   for (std::size_t k = 0; k < tries; ++k)

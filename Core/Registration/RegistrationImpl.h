@@ -79,9 +79,17 @@ double sampledArea(const Points& points);
 /// second moments, each refined by rigid point-to-plane ICP; the lowest symmetric trimmed residual wins.
 /// ranked: the best candidates, at most options.globalCandidates placements that differ by more than
 /// DistinctPlacement, by their residual (the lowest first); residual: the first one's.
+/// first: placements from elsewhere (the intrinsic placement) refined alike and ranked before the rest.
 Status rigidStart(const Points& source, const TargetSurface& target,
   const std::vector<LandmarkPair>& landmarks, const RegistrationOptions& options,
-  std::vector<Similarity>& ranked, double& residual, int& candidates, const ProgressCallback& progress);
+  const std::vector<Similarity>& first, std::vector<Similarity>& ranked, double& residual, int& candidates,
+  const ProgressCallback& progress);
+
+/// The intrinsic placement (RegistrationIntrinsic.cpp): heat kernel signatures of both sides matched,
+/// a similarity fitted to the matches by RANSAC. agreement: the share of the source samples whose match
+/// agrees with it. sourceNormals: oriented, or empty.
+Status intrinsicPlacement(const Points& source, const Points& sourceNormals, const TargetSurface& target,
+  Similarity& placement, double& agreement, const ProgressCallback& progress);
 /// Rigid candidates closer than this (radians) are one placement (rigidStart).
 constexpr double DistinctPlacement = 0.5;
 

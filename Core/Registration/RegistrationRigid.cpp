@@ -190,7 +190,8 @@ void refine(Similarity& s, const Points& samples, const TargetSurface& target, i
 
 Status rigidStart(const Points& source, const TargetSurface& target,
   const std::vector<LandmarkPair>& landmarks, const RegistrationOptions& options,
-  std::vector<Similarity>& ranked, double& residual, int& candidates, const ProgressCallback& progress)
+  const std::vector<Similarity>& first, std::vector<Similarity>& ranked, double& residual, int& candidates,
+  const ProgressCallback& progress)
 {
   Eigen::Vector3d cs, ct;
   Eigen::Matrix3d Cs, Ct;
@@ -208,7 +209,7 @@ Status rigidStart(const Points& source, const TargetSurface& target,
     return ratio(ls[i], ls[j]) > CloseEigenvalues || ratio(lt[i], lt[j]) > CloseEigenvalues;
   };
 
-  std::vector<Similarity> starts;
+  std::vector<Similarity> starts = first;
   std::array<int, 3> perm = { 0, 1, 2 };
   do
   {
@@ -304,19 +305,36 @@ Status rigidStart(const Points& source, const TargetSurface& target,
   // kept by more than DistinctPlacement: a candidate and its near copy would carry the same map twice.
   std::vector<std::size_t> order(starts.size());
   std::iota(order.begin(), order.end(), std::size_t(0));
-  std::stable_sort(
-    order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return residuals[a] < residuals[b]; });
+  std::stable_sort(order.begin() + std::ptrdiff_t(first.size()), order.end(),
+    [&](std::size_t a, std::size_t b) { return residuals[a] < residuals[b]; });
+  // The placements from elsewhere come first, all of them, and the best distinct principal-axis ones
+  // fill up to globalCandidates. A principal-axis candidate near one of the first is not dropped: it
+  // starts from its own scale and may land elsewhere (on cat-01 the intrinsic placement lands 10% off,
+  // the principal axes' best, 0.5 rad from it, 3.8%).
   ranked.clear();
-  const std::size_t wanted = std::size_t(std::max(1, options.globalCandidates));
+  for (std::size_t k = 0; k < first.size(); ++k)
+  {
+    if (std::isfinite(residuals[k]))
+    {
+      ranked.push_back(starts[k]);
+    }
+  }
+  const std::size_t wanted =
+    std::max<std::size_t>(ranked.size(), std::size_t(std::max(1, options.globalCandidates)));
   for (const std::size_t k : order)
   {
+    if (k < first.size())
+    {
+      continue;
+    }
     if (!std::isfinite(residuals[k]) || ranked.size() >= wanted)
     {
       break;
     }
     bool distinct = true;
-    for (const Similarity& kept : ranked)
+    for (std::size_t r = first.size(); r < ranked.size(); ++r)
     {
+      const Similarity& kept = ranked[r];
       const double c = 0.5 * ((kept.rotation.transpose() * starts[k].rotation).trace() - 1.0);
       distinct = distinct && std::acos(std::max(-1.0, std::min(1.0, c))) > DistinctPlacement;
     }

@@ -84,6 +84,34 @@ TEST(Registration, HumanManToWomanResampled)
   EXPECT_LE(clouds.error, 0.005);
 }
 
+// The intrinsic placement (RegistrationOptions::intrinsicStart) on horse_ref -> horse-01 (rearing), where
+// none of the principal-axis placements leads to the right map (the rigid residual's own choice: the head
+// onto the tail, 47.9% of the diagonal off in the filter's test). Carried alone (globalCandidates 1) it
+// lands 3.2% off in the horse's own frame and 2.9% turned; the principal axes' choice alone 47.9%.
+TEST(Registration, IntrinsicPlacementHorse01)
+{
+  shapes::Mesh ref, pose;
+  POINTMORPH_REQUIRE_DATA(shapes::readObj(shapes::dataPath("horse/horse_ref.obj"), ref) &&
+      shapes::readObj(shapes::dataPath("horse/horse-01.obj"), pose),
+    "horse/horse_ref.obj and horse/horse-01.obj");
+  RegistrationOptions alone;
+  alone.globalCandidates = 1;
+  for (bool turn : { false, true })
+  {
+    const Outcome o = registerResampled(ref, pose, 9000, 21, alone, turn, "horse-01, intrinsic placement");
+    ASSERT_TRUE(o.status) << o.status.message;
+    EXPECT_LE(o.error, 0.06);
+    EXPECT_EQ(o.result.globalCandidates, 1);
+    EXPECT_GT(o.result.intrinsicAgreement, 0.05); // measured 0.18-0.20 of the samples
+  }
+  RegistrationOptions axes = alone;
+  axes.intrinsicStart = false;
+  const Outcome wrong = registerResampled(ref, pose, 9000, 21, axes, false, "horse-01, principal axes");
+  ASSERT_TRUE(wrong.status) << wrong.status.message;
+  EXPECT_GE(wrong.error, 0.2);
+  EXPECT_EQ(wrong.result.intrinsicAgreement, 0.0);
+}
+
 // Symmetric Flip (RegistrationOptions::mirrorMap) on the SMPL pair, whose left and right are mirror
 // images: the map swaps them, so each man's point lands near the woman's point of its mirror partner
 // (the man's vertex nearest its reflection across x = the centroid's x) and far from its own. Measured:

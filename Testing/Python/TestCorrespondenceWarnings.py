@@ -61,6 +61,10 @@ for source_file, target_file in PAIRS:
         s = np.cbrt(np.linalg.det(sR))
         ok.check(s > 0 and np.abs(sR.T @ sR - s * s * np.eye(3)).max() < 1e-9 * s * s and np.allclose(m[3], [0, 0, 0, 1]),
                  "%s: RigidTransform is a similarity (scale %.3f)" % (label, s))
+        if "horse" in source_file or "human" in source_file:
+            # The intrinsic placement: every horse pose and the human pair land on the right map
+            # (measured 2.0-4.3% and 0.3%; the horses were 46-48% off before, head to tail, but for horse-08).
+            ok.check(error < 0.06, "%s: the right global map (%.1f%% off)" % (label, 100 * error))
         if error > 0.05:
             warned_wrong += 1 if said else 0
             ok.check(len(said) >= 1, "%s: a map %.1f%% off warns" % (label, 100 * error))
@@ -69,22 +73,25 @@ for source_file, target_file in PAIRS:
         Delete(pc)
 print("maps off by more than 5%% that warned: %d" % warned_wrong)
 
-# The global choice (PlacementsTried): horse_ref -> horse-03 in its own frame. With one placement, the
-# rigid residual's, the map is head to tail (measured 45.8% of the diagonal off); with the default 3
-# the second placement, which folds and stretches less, wins (3.87%).
+# The global choice (PlacementsTried): horse_ref -> horse-01 (rearing) in its own frame. The intrinsic
+# placement alone (PlacementsTried 1) finds the map (measured 2.97% of the diagonal); none of the
+# principal-axis placements does (the rigid residual's own choice: head to tail, 47.9%), so the default
+# keeps the intrinsic one (GlobalCandidate 0).
 src = OpenDataFile(os.path.join(data, "horse/horse_ref.obj"))
-target_pd = servermanager.Fetch(OpenDataFile(os.path.join(data, "horse/horse-03.obj")))
+target_pd = servermanager.Fetch(OpenDataFile(os.path.join(data, "horse/horse-01.obj")))
 truth = pmt.points_of(target_pd)
 diag = pmt.diagonal(truth)
 sampled = pmt.producer(pmt.resample_surface(target_pd, 9000, 11))
-errors = {}
-for tried in (1, 3):
+errors, chosen = {}, {}
+for tried in (1, 4):
     pc = PointCorrespondence(Input=src, Target=sampled, PlacementsTried=tried)
     out = servermanager.Fetch(pc)
     errors[tried] = np.linalg.norm(pmt.points_of(out) - truth, axis=1).mean() / diag
-    print("horse-03, PlacementsTried %d: mean error %.2f%%, GlobalCandidate %s" % (
-        tried, 100 * errors[tried], pmt.field_value(out, "GlobalCandidate")))
+    chosen[tried] = pmt.field_value(out, "GlobalCandidate")
+    print("horse-01, PlacementsTried %d: mean error %.2f%%, GlobalCandidate %s" % (
+        tried, 100 * errors[tried], chosen[tried]))
     Delete(pc)
-ok.check(errors[1] > 0.3 and errors[3] < 0.06, "horse-03: one placement is head to tail (%.1f%%), three find the map (%.1f%%)"
-         % (100 * errors[1], 100 * errors[3]))
+ok.check(errors[1] < 0.06 and errors[4] < 0.06 and chosen[4] == 0,
+         "horse-01: the intrinsic placement finds the map alone (%.1f%%) and among four (%.1f%%, GlobalCandidate %s)"
+         % (100 * errors[1], 100 * errors[4], chosen[4]))
 ok.exit()
