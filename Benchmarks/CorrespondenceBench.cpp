@@ -200,7 +200,7 @@ int main(int argc, char** argv)
               "seconds=%.3f error=%.5f residual=%.2e coverage=%.4f targetToOutput=%.2e normalsAgree=%.4f "
               "far=%.4f rigidResidual=%.4f rigidError=%.4f scale=%.4f candidates=%d factorizations=%d "
               "spectral=%d isometric=%d spectralError=%.5f untangle=%d folded=%zu placement=%s choice=%d/%d "
-              "intrinsic=%.3f stretch=%.3f\n",
+              "intrinsic=%.3f stretch=%.3f far99=%.4f farMax=%.4f\n",
     name.c_str(), src.points.size() / 3, count, int(num("turn", 0)), o.landmarks.size(), r.nodes,
     o.stiffnessStages, o.iterationsPerStage, seconds,
     truthKnown ? shapes::meanPointError(r.positions, truth) : -1.0, r.meanResidual, r.targetCoverage,
@@ -208,6 +208,6 @@ int main(int argc, char** argv)
     double(far) / double(r.nearestTargetId.size()), r.rigidResidual, rigidError, r.scale, r.rigidCandidates,
     r.factorizations, o.spectralStart ? 1 : 0, o.isometric ? 1 : 0, spectralError, o.untangleIterations,
     r.foldedPoints, placement.c_str(), r.globalChoice, r.globalCandidates, r.intrinsicAgreement,
-    r.mapStretchMedian);
+    r.mapStretchMedian, r.targetToOutput99, r.targetToOutputMax);
   return 0;
 }

@@ -228,6 +228,7 @@ int vtkPointCorrespondenceFilter::RequestData(
   AddField(output, "MapStretchMedian", result.mapStretchMedian);
   AddField(output, "Implausibility", pointmorph::implausibility(result));
   AddField(output, "GlobalCandidate", static_cast<double>(result.globalChoice));
+  AddField(output, "IntrinsicAgreement", result.intrinsicAgreement);
   // The rigid start as a 4 x 4 matrix (row major, as vtkMatrix4x4): x -> scale R (x - c) + t, so that
   // it can be reused (Transform, a SlicerMorph-style alignment) or undone.
   {

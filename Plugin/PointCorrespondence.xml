@@ -29,7 +29,8 @@
         or tail shows here), MapStretchMedian, Implausibility (above 1 the map is implausible),
         GlobalCandidate (which of the placements tried, each carried through the whole
         registration, gave the map that folds and stretches the surface least: 0 the intrinsic
-        placement, 1 to 3 the best principal-axis placements),
+        placement, 1 to 3 the best principal-axis placements), IntrinsicAgreement (the share of
+        samples whose wave kernel signature match agrees with the intrinsic placement),
         RigidTransform (the rigid start as a 4 x 4 matrix, row major: scale, rotation,
         translation, to reuse or undo) and FoldedPoints (output points whose normal faced
         against the Target's after the non-rigid stage, a fold, and that were smoothed back onto

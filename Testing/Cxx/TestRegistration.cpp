@@ -87,7 +87,8 @@ TEST(Registration, HumanManToWomanResampled)
 // The intrinsic placement (RegistrationOptions::intrinsicStart) on horse_ref -> horse-01 (rearing), where
 // none of the principal-axis placements leads to the right map (the rigid residual's own choice: the head
 // onto the tail, 47.9% of the diagonal off in the filter's test). Carried alone (globalCandidates 1) it
-// lands 3.2% off in the horse's own frame and 2.9% turned; the principal axes' choice alone 47.9%.
+// lands 2.54% off in the horse's own frame and turned (ICP at the areas' scale); the principal axes' choice
+// alone 47.9%.
 TEST(Registration, IntrinsicPlacementHorse01)
 {
   shapes::Mesh ref, pose;
@@ -100,7 +101,7 @@ TEST(Registration, IntrinsicPlacementHorse01)
   {
     const Outcome o = registerResampled(ref, pose, 9000, 21, alone, turn, "horse-01, intrinsic placement");
     ASSERT_TRUE(o.status) << o.status.message;
-    EXPECT_LE(o.error, 0.06);
+    EXPECT_LE(o.error, 0.04);
     EXPECT_EQ(o.result.globalCandidates, 1);
     EXPECT_GT(o.result.intrinsicAgreement, 0.05); // measured 0.18-0.20 of the samples
   }

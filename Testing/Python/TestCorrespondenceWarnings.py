@@ -88,6 +88,9 @@ for tried in (1, 4):
     out = servermanager.Fetch(pc)
     errors[tried] = np.linalg.norm(pmt.points_of(out) - truth, axis=1).mean() / diag
     chosen[tried] = pmt.field_value(out, "GlobalCandidate")
+    agreement = pmt.field_value(out, "IntrinsicAgreement")
+    ok.check(agreement is not None and 0.05 < agreement <= 1.0,
+             "horse-01, PlacementsTried %d: IntrinsicAgreement %s (measured 0.18-0.20)" % (tried, agreement))
     print("horse-01, PlacementsTried %d: mean error %.2f%%, GlobalCandidate %s" % (
         tried, 100 * errors[tried], chosen[tried]))
     Delete(pc)
