@@ -33,7 +33,7 @@ Status checkOptions(const RegistrationOptions& o)
   }
   if (o.globalCandidates < 1 || o.globalCandidates > 24)
   {
-    return bad("globalCandidates must be in [1, 24] (3 is the default)");
+    return bad("globalCandidates must be in [1, 24] (4 is the default)");
   }
   if (o.stiffnessStages < 1 || o.iterationsPerStage < 1 || o.rigidIterations < 0 ||
     o.untangleIterations < 0 || o.settleStages < 0)
@@ -112,9 +112,20 @@ Status resolveLandmarks(
   return Status::success();
 }
 
+/// One candidate of the global choice: its first non-rigid pass from its rigid placement, kept for the
+/// second pass (poses of one shape, the spectral start) that only the winner gets.
+struct Trial
+{
+  RegistrationResult result; // the first pass's map, its folds removed, measured
+  Points placed, placedNormals, first, firstNormals;
+};
+
 Status registerFrom(const Similarity& start, const Points& source, const std::vector<double>& sourceNormals,
   const TargetSurface& target, const std::vector<LandmarkPair>& landmarks, const RegistrationOptions& options,
-  RegistrationResult& result, const ProgressCallback& progress);
+  Trial& trial, const ProgressCallback& progress);
+Status secondPass(const Trial& trial, const Points& source, const TargetSurface& target,
+  const std::vector<LandmarkPair>& landmarks, const RegistrationOptions& options, RegistrationResult& result,
+  const ProgressCallback& progress);
 
 Status registerGuarded(const std::vector<double>& sourceXyz, const std::vector<double>& sourceNormals,
   const std::vector<double>& targetXyz, const std::vector<double>& targetNormals,
@@ -166,13 +177,14 @@ Status registerGuarded(const std::vector<double>& sourceXyz, const std::vector<d
              double f, const char* stage) { return report(progress, lo + (hi - lo) * f, stage); };
   };
 
-  // The global choice: the best rigid candidates (distinct placements, by their rigid residual), each
-  // carried through the whole registration; the map that folds and stretches the surface least wins (the
-  // share of its points found facing against the target plus its median stretch). Measured on the pose
-  // pairs of ../shared/data (docs/Correspondence.md): the rigid residual sent horse_ref's head onto
-  // horse-03's tail (45.8% of the diagonal off), its second candidate is right (3.9%) and folds 318
-  // points against 456; the far tail is no selector (on cat-05 the wrong candidate's is the smaller).
-  // With landmarks their own fit decides: one candidate.
+  // The global choice: the intrinsic placement, then the best rigid candidates (distinct placements, by
+  // their rigid residual), each carried through the first non-rigid pass; the map that folds and
+  // stretches the surface least wins (the share of its points found facing against the target plus its
+  // median stretch). Measured on the pose pairs of ../shared/data (docs/Correspondence.md): the rigid
+  // residual sent horse_ref's head onto horse-03's tail (45.8% of the diagonal off), its second candidate
+  // is right (3.9%) and folds 318 points against 456; none of the principal-axis candidates places the
+  // rearing horse-01 (47.9% at best), the intrinsic placement does (2.5%); the far tail is no selector
+  // (on cat-05 the wrong candidate's is the smaller). With landmarks their own fit decides: one candidate.
   std::vector<Similarity> starts(1), intrinsic;
   if (!options.skipRigidStart && options.intrinsicStart && landmarks.empty())
   {
@@ -203,30 +215,43 @@ Status registerGuarded(const std::vector<double>& sourceXyz, const std::vector<d
     }
   }
   const std::size_t tries = landmarks.empty() ? starts.size() : 1;
-  RegistrationResult best;
+  // Each candidate's first pass is judged; the winner alone gets the second pass (poses of one shape,
+  // the spectral start), which refines a map and does not choose one: 2 of the 8 non-rigid passes of a
+  // four-candidate registration, not 8 of 8.
+  const bool twoPasses = options.isometric || options.spectralStart;
+  const double choiceEnd = twoPasses ? 0.6 : 1.0;
+  Trial best;
   double bestScore = std::numeric_limits<double>::infinity();
   for (std::size_t k = 0; k < tries; ++k)
   {
-    RegistrationResult trial = result;
-    const double lo = 0.15 + 0.85 * double(k) / double(tries),
-                 hi = 0.15 + 0.85 * double(k + 1) / double(tries);
+    Trial trial;
+    trial.result = result;
+    const double lo = 0.15 + (choiceEnd - 0.15) * double(k) / double(tries),
+                 hi = 0.15 + (choiceEnd - 0.15) * double(k + 1) / double(tries);
     if (Status s =
           registerFrom(starts[k], source, sourceNormals, target, landmarks, options, trial, share(lo, hi));
         !s)
     {
       return s;
     }
-    const double score =
-      double(trial.foldedPoints) / double(std::max<std::size_t>(source.size(), 1)) + trial.mapStretchMedian;
+    const double score = double(trial.result.foldedPoints) / double(std::max<std::size_t>(source.size(), 1)) +
+      trial.result.mapStretchMedian;
     if (score < bestScore)
     {
       bestScore = score;
       best = std::move(trial);
-      best.globalChoice = int(k);
+      best.result.globalChoice = int(k);
     }
   }
-  best.globalCandidates = int(tries);
-  result = std::move(best);
+  best.result.globalCandidates = int(tries);
+  result = best.result;
+  if (twoPasses)
+  {
+    if (Status s = secondPass(best, source, target, landmarks, options, result, share(choiceEnd, 1.0)); !s)
+    {
+      return s;
+    }
+  }
   if (landmarks.empty())
   {
     untwistSymmetricSource(source, target, options, result);
@@ -249,32 +274,97 @@ Status registerGuarded(const std::vector<double>& sourceXyz, const std::vector<d
 
 Status registerFrom(const Similarity& start, const Points& source, const std::vector<double>& sourceNormals,
   const TargetSurface& target, const std::vector<LandmarkPair>& landmarks, const RegistrationOptions& options,
-  RegistrationResult& result, const ProgressCallback& progress)
+  Trial& trial, const ProgressCallback& progress)
 {
   auto share = [&](double lo, double hi) -> ProgressCallback {
     return [&progress, lo, hi](
              double f, const char* stage) { return report(progress, lo + (hi - lo) * f, stage); };
   };
+  RegistrationResult& result = trial.result;
   result.scale = start.scale;
-  Points placed(source.size()), placedNormals;
+  trial.placed.resize(source.size());
   for (std::size_t i = 0; i < source.size(); ++i)
   {
-    placed[i] = start.apply(source[i]);
+    trial.placed[i] = start.apply(source[i]);
   }
+  trial.placedNormals.clear();
   if (!sourceNormals.empty())
   {
-    placedNormals.resize(source.size());
+    trial.placedNormals.resize(source.size());
     for (std::size_t i = 0; i < source.size(); ++i)
     {
-      placedNormals[i] = start.rotation *
+      trial.placedNormals[i] = start.rotation *
         Eigen::Vector3d(sourceNormals[3 * i], sourceNormals[3 * i + 1], sourceNormals[3 * i + 2]);
     }
   }
-  Points registered, registeredNormals, finalRest = placed;
-  if (!options.isometric && !options.spectralStart)
+  if (Status s = nonrigidRegistration(trial.placed, trial.placedNormals, target, landmarks, {}, options,
+        trial.first, trial.firstNormals, result.nodes, result.factorizations, share(0, 0.975));
+      !s)
   {
-    if (Status s = nonrigidRegistration(placed, placedNormals, target, landmarks, {}, options, registered,
-          registeredNormals, result.nodes, result.factorizations, share(0, 0.9176));
+    return s;
+  }
+  Points registered = trial.first;
+  if (Status s = untangleFolds(trial.placed, trial.firstNormals, target, options, registered,
+        result.foldedPoints, share(0.975, 1.0));
+      !s)
+  {
+    return s;
+  }
+  measureMap(source, registered, target, options, result);
+  result.rotation = start.rotation;
+  result.sourceCentre = start.centre;
+  result.translation = start.translation;
+  return Status::success();
+}
+
+Status secondPass(const Trial& trial, const Points& source, const TargetSurface& target,
+  const std::vector<LandmarkPair>& landmarks, const RegistrationOptions& options, RegistrationResult& result,
+  const ProgressCallback& progress)
+{
+  auto share = [&](double lo, double hi) -> ProgressCallback {
+    return [&progress, lo, hi](
+             double f, const char* stage) { return report(progress, lo + (hi - lo) * f, stage); };
+  };
+  const Points& placed = trial.placed;
+  const Points& first = trial.first;
+  // A second pass guided by the first (or by ZoomOut from it), whose rest shape is, for poses of one
+  // shape, the source at the scale of the areas placed onto the first pass.
+  Points rest = placed, restNormals = trial.placedNormals;
+  if (options.isometric)
+  {
+    // Poses of one shape keep their area (ICP's scale shrank cat-reference into cat-01 to 0.63).
+    const double k = std::sqrt(sampledArea(target.points) / std::max(sampledArea(placed), 1e-300));
+    Eigen::Vector3d cp = Eigen::Vector3d::Zero(), cf = Eigen::Vector3d::Zero();
+    for (std::size_t i = 0; i < placed.size(); ++i)
+    {
+      cp += placed[i];
+      cf += first[i];
+    }
+    cp /= double(placed.size());
+    cf /= double(placed.size());
+    Eigen::Matrix3d H = Eigen::Matrix3d::Zero();
+    for (std::size_t i = 0; i < placed.size(); ++i)
+    {
+      H += (placed[i] - cp) * (first[i] - cf).transpose();
+    }
+    const Eigen::JacobiSVD<Eigen::Matrix3d> svd(H, Eigen::ComputeFullU | Eigen::ComputeFullV);
+    Eigen::Matrix3d D = Eigen::Matrix3d::Identity();
+    D(2, 2) = (svd.matrixV() * svd.matrixU().transpose()).determinant() < 0.0 ? -1.0 : 1.0;
+    const Eigen::Matrix3d R = svd.matrixV() * D * svd.matrixU().transpose();
+    for (std::size_t i = 0; i < placed.size(); ++i)
+    {
+      rest[i] = k * (R * (placed[i] - cp)) + cf;
+    }
+    for (Eigen::Vector3d& nrm : restNormals)
+    {
+      nrm = R * nrm;
+    }
+  }
+  std::vector<Guide> guides;
+  if (options.spectralStart)
+  {
+    if (Status s = spectralStart(
+          placed, trial.placedNormals, first, target, options, guides, result.spectralMap, share(0.0, 0.2));
         !s)
     {
       return s;
@@ -282,85 +372,28 @@ Status registerFrom(const Similarity& start, const Points& source, const std::ve
   }
   else
   {
-    // A first pass from the rigid start; a second one guided by it (or by ZoomOut from it), whose rest
-    // shape is, for poses of one shape, the source at the scale of the areas placed onto the first pass.
-    Points first, firstNormals;
-    if (Status s = nonrigidRegistration(placed, placedNormals, target, landmarks, {}, options, first,
-          firstNormals, result.nodes, result.factorizations, share(0, 0.4118));
-        !s)
+    for (std::size_t i = 0; i < first.size(); ++i)
     {
-      return s;
+      guides.push_back({ i, first[i] });
     }
-    Points rest = placed, restNormals = placedNormals;
-    if (options.isometric)
-    {
-      // Poses of one shape keep their area (ICP's scale shrank cat-reference into cat-01 to 0.63).
-      const double k = std::sqrt(sampledArea(target.points) / std::max(sampledArea(placed), 1e-300));
-      Eigen::Vector3d cp = Eigen::Vector3d::Zero(), cf = Eigen::Vector3d::Zero();
-      for (std::size_t i = 0; i < placed.size(); ++i)
-      {
-        cp += placed[i];
-        cf += first[i];
-      }
-      cp /= double(placed.size());
-      cf /= double(placed.size());
-      Eigen::Matrix3d H = Eigen::Matrix3d::Zero();
-      for (std::size_t i = 0; i < placed.size(); ++i)
-      {
-        H += (placed[i] - cp) * (first[i] - cf).transpose();
-      }
-      const Eigen::JacobiSVD<Eigen::Matrix3d> svd(H, Eigen::ComputeFullU | Eigen::ComputeFullV);
-      Eigen::Matrix3d D = Eigen::Matrix3d::Identity();
-      D(2, 2) = (svd.matrixV() * svd.matrixU().transpose()).determinant() < 0.0 ? -1.0 : 1.0;
-      const Eigen::Matrix3d R = svd.matrixV() * D * svd.matrixU().transpose();
-      for (std::size_t i = 0; i < placed.size(); ++i)
-      {
-        rest[i] = k * (R * (placed[i] - cp)) + cf;
-      }
-      for (Eigen::Vector3d& nrm : restNormals)
-      {
-        nrm = R * nrm;
-      }
-    }
-    std::vector<Guide> guides;
-    if (options.spectralStart)
-    {
-      if (Status s = spectralStart(
-            placed, placedNormals, first, target, options, guides, result.spectralMap, share(0.4118, 0.5294));
-          !s)
-      {
-        return s;
-      }
-    }
-    else
-    {
-      for (std::size_t i = 0; i < first.size(); ++i)
-      {
-        guides.push_back({ i, first[i] });
-      }
-    }
-    result.guides = guides.size();
-    int more = 0;
-    if (Status s = nonrigidRegistration(rest, restNormals, target, landmarks, guides, options, registered,
-          registeredNormals, result.nodes, more, share(0.5294, 0.9176));
-        !s)
-    {
-      return s;
-    }
-    result.factorizations += more;
-    finalRest = rest;
   }
-  if (Status s = untangleFolds(finalRest, registeredNormals, target, options, registered, result.foldedPoints,
-        share(0.9176, 0.9412));
+  result.guides = guides.size();
+  int more = 0;
+  Points registered, registeredNormals;
+  if (Status s = nonrigidRegistration(rest, restNormals, target, landmarks, guides, options, registered,
+        registeredNormals, result.nodes, more, share(0.2, 0.95));
       !s)
   {
     return s;
   }
-
+  result.factorizations += more;
+  if (Status s = untangleFolds(
+        rest, registeredNormals, target, options, registered, result.foldedPoints, share(0.95, 1.0));
+      !s)
+  {
+    return s;
+  }
   measureMap(source, registered, target, options, result);
-  result.rotation = start.rotation;
-  result.sourceCentre = start.centre;
-  result.translation = start.translation;
   return Status::success();
 }
 } // namespace

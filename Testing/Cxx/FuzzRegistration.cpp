@@ -194,6 +194,8 @@ Case makeCase(Rng& r)
   o.isometric = chance(r, 0.2);
   o.skipRigidStart = chance(r, 0.1);
   o.mirrorMap = chance(r, 0.15);
+  o.intrinsicStart = chance(r, 0.7);
+  o.globalCandidates = chance(r, bad) ? integer(r, -1, 0) : integer(r, 1, 4);
   if (chance(r, 0.2))
   {
     o.spectralStart = true;
