@@ -81,12 +81,12 @@ struct RegistrationOptions
   /// faces against the target's, with two rings of neighbours, smoothed on the target surface. 0: off.
   /// Needs oriented normals on both sides.
   int untangleIterations = 10;
-  /// The global choice: this many placements are each carried through the whole registration, and the
+  /// The global choice: this many placements are each carried through the registration's first pass, and the
   /// map that folds and stretches the surface least wins (foldedPoints / n + mapStretchMedian): first
   /// the intrinsic placement (intrinsicStart), then the best rigid-start candidates (distinct placements,
   /// by their rigid residual). The rigid residual alone cannot tell a horse's head from its tail. With
   /// landmarks their own fit decides and one is carried. 1: the intrinsic placement alone (the rigid
-  /// residual's choice without it). Each candidate costs a registration.
+  /// residual's choice without it). Each candidate costs a non-rigid pass.
   int globalCandidates = 4;
   /// The intrinsic placement (docs/Correspondence.md): wave kernel signatures of both surfaces matched
   /// and a similarity fitted to the matches by RANSAC, refined by ICP like the principal-axis

@@ -104,8 +104,8 @@ public:
 
   ///@{
   /**
-   * How many rigid placements are each carried through the whole registration, the map that folds and
-   * stretches the surface least kept (default 4; 1 to 24; field data GlobalCandidate says which won):
+   * How many rigid placements are each carried through the registration (its first pass), the map that folds
+   * and stretches the surface least kept (default 4; 1 to 24; field data GlobalCandidate says which won):
    * first the intrinsic placement (the two surfaces' wave kernel signatures matched, a placement fitted
    * to the matches), then the best principal-axis placements (distinct orientations, by their rigid
    * residual). More tries a symmetric shape's mirror placements too, at one registration each. With

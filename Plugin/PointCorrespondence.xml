@@ -27,7 +27,7 @@
         of the Target points to the output, over the diagonal), TargetToOutput99 and
         TargetToOutputMax (the 99th percentile and the largest of that distance: a missing horn
         or tail shows here), MapStretchMedian, Implausibility (above 1 the map is implausible),
-        GlobalCandidate (which of the placements tried, each carried through the whole
+        GlobalCandidate (which of the placements tried, each carried through the
         registration, gave the map that folds and stretches the surface least: 0 the intrinsic
         placement, 1 to 3 the best principal-axis placements), IntrinsicAgreement (the share of
         samples whose wave kernel signature match agrees with the intrinsic placement),
@@ -108,8 +108,8 @@
         <IntRangeDomain name="range" min="1" max="24"/>
         <Documentation
           short_help="How many rigid placements are each carried through the registration."
-          long_help="How many rigid placements are each carried through the whole registration: the intrinsic placement, then the best principal-axis placements; the map that folds and stretches the surface least is kept.">
-          How many rigid placements are each carried through the whole registration; the map that
+          long_help="How many rigid placements are each carried through the registration (its first pass): the intrinsic placement, then the best principal-axis placements; the map that folds and stretches the surface least is kept.">
+          How many rigid placements are each carried through the registration (its first pass); the map that
           folds and stretches the surface least is kept (field data GlobalCandidate says which).
           First the intrinsic placement: each surface's wave kernel signature (a description of
           its shape about each point that bending does not change) matched between the two, and
