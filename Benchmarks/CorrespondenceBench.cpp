@@ -106,6 +106,7 @@ int main(int argc, char** argv)
   }
   o.numberOfNodes = std::size_t(num("nodes", 0));
   o.stiffnessStages = int(num("stages", o.stiffnessStages));
+  o.poseStiffnessStages = int(num("poseStages", o.poseStiffnessStages));
   o.iterationsPerStage = int(num("iterations", o.iterationsPerStage));
   o.stiffnessStart = num("stiff", o.stiffnessStart);
   o.stiffnessEnd = num("soft", o.stiffnessEnd);

@@ -37,6 +37,12 @@ struct RegistrationOptions
   double stiffnessEnd = 1e-4;
   int stiffnessStages = 7;
   int iterationsPerStage = 3;
+  /// stiffnessStages for poses of one shape (isometric), in place of stiffnessStages: a gentler anneal.
+  /// Measured with PosesOfOneShape and ScaleFromArea (docs/Correspondence.md): 10 stages against 7,
+  /// horse-01 over four frames 1.0-2.6% against 1.3-4.2% of the diagonal, cat-01 4.8% against 15.2%
+  /// where 7 lose a leg, cat-05 5.3% against 7.3%, the SMPL pair alike; on different shapes (a sphere onto
+  /// the bunny) more stages left more folds (normals agree 98.8% against 99.2%), so the default keeps 7.
+  int poseStiffnessStages = 10;
   /// Shell thickness over the diagonal: sets bending against membrane (beta = alpha h^2 / 12).
   double thickness = 0.05;
   /// Weight of the point-to-point part of the data term against its point-to-plane part.

@@ -98,8 +98,10 @@
           For two poses of one shape: after the first non-rigid pass, a second one whose rest shape
           is the Input scaled by the ratio of the areas and placed onto the first pass, pulled toward
           it at first and then free (a limb that the first pass left on the wrong place comes off it),
-          then three settling stages without the pull. About 2.2 to 2.4 times the time (cat-01: mean
-          error 3.8% to 2.6% of the diagonal). Leave off for different shapes.
+          then three settling stages without the pull, both passes over a gentler anneal (10 stages
+          instead of 7). About 1.8 times the time (horse-01: mean error 2.5% to 1.0% of the
+          diagonal; cat-01 3.8% to 2.4%; over five frames of each 1.0-2.6% and 2.4-2.8%). Leave off
+          for different shapes.
         </Documentation>
       </IntVectorProperty>
 

@@ -35,11 +35,12 @@ Status checkOptions(const RegistrationOptions& o)
   {
     return bad("globalCandidates must be in [1, 24] (4 is the default)");
   }
-  if (o.stiffnessStages < 1 || o.iterationsPerStage < 1 || o.rigidIterations < 0 ||
-    o.untangleIterations < 0 || o.settleStages < 0)
+  if (o.stiffnessStages < 1 || o.poseStiffnessStages < 1 || o.iterationsPerStage < 1 ||
+    o.rigidIterations < 0 || o.untangleIterations < 0 || o.settleStages < 0)
   {
-    return bad("stiffnessStages and iterationsPerStage must be at least 1, rigidIterations, "
-               "settleStages and untangleIterations at least 0");
+    return bad(
+      "stiffnessStages, poseStiffnessStages and iterationsPerStage must be at least 1, rigidIterations, "
+      "settleStages and untangleIterations at least 0");
   }
   if (!(o.thickness > 0.0) || !(o.pointToPoint >= 0.0) || !(o.symmetricWeight >= 0.0) ||
     !(o.symmetricWeightEnd >= 0.0) || !(o.landmarkWeight >= 0.0) || !(o.rejectDistance > 0.0) ||
@@ -655,7 +656,13 @@ Status registerSurfaces(const std::vector<double>& source, const std::vector<dou
   Status status;
   try
   {
-    status = registerGuarded(source, sourceNormals, target, targetNormals, options, result, progress);
+    // Poses of one shape take their own, gentler anneal (RegistrationOptions::poseStiffnessStages).
+    RegistrationOptions o = options;
+    if (o.isometric)
+    {
+      o.stiffnessStages = o.poseStiffnessStages;
+    }
+    status = registerGuarded(source, sourceNormals, target, targetNormals, o, result, progress);
   }
   catch (const std::bad_alloc&)
   {

@@ -169,6 +169,7 @@ Case makeCase(Rng& r)
     chance(r, 0.5) ? 0 : std::size_t(clean ? integer(r, 30, int(n)) : integer(r, 0, int(n) + 10));
   const double bad = clean ? 0.0 : 0.05; // chance of an option out of its range
   o.stiffnessStages = chance(r, bad) ? integer(r, -1, 0) : integer(r, 1, 3);
+  o.poseStiffnessStages = chance(r, bad) ? integer(r, -1, 0) : integer(r, 1, 3);
   o.iterationsPerStage = chance(r, bad) ? integer(r, -1, 0) : integer(r, 1, 2);
   o.rigidIterations = chance(r, bad) ? -1 : integer(r, 0, 8);
   o.settleStages = chance(r, bad) ? -1 : integer(r, 0, 2);

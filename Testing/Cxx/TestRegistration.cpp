@@ -206,9 +206,9 @@ TEST(Registration, CatReferenceToPose01)
 
 // Poses of one shape (RegistrationOptions::isometric): a second non-rigid pass whose rest shape is the
 // source at the ratio of the areas, placed onto the first pass and guided by it, then three settling
-// stages without the guides. Measured on cat-01: 3.78% -> 2.62% without landmarks (the points more than
-// 10% of the diagonal off: 4.3% -> 0.08%), turned 2.95%; with six landmarks at the four paws, the tail's
-// tip and the nose 1.72% (turned 1.69%; 2.27% with extremeLandmarks' six). The 2% and 1% are not
+// stages without the guides, over 10 annealing stages (poseStiffnessStages; 7 gave 2.61% and 2.95%).
+// Measured on cat-01: 3.78% -> 2.39% without landmarks, turned 2.71%; with six landmarks at the four
+// paws, the tail's tip and the nose 1.72% (turned 1.69%; 2.27% with extremeLandmarks' six). The 2% and 1% are not
 // reached (Benchmarks/CORRESPONDENCE.md: the error sits at the roots of the legs folded under the body).
 TEST(Registration, CatReferenceToPose01PosesOfOneShape)
 {

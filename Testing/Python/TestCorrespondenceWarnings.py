@@ -74,7 +74,7 @@ for source_file, target_file in PAIRS:
 print("maps off by more than 5%% that warned: %d" % warned_wrong)
 
 # The global choice (PlacementsTried): horse_ref -> horse-01 (rearing) in its own frame. The intrinsic
-# placement alone (PlacementsTried 1) finds the map (measured 2.97% of the diagonal); none of the
+# placement alone (PlacementsTried 1) finds the map (measured 3.23% of the diagonal); none of the
 # principal-axis placements does (the rigid residual's own choice: head to tail, 47.9%), so the default
 # keeps the intrinsic one (GlobalCandidate 0).
 src = OpenDataFile(os.path.join(data, "horse/horse_ref.obj"))
