@@ -17,6 +17,18 @@ fi
 cmake --build "$build" --target CorrespondenceBench -j"$(nproc)" >/dev/null
 bench="$build/Benchmarks/CorrespondenceBench"
 runs=(
+  "case=horse01"
+  "case=horse01 turn=1"
+  "case=horse01 candidates=1"
+  "case=horse01 intrinsic=0 candidates=3"
+  "case=horse01 isometric=1"
+  "case=horse03"
+  "case=horse08"
+  "case=cat07"
+  "case=horse01 turn=1 seed=41"
+  "case=horse01 turn=1 seed=41 isometric=1"
+  "case=cat turn=1 seed=51"
+  "case=cat turn=1 seed=51 isometric=1"
   "case=human count=8000 seed=11"
   "case=human count=8000 seed=11 turn=1"
   "case=human count=8000 seed=11 nodes=512"

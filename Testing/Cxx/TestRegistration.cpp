@@ -105,6 +105,14 @@ TEST(Registration, IntrinsicPlacementHorse01)
     EXPECT_EQ(o.result.globalCandidates, 1);
     EXPECT_GT(o.result.intrinsicAgreement, 0.05); // measured 0.18-0.20 of the samples
   }
+  // With PosesOfOneShape (its second pass and the poses' 10-stage anneal), every candidate: measured
+  // 1.03% in both frames; issue 22 asks at most 3%.
+  RegistrationOptions poses;
+  poses.isometric = true;
+  const Outcome fine = registerResampled(ref, pose, 9000, 21, poses, true, "horse-01, poses of one shape");
+  ASSERT_TRUE(fine.status) << fine.status.message;
+  EXPECT_LE(fine.error, 0.03);
+  EXPECT_EQ(fine.result.globalChoice, 0); // the intrinsic placement's map
   RegistrationOptions axes = alone;
   axes.intrinsicStart = false;
   const Outcome wrong = registerResampled(ref, pose, 9000, 21, axes, false, "horse-01, principal axes");
@@ -208,8 +216,9 @@ TEST(Registration, CatReferenceToPose01)
 // source at the ratio of the areas, placed onto the first pass and guided by it, then three settling
 // stages without the guides, over 10 annealing stages (poseStiffnessStages; 7 gave 2.61% and 2.95%).
 // Measured on cat-01: 3.78% -> 2.39% without landmarks, turned 2.71%; with six landmarks at the four
-// paws, the tail's tip and the nose 1.72% (turned 1.69%; 2.27% with extremeLandmarks' six). The issue's 2% and 1% are not
-// reached (Benchmarks/CORRESPONDENCE.md: the error sits at the roots of the legs folded under the body).
+// paws, the tail's tip and the nose 1.72% (turned 1.69%; 2.27% with extremeLandmarks' six). The issue's 2%
+// and 1% are not reached (Benchmarks/CORRESPONDENCE.md: the error sits at the roots of the legs folded under
+// the body).
 TEST(Registration, CatReferenceToPose01PosesOfOneShape)
 {
   shapes::Mesh ref, pose;
@@ -224,7 +233,7 @@ TEST(Registration, CatReferenceToPose01PosesOfOneShape)
   EXPECT_EQ(plain.result.guides, ref.points.size() / 3);
   const Outcome turned = registerResampled(ref, pose, 9000, 21, poses, true, "cat, poses of one shape");
   ASSERT_TRUE(turned.status) << turned.status.message;
-  EXPECT_LE(turned.error, 0.035);
+  EXPECT_LE(turned.error, 0.03); // issue 22's bound for cat-01
   const shapes::Resampling sampled = shapes::resampleSurface(pose, 9000, 21);
   poses.landmarks = shapes::pawLandmarks(ref.points, pose.points, sampled.points);
   const Outcome marked = registerResampled(ref, pose, 9000, 21, poses, false, "cat, poses, six landmarks");
