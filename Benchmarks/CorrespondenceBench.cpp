@@ -1,7 +1,8 @@
 // Speed against error of the point correspondence (issue 11): one case per run, one line of
-// key=value results. Usage: CorrespondenceBench case=human|cat|cat05|spot|bunny [turn=1] [landmarks=1|paws]
-// [ids=i,j,..] [count=N] [nodes=N] [stages=N] [iterations=N] [stiff=S] [soft=S] [thickness=H] [symmetric=W]
-// [landmarkWeight=W] [reject=R] [angle=A] [nonormals=1] [area=1] [untangle=N] [settle=N] [out=file.obj].
+// key=value results. Usage: CorrespondenceBench case=human|cat|cat05|cat07|horse01|horse03|horse08|spot|bunny
+// [turn=1] [seed=S] [landmarks=1|paws] [ids=i,j,..] [count=N] [nodes=N] [stages=N] [poseStages=N]
+// [iterations=N] [stiff=S] [soft=S] [thickness=H] [symmetric=W] [landmarkWeight=W] [reject=R] [angle=A]
+// [nonormals=1] [area=1] [isometric=1] [untangle=N] [settle=N] [candidates=N] [intrinsic=0|1] [out=file.obj].
 // Ground truth as in TestRegistration: the target resampled independently, the true place of source vertex i
 // is target vertex i.
 #include "Registration.h"
