@@ -173,10 +173,7 @@ Status registerGuarded(const std::vector<double>& sourceXyz, const std::vector<d
   {
     return s;
   }
-  auto share = [&](double lo, double hi) -> ProgressCallback {
-    return [&progress, lo, hi](
-             double f, const char* stage) { return report(progress, lo + (hi - lo) * f, stage); };
-  };
+  auto share = [&](double lo, double hi) { return progressShare(progress, lo, hi); };
 
   // The global choice: the intrinsic placement, then the best rigid candidates (distinct placements, by
   // their rigid residual), each carried through the first non-rigid pass; the map that folds and
@@ -277,10 +274,7 @@ Status registerFrom(const Similarity& start, const Points& source, const std::ve
   const TargetSurface& target, const std::vector<LandmarkPair>& landmarks, const RegistrationOptions& options,
   Trial& trial, const ProgressCallback& progress)
 {
-  auto share = [&](double lo, double hi) -> ProgressCallback {
-    return [&progress, lo, hi](
-             double f, const char* stage) { return report(progress, lo + (hi - lo) * f, stage); };
-  };
+  auto share = [&](double lo, double hi) { return progressShare(progress, lo, hi); };
   RegistrationResult& result = trial.result;
   result.scale = start.scale;
   trial.placed.resize(source.size());
@@ -322,10 +316,7 @@ Status secondPass(const Trial& trial, const Points& source, const TargetSurface&
   const std::vector<LandmarkPair>& landmarks, const RegistrationOptions& options, RegistrationResult& result,
   const ProgressCallback& progress)
 {
-  auto share = [&](double lo, double hi) -> ProgressCallback {
-    return [&progress, lo, hi](
-             double f, const char* stage) { return report(progress, lo + (hi - lo) * f, stage); };
-  };
+  auto share = [&](double lo, double hi) { return progressShare(progress, lo, hi); };
   const Points& placed = trial.placed;
   const Points& first = trial.first;
   // A second pass guided by the first (or by ZoomOut from it), whose rest shape is, for poses of one

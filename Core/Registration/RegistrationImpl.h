@@ -43,6 +43,14 @@ Status makeTargetSurface(const Points& points, const std::vector<double>& normal
 /// Unit normals of a point set by PCA of its k nearest neighbours (unoriented).
 Points estimateNormals(const Points& points, const PointIndex& index, int k);
 
+/// The share [lo, hi] of a stage's progress: a callback that reports fraction f of it as lo + (hi - lo) f
+/// of the whole (progress is held by reference: it outlives the stage).
+inline ProgressCallback progressShare(const ProgressCallback& progress, double lo, double hi)
+{
+  return
+    [&progress, lo, hi](double f, const char* stage) { return report(progress, lo + (hi - lo) * f, stage); };
+}
+
 /// x -> scale R (x - centre) + translation.
 struct Similarity
 {

@@ -111,10 +111,7 @@ Similarity fitSimilarity(const Points& a, const Points& b, const std::vector<std
 Status intrinsicPlacement(const Points& source, const Points& sourceNormals, const TargetSurface& target,
   Similarity& placement, double& agreement, const ProgressCallback& progress)
 {
-  auto share = [&](double lo, double hi) -> ProgressCallback {
-    return [&progress, lo, hi](
-             double f, const char* stage) { return report(progress, lo + (hi - lo) * f, stage); };
-  };
+  auto share = [&](double lo, double hi) { return progressShare(progress, lo, hi); };
   if (source.size() < MinimumPoints || target.points.size() < MinimumPoints)
   {
     return Status::invalid(

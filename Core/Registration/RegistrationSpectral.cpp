@@ -25,10 +25,7 @@ Status spectralStart(const Points& placed, const Points& placedNormals, const Po
   guides.clear();
   pairs.clear();
   const int K = options.spectralSize;
-  auto share = [&](double lo, double hi) -> ProgressCallback {
-    return [&progress, lo, hi](
-             double f, const char* stage) { return report(progress, lo + (hi - lo) * f, stage); };
-  };
+  auto share = [&](double lo, double hi) { return progressShare(progress, lo, hi); };
   LaplaceBeltrami lbS, lbT;
   if (Status s = pointCloudLaplacian(placed, placedNormals, LaplacianNeighbours, lbS); !s)
   {
