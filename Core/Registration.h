@@ -95,9 +95,9 @@ struct RegistrationOptions
   /// residual's choice without it). Each candidate costs a non-rigid pass.
   int globalCandidates = 4;
   /// The intrinsic placement (docs/Correspondence.md): wave kernel signatures of both surfaces matched
-  /// and a similarity fitted to the matches by RANSAC, refined by ICP like the principal-axis
-  /// candidates and carried first among the globalCandidates. Without landmarks only. Measured: horse-01,
-  /// which no principal-axis placement brings to the right map (47.9% of the diagonal off), 3.0%.
+  /// and a similarity fitted to the matches by RANSAC, refined by ICP at the areas' scale, and carried
+  /// first among the globalCandidates. Without landmarks only. Measured: horse-01, which no
+  /// principal-axis placement brings to the right map (47.9% of the diagonal off), 2.5%.
   bool intrinsicStart = true;
   /// Skip the rigid start (the source is already placed roughly on the target).
   bool skipRigidStart = false;
