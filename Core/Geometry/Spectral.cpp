@@ -387,26 +387,32 @@ Status zoomOut(const Eigen::MatrixXd& sourceBasis, const Eigen::MatrixXd& target
       B.row(i) = targetBasis.row(Eigen::Index(map[std::size_t(i)])).head(k);
     }
     C = A.colPivHouseholderQr().solve(B); // k x k: A C ~ B
-    const Eigen::MatrixXd E = A * C;      // each source point's image in the target's basis
-    const Eigen::MatrixXd T = targetBasis.leftCols(k);
-    const Eigen::VectorXd tt = T.rowwise().squaredNorm();
-    // Nearest target row to each row of E: |t|^2 - 2 e.t, in blocks of source rows.
-    parallelFor(std::size_t(ns), 64, [&](std::size_t begin, std::size_t end) {
-      const Eigen::Index b = Eigen::Index(begin), len = Eigen::Index(end - begin);
-      const Eigen::MatrixXd D = (-2.0 * E.middleRows(b, len)) * T.transpose();
-      for (Eigen::Index i = 0; i < len; ++i)
-      {
-        Eigen::Index best = 0;
-        (D.row(i).transpose() + tt).minCoeff(&best);
-        map[std::size_t(b + i)] = std::size_t(best);
-      }
-    });
+    // Each source point's image in the target's basis, and the target row nearest it.
+    nearestRows(A * C, targetBasis.leftCols(k), map);
   }
   if (functionalMap)
   {
     *functionalMap = C;
   }
   return report(progress, 1.0, "ZoomOut") ? Status::success() : Status::cancelled();
+}
+
+void nearestRows(
+  const Eigen::MatrixXd& rows, const Eigen::MatrixXd& candidates, std::vector<std::size_t>& nearest)
+{
+  const Eigen::VectorXd cc = candidates.rowwise().squaredNorm();
+  nearest.resize(std::size_t(rows.rows()));
+  // |c|^2 - 2 r.c, in blocks of rows (one product each).
+  parallelFor(std::size_t(rows.rows()), 64, [&](std::size_t begin, std::size_t end) {
+    const Eigen::Index b = Eigen::Index(begin), len = Eigen::Index(end - begin);
+    const Eigen::MatrixXd D = (-2.0 * rows.middleRows(b, len)) * candidates.transpose();
+    for (Eigen::Index i = 0; i < len; ++i)
+    {
+      Eigen::Index best = 0;
+      (D.row(i).transpose() + cc).minCoeff(&best);
+      nearest[std::size_t(b + i)] = std::size_t(best);
+    }
+  });
 }
 
 std::vector<std::size_t> farthestPointSamples(const Points& points, std::size_t count)

@@ -59,6 +59,11 @@ Status zoomOut(const Eigen::MatrixXd& sourceBasis, const Eigen::MatrixXd& target
   const ZoomOutOptions& options, std::vector<std::size_t>& map, Eigen::MatrixXd* functionalMap = nullptr,
   const ProgressCallback& progress = {});
 
+/// For each row of `rows`, the index of the nearest row of `candidates` (Euclidean; same column count),
+/// by blocked products. ZoomOut's pointwise map, and the intrinsic placement's signature matches.
+void nearestRows(
+  const Eigen::MatrixXd& rows, const Eigen::MatrixXd& candidates, std::vector<std::size_t>& nearest);
+
 /// count points of a set by farthest-point sampling from point 0 (deterministic); all when count >= size.
 std::vector<std::size_t> farthestPointSamples(const Points& points, std::size_t count);
 

@@ -121,7 +121,7 @@ struct Trial
   Points placed, placedNormals, first, firstNormals;
 };
 
-Status registerFrom(const Similarity& start, const Points& source, const std::vector<double>& sourceNormals,
+Status registerFrom(const Similarity& start, const Points& source, const Points& sourceNormals,
   const TargetSurface& target, const std::vector<LandmarkPair>& landmarks, const RegistrationOptions& options,
   Trial& trial, const ProgressCallback& progress);
 Status secondPass(const Trial& trial, const Points& source, const TargetSurface& target,
@@ -155,6 +155,14 @@ Status registerGuarded(const std::vector<double>& sourceXyz, const std::vector<d
   {
     return s;
   }
+  Points normals; // the source's, as vectors (none: empty)
+  if (!sourceNormals.empty())
+  {
+    if (Status s = readPoints(sourceNormals, "source normals", normals); !s)
+    {
+      return s;
+    }
+  }
   if (Status s = checkNormals(targetNormals, targetPoints.size(), "target"); !s)
   {
     return s;
@@ -186,11 +194,6 @@ Status registerGuarded(const std::vector<double>& sourceXyz, const std::vector<d
   std::vector<Similarity> starts(1), intrinsic;
   if (!options.skipRigidStart && options.intrinsicStart && landmarks.empty())
   {
-    Points normals;
-    for (std::size_t i = 0; 3 * i + 2 < sourceNormals.size(); ++i)
-    {
-      normals.emplace_back(sourceNormals[3 * i], sourceNormals[3 * i + 1], sourceNormals[3 * i + 2]);
-    }
     Similarity placement;
     if (Status s =
           intrinsicPlacement(source, normals, target, placement, result.intrinsicAgreement, share(0.0, 0.05));
@@ -226,8 +229,7 @@ Status registerGuarded(const std::vector<double>& sourceXyz, const std::vector<d
     trial.result = result;
     const double lo = 0.15 + (choiceEnd - 0.15) * double(k) / double(tries),
                  hi = 0.15 + (choiceEnd - 0.15) * double(k + 1) / double(tries);
-    if (Status s =
-          registerFrom(starts[k], source, sourceNormals, target, landmarks, options, trial, share(lo, hi));
+    if (Status s = registerFrom(starts[k], source, normals, target, landmarks, options, trial, share(lo, hi));
         !s)
     {
       return s;
@@ -270,7 +272,7 @@ Status registerGuarded(const std::vector<double>& sourceXyz, const std::vector<d
   return report(progress, 1.0, "registration") ? Status::success() : Status::cancelled();
 }
 
-Status registerFrom(const Similarity& start, const Points& source, const std::vector<double>& sourceNormals,
+Status registerFrom(const Similarity& start, const Points& source, const Points& sourceNormals,
   const TargetSurface& target, const std::vector<LandmarkPair>& landmarks, const RegistrationOptions& options,
   Trial& trial, const ProgressCallback& progress)
 {
@@ -288,8 +290,7 @@ Status registerFrom(const Similarity& start, const Points& source, const std::ve
     trial.placedNormals.resize(source.size());
     for (std::size_t i = 0; i < source.size(); ++i)
     {
-      trial.placedNormals[i] = start.rotation *
-        Eigen::Vector3d(sourceNormals[3 * i], sourceNormals[3 * i + 1], sourceNormals[3 * i + 2]);
+      trial.placedNormals[i] = start.rotation * sourceNormals[i];
     }
   }
   if (Status s = nonrigidRegistration(trial.placed, trial.placedNormals, target, landmarks, {}, options,

@@ -93,7 +93,11 @@ Status rigidStart(const Points& source, const TargetSurface& target,
   const std::vector<Similarity>& first, std::vector<Similarity>& ranked, double& residual, int& candidates,
   const ProgressCallback& progress);
 
-/// The intrinsic placement (RegistrationIntrinsic.cpp): heat kernel signatures of both sides matched,
+/// Neighbours of each point for its local Voronoi cell in the point-cloud Laplacian (the spectral start,
+/// the intrinsic placement).
+constexpr int LaplacianNeighbours = 16;
+
+/// The intrinsic placement (RegistrationIntrinsic.cpp): wave kernel signatures of both sides matched,
 /// a similarity fitted to the matches by RANSAC. agreement: the share of the source samples whose match
 /// agrees with it. sourceNormals: oriented, or empty.
 Status intrinsicPlacement(const Points& source, const Points& sourceNormals, const TargetSurface& target,

@@ -14,7 +14,6 @@
 #include "Registration/RegistrationImpl.h"
 
 #include "Geometry/Spectral.h"
-#include "Numerics/Parallel.h"
 
 #include <Eigen/Dense>
 #include <Eigen/Geometry>
@@ -36,8 +35,6 @@ constexpr std::size_t IntrinsicSamples = 2000;
 constexpr int IntrinsicBands = 30;
 constexpr int WaveEnergies = 100;
 constexpr double WaveWidth = 7.0;
-// Neighbours of each sample for its local Voronoi cell (as the spectral start).
-constexpr int IntrinsicNeighbours = 16;
 // RANSAC: trials, and the distance (over the target's diagonal) within which a match agrees.
 constexpr int RansacTrials = 4000;
 constexpr double InlierReach = 0.05;
@@ -70,7 +67,7 @@ Status eigenpairs(const Points& points, const Points& normals, Eigen::VectorXd& 
   double& area, const ProgressCallback& progress)
 {
   LaplaceBeltrami lb;
-  if (Status s = pointCloudLaplacian(points, normals, IntrinsicNeighbours, lb); !s)
+  if (Status s = pointCloudLaplacian(points, normals, LaplacianNeighbours, lb); !s)
   {
     return s;
   }
@@ -162,15 +159,8 @@ Status intrinsicPlacement(const Points& source, const Points& sourceNormals, con
     tSig.col(j) = (tSig.col(j).array() - mean) / sd;
   }
   // Each source sample's match: the target sample of the nearest signature.
-  std::vector<std::size_t> match(sIds.size());
-  parallelFor(sIds.size(), 64, [&](std::size_t begin, std::size_t end) {
-    for (std::size_t i = begin; i < end; ++i)
-    {
-      Eigen::Index best = 0;
-      (tSig.rowwise() - sSig.row(Eigen::Index(i))).rowwise().squaredNorm().minCoeff(&best);
-      match[i] = std::size_t(best);
-    }
-  });
+  std::vector<std::size_t> match;
+  nearestRows(sSig, tSig, match);
   Points matched(sIds.size());
   for (std::size_t i = 0; i < sIds.size(); ++i)
   {

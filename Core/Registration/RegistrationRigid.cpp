@@ -322,11 +322,13 @@ Status rigidStart(const Points& source, const TargetSurface& target,
   // starts from its own scale and may land elsewhere (on cat-01 the intrinsic placement lands 10% off,
   // the principal axes' best, 0.5 rad from it, 3.8%).
   ranked.clear();
+  std::vector<std::size_t> rankedIds;
   for (std::size_t k = 0; k < first.size(); ++k)
   {
     if (std::isfinite(residuals[k]))
     {
       ranked.push_back(starts[k]);
+      rankedIds.push_back(k);
     }
   }
   const std::size_t heldScales = ranked.size();
@@ -352,6 +354,7 @@ Status rigidStart(const Points& source, const TargetSurface& target,
     if (distinct)
     {
       ranked.push_back(starts[k]);
+      rankedIds.push_back(k);
     }
   }
   if (ranked.empty())
@@ -359,7 +362,7 @@ Status rigidStart(const Points& source, const TargetSurface& target,
     return Status::numerical("the rigid start found no finite alignment: check the inputs for "
                              "degenerate (flat or collinear) point sets");
   }
-  residual = residuals[order.front()];
+  residual = residuals[rankedIds.front()];
   for (std::size_t r = 0; r < ranked.size(); ++r)
   {
     Similarity& best = ranked[r];

@@ -12,12 +12,6 @@
 namespace pointmorph
 {
 
-namespace
-{
-// Neighbours of each point for its local Voronoi cell.
-constexpr int LaplacianNeighbours = 16;
-} // namespace
-
 Status spectralStart(const Points& placed, const Points& placedNormals, const Points& initial,
   const TargetSurface& target, const RegistrationOptions& options, std::vector<Guide>& guides,
   std::vector<std::pair<std::size_t, std::size_t>>& pairs, const ProgressCallback& progress)
