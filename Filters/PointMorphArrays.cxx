@@ -10,6 +10,8 @@
 #include "vtkPointData.h"
 #include "vtkPointSet.h"
 
+#include "Numerics/Parallel.h"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -103,34 +105,67 @@ double LogFloor(const double range[2])
   return range[1] > 0.0 ? 1e-6 * range[1] : std::numeric_limits<double>::min();
 }
 
-vtkSmartPointer<vtkDoubleArray> LogArray(const char* name, const std::vector<double>& values, double floor)
+vtkSmartPointer<vtkDoubleArray> LogArray(
+  const char* name, const std::vector<double>& values, double floor, double extremes[2])
 {
   auto array = vtkSmartPointer<vtkDoubleArray>::New();
   array->SetName(name);
   array->SetNumberOfTuples(static_cast<vtkIdType>(values.size()));
-  for (std::size_t i = 0; i < values.size(); ++i)
-  {
-    array->SetValue(static_cast<vtkIdType>(i), std::log10(std::max(values[i], floor)));
-  }
+  double* logs = array->GetPointer(0);
+  // Over Core's threads, each range with its own extremes (minimum and maximum do not depend on the
+  // order): the logarithms were a fifth of a new 12000-point frame.
+  const int workers = std::max(1, std::min(pointmorph::threadCount(), int(values.size() / 4096)));
+  std::vector<double> lows(std::size_t(workers), std::numeric_limits<double>::infinity());
+  std::vector<double> highs(std::size_t(workers), -std::numeric_limits<double>::infinity());
+  pointmorph::parallelWorkers(workers, [&](int w, int count) {
+    const std::size_t b = values.size() * std::size_t(w) / std::size_t(count);
+    const std::size_t e = values.size() * std::size_t(w + 1) / std::size_t(count);
+    double lo = lows[std::size_t(w)], hi = highs[std::size_t(w)];
+    for (std::size_t i = b; i < e; ++i)
+    {
+      const double v = values[i];
+      logs[i] = std::log10(std::max(v, floor));
+      if (std::isfinite(v))
+      {
+        lo = std::min(lo, v);
+        hi = std::max(hi, v);
+      }
+    }
+    lows[std::size_t(w)] = lo;
+    highs[std::size_t(w)] = hi;
+  });
+  extremes[0] = *std::min_element(lows.begin(), lows.end());
+  extremes[1] = *std::max_element(highs.begin(), highs.end());
   return array;
 }
 
-void ReportPathRange(vtkDoubleArray* array, double lo, double hi)
+void ReportPathRange(vtkDoubleArray* array, double lo, double hi, const double* extremes)
 {
   if (array->GetNumberOfComponents() != 1 || !(lo <= hi))
   {
     return; // a single range is only meaningful for one component; a NaN range is not reported
   }
   double range[2] = { lo, hi };
-  const vtkIdType n = array->GetNumberOfTuples();
-  const double* values = array->GetPointer(0); // every frame: no virtual call per value
-  for (vtkIdType i = 0; i < n; ++i)
+  if (extremes)
   {
-    const double v = values[i];
-    if (std::isfinite(v))
+    if (extremes[0] <= extremes[1])
     {
-      range[0] = std::min(range[0], v);
-      range[1] = std::max(range[1], v);
+      range[0] = std::min(range[0], extremes[0]);
+      range[1] = std::max(range[1], extremes[1]);
+    }
+  }
+  else
+  {
+    const vtkIdType n = array->GetNumberOfTuples();
+    const double* values = array->GetPointer(0); // no virtual call per value
+    for (vtkIdType i = 0; i < n; ++i)
+    {
+      const double v = values[i];
+      if (std::isfinite(v))
+      {
+        range[0] = std::min(range[0], v);
+        range[1] = std::max(range[1], v);
+      }
     }
   }
   vtkInformation* info = array->GetInformation();

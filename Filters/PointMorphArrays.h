@@ -31,8 +31,10 @@ vtkSmartPointer<vtkDoubleArray> MoveToArray(const char* name, int components, st
 /// bottom. A path without energy (rigid) has no top: its floor is the smallest normal double.
 double LogFloor(const double range[2]);
 
-/// log10(max(e, floor)) of each value.
-vtkSmartPointer<vtkDoubleArray> LogArray(const char* name, const std::vector<double>& values, double floor);
+/// log10(max(e, floor)) of each value; extremes set to the values' finite minimum and maximum (+inf and
+/// -inf when none is finite), for ReportPathRange.
+vtkSmartPointer<vtkDoubleArray> LogArray(
+  const char* name, const std::vector<double>& values, double floor, double extremes[2]);
 
 /// Makes a one-component array report the path's range [lo, hi] as its range (vtkDataArray::GetRange
 /// and GetFiniteRange, so ParaView's colour maps, Information panel and range domains), widened to the
@@ -40,7 +42,8 @@ vtkSmartPointer<vtkDoubleArray> LogArray(const char* name, const std::vector<dou
 /// at Apply, which is t = 0, where every energy is 0: with the path's range the colours hold over the
 /// whole morph without any step by the user. It seeds the cache VTK keeps for GetRange (the
 /// per-component range keys of the array's information); a later Modified() of the array clears it.
-void ReportPathRange(vtkDoubleArray* array, double lo, double hi);
+/// extremes: the array's own finite minimum and maximum when the caller has them (else they are found).
+void ReportPathRange(vtkDoubleArray* array, double lo, double hi, const double* extremes = nullptr);
 
 /// A field array of one tuple of two components (a range).
 void AddFieldRange(vtkFieldData* fd, const char* name, double lo, double hi);

@@ -7,7 +7,10 @@
 #include "vtkPointSet.h"
 #include "vtkPolyData.h"
 
+#include "Numerics/Parallel.h"
+
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <utility>
 
@@ -204,54 +207,123 @@ std::vector<double> PointMorphUsableAreas(bool any, std::vector<double> areas)
   return areas;
 }
 
-//------------------------------------------------------------------------------
-std::vector<double> PointMorphPolygonNormalSums(
-  const PointMorphTopology& topo, const std::vector<double>& xyz, bool& any)
+namespace
 {
-  const std::size_t n = xyz.size() / 3;
-  std::vector<double> sums(3 * n, 0.0);
+// The polygons of topo over points [0, n): each polygon (every strip triangle one of its own) with its
+// fan's triangles and its distinct corners, and for each point the polygons it is a corner of.
+std::shared_ptr<const PointMorphPolygonFans> MakePolygonFans(const PointMorphTopology& topo, std::size_t n)
+{
+  auto fans = std::make_shared<PointMorphPolygonFans>();
+  fans->Points = n;
   const vtkIdType stripsFrom = (topo.Verts ? topo.Verts->GetNumberOfCells() : 0) +
     (topo.Lines ? topo.Lines->GetNumberOfCells() : 0) + (topo.Polys ? topo.Polys->GetNumberOfCells() : 0);
-  any = false;
-  vtkIdType open = -1; // the polygon whose fan is being summed
-  double polygon[3] = { 0, 0, 0 };
-  std::vector<vtkIdType> corners;
-  auto close = [&]() {
-    const double length =
-      std::sqrt(polygon[0] * polygon[0] + polygon[1] * polygon[1] + polygon[2] * polygon[2]);
-    if (length > 0.0 && std::isfinite(length))
-    {
-      for (const vtkIdType c : corners)
-      {
-        for (int k = 0; k < 3; ++k)
-        {
-          sums[3 * std::size_t(c) + std::size_t(k)] += polygon[k] / length;
-        }
-      }
-      any = true;
-    }
-    polygon[0] = polygon[1] = polygon[2] = 0.0;
-    corners.clear();
-  };
+  std::vector<vtkIdType> cornerStart, corners; // per polygon, its distinct corners
+  vtkIdType open = -1;
   PointMorphForEachTriangle(topo, n, [&](vtkIdType a, vtkIdType b, vtkIdType c, bool flip, vtkIdType cell) {
     if (cell != open || cell >= stripsFrom)
     {
-      close();
+      fans->PolygonStart.push_back(static_cast<vtkIdType>(fans->Triangles.size() / 3));
+      cornerStart.push_back(static_cast<vtkIdType>(corners.size()));
       open = cell;
     }
-    double w[3];
-    TriangleCross(xyz, a, b, c, flip, w);
-    polygon[0] += w[0];
-    polygon[1] += w[1];
-    polygon[2] += w[2];
+    // a flipped strip triangle as (a, c, b): its cross product is exactly the negated one
+    fans->Triangles.insert(fans->Triangles.end(), { a, flip ? c : b, flip ? b : c });
     for (const vtkIdType p : { a, b, c })
     {
-      if (std::find(corners.begin(), corners.end(), p) == corners.end())
+      if (std::find(corners.begin() + cornerStart.back(), corners.end(), p) == corners.end())
       {
         corners.push_back(p);
       }
     }
   });
-  close();
+  fans->PolygonStart.push_back(static_cast<vtkIdType>(fans->Triangles.size() / 3));
+  cornerStart.push_back(static_cast<vtkIdType>(corners.size()));
+  fans->PointStart.assign(n + 1, 0);
+  for (const vtkIdType p : corners)
+  {
+    ++fans->PointStart[static_cast<std::size_t>(p) + 1];
+  }
+  for (std::size_t i = 0; i < n; ++i)
+  {
+    fans->PointStart[i + 1] += fans->PointStart[i];
+  }
+  fans->PointPolygons.resize(corners.size());
+  std::vector<vtkIdType> next(fans->PointStart.begin(), fans->PointStart.end() - 1);
+  for (std::size_t polygon = 0; polygon + 1 < cornerStart.size(); ++polygon)
+  {
+    for (vtkIdType k = cornerStart[polygon]; k < cornerStart[polygon + 1]; ++k)
+    {
+      fans->PointPolygons[static_cast<std::size_t>(next[static_cast<std::size_t>(corners[k])]++)] =
+        static_cast<vtkIdType>(polygon);
+    }
+  }
+  return fans;
+}
+} // namespace
+
+//------------------------------------------------------------------------------
+std::vector<double> PointMorphPolygonNormalSums(
+  const PointMorphTopology& topo, const std::vector<double>& xyz, bool& any)
+{
+  const std::size_t n = xyz.size() / 3;
+  if (!topo.Fans || topo.Fans->Points != n)
+  {
+    topo.Fans = MakePolygonFans(topo, n);
+  }
+  const PointMorphPolygonFans& fans = *topo.Fans;
+  const std::size_t polygons = fans.PolygonStart.size() - 1;
+  // Each polygon's unit normal (zero for a degenerate one, which adds nothing), then each point's sum
+  // over its polygons in the polygons' order: the same sums, to the bit, as adding each polygon's to
+  // its corners in turn. Both written in full: no zero fill.
+  std::unique_ptr<double[]> unit(new double[3 * polygons]);
+  std::atomic<bool> counted{ false };
+  pointmorph::parallelFor(polygons, 8192, [&](std::size_t begin, std::size_t end) {
+    bool mine = false;
+    for (std::size_t p = begin; p < end; ++p)
+    {
+      double polygon[3] = { 0.0, 0.0, 0.0 };
+      for (vtkIdType k = fans.PolygonStart[p]; k < fans.PolygonStart[p + 1]; ++k)
+      {
+        const vtkIdType* abc = &fans.Triangles[3 * static_cast<std::size_t>(k)];
+        double w[3];
+        TriangleCross(xyz, abc[0], abc[1], abc[2], false, w);
+        polygon[0] += w[0];
+        polygon[1] += w[1];
+        polygon[2] += w[2];
+      }
+      const double length =
+        std::sqrt(polygon[0] * polygon[0] + polygon[1] * polygon[1] + polygon[2] * polygon[2]);
+      const bool usable = length > 0.0 && std::isfinite(length);
+      for (std::size_t k = 0; k < 3; ++k)
+      {
+        unit[3 * p + k] = usable ? polygon[k] / length : 0.0;
+      }
+      mine = mine || usable;
+    }
+    if (mine)
+    {
+      counted = true;
+    }
+  });
+  any = counted;
+  std::vector<double> sums(3 * n);
+  pointmorph::parallelFor(n, 8192, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t i = begin; i < end; ++i)
+    {
+      double sum[3] = { 0.0, 0.0, 0.0 };
+      for (vtkIdType k = fans.PointStart[i]; k < fans.PointStart[i + 1]; ++k)
+      {
+        const double* u =
+          &unit[3 * static_cast<std::size_t>(fans.PointPolygons[static_cast<std::size_t>(k)])];
+        sum[0] += u[0];
+        sum[1] += u[1];
+        sum[2] += u[2];
+      }
+      for (std::size_t c = 0; c < 3; ++c)
+      {
+        sums[3 * i + c] = sum[c];
+      }
+    }
+  });
   return sums;
 }

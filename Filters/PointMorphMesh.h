@@ -17,10 +17,23 @@
 
 #include <algorithm>
 #include <cstddef>
+#include <memory>
 #include <vector>
 
 class vtkDataArray;
 class vtkPointSet;
+
+/// The polygons as flat lists, read off the cells once per topology and point count (every frame's
+/// normals use them; traversing the cell arrays and finding each polygon's distinct corners took 0.46 ms
+/// of a 12000-point frame, the lists' sums 0.05 ms).
+struct PointMorphPolygonFans
+{
+  std::size_t Points = 0;               ///< the point count the lists were made for
+  std::vector<vtkIdType> Triangles;     ///< a, b, c per triangle, in its polygon's orientation
+  std::vector<vtkIdType> PolygonStart;  ///< polygon p's triangles: [PolygonStart[p], PolygonStart[p + 1])
+  std::vector<vtkIdType> PointStart;    ///< point i's polygons: PointPolygons[PointStart[i] ..
+  std::vector<vtkIdType> PointPolygons; ///< .. PointStart[i + 1]), ascending, each once
+};
 
 /// The polygonal cells the output carries, derived from the source once per source change.
 struct PointMorphTopology
@@ -30,6 +43,8 @@ struct PointMorphTopology
   vtkSmartPointer<vtkCellArray> Polys;
   vtkSmartPointer<vtkCellArray> Strips;
   bool PassCellData = false; ///< true when the cells are the source's own (vtkPolyData source)
+  /// made on first use by PointMorphPolygonNormalSums (not copied state: a cache of the cells above)
+  mutable std::shared_ptr<const PointMorphPolygonFans> Fans;
 };
 
 /// A polydata's own cells, the 0/1/2-D cells of any other point set, or one vertex per point when

@@ -2,11 +2,17 @@
 
 #include <algorithm>
 #include <atomic>
+#include <condition_variable>
+#include <cstdint>
 #include <cstdlib>
 #include <exception>
 #include <mutex>
 #include <thread>
 #include <vector>
+
+#if defined(__unix__)
+#include <unistd.h>
+#endif
 
 namespace pointmorph
 {
@@ -51,9 +57,11 @@ int threadCount()
   return std::max(1, int(std::thread::hardware_concurrency()));
 }
 
-void parallelWorkers(int workers, const std::function<void(int, int)>& body)
+namespace
 {
-  workers = std::max(1, workers);
+// Runs body(w, workers) for w in [0, workers) on the calling thread and fresh threads, joined at the end.
+void runOnFreshThreads(int workers, const std::function<void(int, int)>& body)
+{
   // An exception in a worker (std::bad_alloc on a large input) would call std::terminate and take the
   // host application with it: the first one is kept, every thread is joined, and it is rethrown on the
   // calling thread, where MorphPlan's API turns it into a Status.
@@ -103,6 +111,159 @@ void parallelWorkers(int workers, const std::function<void(int, int)>& body)
   if (failure)
   {
     std::rethrow_exception(failure);
+  }
+}
+
+thread_local bool insidePoolWorker = false;
+
+/**
+ * Threads kept between loops. Starting and joining a thread costs about 44 us here (2 shared EPYC
+ * cores), and a frame between cached states runs several loops of about 0.1 ms over its points: a new
+ * frame on the 12000-point torus spent a third of its Core time starting threads. The kept threads
+ * sleep on a condition variable between loops, so they never spin and never take a core from BLAS
+ * (what ruled out OpenMP, Parallel.h). One loop at a time: a loop started while another runs (a
+ * nested loop, or a second caller thread) takes fresh threads instead.
+ */
+class KeptThreads
+{
+public:
+  /// false when the threads are busy or cannot be had: the caller runs the loop itself.
+  bool tryRun(int workers, const std::function<void(int, int)>& body)
+  {
+#if defined(__unix__)
+    if (getpid() != Owner)
+    {
+      return false; // a forked child has none of the parent's threads
+    }
+#endif
+    if (insidePoolWorker)
+    {
+      return false;
+    }
+    std::unique_lock<std::mutex> busy(Busy, std::try_to_lock);
+    if (!busy.owns_lock() || !grow(workers - 1))
+    {
+      return false;
+    }
+    {
+      const std::lock_guard<std::mutex> lock(Mutex);
+      Body = &body;
+      Workers = workers;
+      Remaining = workers - 1;
+      Failure = nullptr;
+      ++Generation;
+    }
+    Wake.notify_all();
+    std::exception_ptr mine;
+    try
+    {
+      body(0, workers);
+    }
+    catch (...)
+    {
+      mine = std::current_exception();
+    }
+    std::unique_lock<std::mutex> lock(Mutex);
+    Done.wait(lock, [&] { return Remaining == 0; });
+    Body = nullptr;
+    const std::exception_ptr failure = mine ? mine : Failure;
+    lock.unlock();
+    if (failure)
+    {
+      std::rethrow_exception(failure);
+    }
+    return true;
+  }
+
+private:
+  bool grow(int count)
+  {
+    try
+    {
+      while (int(Threads.size()) < count)
+      {
+        const int index = int(Threads.size()) + 1; // worker 0 is the caller
+        Threads.emplace_back([this, index] { serve(index); });
+      }
+    }
+    catch (...)
+    {
+      return false; // no thread to be had: fresh threads report it
+    }
+    return true;
+  }
+
+  void serve(int index)
+  {
+    insidePoolWorker = true;
+    std::uint64_t seen = 0;
+    std::unique_lock<std::mutex> lock(Mutex);
+    for (;;)
+    {
+      Wake.wait(lock, [&] { return Generation != seen; });
+      seen = Generation;
+      if (index >= Workers)
+      {
+        continue; // this loop needs fewer threads
+      }
+      const std::function<void(int, int)>* body = Body;
+      const int workers = Workers;
+      lock.unlock();
+      std::exception_ptr failure;
+      try
+      {
+        (*body)(index, workers);
+      }
+      catch (...)
+      {
+        failure = std::current_exception();
+      }
+      lock.lock();
+      if (failure && !Failure)
+      {
+        Failure = failure;
+      }
+      if (--Remaining == 0)
+      {
+        Done.notify_all();
+      }
+    }
+  }
+
+  std::mutex Busy; // held for the whole of one loop
+  std::mutex Mutex;
+  std::condition_variable Wake, Done;
+  std::vector<std::thread> Threads;
+  const std::function<void(int, int)>* Body = nullptr;
+  int Workers = 0;
+  int Remaining = 0;
+  std::uint64_t Generation = 0;
+  std::exception_ptr Failure;
+#if defined(__unix__)
+  const pid_t Owner = getpid();
+#endif
+};
+
+// Never destroyed: the threads sleep until the process ends (joining them from a static destructor
+// would race with other libraries' destructors at exit).
+KeptThreads& keptThreads()
+{
+  static KeptThreads* threads = new KeptThreads;
+  return *threads;
+}
+} // namespace
+
+void parallelWorkers(int workers, const std::function<void(int, int)>& body)
+{
+  workers = std::max(1, workers);
+  if (workers == 1)
+  {
+    body(0, 1);
+    return;
+  }
+  if (!keptThreads().tryRun(workers, body))
+  {
+    runOnFreshThreads(workers, body);
   }
 }
 
