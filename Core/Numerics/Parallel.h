@@ -3,7 +3,8 @@
 // Why not OpenMP: CHOLMOD's supernodal factorisation runs in (threaded) BLAS right after each assembly.
 // OpenMP worker threads spin-wait after every parallel region and took the cores from BLAS: measured on
 // the 12000-surfel torus, the continuation took 1.6-1.8 s with two spinning OpenMP threads against
-// 1.25 s with one. Threads that are joined at the end of each loop never spin.
+// 1.25 s with one. Core's threads never spin: they are kept between loops (a thread start costs about
+// 44 us, a frame's loop about 100 us) and sleep on a condition variable until the next loop.
 #pragma once
 
 #include <cstddef>
