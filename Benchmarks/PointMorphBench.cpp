@@ -355,6 +355,7 @@ int main(int argc, char** argv)
     : solver == "simplicial" ? LinearSolver::CholmodSimplicial
                              : LinearSolver::CholmodSupernodal;
   so.computeEnergies = args.num("energies", 1) != 0;
+  so.fineLevel = args.num("fine", 1) != 0;
   // The solver is chosen in the plan (symbolic analysis): GeometryOptions has no solver field, so the
   // SolverOptions are set right after build, before the target, as the public API orders it.
   for (const char* k : { "nodes", "K", "quad" })

@@ -150,6 +150,7 @@ Status MorphPlan::setTarget(const std::vector<double>& target, const ProgressCal
     }
     p.target.set = false;
     p.clearStates();
+    p.clearFineLevel();
     p.target.points = std::move(t);
     if (p.plan.geometry.placement == NodePlacement::Need)
     {
@@ -217,6 +218,7 @@ Status MorphPlan::setSolverOptions(const SolverOptions& options)
     const bool solverChanged = options.solver != p.solver.solver;
     p.solver = options;
     p.clearStates();
+    p.clearFineLevel(); // the edges weigh the material
     if (solverChanged && p.modelBuilt())
     {
       if (Status s = p.setPattern(); !s)

@@ -301,13 +301,17 @@ public:
     path.segmentError.clear();
     path.stateError.clear();
     path.stateJets.clear();
-    path.fine.clear();
     path.fineCorrection.clear();
     path.fineSegmentError.clear();
     path.fineTimes.clear();
     stats.frameCacheBytes = 0;
     stats.endpointError = 0;
   }
+  /// The fine level itself (its neighbours, fits and factor) depends on the source, the target and the
+  /// material alone, not on the shell's model or path: it is kept by clearStates (the automatic model's
+  /// node loop refines its check frames on each model; on the Table 1 torus three builds of it were
+  /// 0.3 s of a 1.3 s loop) and cleared here, where those change.
+  void clearFineLevel() { path.fine.clear(); }
   // The continuation's progress callback, polled inside each Gauss-Newton iteration (between assembly,
   // factorisation and solve) so that an abort is honoured within one of those pieces.
   const ProgressCallback* polling = nullptr;

@@ -37,3 +37,49 @@ TEST(Invalidation, EqualSolverOptionsKeepThePath)
   ASSERT_TRUE(plan->frame(0.4, b));
   EXPECT_GT(plan->statistics().factorizations, afterChange);
 }
+
+// The fine level (its neighbours, fits and factor) outlives the path: the automatic model's node loop
+// keeps it from one model to the next. A new target or a new material must rebuild it: the frames are
+// then those of a plan made for them from the start, to the bit.
+TEST(Invalidation, FineLevelFollowsTargetAndMaterial)
+{
+  const shapes::Mesh bar = shapes::barGrid(24, 6, 1.0, 0.25);
+  const std::vector<double> first = shapes::bendBar(bar.points, 2.0), second = shapes::bendBar(bar.points, 1.0);
+  GeometryOptions automatic;
+  automatic.placement = NodePlacement::Automatic;
+  for (const GeometryOptions& geometry : { GeometryOptions(), automatic })
+  {
+    SolverOptions options;
+    options.tolerance = geometry.placement == NodePlacement::Automatic ? 1e-3 : 0.0;
+    Status status;
+    auto reused = MorphPlan::build(bar.points, geometry, status);
+    ASSERT_TRUE(reused) << status.message;
+    ASSERT_TRUE(reused->setSolverOptions(options));
+    ASSERT_TRUE(reused->setTarget(first));
+    Frame a;
+    ASSERT_TRUE(reused->frame(0.4, a));
+    ASSERT_TRUE(reused->setTarget(second));
+    options.material.youngsModulusScale.assign(bar.points.size() / 3, 1.0);
+    for (std::size_t p = 0; p < options.material.youngsModulusScale.size() / 2; ++p)
+    {
+      options.material.youngsModulusScale[p] = 10.0; // a stiff half: the fine level's edge weights change
+    }
+    ASSERT_TRUE(reused->setSolverOptions(options));
+    ASSERT_TRUE(reused->frame(0.4, a));
+
+    auto fresh = MorphPlan::build(bar.points, geometry, status);
+    ASSERT_TRUE(fresh) << status.message;
+    ASSERT_TRUE(fresh->setSolverOptions(options));
+    ASSERT_TRUE(fresh->setTarget(second));
+    Frame b;
+    ASSERT_TRUE(fresh->frame(0.4, b));
+    EXPECT_EQ(a.positions, b.positions);
+
+    // and the fine level did something: the shell's frame alone is elsewhere
+    options.fineLevel = false;
+    ASSERT_TRUE(fresh->setSolverOptions(options));
+    Frame shell;
+    ASSERT_TRUE(fresh->frame(0.4, shell));
+    EXPECT_NE(shell.positions, b.positions);
+  }
+}
