@@ -189,6 +189,20 @@ int main(int argc, char** argv)
       }
     }
   }
+  else if (name == "cap")
+  {
+    // A flat square (nx x nx grid of side 1) into a spherical cap of radius 0.8 over it, the points
+    // moved along z only (TestPointMorphMaterials' scene): not developable, so every frame trades
+    // stretching against bending, and it starts from a flat sheet, whose out-of-plane direction has no
+    // membrane stiffness.
+    const int nx = int(args.num("nx", 31));
+    src = shapes::barGrid(nx, nx, 1.0, 1.0);
+    tgt = src.points;
+    for (std::size_t q = 0; q < tgt.size(); q += 3)
+    {
+      tgt[q + 2] = std::sqrt(0.64 - tgt[q] * tgt[q] - tgt[q + 1] * tgt[q + 1]) - 0.8;
+    }
+  }
   else if (name == "bar" || name == "torus" || name == "scale" || name == "sphere" || name == "strip")
   {
     const int nx = int(args.num("nx", 200)), ny = int(args.num("ny", 20));
@@ -214,9 +228,9 @@ int main(int argc, char** argv)
       std::vector<double> stretched = src.points;
       for (std::size_t q = 0; q < stretched.size(); q += 3)
       {
-        stretched[q] = stretched[q] > from ? (from < -1e299 ? stretch * stretched[q]
-                                                            : from + stretch * (stretched[q] - from))
-                                           : stretched[q];
+        stretched[q] = stretched[q] > from
+          ? (from < -1e299 ? stretch * stretched[q] : from + stretch * (stretched[q] - from))
+          : stretched[q];
       }
       tgt = shapes::bendBar(stretched, barCurvature);
       barCurvature = 0.0;
@@ -464,6 +478,7 @@ int main(int argc, char** argv)
     js.add("turn", plan->statistics().turn);
     js.add("metric_median", plan->statistics().metricMedian);
     js.add("articulated", plan->statistics().articulatedModel ? 1 : 0);
+    js.add("fixed_model", plan->statistics().fixedModel ? 1 : 0);
     js.add("model_error", plan->statistics().modelError);
   }
   js.add("continuation_steps", double(plan->statistics().continuationSteps));

@@ -5,7 +5,8 @@ all alike.
 
     /usr/bin/python3 Benchmarks/automatic_model.py BENCH_EXE [REPS [scenes|bar|need [CASES]]] > table.md
 
-(CASES: a comma-separated subset of the cases' case= values: strip, dent, rigid, horse, cat, bar.)
+(CASES: a comma-separated subset of the cases' case= values: strip, dent, rigid, horse, cat, human, torus,
+sphere, cap, bar.)
 
 Prints two Markdown tables (scenes, bar), or with need the table of Benchmarks/NODES_BY_NEED.md: the
 same columns as the scenes for the fixed 2048-node model, nodes by need (GeometryOptions::placement =
@@ -48,6 +49,9 @@ CASES = [
     ("SMPL man -> woman", ["case=human"], "edge_mean", [FIXED, ("placement=auto", "tol=1e-3")]),
     ("Table 1 torus 12000", ["case=torus"], "edge_mean", [FIXED, ("placement=auto", "tol=1e-3")]),
     ("Table 1 sphere 10088", ["case=sphere"], "edge_mean", [FIXED, ("placement=auto", "tol=1e-3")]),
+    # A scene that placed none of the boundaries: a flat square into a spherical cap (its path starts as
+    # sqrt(t): no step from the flat sheet converges, and the loop falls back to the articulated model).
+    ("flat square -> cap 31x31", ["case=cap"], "edge_mean", [FIXED, ("placement=auto", "tol=1e-3")]),
 ]
 
 NEED_CASES = [

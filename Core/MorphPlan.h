@@ -103,11 +103,14 @@ struct PlanStatistics
   /// The automatic model's measure of the deformation (DeformationMeasure.h, at setTarget): the mean
   /// metric change, its median over the points, and the turn (radians), and whether it took the
   /// articulated model (2048 nodes, 16 neighbours, 2 or 3 steps of 3 iterations, no estimate; for an
-  /// articulated scene, or where the steps by need stalled).
+  /// articulated scene, or where the steps by need stalled at joints), or the fixed model (2048 nodes,
+  /// the SolverOptions' steps and iterations, no estimate: where they stalled on a surface that strains
+  /// everywhere alike, such as a flat sheet bent into a cap).
   double metricChange = 0;
   double metricMedian = 0;
   double turn = 0;
   bool articulatedModel = false;
+  bool fixedModel = false;
   std::size_t frameCacheBytes =
     0; ///< memory of the frame cache (jets of the cached states), 0 if over budget
 };

@@ -258,7 +258,7 @@ Status MorphPlanImpl::computeStates(const ProgressCallback& progress)
         // before the end, while one more step is allowed.
         // (Not with the naive rule: its load is an increment, not the energy's gradient.)
         const bool settling =
-          automatic.fixedSteps && !naive && k < N && it + 1 == iterations && N < ArticulatedMaxSteps;
+          articulatedPath() && !naive && k < N && it + 1 == iterations && N < ArticulatedMaxSteps;
         const bool measured = settling || (confirming && it + 1 == iterations);
         EnergyChange change;
         if (Status s = gaussNewtonStep(x, t, tPrev, naive, keep ? &factor : nullptr, keep ? &at : nullptr,

@@ -64,7 +64,9 @@ Status MorphPlanImpl::prepareAutomaticModel(const ProgressCallback& progress)
   // model now: the current one if it is the loop's first (which the loop would build again), else that.
   const bool wasArticulated = automatic.fixedSteps;
   automatic.fixedSteps = false;
+  automatic.fixedModel = false;
   stats.articulatedModel = false;
+  stats.fixedModel = false;
   const std::size_t first = firstAutomaticNodes();
   if (!wasArticulated && modelIs(first))
   {
@@ -76,7 +78,9 @@ Status MorphPlanImpl::prepareAutomaticModel(const ProgressCallback& progress)
 Status MorphPlanImpl::useArticulatedModel(const ProgressCallback& progress, bool* built)
 {
   automatic.fixedSteps = true;
+  automatic.fixedModel = false;
   stats.articulatedModel = true;
+  stats.fixedModel = false;
   const std::size_t n = plan.source.size();
   const std::size_t nodes = std::min(n,
     plan.geometry.numberOfNodes > 0 ? std::min(plan.geometry.numberOfNodes, AutomaticNodeLimit)
@@ -138,7 +142,9 @@ Status MorphPlanImpl::chooseModel(const ProgressCallback& progress)
     automatic.compatible = false;
   }
   automatic.fixedSteps = false;
+  automatic.fixedModel = false;
   stats.articulatedModel = false;
+  stats.fixedModel = false;
   std::vector<Points> previous;
   double lastWorst = 0.0;
   std::size_t nodes = firstAutomaticNodes();
@@ -190,7 +196,18 @@ Status MorphPlanImpl::chooseModel(const ProgressCallback& progress)
       // poses that the measure did not flag): no model's path converges to the tolerance in positions
       // there, and finer ones do not help (horse-01 and cat-01 ran to 4096 nodes, 5x the fixed model's
       // time, before the stall rule). The loop stops with the articulated model, with no EstimatedError.
+      // Where the metric changes everywhere alike (no joints: not a pose the measure missed) the
+      // steps stall for another reason: a flat square bent into a cap (metric median 0.84 of its
+      // mean) has a path that starts as sqrt(t), so that no step from the flat sheet converges. There
+      // the fixed model's steps are kept (TestPointMorphMaterials: with the articulated model's 2 or
+      // 5 steps a stiff half no longer bent less than a soft one at t = 0.25, 1.01 and 1.07 apart
+      // against 0.60).
       clearStates();
+      const DeformationMeasure& d = automatic.measure;
+      if (!(d.metricMedian < ArticulatedConcentration * d.metricChange))
+      {
+        return solveFixedModel(scaled);
+      }
       return solveArticulatedModel(scaled);
     }
     if (!solved)
@@ -262,6 +279,41 @@ Status MorphPlanImpl::chooseModel(const ProgressCallback& progress)
     previous = std::move(current);
     nodes = std::min(cap, 2 * nodes);
   }
+}
+
+Status MorphPlanImpl::solveFixedModel(const ProgressCallback& progress)
+{
+  automatic.seedTimes.clear();
+  automatic.seedStates.clear();
+  std::fill(std::begin(automatic.modelError), std::end(automatic.modelError), 0.0);
+  automatic.fixedSteps = true;
+  automatic.fixedModel = true;
+  stats.articulatedModel = false;
+  stats.fixedModel = true;
+  const std::size_t n = plan.source.size();
+  const std::size_t nodes = std::min(n,
+    plan.geometry.numberOfNodes > 0 ? std::min(plan.geometry.numberOfNodes, AutomaticNodeLimit)
+                                    : AutomaticNodeLimit);
+  if (!modelIs(nodes))
+  {
+    clearStates();
+    if (Status s = buildReadyModel(selectNodesByClustering(plan.source, nodes), progress); !s)
+    {
+      return s;
+    }
+    if (Status s = prepareTarget(progress); !s)
+    {
+      return s;
+    }
+  }
+  automatic.levels.push_back(nodes);
+  if (Status s = computeStates(progress); !s)
+  {
+    return s;
+  }
+  stats.modelLevels = automatic.levels;
+  stats.modelError = -1.0; // not estimated
+  return Status::success();
 }
 
 Status MorphPlanImpl::solveArticulatedModel(const ProgressCallback& progress)

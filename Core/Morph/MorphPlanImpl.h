@@ -195,6 +195,10 @@ struct AutomaticModelData
   // where the steps by need stalled (Gauss-Newton creeps along a soft mode); its frames carry no
   // EstimatedError.
   bool fixedSteps = false;
+  // With fixedSteps: the fixed model's steps, iterations and neighbours (the SolverOptions' and
+  // GeometryOptions') instead of the articulated model's, on as many nodes (ModelControl.cpp,
+  // solveFixedModel: where steps by need stall on a surface that strains everywhere alike).
+  bool fixedModel = false;
   // The last model's path as the next one's start: its step times and, per state, the node positions
   // of the next model (its surfel positions at those points). Empty: steps chosen from scratch.
   std::vector<double> seedTimes;
@@ -254,20 +258,18 @@ public:
   }
   /// The fixed continuation's steps and Gauss-Newton iterations per step: the SolverOptions', or the
   /// articulated model's (ModelControl.cpp).
+  bool articulatedPath() const { return automatic.fixedSteps && !automatic.fixedModel; }
   int fixedStepCount() const
   {
-    return automatic.fixedSteps ? automatic.articulatedSteps : solver.incrementalSteps;
+    return articulatedPath() ? automatic.articulatedSteps : solver.incrementalSteps;
   }
-  int fixedIterations() const
-  {
-    return automatic.fixedSteps ? ArticulatedIterations : solver.iterationsPerStep;
-  }
+  int fixedIterations() const { return articulatedPath() ? ArticulatedIterations : solver.iterationsPerStep; }
   /// K, the nearest nodes per surfel of the model being built: the GeometryOptions', at most
   /// ArticulatedNeighbours for the automatic model's articulated branch.
   int modelNeighbours() const
   {
-    return automatic.fixedSteps ? std::min(plan.geometry.neighborhoodSize, ArticulatedNeighbours)
-                                : plan.geometry.neighborhoodSize;
+    return articulatedPath() ? std::min(plan.geometry.neighborhoodSize, ArticulatedNeighbours)
+                             : plan.geometry.neighborhoodSize;
   }
   /// Whether the built model is the one of `nodes` nodes by shape with modelNeighbours() neighbours.
   bool modelIs(std::size_t nodes) const
@@ -290,6 +292,8 @@ public:
   Status useArticulatedModel(const ProgressCallback& progress, bool* built = nullptr);
   /// The articulated model's path (fixed steps), its level recorded, no estimate.
   Status solveArticulatedModel(const ProgressCallback& progress);
+  /// The fixed model's path (AutomaticNodeLimit nodes, the options' steps and iterations), no estimate.
+  Status solveFixedModel(const ProgressCallback& progress);
   // PathCaches.cpp
   void cacheStateJets();
   void computeEnergyRanges();

@@ -474,3 +474,44 @@ TEST(AdaptiveContinuation, AutomaticModelTakesTheArticulatedModelWhereStepsStall
   EXPECT_EQ(plan->statistics().modelLevels.back(), 2048u);
   EXPECT_EQ(a.positions, b.positions);
 }
+
+// A flat square bent into a spherical cap: the surface strains everywhere alike (not at joints: no pose),
+// and its path starts as sqrt(t), so that no step from the flat sheet converges. The loop stalls there
+// and takes the fixed model (the options' steps and iterations, every point a node up to 2048): its
+// frames are the fixed model's, to the bit, with no EstimatedError.
+TEST(AdaptiveContinuation, AutomaticModelTakesTheFixedModelWhereStepsStallWithoutJoints)
+{
+  const int nx = 31;
+  const shapes::Mesh flat = shapes::barGrid(nx, nx, 1.0, 1.0);
+  std::vector<double> cap = flat.points;
+  for (std::size_t q = 0; q < cap.size(); q += 3)
+  {
+    cap[q + 2] = std::sqrt(0.64 - cap[q] * cap[q] - cap[q + 1] * cap[q + 1]) - 0.8;
+  }
+  GeometryOptions automatic, fixed;
+  automatic.placement = NodePlacement::Automatic;
+  SolverOptions options, fixedOptions;
+  options.tolerance = 1e-3;
+  Status st;
+  auto plan = MorphPlan::build(flat.points, automatic, st);
+  auto reference = MorphPlan::build(flat.points, fixed, st);
+  ASSERT_TRUE(plan && reference) << st.message;
+  ASSERT_TRUE(plan->setSolverOptions(options) && plan->setTarget(cap));
+  ASSERT_TRUE(reference->setSolverOptions(fixedOptions) && reference->setTarget(cap));
+  Frame a, b;
+  for (double t : { 0.25, 0.5 })
+  {
+    ASSERT_TRUE(plan->frame(t, a));
+    ASSERT_TRUE(reference->frame(t, b));
+    EXPECT_EQ(a.positions, b.positions) << "t = " << t;
+    EXPECT_LT(a.diagnostics.estimatedError, 0.0);
+  }
+  const PlanStatistics& s = plan->statistics();
+  EXPECT_GT(s.metricMedian, 0.5 * s.metricChange); // no joints (measured 0.84; a pose is below 0.5)
+  ASSERT_EQ(s.modelLevels.size(), 2u);
+  EXPECT_EQ(s.modelLevels.back(), std::size_t(nx * nx));
+  EXPECT_TRUE(s.fixedModel);
+  EXPECT_FALSE(s.articulatedModel);
+  EXPECT_EQ(s.continuationSteps, options.incrementalSteps);
+  EXPECT_EQ(s.neighbors, GeometryOptions().neighborhoodSize);
+}
