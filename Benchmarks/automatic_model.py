@@ -50,7 +50,7 @@ CASES = [
     ("Table 1 torus 12000", ["case=torus"], "edge_mean", [FIXED, ("placement=auto", "tol=1e-3")]),
     ("Table 1 sphere 10088", ["case=sphere"], "edge_mean", [FIXED, ("placement=auto", "tol=1e-3")]),
     # A scene that placed none of the boundaries: a flat square into a spherical cap (its path starts as
-    # sqrt(t): no step from the flat sheet converges, and the loop falls back to the articulated model).
+    # sqrt(t): no step from the flat sheet converges, and the loop falls back to the fixed model).
     ("flat square -> cap 31x31", ["case=cap"], "edge_mean", [FIXED, ("placement=auto", "tol=1e-3")]),
 ]
 
@@ -98,6 +98,8 @@ def scenes(cases):
             levels = "/".join(str(int(v)) for v in rs[0].get("model_levels", [])) or "-"
             if rs[0].get("articulated"):
                 levels += " articulated, K %d" % rs[0]["neighbors"]
+            elif rs[0].get("fixed_model"):
+                levels += " fixed model (stalled), K %d" % rs[0]["neighbors"]
             auto = "placement=auto" in c
             print("| %s | %s | %d | %s | %s | %s | %.3f | %.3f | %.3f | %.2f | %.3g | %.2f | %.1e |" % (
                 title, " ".join(c), rs[0]["nodes_final"], levels,

@@ -422,18 +422,29 @@ bool vtkPointMorphFilter::PhysicalFrame(
     // The automatic model says where it cannot meet Tolerance (once per change, as every message).
     const pointmorph::PlanStatistics& stats = this->Internals->Plan->statistics();
     const double estimate = frame.diagnostics.estimatedError;
-    if (stats.articulatedModel)
+    if ((stats.articulatedModel || stats.fixedModel) && this->Tolerance != 1e-3)
     {
+      // Said where a Tolerance was asked for. At the default (the automatic model as it comes) an
+      // articulated pose simply gets its model, as faithful as the fixed 2048 (Benchmarks/REPORT.md):
+      // a warning on every pose would teach users to ignore warnings.
       vtkPointMorphSay(false,
-        "Tolerance " << this->Tolerance
-                     << " is not checked: the automatic model (NumberOfNodes = 0) found an articulated "
-                        "scene (parts turn against each other while the surface stretches at the joints), "
-                        "where no path converges to a tolerance on positions, and took its articulated "
-                        "model ("
+        "Tolerance " << this->Tolerance << " is not checked: "
+                     << (stats.articulatedModel
+                            ? "the automatic model (NumberOfNodes = 0) found an articulated scene (parts "
+                              "turn against each other while the surface stretches at the joints), where "
+                              "no path converges to a tolerance on positions, and took its articulated "
+                              "model ("
+                            : "no continuation step of the automatic model (NumberOfNodes = 0) converged "
+                              "(a path that is not smooth at its start, as from a flat sheet), and it took "
+                              "the fixed model (")
                      << stats.nodes
-                     << " nodes, a few steps), whose frames carry no EstimatedError. For the fixed model's "
-                        "accuracy give NumberOfNodes 2048; DetectArticulation off makes the model loop "
-                        "for Tolerance anyway.");
+                     << (stats.articulatedModel ? " nodes, a few steps)"
+                                                : " nodes, IncrementalSteps fixed steps)")
+                     << ", whose frames carry no EstimatedError. "
+                     << (stats.articulatedModel
+                            ? "For the fixed model's accuracy give NumberOfNodes 2048; DetectArticulation "
+                              "off makes the model loop for Tolerance anyway."
+                            : "More IncrementalSteps follow the path more closely."));
     }
     else if (estimate > this->Tolerance)
     {

@@ -124,12 +124,12 @@ public:
 
   ///@{
   /**
-   * Number of simulation nodes, chosen by hierarchical clustering (default 2048: every point up to
-   * 2048 points, 2048 nodes above; at least NeighborhoodSize + 1), with IncrementalSteps fixed steps.
-   * 0: the automatic model, whose nodes and continuation steps are chosen for Tolerance; an
+   * 0 (default): the automatic model, whose nodes and continuation steps are chosen for Tolerance; an
    * articulated pose (parts turn against each other while the surface stretches) gets 2048 nodes with
    * at most 16 neighbours and steps of 3 iterations (at least 2, one per 0.75 rad of the parts' turn, one
-   * more where a state does not settle) instead, without EstimatedError.
+   * more where a state does not settle) instead, without EstimatedError. Above 0: the fixed model, that
+   * many simulation nodes chosen by hierarchical clustering (every point when there are fewer; at least
+   * NeighborhoodSize + 1), with IncrementalSteps fixed steps; only it spreads over MPI processes.
    */
   vtkSetMacro(NumberOfNodes, vtkIdType);
   vtkGetMacro(NumberOfNodes, vtkIdType);
@@ -304,7 +304,7 @@ protected:
     vtkInformation* request, vtkInformationVector** inputVector, vtkInformationVector* outputVector) override;
 
   int NumberOfFrames = 101;
-  vtkIdType NumberOfNodes = 2048;
+  vtkIdType NumberOfNodes = 0;
   double Tolerance = 1e-3;
   vtkTypeBool DetectArticulation = 1;
   int NeighborhoodSize = 24;

@@ -244,21 +244,25 @@
       </StringVectorProperty>
 
       <IntVectorProperty name="NumberOfNodes" command="SetNumberOfNodes" number_of_elements="1"
-        default_values="2048" panel_visibility="advanced">
+        default_values="0" panel_visibility="advanced">
         <IntRangeDomain name="range" min="0"/>
         <Documentation
-          short_help="Number of simulation nodes; 0 = the automatic model (see Tolerance)."
-          long_help="Number of simulation nodes chosen by hierarchical clustering (default 2048: every point up to 2048 points); 0 = the automatic model, whose nodes and steps are chosen for Tolerance.">
-          Number of simulation nodes, chosen by hierarchical clustering of the Input (default 2048:
-          every point up to 2048 points, 2048 nodes above that), solved in IncrementalSteps steps.
-          Fewer nodes are faster; every point is still evaluated from the nodes. At least
-          NeighborhoodSize + 1. 0 chooses the automatic model: the plan picks the node count and the
-          continuation steps so that every frame is within Tolerance of the converged path (faster
-          where only part of the surface deforms; an articulated pose, where parts turn against each
-          other while the surface stretches and no path converges to a tolerance on positions, gets
-          2048 nodes with at most 16 neighbours and steps of 3 iterations (at least 2, one per 0.75 rad
-          of turn, one more where a state does not settle), without EstimatedError,
-          Benchmarks/REPORT.md).
+          short_help="0 (default): the automatic model, for Tolerance; above 0: a fixed number of simulation nodes."
+          long_help="0 (default): the automatic model, whose nodes and steps are chosen for Tolerance; above 0: the fixed model, that many simulation nodes chosen by hierarchical clustering (2048 was the default of earlier versions), solved in IncrementalSteps steps.">
+          0 (the default) chooses the automatic model: the plan picks the node count and the
+          continuation steps so that every frame is within Tolerance of the converged path, with as
+          few nodes as the scene needs (a smooth or partial deformation: 256-512 nodes). An
+          articulated pose, where parts turn against each other while the surface stretches at the
+          joints and no path converges to a tolerance on positions, gets 2048 nodes with at most 16
+          neighbours and steps of 3 iterations (at least 2, one per 0.75 rad of turn, one more where a
+          state does not settle), without EstimatedError: as faithful as the fixed 2048 nodes and
+          about 2x faster (Benchmarks/REPORT.md). Where no step converges on a surface that strains
+          everywhere alike (a flat sheet bent into a cap) it takes the fixed model of 2048 nodes.
+          Above 0: the fixed model, that many simulation nodes chosen by hierarchical clustering of
+          the Input (every point when it has fewer), solved in IncrementalSteps steps; fewer are
+          faster, every point is still evaluated from the nodes; at least NeighborhoodSize + 1. With
+          several MPI processes only the fixed model spreads the plan over them
+          (docs/Distributed.md): give NumberOfNodes 2048 there.
         </Documentation>
         <Hints>
           <!-- only the Physical method (0) uses it: hidden with Method Linear -->
@@ -283,7 +287,7 @@
       </IntVectorProperty>
 
       <DoubleVectorProperty name="Tolerance" command="SetTolerance" number_of_elements="1"
-        default_values="0.001" panel_visibility="advanced">
+        default_values="0.001">
         <DoubleRangeDomain name="range" min="0" max="0.1"/>
         <!-- No unmatched square bracket in the help text ("(0, 0.1]"): ParaView 5.11 splits the
              generated help page as a CMake list, which such a bracket stops, and the next filter's page

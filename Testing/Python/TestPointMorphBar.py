@@ -20,7 +20,9 @@ workdir = tempfile.mkdtemp(prefix="pointmorph-bar-")
 src_file, tgt_file = pmt.bar_pair_files(workdir)
 src = XMLPolyDataReader(FileName=[src_file])
 tgt = XMLPolyDataReader(FileName=[tgt_file])
-morph = PointMorph(Input=src, Target=tgt)
+# The fixed model (2048 nodes: every point here), whose measured figures the checks below hold; the
+# default, the automatic model, is checked at the end.
+morph = PointMorph(Input=src, Target=tgt, NumberOfNodes=2048)
 progress = pmt.ProgressRecorder(morph.GetClientSideObject())
 
 source = pmt.points_of(servermanager.Fetch(src))
@@ -132,7 +134,7 @@ for t in (0.0, 0.25, 0.5, 0.75, 1.0):
 print("path ranges: %s" % ranges)
 
 # Where the model spent its nodes: SimulationNode is 1 at the plan's nodes (all 320 points here, as
-# the default 2048 nodes are every point up to 2048), and exactly NumberOfNodes of them when it is set.
+# 2048 nodes are every point up to 2048), and exactly NumberOfNodes of them when it is set.
 ok.check(pmt.field_value(again, "EstimatedError") is None, "the fixed model has no EstimatedError")
 mask = pmt.point_array(again, "SimulationNode")
 ok.check(mask is not None and int(mask.sum()) == n, "SimulationNode marks all %d points as nodes (%s)"
@@ -176,7 +178,7 @@ morph.Tolerance = 1e-3
 caught.clear()
 mask = pmt.point_array(pmt.fetch(morph, 0.38), "SimulationNode")
 ok.check(not caught.warnings, "the default Tolerance with the fixed model: no warning")
-ok.check(mask is not None and int(mask.sum()) == n, "back to the default model: the mask follows the new "
+ok.check(mask is not None and int(mask.sum()) == n, "back to the fixed model: the mask follows the new "
          "plan (%s)" % (None if mask is None else int(mask.sum())))
 morph.ComputeEnergies = 0
 d = pmt.fetch(morph, 0.37)
@@ -185,4 +187,44 @@ ok.check(d.GetPointData().GetArray("Displacement") is not None, "ComputeEnergies
 
 progress.remove()
 Delete(morph)
+
+# The default: the automatic model (NumberOfNodes 0, Tolerance 1e-3). The bend is isometric, so the
+# exact frame at t is the bar bent by t x pi (a circular arc of curvature t pi); every frame must lie
+# within Tolerance of it (the largest point distance after the best rigid fit, over the diagonal), and
+# its EstimatedError too. Measured: 2.3e-4 at t = 0.5, as far as the fixed model with every point a node
+# (2.3e-4): the 40 x 8 samples' own error, which no model of these points removes and EstimatedError,
+# the distance to the converged path of the model on these points (1.0e-4 there), does not count.
+default = PointMorph(Input=src, Target=tgt)
+ok.check(default.NumberOfNodes == 0 and abs(default.Tolerance - 1e-3) < 1e-15,
+         "the default is the automatic model (NumberOfNodes %s, Tolerance %s)"
+         % (default.NumberOfNodes, default.Tolerance))
+
+
+def exact_bend(t):
+    if t == 0.0:
+        return source.copy()
+    radius = 1.0 / (t * np.pi)
+    theta = source[:, 0] / radius
+    return np.column_stack([radius * np.sin(theta), source[:, 1], radius * (np.cos(theta) - 1.0)])
+
+
+def rigid_distance(a, b):
+    ca, cb = a.mean(axis=0), b.mean(axis=0)
+    u, _, vt = np.linalg.svd((a - ca).T @ (b - cb))
+    r = vt.T @ np.diag([1.0, 1.0, np.sign(np.linalg.det(vt.T @ u.T))]) @ u.T
+    return np.linalg.norm((a - ca) @ r.T - (b - cb), axis=1).max()
+
+
+worst, estimate = 0.0, 0.0
+for t in (0.1, 0.25, 0.37, 0.5, 0.75, 0.9):
+    d = pmt.fetch(default, t)
+    worst = max(worst, rigid_distance(pmt.points_of(d), exact_bend(t)) / diag)
+    estimate = max(estimate, pmt.field_value(d, "EstimatedError") or 0.0)
+print("the default (automatic) model: worst distance to the exact arcs %.2e, largest EstimatedError %.2e"
+      % (worst, estimate))
+ok.check(worst < 1e-3, "the default model's frames are within Tolerance 1e-3 of the exact arcs (%.2e)" % worst)
+ok.check(0.0 < estimate < 1e-3, "its EstimatedError %.2e is within Tolerance" % estimate)
+end = pmt.points_of(pmt.fetch(default, 1.0))
+ok.check(np.linalg.norm(end - target, axis=1).max() / diag < TOL, "the default model lands on the target")
+Delete(default)
 ok.exit()

@@ -51,8 +51,12 @@ ok.check(np.abs(pmt.points_of(merged) - bar[merged_ids]).max() == 0.0, "merged p
 wrong = np.linalg.norm(cyl - cyl[merged_ids], axis=1).mean() / diag
 ok.check(wrong > 0.1, "pairing by merged index would be wrong (mean %.3f of the diagonal)" % wrong)
 
-# The unsplit morph (source and target in the original order, by index): the shape to reproduce.
-whole = PointMorph(Input=pmt.producer(cloud(bar)), Target=pmt.producer(cloud(cyl)))
+# The unsplit morph (source and target in the original order, by index): the shape to reproduce. The
+# fixed model (every point a node) does not depend on the point order; the default automatic model
+# starts from 128 nodes clustered in point order, and the reordered source then ends 1.6e-5 of the
+# diagonal from it (within its Tolerance 1e-3): the equality to round-off needs the fixed model.
+FIXED = 2048
+whole = PointMorph(Input=pmt.producer(cloud(bar)), Target=pmt.producer(cloud(cyl)), NumberOfNodes=FIXED)
 reference = pmt.points_of(pmt.fetch(whole, 0.5))
 
 cases = [
@@ -62,7 +66,7 @@ cases = [
      XMLPartitionedPolydataReader(FileName=[write_pieces(cyl, rng.permutation(n), "cylinder")]), ""),
 ]
 for label, target, array in cases:
-    morph = PointMorph(Input=src, Target=target, CorrespondenceArrayName=array)
+    morph = PointMorph(Input=src, Target=target, CorrespondenceArrayName=array, NumberOfNodes=FIXED)
     errors = pmt.ErrorCatcher(morph.GetClientSideObject())
     d1 = pmt.fetch(morph, 1.0)
     p1 = pmt.points_of(d1) if d1.GetNumberOfPoints() else np.zeros((0, 3))

@@ -40,7 +40,7 @@ morph = PointMorph(Input=src, Target=tgt)
 
 expected = {
     "NumberOfFrames": 101,
-    "NumberOfNodes": 2048,
+    "NumberOfNodes": 0,
     "Tolerance": 1e-3,
     "DetectArticulation": 1,
     "NeighborhoodSize": 24,
