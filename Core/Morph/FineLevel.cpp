@@ -464,15 +464,22 @@ void FineLevel::turnsAt(double t, const Eigen::Matrix3d& unplace, std::vector<Ei
       {
         const Eigen::Vector3d axis = Turn[i] / theta;
         // The branch by the angle between the turns (a trace would not tell them apart near t = 0, where
-        // they differ by t 2 pi), k = 0 unless another is nearer.
+        // they differ by t 2 pi), in the order of the whole turn |theta + 2 pi k| (theta is in [0, pi]:
+        // the turn, one turn back, one turn on), a longer one only where it is nearer by BranchMargin.
+        // Branches k turns apart meet at t = m / k, and there a branch chosen at each t on its own
+        // alternates from one t to the next: with two turns back and on among the candidates, the strip's
+        // tip (a turn of about pi) took t (theta - 4 pi) at t = 0.498 and 0.502, 0.03 rad from t theta,
+        // and those frames were 2.0e-3 of the diagonal from the exact arcs against 2.0e-4 at t = 0.5
+        // (TestFineLevel). One turn back and one on meet at t = 1/2 as well: the margin keeps the shorter.
+        constexpr double BranchMargin = 0.025; // of the half angle (radians): a turn 0.05 rad nearer
         double nearest = std::numeric_limits<double>::infinity();
-        for (const int k : { 0, -1, 1, -2, 2 })
+        for (const int k : { 0, -1, 1 })
         {
           const Eigen::Matrix3d turn =
             unplace * Eigen::AngleAxisd(t * (theta + 2.0 * Pi * k), axis).toRotationMatrix();
           const Eigen::Quaterniond q(Eigen::Matrix3d(turn.transpose() * W[i]));
           const double angle = std::atan2(q.vec().norm(), std::abs(q.w()));
-          if (angle < nearest)
+          if (angle < nearest - (k == 0 ? 0.0 : BranchMargin))
           {
             nearest = angle;
             best = turn;

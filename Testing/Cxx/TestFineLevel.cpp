@@ -392,3 +392,38 @@ TEST(TestFineLevel, ADenseClusterIsJoinedToTheSurface)
   std::printf("dense cluster: %.3g of its lag left after refining\n", lag);
   EXPECT_LT(lag, 0.3);
 }
+
+// The kinematic turn's branch, chosen at each t, must not jump between branches that only meet at that t.
+// The strip whose last quarter bends by 180 degrees: its tip turns by about pi (the local fits say 3.03
+// rad), and near t = 1/2 the branch two turns back, t (theta - 4 pi), passes within 0.03 rad of
+// t theta (they meet at t = 1/2). With that branch among the candidates the exactly refined frames at
+// t = 0.498 and 0.502 took it on the tip's column and were 2.0e-3 of the diagonal from the exact arcs,
+// against 2.0e-4 at t = 0.496, 0.5 and 0.504. The candidates are now the turn and one turn either way.
+TEST(TestFineLevel, TheKinematicBranchDoesNotJumpNearHalfTheWay)
+{
+  const shapes::MorphCase strip = shapes::partialBendCase();
+  GeometryOptions geometry;
+  geometry.placement = NodePlacement::Automatic;
+  SolverOptions options;
+  options.tolerance = 1e-3;
+  options.frameIterations = 2; // every frame refined exactly at its own t
+  Status st;
+  auto plan = MorphPlan::build(strip.source.points, geometry, st);
+  ASSERT_TRUE(plan) << st.message;
+  ASSERT_TRUE(plan->setSolverOptions(options) && plan->setTarget(strip.target));
+  const double diag = shapes::diagonal(strip.source.points);
+  double lowest = 1e300, highest = 0.0;
+  for (double t : { 0.496, 0.498, 0.5, 0.502, 0.504 })
+  {
+    Frame f;
+    ASSERT_TRUE(plan->frame(t, f));
+    const shapes::Points exact =
+      shapes::bendBarEnd(strip.source.points, strip.barBendStart, t * strip.barCurvature);
+    const double d = shapes::maxAfterAlignment(f.positions, exact) / diag;
+    std::printf("strip, refined exactly at t = %.3f: %.3g of the diagonal from the exact arc\n", t, d);
+    lowest = std::min(lowest, d);
+    highest = std::max(highest, d);
+  }
+  EXPECT_LT(highest, 1e-3);
+  EXPECT_LT(highest, 1.5 * lowest) << "a frame jumped";
+}
