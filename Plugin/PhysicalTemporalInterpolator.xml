@@ -60,11 +60,12 @@
       </IntVectorProperty>
 
       <IntVectorProperty name="NumberOfNodes" command="SetNumberOfNodes" number_of_elements="1"
-        default_values="2048" panel_visibility="advanced">
+        default_values="0" panel_visibility="advanced">
         <IntRangeDomain name="range" min="0"/>
-        <Documentation short_help="Point Morph's Number Of Nodes, for every segment."
-          long_help="Point Morph's Number Of Nodes (0: the automatic model), for every segment.">
-          Point Morph's Number Of Nodes (0: the automatic model), for every segment.
+        <Documentation short_help="Point Morph's Number Of Nodes, for every segment (0, the default: the automatic model)."
+          long_help="Point Morph's Number Of Nodes (0, the default: the automatic model; above 0 the fixed model), for every segment.">
+          Point Morph's Number Of Nodes (0, the default: the automatic model; above 0 the fixed
+          model), for every segment.
         </Documentation>
       </IntVectorProperty>
       <DoubleVectorProperty name="Tolerance" command="SetTolerance" number_of_elements="1"
