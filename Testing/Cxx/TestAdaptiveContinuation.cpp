@@ -515,3 +515,39 @@ TEST(AdaptiveContinuation, AutomaticModelTakesTheFixedModelWhereStepsStallWithou
   EXPECT_EQ(s.continuationSteps, options.incrementalSteps);
   EXPECT_EQ(s.neighbors, GeometryOptions().neighborhoodSize);
 }
+
+// The partial bend (the benchmark strip: its last quarter bends by 180 degrees) with the filter's
+// default, the automatic model at Tolerance 1e-3: every frame within the tolerance of the exact arcs, and
+// its EstimatedError at least that distance and within the tolerance, so that the default says nothing.
+// Measured: 256 nodes, distances 2e-5 - 1.9e-4, estimates 2.9-11x them, the largest 6.1e-4 (3.7e-3 while
+// the fine level's kinematic turn could take a branch two turns away near t = 1/2).
+TEST(AdaptiveContinuation, PartialBendAtTheDefaultEstimatesWithinTheTolerance)
+{
+  const shapes::MorphCase strip = shapes::partialBendCase();
+  GeometryOptions geometry;
+  geometry.placement = NodePlacement::Automatic;
+  SolverOptions options;
+  options.tolerance = 1e-3;
+  Status st;
+  auto plan = MorphPlan::build(strip.source.points, geometry, st);
+  ASSERT_TRUE(plan) << st.message;
+  ASSERT_TRUE(plan->setSolverOptions(options) && plan->setTarget(strip.target));
+  const double diag = shapes::diagonal(strip.source.points);
+  double worst = 0.0, largest = 0.0;
+  for (int i = 0; i < 10; ++i)
+  {
+    const double t = 0.05 + 0.1 * i;
+    Frame f;
+    ASSERT_TRUE(plan->frame(t, f));
+    const shapes::Points exact =
+      shapes::bendBarEnd(strip.source.points, strip.barBendStart, t * strip.barCurvature);
+    const double d = shapes::maxAfterAlignment(f.positions, exact) / diag;
+    EXPECT_GE(f.diagnostics.estimatedError, d) << "t = " << t;
+    worst = std::max(worst, d);
+    largest = std::max(largest, f.diagnostics.estimatedError);
+  }
+  std::printf("strip at Tolerance 1e-3: %zu nodes, worst distance to the arcs %.2e, largest estimate %.2e\n",
+    plan->statistics().nodes, worst, largest);
+  EXPECT_LE(worst, options.tolerance);
+  EXPECT_LE(largest, options.tolerance);
+}
