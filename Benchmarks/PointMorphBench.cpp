@@ -189,6 +189,77 @@ int main(int argc, char** argv)
       }
     }
   }
+  else if (name == "elbow" || name == "finger" || name == "twist" || name == "pinch" || name == "sheet")
+  {
+    // Scenes that placed none of the automatic model's boundaries (issue 23), made by code, with their
+    // triangles' edges: a tube (radius 0.25, length 4, 40 x 161 points) bent at its middle by angle=
+    // degrees (default 90) over a joint of half-width 0.3; a finger, the same tube bent by 40 degrees at
+    // two joints (z = 1.3 and 2.6, half-width 0.15); a bar 2 x 0.2 (101 x 11) twisted by 180 degrees end to
+    // end; a cube sphere (m = 41) pinched to half its radius at the equator (a Gaussian of width 0.25 in
+    // z); a square sheet (41 x 41) stretched by 1.3 along x.
+    const double Pi = 3.14159265358979323846;
+    if (name == "elbow" || name == "finger")
+    {
+      const int nt = 40, nz = 161;
+      for (int j = 0; j < nz; ++j)
+      {
+        for (int i = 0; i < nt; ++i)
+        {
+          const double a = 2.0 * Pi * i / nt, z = 4.0 * j / (nz - 1);
+          src.points.insert(src.points.end(), { 0.25 * std::cos(a), 0.25 * std::sin(a), z });
+          const int q = j * nt + i, right = j * nt + (i + 1) % nt;
+          if (j + 1 < nz)
+          {
+            src.triangles.push_back({ q, right, right + nt });
+            src.triangles.push_back({ q, right + nt, q + nt });
+          }
+        }
+      }
+      src.edges = shapes::edgesOf(src.triangles);
+      // A bend by `angle` about the x axis through (0, 0, at), spread over z in [at - w, at + w]: each
+      // point turned by the part of the angle its z has passed.
+      const auto joint = [](shapes::Points& p, double angle, double at, double w) {
+        for (std::size_t q = 0; q < p.size(); q += 3)
+        {
+          const double share = std::min(1.0, std::max(0.0, (p[q + 2] - (at - w)) / (2.0 * w)));
+          const double a = angle * share, y = p[q + 1], z = p[q + 2] - at;
+          p[q + 1] = y * std::cos(a) - z * std::sin(a);
+          p[q + 2] = y * std::sin(a) + z * std::cos(a) + at;
+        }
+      };
+      tgt = src.points;
+      if (name == "elbow")
+      {
+        joint(tgt, args.real("angle", 90.0) * Pi / 180.0, 2.0, 0.3);
+      }
+      else
+      {
+        joint(tgt, 40.0 * Pi / 180.0, 2.6, 0.15);
+        joint(tgt, 40.0 * Pi / 180.0, 1.3, 0.15);
+      }
+    }
+    else if (name == "twist")
+    {
+      src = shapes::barGrid(101, 11, 2.0, 0.2);
+      tgt = shapes::twistBar(src.points, 2.0, Pi);
+    }
+    else if (name == "pinch")
+    {
+      src = shapes::cubeSphere(41);
+      tgt = src.points;
+      for (std::size_t q = 0; q < tgt.size(); q += 3)
+      {
+        const double z = tgt[q + 2], f = 1.0 - 0.5 * std::exp(-(z / 0.25) * (z / 0.25));
+        tgt[q] *= f;
+        tgt[q + 1] *= f;
+      }
+    }
+    else
+    {
+      src = shapes::barGrid(41, 41, 1.0, 1.0);
+      tgt = shapes::stretchX(src.points, 1.3);
+    }
+  }
   else if (name == "cap")
   {
     // A flat square (nx x nx grid of side 1) into a spherical cap of radius 0.8 over it, the points

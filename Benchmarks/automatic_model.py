@@ -6,7 +6,7 @@ all alike.
     /usr/bin/python3 Benchmarks/automatic_model.py BENCH_EXE [REPS [scenes|bar|need [CASES]]] > table.md
 
 (CASES: a comma-separated subset of the cases' case= values: strip, dent, rigid, horse, cat, human, torus,
-sphere, cap, bar.)
+sphere, cap, elbow, finger, twist, pinch, sheet, bar.)
 
 Prints two Markdown tables (scenes, bar), or with need the table of Benchmarks/NODES_BY_NEED.md: the
 same columns as the scenes for the fixed 2048-node model, nodes by need (GeometryOptions::placement =
@@ -52,6 +52,12 @@ CASES = [
     # A scene that placed none of the boundaries: a flat square into a spherical cap (its path starts as
     # sqrt(t): no step from the flat sheet converges, and the loop falls back to the fixed model).
     ("flat square -> cap 31x31", ["case=cap"], "edge_mean", [FIXED, ("placement=auto", "tol=1e-3")]),
+    # Issue 23's scenes by code, none of which placed a boundary (PointMorphBench says what each is).
+    ("tube bent 90 deg at an elbow", ["case=elbow"], "edge_mean", [FIXED, ("placement=auto", "tol=1e-3")]),
+    ("finger: tube bent 40 deg at two joints", ["case=finger"], "edge_mean", [FIXED, ("placement=auto", "tol=1e-3")]),
+    ("bar twisted 180 deg", ["case=twist"], "edge_mean", [FIXED, ("placement=auto", "tol=1e-3")]),
+    ("sphere pinched at the equator", ["case=pinch"], "edge_mean", [FIXED, ("placement=auto", "tol=1e-3")]),
+    ("sheet stretched 1.3", ["case=sheet"], "edge_mean", [FIXED, ("placement=auto", "tol=1e-3")]),
 ]
 
 NEED_CASES = [
