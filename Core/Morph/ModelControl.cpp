@@ -77,10 +77,15 @@ Status MorphPlanImpl::prepareAutomaticModel(const ProgressCallback& progress)
 
 Status MorphPlanImpl::useArticulatedModel(const ProgressCallback& progress, bool* built)
 {
+  return useFixedStepsModel(progress, true, built);
+}
+
+Status MorphPlanImpl::useFixedStepsModel(const ProgressCallback& progress, bool articulated, bool* built)
+{
   automatic.fixedSteps = true;
-  automatic.fixedModel = false;
-  stats.articulatedModel = true;
-  stats.fixedModel = false;
+  automatic.fixedModel = !articulated;
+  stats.articulatedModel = articulated;
+  stats.fixedModel = !articulated;
   const std::size_t n = plan.source.size();
   const std::size_t nodes = std::min(n,
     plan.geometry.numberOfNodes > 0 ? std::min(plan.geometry.numberOfNodes, AutomaticNodeLimit)
@@ -286,27 +291,19 @@ Status MorphPlanImpl::solveFixedModel(const ProgressCallback& progress)
   automatic.seedTimes.clear();
   automatic.seedStates.clear();
   std::fill(std::begin(automatic.modelError), std::end(automatic.modelError), 0.0);
-  automatic.fixedSteps = true;
-  automatic.fixedModel = true;
-  stats.articulatedModel = false;
-  stats.fixedModel = true;
-  const std::size_t n = plan.source.size();
-  const std::size_t nodes = std::min(n,
-    plan.geometry.numberOfNodes > 0 ? std::min(plan.geometry.numberOfNodes, AutomaticNodeLimit)
-                                    : AutomaticNodeLimit);
-  if (!modelIs(nodes))
+  bool built = false;
+  if (Status s = useFixedStepsModel(progress, false, &built); !s)
   {
-    clearStates();
-    if (Status s = buildReadyModel(selectNodesByClustering(plan.source, nodes), progress); !s)
-    {
-      return s;
-    }
+    return s;
+  }
+  if (built)
+  {
     if (Status s = prepareTarget(progress); !s)
     {
       return s;
     }
   }
-  automatic.levels.push_back(nodes);
+  automatic.levels.push_back(plan.nodes0.size());
   if (Status s = computeStates(progress); !s)
   {
     return s;

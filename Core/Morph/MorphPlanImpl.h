@@ -290,6 +290,8 @@ public:
   /// Build (unless it is the current model) and prepare the articulated model; fixedSteps from then on.
   /// built: whether it was built now (then setTarget's forms must be prepared on it).
   Status useArticulatedModel(const ProgressCallback& progress, bool* built = nullptr);
+  /// The same for the articulated model (articulated) or the fixed model's steps on its nodes.
+  Status useFixedStepsModel(const ProgressCallback& progress, bool articulated, bool* built);
   /// The articulated model's path (fixed steps), its level recorded, no estimate.
   Status solveArticulatedModel(const ProgressCallback& progress);
   /// The fixed model's path (AutomaticNodeLimit nodes, the options' steps and iterations), no estimate.
