@@ -9,6 +9,8 @@
 #include <atomic>
 #include <new>
 #include <stdexcept>
+#include <thread>
+#include <vector>
 
 using namespace pointmorph;
 
@@ -46,6 +48,50 @@ TEST(Exceptions, WorkerExceptionReachesTheCaller)
     caught = true;
   }
   EXPECT_TRUE(caught);
+  setThreadCount(0);
+}
+
+// The threads are kept between loops (Parallel.cpp): a loop inside a loop, two loops started at once
+// from two threads, and a loop after one that threw each still run every index exactly once.
+TEST(Exceptions, KeptThreadsServeNestedConcurrentAndLaterLoops)
+{
+  setThreadCount(3);
+  const std::size_t n = 20000;
+  const auto sumOfIndices = [&]() {
+    std::vector<std::atomic<int>> hits(n);
+    parallelFor(n, 100, [&](std::size_t b, std::size_t e) {
+      for (std::size_t i = b; i < e; ++i)
+      {
+        ++hits[i];
+      }
+    });
+    long long wrong = 0;
+    for (const auto& h : hits)
+    {
+      wrong += h.load() != 1 ? 1 : 0;
+    }
+    return wrong;
+  };
+  // nested: each outer range runs a whole inner loop
+  std::atomic<long long> nestedWrong{ 0 };
+  parallelFor(8, 1, [&](std::size_t b, std::size_t e) {
+    for (std::size_t k = b; k < e; ++k)
+    {
+      nestedWrong += sumOfIndices();
+    }
+  });
+  EXPECT_EQ(nestedWrong.load(), 0);
+  // two callers at once: one gets the kept threads, the other fresh ones
+  long long a = -1, b = -1;
+  std::thread other([&] { a = sumOfIndices(); });
+  b = sumOfIndices();
+  other.join();
+  EXPECT_EQ(a, 0);
+  EXPECT_EQ(b, 0);
+  // after a loop that threw, the kept threads serve the next loop
+  EXPECT_THROW(parallelFor(n, 100, [](std::size_t, std::size_t) { throw std::runtime_error("range"); }),
+    std::runtime_error);
+  EXPECT_EQ(sumOfIndices(), 0);
   setThreadCount(0);
 }
 
