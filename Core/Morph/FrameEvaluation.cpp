@@ -257,24 +257,16 @@ Status MorphPlanImpl::interpolatedFrame(double t, Frame& out, const ProgressCall
 RigidMotion MorphPlanImpl::placement(double t, const Frame& out) const
 {
   const std::size_t n = plan.output.size();
-  const auto at = [&](std::size_t j) {
-    return Eigen::Vector3d(out.positions[3 * j], out.positions[3 * j + 1], out.positions[3 * j + 2]);
-  };
+  Points y(n);
+  for (std::size_t j = 0; j < n; ++j)
+  {
+    y[j] = Eigen::Vector3d(out.positions[3 * j], out.positions[3 * j + 1], out.positions[3 * j + 2]);
+  }
   RigidMotion place;
   if (solver.anchors.empty())
   {
     // R(t) = slerp(I, R1, t) about the frame's centroid; centroid moved linearly source -> target.
-    // (weightedCentroid's sums, read off the frame in place.)
-    Eigen::Vector4d sums = Eigen::Vector4d::Zero();
-    for (std::size_t j = 0; j < n; ++j)
-    {
-      const double w = plan.outputWeight.empty() ? 1.0 : plan.outputWeight[j];
-      sums.head<3>() += w * at(j);
-      sums[3] += w;
-    }
-    reduceWith(&distribution.reduce, sums.data(), 4, ReduceOp::Sum);
-    const Eigen::Vector3d cy =
-      sums[3] > 0.0 ? Eigen::Vector3d(sums.head<3>() / sums[3]) : Eigen::Vector3d(sums.head<3>());
+    const Eigen::Vector3d cy = weightedCentroid(y, plan.outputWeight, &distribution.reduce);
     const RigidMotion r = interpolate(path.endAlignment, t);
     place.rotation = r.rotation;
     place.from = cy;
@@ -294,7 +286,7 @@ RigidMotion MorphPlanImpl::placement(double t, const Frame& out) const
       {
         a0.push_back(plan.source[p]);
         aT.push_back(target.points[p]);
-        ay.push_back(at(j));
+        ay.push_back(y[j]);
         w.push_back(counts(j) ? 1.0 : 0.0);
       }
     }
@@ -619,26 +611,15 @@ Status MorphPlanImpl::computeFineCorrections(const ProgressCallback& progress)
 // Displacement, area-weighted totals and the finiteness check of a frame.
 Status MorphPlanImpl::finishFrame(Frame& out) const
 {
-  // One pass over the points and one over the energies (four scans and two loops before: 0.07 ms of a
-  // 12000-point frame).
   const std::size_t n = plan.output.size();
   out.displacement.resize(3 * n);
-  const bool normalsAlongside = out.normals.size() == out.positions.size();
-  bool finite = true;
   for (std::size_t j = 0; j < n; ++j)
   {
     const Eigen::Vector3d& p = plan.source[plan.outputPoint(j)];
     for (int c = 0; c < 3; ++c)
     {
-      const double x = out.positions[3 * j + c];
-      out.displacement[3 * j + c] = x - p[c];
-      finite = finite && std::isfinite(x) && (!normalsAlongside || std::isfinite(out.normals[3 * j + c]));
+      out.displacement[3 * j + c] = out.positions[3 * j + c] - p[c];
     }
-  }
-  if (!normalsAlongside)
-  {
-    finite = finite &&
-      std::all_of(out.normals.begin(), out.normals.end(), [](double d) { return std::isfinite(d); });
   }
   // Totals over every point (each counted by one process), and whether every process's frame is finite.
   double sums[5] = { 0.0, 0.0, 0.0, 0.0, 0.0 }; // stretching, bending, residual, area, not finite
@@ -649,9 +630,14 @@ Status MorphPlanImpl::finishFrame(Frame& out) const
     sums[1] += w * out.bendingEnergy[j];
     sums[2] += w * out.residualEnergy[j];
     sums[3] += w;
-    finite = finite && std::isfinite(out.stretchingEnergy[j]) && std::isfinite(out.bendingEnergy[j]);
   }
-  sums[4] = !finite || !std::isfinite(sums[2]) ? 1.0 : 0.0;
+  const auto finite = [](const std::vector<double>& v) {
+    return std::all_of(v.begin(), v.end(), [](double d) { return std::isfinite(d); });
+  };
+  sums[4] = !finite(out.positions) || !finite(out.normals) || !finite(out.stretchingEnergy) ||
+      !finite(out.bendingEnergy) || !std::isfinite(sums[2])
+    ? 1.0
+    : 0.0;
   reduce(sums, 5, ReduceOp::Sum);
   out.totalStretchingEnergy = sums[0];
   out.totalBendingEnergy = sums[1];
