@@ -105,6 +105,12 @@ double LogFloor(const double range[2])
   return range[1] > 0.0 ? 1e-6 * range[1] : std::numeric_limits<double>::min();
 }
 
+double FlooredLog10(double e, double floor)
+{
+  constexpr double Log10OfE = 0.43429448190325182765;
+  return std::log(std::max(e, floor)) * Log10OfE;
+}
+
 vtkSmartPointer<vtkDoubleArray> LogArray(
   const char* name, const std::vector<double>& values, double floor, double extremes[2])
 {
@@ -113,9 +119,7 @@ vtkSmartPointer<vtkDoubleArray> LogArray(
   array->SetNumberOfTuples(static_cast<vtkIdType>(values.size()));
   double* logs = array->GetPointer(0);
   // Over Core's threads, each range with its own extremes (minimum and maximum do not depend on the
-  // order): the logarithms were a fifth of a new 12000-point frame. ln(x) / ln(10), not log10(x): half
-  // the time in glibc (3.0 against 5.9 ns), within an ulp or two of it.
-  constexpr double Log10OfE = 0.43429448190325182765;
+  // order): the logarithms were a fifth of a new 12000-point frame.
   const int workers = std::max(1, std::min(pointmorph::threadCount(), int(values.size() / 4096)));
   std::vector<double> lows(std::size_t(workers), std::numeric_limits<double>::infinity());
   std::vector<double> highs(std::size_t(workers), -std::numeric_limits<double>::infinity());
@@ -126,7 +130,7 @@ vtkSmartPointer<vtkDoubleArray> LogArray(
     for (std::size_t i = b; i < e; ++i)
     {
       const double v = values[i];
-      logs[i] = std::log(std::max(v, floor)) * Log10OfE;
+      logs[i] = FlooredLog10(v, floor);
       if (std::isfinite(v))
       {
         lo = std::min(lo, v);

@@ -46,6 +46,13 @@
 
 using namespace pointmorph::filters;
 
+namespace
+{
+// Tolerance as it comes (vtkPointMorphFilter.h, Plugin/PointMorph.xml): the messages about Tolerance
+// speak only where a user set another.
+constexpr double DefaultTolerance = 1e-3;
+} // namespace
+
 vtkStandardNewMacro(vtkPointMorphFilter);
 
 //------------------------------------------------------------------------------
@@ -422,7 +429,7 @@ bool vtkPointMorphFilter::PhysicalFrame(
     // The automatic model says where it cannot meet Tolerance (once per change, as every message).
     const pointmorph::PlanStatistics& stats = this->Internals->Plan->statistics();
     const double estimate = frame.diagnostics.estimatedError;
-    if ((stats.articulatedModel || stats.fixedModel) && this->Tolerance != 1e-3)
+    if ((stats.articulatedModel || stats.fixedModel) && this->Tolerance != DefaultTolerance)
     {
       // Said where a Tolerance was asked for. At the default (the automatic model as it comes) an
       // articulated pose simply gets its model, as faithful as the fixed 2048 (Benchmarks/REPORT.md):
@@ -532,7 +539,7 @@ bool vtkPointMorphFilter::UpdateSolverOptions(vtkPointSet* source)
   }
   solver.incrementalSteps = this->IncrementalSteps;
   solver.tolerance = this->NumberOfNodes == 0 ? this->Tolerance : 0.0; // steps by need: the automatic model
-  if (this->NumberOfNodes > 0 && this->Tolerance != 1e-3)
+  if (this->NumberOfNodes > 0 && this->Tolerance != DefaultTolerance)
   {
     vtkPointMorphSay(false,
       "Tolerance " << this->Tolerance << " has no effect with NumberOfNodes = " << this->NumberOfNodes

@@ -171,23 +171,22 @@ void vtkPointMorphFilter::FillOutput(vtkPointSet* source, double t, pointmorph::
     {
       continue;
     }
+    // The log array's extremes are the values' through the monotone FlooredLog10, as its values are.
+    double extremes[2];
     if (e.pathRange)
     {
-      // The log array's extremes are the values', through the monotone log10(max(e, floor)).
       const double floor = LogFloor(e.pathRange);
-      double extremes[2];
       auto logArray = LogArray((std::string("Log") + e.name).c_str(), *e.values, floor, extremes);
-      const double logExtremes[2] = { std::log10(std::max(extremes[0], floor)),
-        std::log10(std::max(extremes[1], floor)) };
+      const double logExtremes[2] = { FlooredLog10(extremes[0], floor), FlooredLog10(extremes[1], floor) };
       ReportPathRange(logArray, std::log10(std::max(e.pathRange[0], floor)),
         std::log10(std::max(e.pathRange[1], floor)), extremes[0] <= extremes[1] ? logExtremes : extremes);
       outPD->AddArray(logArray);
-      auto array = MoveToArray(e.name, 1, std::move(*e.values));
-      ReportPathRange(array, e.pathRange[0], e.pathRange[1], extremes);
-      outPD->AddArray(array);
-      continue;
     }
     auto array = MoveToArray(e.name, 1, std::move(*e.values));
+    if (e.pathRange)
+    {
+      ReportPathRange(array, e.pathRange[0], e.pathRange[1], extremes);
+    }
     outPD->AddArray(array);
   }
 

@@ -256,9 +256,10 @@ public:
     return solver.tolerance > 0.0 && solver.update != UpdateRule::NaiveIncrement && !target.rigid &&
       !automatic.fixedSteps;
   }
+  /// The automatic model's articulated path (fixed steps of its own count, iterations and neighbours).
+  bool articulatedPath() const { return automatic.fixedSteps && !automatic.fixedModel; }
   /// The fixed continuation's steps and Gauss-Newton iterations per step: the SolverOptions', or the
   /// articulated model's (ModelControl.cpp).
-  bool articulatedPath() const { return automatic.fixedSteps && !automatic.fixedModel; }
   int fixedStepCount() const
   {
     return articulatedPath() ? automatic.articulatedSteps : solver.incrementalSteps;
