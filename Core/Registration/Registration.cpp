@@ -2,6 +2,8 @@
 // non-rigid registration) and the measures of the result (distance to the target, coverage).
 #include "Registration/RegistrationImpl.h"
 
+#include "Geometry/RigidPlacement.h"
+
 #include "Numerics/Parallel.h"
 
 #include <Eigen/Dense>
@@ -327,26 +329,11 @@ Status secondPass(const Trial& trial, const Points& source, const TargetSurface&
   {
     // Poses of one shape keep their area (ICP's scale shrank cat-reference into cat-01 to 0.63).
     const double k = std::sqrt(sampledArea(target.points) / std::max(sampledArea(placed), 1e-300));
-    Eigen::Vector3d cp = Eigen::Vector3d::Zero(), cf = Eigen::Vector3d::Zero();
+    const RigidMotion fit = kabsch(placed, first); // the first pass's turn of the placed source
+    const Eigen::Matrix3d& R = fit.rotation;
     for (std::size_t i = 0; i < placed.size(); ++i)
     {
-      cp += placed[i];
-      cf += first[i];
-    }
-    cp /= double(placed.size());
-    cf /= double(placed.size());
-    Eigen::Matrix3d H = Eigen::Matrix3d::Zero();
-    for (std::size_t i = 0; i < placed.size(); ++i)
-    {
-      H += (placed[i] - cp) * (first[i] - cf).transpose();
-    }
-    const Eigen::JacobiSVD<Eigen::Matrix3d> svd(H, Eigen::ComputeFullU | Eigen::ComputeFullV);
-    Eigen::Matrix3d D = Eigen::Matrix3d::Identity();
-    D(2, 2) = (svd.matrixV() * svd.matrixU().transpose()).determinant() < 0.0 ? -1.0 : 1.0;
-    const Eigen::Matrix3d R = svd.matrixV() * D * svd.matrixU().transpose();
-    for (std::size_t i = 0; i < placed.size(); ++i)
-    {
-      rest[i] = k * (R * (placed[i] - cp)) + cf;
+      rest[i] = k * (R * (placed[i] - fit.from)) + fit.to;
     }
     for (Eigen::Vector3d& nrm : restNormals)
     {
