@@ -226,7 +226,10 @@ Status FineLevel::build(const Points& source, const Points& target, const std::v
     // What the neighbourhood's stretch does not explain (its bending, mostly), blended linearly.
     QI[k] = R1[i].transpose() * e1 - S[i] * e0;
     QJ[k] = R1[j].transpose() * e1 - S[j] * e0;
-    Weight[k] = 1.0 / e0.squaredNorm();
+    // 1 / (|e0| |e1|): the relative change of the edge, measured alike from both inputs. 1 / |e0|^2 weighs
+    // the path by the source's lengths alone, and an edge that the pose stretches then counts for more
+    // the nearer the frame is to the target (FineLevel.h: the measured difference).
+    Weight[k] = Length1[k] > 0.0 ? 1.0 / (Length0[k] * Length1[k]) : 1.0 / e0.squaredNorm();
   }
   std::vector<double> sorted = Weight;
   double median = 1.0;

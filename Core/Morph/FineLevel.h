@@ -67,9 +67,12 @@ Eigen::Matrix3d polarRotation(const Eigen::Matrix3d& M);
  *   sum over edges w_ij |x_j - x_i - d_ij|^2 + lambda sum_i |x_i - y_i|^2,
  *
  * d_ij the direction of R_i q_ij^(i) + R_j q_ij^(j) with the length (1 - t) l0 + t l1,
- * with w_ij = k_ij / |e0|^2 (every edge counts by its relative change, k_ij the mean of its ends' membrane
- * stiffness E h, relative) and lambda = FineAnchorWeight x the
- * median w. The matrix (the graph Laplacian plus lambda I) depends on the source only: factorised once.
+ * with w_ij = k_ij / (|e0| |e1|) (every edge counts by its relative change, measured alike from both inputs;
+ * k_ij the mean of its ends' membrane stiffness E h, relative) and lambda = FineAnchorWeight x the
+ * median w. The matrix (the graph Laplacian plus lambda I) depends on the two inputs only: factorised once
+ * per target. Weights 1 / |e0|^2, from the source alone, bent 1.00-1.07x as far from the interpolated
+ * dihedral angles (cat-05 1.13x ARAP-c's against 1.07x), and refactorised at each t with 1 / l(t)^2 they
+ * gain nothing more (Benchmarks/FIDELITY.md, "Symmetric edge weights").
  *
  * The lengths are linear in t, as in ARAP, not those of the linearly interpolated metric the shell's
  * energy uses, sqrt((1 - t) l0^2 + t l1^2). Measured against ARAP-c (rotation fits about each point) (edge /
