@@ -49,7 +49,9 @@ struct GeometryOptions
   /// numberOfNodes, or (numberOfNodes = 0) until every need is below needStop x the point count.
   double needFloor = 1.0;
   double needStop = 5e-3;
-  int neighborhoodSize = 24; ///< K nearest nodes per surfel (the quadratic basis needs >= 6, at most 256)
+  /// K nearest nodes per surfel (the quadratic basis needs >= 6, at most 256); raised where the nodes are
+  /// nearly the points, so that a support holds at least 40 points (ShellModel::supportNeighbours).
+  int neighborhoodSize = 24;
   /// With NodePlacement::Automatic: measure the scene at setTarget and give an articulated one the
   /// articulated model at once (ModelControl.cpp). false: always the node loop first (where its steps
   /// stall it still takes the articulated model); for comparisons and tests.

@@ -276,7 +276,7 @@ public:
   bool modelIs(std::size_t nodes) const
   {
     return !plan.surfels.empty() && plan.nodes0.size() == nodes &&
-      stats.neighbors == std::min<int>(modelNeighbours(), int(nodes));
+      stats.neighbors == supportNeighbours(modelNeighbours(), nodes, plan.source.size());
   }
   Status computeAdaptiveStates(const ProgressCallback& progress);
   Status estimateSegmentError(const StepState& a, const StepState& b, double ta, double tb, double& error);

@@ -227,6 +227,10 @@ public:
   /// The model on plan.geometry.numberOfNodes nodes by shape (0: every point up to AutomaticNodeLimit),
   /// with at most `neighbours` nearest nodes per surfel.
   Status buildByShape(int neighbours, const ProgressCallback& progress);
+  /// K, the nearest nodes per surfel of a model of `nodes` nodes on `points` points: `neighbours`, raised
+  /// where the nodes are dense so that a support holds at least SupportPoints points (ShellSetup.cpp says
+  /// why), at most points / SupportShare and at most `nodes`.
+  static int supportNeighbours(int neighbours, std::size_t nodes, std::size_t points);
   /// The model on given nodes: neighbourhoods, charts, shape functions, source forms, quadrature, pattern.
   Status buildModel(std::vector<std::size_t> nodes, int neighbours, const ProgressCallback& progress);
   bool modelBuilt() const { return !plan.surfels.empty(); }

@@ -7,8 +7,10 @@
 
 #include "Geometry/Neighborhoods.h"
 #include "Geometry/NodeSampling.h"
+#include "Shell/ShellEnergy.h" // MaxKernelNeighbors
 #include "Numerics/Parallel.h"
 
+#include <algorithm>
 #include <cmath>
 #include <numeric>
 #include <string>
@@ -91,6 +93,27 @@ std::vector<std::uint32_t> ShellModel::storeSurfels(const std::vector<std::size_
   return surfelOf;
 }
 
+// K nearest nodes span about K points / nodes points. As the nodes near the points the supports shrink to
+// K points, and on an uneven sampling the approximant then follows the points' own roughness: cat-05 with
+// every point a node (7207, K = 24) bent 1.20x as far from the interpolated dihedral angles as with 2048
+// nodes (K = 24 nodes span some 84 points there), and changed edges 1.20x and areas 1.14x as much; with
+// K = 40 1.02x, 1.02x and 1.02x, with K = 48 the same, at 4096 nodes K = 32 (56 points) 1.01x / 1.00x /
+// 1.00x against K = 24 (42 points) 1.02x / 1.02x / 1.01x (Benchmarks/FIDELITY.md, node study). So a support
+// holds at least SupportPoints points. At most points / SupportShare: a small input keeps supports that
+// are a small part of its surface (its charts must stay local).
+int ShellModel::supportNeighbours(int neighbours, std::size_t nodes, std::size_t points)
+{
+  constexpr double SupportPoints = 40.0;
+  constexpr std::size_t SupportShare = 16;
+  int K = neighbours;
+  if (points > 0 && nodes > 0)
+  {
+    const int dense = int(std::ceil(SupportPoints * double(nodes) / double(points)));
+    K = std::max(K, std::min(dense, int(std::min<std::size_t>(points / SupportShare, MaxKernelNeighbors))));
+  }
+  return std::min<int>(K, int(nodes));
+}
+
 // The model on given nodes: neighbourhoods, charts, shape functions, source forms, quadrature, pattern.
 Status ShellModel::buildModel(
   std::vector<std::size_t> nodes, int neighbours, const ProgressCallback& progress)
@@ -103,7 +126,7 @@ Status ShellModel::buildModel(
     plan.nodes0[i] = plan.source[plan.nodeIndex[i]];
   }
   stats.nodes = plan.nodes0.size();
-  const int K = std::min<int>(neighbours, int(plan.nodes0.size()));
+  const int K = supportNeighbours(neighbours, plan.nodes0.size(), n);
   stats.neighbors = K;
   if (!report(progress, 0.05, "neighbourhoods"))
   {

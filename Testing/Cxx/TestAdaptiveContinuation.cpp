@@ -513,7 +513,7 @@ TEST(AdaptiveContinuation, AutomaticModelTakesTheFixedModelWhereStepsStallWithou
   EXPECT_TRUE(s.fixedModel);
   EXPECT_FALSE(s.articulatedModel);
   EXPECT_EQ(s.continuationSteps, options.incrementalSteps);
-  EXPECT_EQ(s.neighbors, GeometryOptions().neighborhoodSize);
+  EXPECT_EQ(s.neighbors, 40); // every point a node: K raised so that a support holds 40 points
 }
 
 // The partial bend (the benchmark strip: its last quarter bends by 180 degrees) with the filter's

@@ -52,3 +52,38 @@ TEST(MorphRealPair, HorseReferenceToPose01)
   EXPECT_LT(ours, 0.02);
   EXPECT_GT(theirs, 5 * ours);
 }
+
+// More nodes must not make the in-between worse: with every point a node the supports would shrink to K
+// points, and on the cat's uneven sampling the approximant followed the points' own roughness (the mean
+// edge-length deviation at t = 0.5 was 1.15x the 2048 nodes', 0.00690 against 0.00601); a support now holds
+// at least 40 points (measured 1.02x, 0.00613).
+TEST(MorphRealPair, CatEveryPointANodeNoWorseThan2048Nodes)
+{
+  shapes::Mesh src, tgt;
+  POINTMORPH_REQUIRE_DATA(shapes::readObj(shapes::dataPath("cat/cat-reference.obj"), src) &&
+      shapes::readObj(shapes::dataPath("cat/cat-05.obj"), tgt),
+    "cat/cat-reference.obj and cat/cat-05.obj");
+  ASSERT_EQ(src.points.size(), tgt.points.size());
+  double deviation[2] = { 0.0, 0.0 };
+  int neighbours[2] = { 0, 0 };
+  const std::size_t counts[2] = { 2048, src.points.size() / 3 };
+  for (int k = 0; k < 2; ++k)
+  {
+    GeometryOptions geometry;
+    geometry.numberOfNodes = counts[k];
+    Status st;
+    auto plan = MorphPlan::build(src.points, geometry, st);
+    ASSERT_TRUE(st.ok()) << st.message;
+    ASSERT_TRUE(plan->setTarget(tgt.points).ok());
+    Frame mid;
+    ASSERT_TRUE(plan->frame(0.5, mid).ok());
+    deviation[k] = shapes::edgeLengthDeviation(mid.positions, src.points, tgt.points, 0.5, src.edges);
+    neighbours[k] = plan->statistics().neighbors;
+    EXPECT_EQ(plan->statistics().nodes, counts[k]);
+  }
+  std::printf("cat-05: mean edge deviation at t=0.5 with 2048 nodes (K %d) %.5f, every point (K %d) %.5f\n",
+    neighbours[0], deviation[0], neighbours[1], deviation[1]);
+  EXPECT_EQ(neighbours[0], GeometryOptions().neighborhoodSize);
+  EXPECT_EQ(neighbours[1], 40); // 40 points a support
+  EXPECT_LT(deviation[1], 1.04 * deviation[0]);
+}
