@@ -14,3 +14,7 @@ if (TARGET PointMorphTestShapes)
   target_link_libraries(CorrespondenceBench PRIVATE PointMorphCore PointMorphTestShapes)
   target_compile_options(CorrespondenceBench PRIVATE -Wall -Wextra)
 endif ()
+# The fine level alone on given frames: Benchmarks/fine_level_floor.py.
+add_executable(FineLevelBench FineLevelBench.cpp)
+target_link_libraries(FineLevelBench PRIVATE PointMorphCore)
+target_compile_options(FineLevelBench PRIVATE -Wall -Wextra)

@@ -278,7 +278,8 @@
           long_help="Number K of nearest nodes in each point's neighbourhood for the moving least squares approximation; 20 to 30 is typical, at least 6.">
           Number K of nearest nodes in each point's moving least squares neighbourhood (default
           24, in [3, 256]). Smaller is faster but noisier; the quadratic basis needs at least 6,
-          the linear one 3, and the Input at least K + 1 points.
+          the linear one 3, and the Input at least K + 1 points. Where the nodes are nearly all the
+          points, K is raised so that a neighbourhood spans at least 40 points.
         </Documentation>
         <Hints>
           <!-- only the Physical method (0) uses it: hidden with Method Linear -->
