@@ -463,6 +463,19 @@ Status MorphPlanImpl::refineFrame(double t, Frame& out, const ProgressCallback& 
     // The interpolated correction's own error, as the path's: its segment's at the midpoint.
     out.diagnostics.estimatedError += path.fineSegmentError[std::size_t(w.k)] / stats.diagonal;
   }
+  if (path.refinedSegmentError.size() == path.segmentError.size() && !path.segmentError.empty())
+  {
+    // The path's part measured on the frames a user gets rather than on the shell's: the fine level's
+    // edges and kinematic turns take out much of the shell path's interpolation error.
+    const int segments = int(path.segmentError.size());
+    const int k = std::min(segments - 1,
+      std::max(0, int(std::upper_bound(path.times.begin(), path.times.end(), t) - path.times.begin()) - 1));
+    if (t > path.times[std::size_t(k)])
+    {
+      out.diagnostics.estimatedError +=
+        (path.refinedSegmentError[std::size_t(k)] - path.segmentError[std::size_t(k)]) / stats.diagonal;
+    }
+  }
   return Status::success();
 }
 
@@ -604,7 +617,58 @@ Status MorphPlanImpl::computeFineCorrections(const ProgressCallback& progress)
       segmentError[std::size_t(k)] = worst;
     }
     path.fineSegmentError = std::move(segmentError);
+    if (Status s = measureRefinedSegments(progress); !s)
+    {
+      path.fineCorrection.clear();
+      return s;
+    }
   }
+  return Status::success();
+}
+
+// Per continuation segment, the frame a user gets at the midpoint (the interpolated path plus the
+// interpolated correction) against the converged midpoint (path.midStates) refined exactly, after the
+// rigid motion that best fits the one onto the other (the placement follows the refinement).
+Status MorphPlanImpl::measureRefinedSegments(const ProgressCallback& progress)
+{
+  path.refinedSegmentError.clear();
+  const std::size_t segments = path.segmentError.size();
+  if (path.midStates.size() != segments || path.times.size() != segments + 1)
+  {
+    return Status::success(); // no midpoints kept: the shell's segment errors stand
+  }
+  std::vector<double> errors(segments, 0.0);
+  for (std::size_t k = 0; k < segments; ++k)
+  {
+    if (!reportFine(progress, 1.0))
+    {
+      return Status::cancelled();
+    }
+    const double tm = 0.5 * (path.times[k] + path.times[k + 1]);
+    Frame shown, converged;
+    if (Status s = interpolatedFrame(tm, shown, {}); !s)
+    {
+      return s;
+    }
+    Points a, b;
+    gatherFrame(shown, a);
+    const CorrectionWeights w = correctionWeights(tm);
+    for (std::size_t p = 0; p < a.size(); ++p)
+    {
+      a[p] += correctionAt(w, p);
+    }
+    evaluateFrame(path.midStates[k], tm, converged);
+    gatherFrame(converged, b);
+    path.fine.refine(tm, b, placementTurn(tm, converged));
+    const RigidMotion fit = kabsch(a, b);
+    double worst = 0.0;
+    for (std::size_t p = 0; p < a.size(); ++p)
+    {
+      worst = std::max(worst, (fit.apply(a[p]) - b[p]).norm());
+    }
+    errors[k] = worst;
+  }
+  path.refinedSegmentError = std::move(errors);
   return Status::success();
 }
 

@@ -111,6 +111,9 @@ struct PathData
   std::vector<double> times;        // t of each state (k / N for the fixed continuation)
   std::vector<double> segmentError; // with a tolerance: estimated interpolation error of each segment
   std::vector<double> stateError;   // with a tolerance: the last Gauss-Newton update of each state
+  // With a tolerance, per segment: the nodes at its midpoint after the Gauss-Newton update from the
+  // interpolation there (segmentError's size), so that the refined frames' error can be measured too.
+  std::vector<std::vector<Eigen::Vector3d>> midStates;
   // Frame cache: per cached state k, per surfel, the jets of x_k and of v_k (2 x 18 doubles). A frame
   // between t_k and t_k+1 combines four jets with the Hermite weights instead of summing K neighbours.
   std::vector<std::vector<ApproximantJet>> stateJets;
@@ -126,6 +129,10 @@ struct PathData
   // With steps by need, per segment: the interpolated correction's largest distance at the midpoint from
   // the exact refinement there (part of EstimatedError).
   std::vector<double> fineSegmentError;
+  // With steps by need, per continuation segment: the frame a user gets at its midpoint (the interpolated
+  // path refined by the interpolated correction) against the refined converged midpoint, as shapes (after
+  // the rigid motion that best fits one onto the other). EstimatedError's path part where it is known.
+  std::vector<double> refinedSegmentError;
 };
 
 /// The frames' normals, set by orient() from the caller's directions (setReferenceNormals) whenever the
@@ -279,7 +286,10 @@ public:
       stats.neighbors == supportNeighbours(modelNeighbours(), nodes, plan.source.size());
   }
   Status computeAdaptiveStates(const ProgressCallback& progress);
-  Status estimateSegmentError(const StepState& a, const StepState& b, double ta, double tb, double& error);
+  /// The segment's interpolation error: the Gauss-Newton update at its midpoint from the cubic Hermite
+  /// interpolation there; `mid` gets the updated midpoint nodes.
+  Status estimateSegmentError(const StepState& a, const StepState& b, double ta, double tb, double& error,
+    std::vector<Eigen::Vector3d>& mid);
   // ModelControl.cpp
   /// The automatic model's first node count (build(): nodes by shape, so that setTarget can run).
   std::size_t firstAutomaticNodes() const;
@@ -307,9 +317,11 @@ public:
     path.times.clear();
     path.segmentError.clear();
     path.stateError.clear();
+    path.midStates.clear();
     path.stateJets.clear();
     path.fineCorrection.clear();
     path.fineSegmentError.clear();
+    path.refinedSegmentError.clear();
     path.fineTimes.clear();
     stats.frameCacheBytes = 0;
     stats.endpointError = 0;
@@ -343,6 +355,8 @@ public:
   Status buildFineLevel(const ProgressCallback& progress);
   Status refineExactly(double t, Frame& out, const ProgressCallback& progress);
   Status exactCorrection(double t, std::vector<Eigen::Vector3d>& correction);
+  /// path.refinedSegmentError from path.midStates (FrameEvaluation.cpp).
+  Status measureRefinedSegments(const ProgressCallback& progress);
   /// The Hermite interpolation of the states' corrections at t: its segment, weights and tangents' ends.
   struct CorrectionWeights
   {

@@ -23,16 +23,16 @@ constexpr double MinAdaptiveStep = 1e-4;
 // value x_h = (x_a + x_b) / 2 + (tb - ta) (v_a - v_b) / 8 (largest node update). It needs its own
 // factorisation: a factor from a or b, rotated against x_h by up to the segment's turn, mixes the
 // membrane and bending modes (alpha / beta ~ 1e5) and overestimated the bar's error 70-4000x.
-Status MorphPlanImpl::estimateSegmentError(
-  const StepState& a, const StepState& b, double ta, double tb, double& error)
+Status MorphPlanImpl::estimateSegmentError(const StepState& a, const StepState& b, double ta, double tb,
+  double& error, std::vector<Eigen::Vector3d>& mid)
 {
   const double h = tb - ta, tm = 0.5 * (ta + tb);
-  std::vector<Eigen::Vector3d> xh(a.x.size());
-  for (std::size_t I = 0; I < xh.size(); ++I)
+  mid.resize(a.x.size());
+  for (std::size_t I = 0; I < mid.size(); ++I)
   {
-    xh[I] = 0.5 * (a.x[I] + b.x[I]) + 0.125 * h * (a.v[I] - b.v[I]);
+    mid[I] = 0.5 * (a.x[I] + b.x[I]) + 0.125 * h * (a.v[I] - b.v[I]);
   }
-  return gaussNewtonStep(xh, tm, ta, false, nullptr, nullptr, &error);
+  return gaussNewtonStep(mid, tm, ta, false, nullptr, nullptr, &error);
 }
 
 // Steps by need (SolverOptions::tolerance > 0). From the last accepted state at t, try t + dt: iterate
@@ -52,6 +52,7 @@ Status MorphPlanImpl::computeAdaptiveStates(const ProgressCallback& progress)
   path.states[0].x = plan.nodes0;
   path.times.assign(1, 0.0);
   path.segmentError.clear();
+  path.midStates.clear();
   path.stateError.assign(1, 0.0);
   stats.continuationSteps = 0;
   stats.rejectedSteps = 0;
@@ -92,6 +93,7 @@ Status MorphPlanImpl::computeAdaptiveStates(const ProgressCallback& progress)
     StepState next;
     next.x = seeded ? automatic.seedStates[seed] : from.x;
     double step = std::numeric_limits<double>::infinity(), error = 0.0;
+    std::vector<Eigen::Vector3d> mid;
     bool accepted = false;
     std::shared_ptr<const Factorization> factor;
     bool landed = false;
@@ -134,7 +136,7 @@ Status MorphPlanImpl::computeAdaptiveStates(const ProgressCallback& progress)
           return st;
         }
         factor.reset();
-        if (Status st = estimateSegmentError(from, next, t, tn, error); !st)
+        if (Status st = estimateSegmentError(from, next, t, tn, error, mid); !st)
         {
           if (st.code == Status::Code::Cancelled)
           {
@@ -177,6 +179,7 @@ Status MorphPlanImpl::computeAdaptiveStates(const ProgressCallback& progress)
     path.times.push_back(tn);
     path.segmentError.push_back(error);
     path.stateError.push_back(step);
+    path.midStates.push_back(std::move(mid));
     ++stats.continuationSteps;
     seed += seeded ? 1 : 0;
     dt *= error > 0.0 ? std::max(1.0, std::min(2.0, 0.9 * std::pow(tol / error, 0.25))) : 2.0;

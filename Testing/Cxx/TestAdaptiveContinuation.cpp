@@ -543,6 +543,7 @@ TEST(AdaptiveContinuation, PartialBendAtTheDefaultEstimatesWithinTheTolerance)
       shapes::bendBarEnd(strip.source.points, strip.barBendStart, t * strip.barCurvature);
     const double d = shapes::maxAfterAlignment(f.positions, exact) / diag;
     EXPECT_GE(f.diagnostics.estimatedError, d) << "t = " << t;
+    EXPECT_LE(f.diagnostics.estimatedError, 6.0 * d) << "t = " << t;
     worst = std::max(worst, d);
     largest = std::max(largest, f.diagnostics.estimatedError);
   }
@@ -550,4 +551,40 @@ TEST(AdaptiveContinuation, PartialBendAtTheDefaultEstimatesWithinTheTolerance)
     plan->statistics().nodes, worst, largest);
   EXPECT_LE(worst, options.tolerance);
   EXPECT_LE(largest, options.tolerance);
+}
+
+// The bar bent by 180 degrees at Tolerance 1e-3 (two continuation steps on 256 nodes): the path's part of
+// EstimatedError is measured on the frames a user gets (the interpolated path refined by the interpolated
+// correction, against the converged midpoint refined), not on the shell's, whose interpolation error the
+// fine level mostly takes out. Measured: estimates 1.1-6.0x the distance to the exact arcs (with the
+// shell's segment errors 2.8-32x, 4.1e-4 where the frames are 3.4e-5 off at most).
+TEST(AdaptiveContinuation, BarEstimateMeasuredOnTheRefinedFrames)
+{
+  const shapes::MorphCase bar = shapes::barCase();
+  GeometryOptions geometry;
+  geometry.placement = NodePlacement::Automatic;
+  SolverOptions options;
+  options.tolerance = 1e-3;
+  Status st;
+  auto plan = MorphPlan::build(bar.source.points, geometry, st);
+  ASSERT_TRUE(plan) << st.message;
+  ASSERT_TRUE(plan->setSolverOptions(options) && plan->setTarget(bar.target));
+  const double diag = shapes::diagonal(bar.source.points);
+  double worst = 0.0, largest = 0.0;
+  for (int i = 0; i < 10; ++i)
+  {
+    const double t = 0.05 + 0.1 * i;
+    Frame f;
+    ASSERT_TRUE(plan->frame(t, f));
+    const double d =
+      shapes::maxAfterAlignment(f.positions, shapes::bendBar(bar.source.points, t * bar.barCurvature)) / diag;
+    EXPECT_GE(f.diagnostics.estimatedError, d) << "t = " << t;
+    EXPECT_LE(f.diagnostics.estimatedError, 10.0 * d) << "t = " << t;
+    worst = std::max(worst, d);
+    largest = std::max(largest, f.diagnostics.estimatedError);
+  }
+  std::printf("bar at Tolerance 1e-3: %zu nodes, %d steps, worst distance to the arcs %.2e, largest "
+              "estimate %.2e\n",
+    plan->statistics().nodes, plan->statistics().continuationSteps, worst, largest);
+  EXPECT_LE(largest, 2e-4); // the shell's segment errors alone were 4.1e-4
 }
