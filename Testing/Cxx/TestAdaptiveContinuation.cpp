@@ -13,6 +13,7 @@
 #include <cstdio>
 #include <memory>
 #include <string>
+#include <vector>
 
 using namespace pointmorph;
 
@@ -128,6 +129,45 @@ PathCheck checkPath(double angle, double tolerance, bool automatic = false, doub
     angle, tolerance, automatic ? " (automatic model)" : "", c.nodes, c.steps,
     plan->statistics().rejectedSteps, c.factorizations, c.worstError, c.estimateAtWorst, c.endpoint);
   return c;
+}
+
+// The automatic model at `tolerance` on a case with exact frames: at t = 0.05, 0.15, .., 0.95 each frame's
+// EstimatedError and its distance to exactAt(t) (largest point distance after alignment, of the diagonal).
+struct EstimatesAlongThePath
+{
+  std::vector<double> estimate, distance;
+  std::size_t nodes = 0;
+  int steps = 0;
+};
+template <class ExactAt>
+EstimatesAlongThePath estimatesAlongThePath(
+  const shapes::MorphCase& c, double tolerance, const ExactAt& exactAt)
+{
+  EstimatesAlongThePath r;
+  GeometryOptions geometry;
+  geometry.placement = NodePlacement::Automatic;
+  SolverOptions options;
+  options.tolerance = tolerance;
+  Status st;
+  auto plan = MorphPlan::build(c.source.points, geometry, st);
+  EXPECT_TRUE(plan) << st.message;
+  if (!plan || !plan->setSolverOptions(options) || !plan->setTarget(c.target))
+  {
+    ADD_FAILURE() << "the plan did not take its options and target";
+    return r;
+  }
+  const double diag = shapes::diagonal(c.source.points);
+  for (int i = 0; i < 10; ++i)
+  {
+    const double t = 0.05 + 0.1 * i;
+    Frame f;
+    EXPECT_TRUE(plan->frame(t, f));
+    r.estimate.push_back(f.diagnostics.estimatedError);
+    r.distance.push_back(shapes::maxAfterAlignment(f.positions, exactAt(t)) / diag);
+  }
+  r.nodes = plan->statistics().nodes;
+  r.steps = plan->statistics().continuationSteps;
+  return r;
 }
 } // namespace
 
@@ -524,33 +564,21 @@ TEST(AdaptiveContinuation, AutomaticModelTakesTheFixedModelWhereStepsStallWithou
 TEST(AdaptiveContinuation, PartialBendAtTheDefaultEstimatesWithinTheTolerance)
 {
   const shapes::MorphCase strip = shapes::partialBendCase();
-  GeometryOptions geometry;
-  geometry.placement = NodePlacement::Automatic;
-  SolverOptions options;
-  options.tolerance = 1e-3;
-  Status st;
-  auto plan = MorphPlan::build(strip.source.points, geometry, st);
-  ASSERT_TRUE(plan) << st.message;
-  ASSERT_TRUE(plan->setSolverOptions(options) && plan->setTarget(strip.target));
-  const double diag = shapes::diagonal(strip.source.points);
-  double worst = 0.0, largest = 0.0;
-  for (int i = 0; i < 10; ++i)
+  const double tolerance = 1e-3;
+  const EstimatesAlongThePath r = estimatesAlongThePath(strip, tolerance, [&](double t) {
+    return shapes::bendBarEnd(strip.source.points, strip.barBendStart, t * strip.barCurvature);
+  });
+  for (std::size_t i = 0; i < r.estimate.size(); ++i)
   {
-    const double t = 0.05 + 0.1 * i;
-    Frame f;
-    ASSERT_TRUE(plan->frame(t, f));
-    const shapes::Points exact =
-      shapes::bendBarEnd(strip.source.points, strip.barBendStart, t * strip.barCurvature);
-    const double d = shapes::maxAfterAlignment(f.positions, exact) / diag;
-    EXPECT_GE(f.diagnostics.estimatedError, d) << "t = " << t;
-    EXPECT_LE(f.diagnostics.estimatedError, 6.0 * d) << "t = " << t;
-    worst = std::max(worst, d);
-    largest = std::max(largest, f.diagnostics.estimatedError);
+    EXPECT_GE(r.estimate[i], r.distance[i]) << "frame " << i;
+    EXPECT_LE(r.estimate[i], 6.0 * r.distance[i]) << "frame " << i;
   }
+  const double worst = *std::max_element(r.distance.begin(), r.distance.end());
+  const double largest = *std::max_element(r.estimate.begin(), r.estimate.end());
   std::printf("strip at Tolerance 1e-3: %zu nodes, worst distance to the arcs %.2e, largest estimate %.2e\n",
-    plan->statistics().nodes, worst, largest);
-  EXPECT_LE(worst, options.tolerance);
-  EXPECT_LE(largest, options.tolerance);
+    r.nodes, worst, largest);
+  EXPECT_LE(worst, tolerance);
+  EXPECT_LE(largest, tolerance);
 }
 
 // The bar bent by 180 degrees at Tolerance 1e-3 (two continuation steps on 256 nodes): the path's part of
@@ -561,30 +589,17 @@ TEST(AdaptiveContinuation, PartialBendAtTheDefaultEstimatesWithinTheTolerance)
 TEST(AdaptiveContinuation, BarEstimateMeasuredOnTheRefinedFrames)
 {
   const shapes::MorphCase bar = shapes::barCase();
-  GeometryOptions geometry;
-  geometry.placement = NodePlacement::Automatic;
-  SolverOptions options;
-  options.tolerance = 1e-3;
-  Status st;
-  auto plan = MorphPlan::build(bar.source.points, geometry, st);
-  ASSERT_TRUE(plan) << st.message;
-  ASSERT_TRUE(plan->setSolverOptions(options) && plan->setTarget(bar.target));
-  const double diag = shapes::diagonal(bar.source.points);
-  double worst = 0.0, largest = 0.0;
-  for (int i = 0; i < 10; ++i)
+  const EstimatesAlongThePath r = estimatesAlongThePath(
+    bar, 1e-3, [&](double t) { return shapes::bendBar(bar.source.points, t * bar.barCurvature); });
+  for (std::size_t i = 0; i < r.estimate.size(); ++i)
   {
-    const double t = 0.05 + 0.1 * i;
-    Frame f;
-    ASSERT_TRUE(plan->frame(t, f));
-    const double d =
-      shapes::maxAfterAlignment(f.positions, shapes::bendBar(bar.source.points, t * bar.barCurvature)) / diag;
-    EXPECT_GE(f.diagnostics.estimatedError, d) << "t = " << t;
-    EXPECT_LE(f.diagnostics.estimatedError, 10.0 * d) << "t = " << t;
-    worst = std::max(worst, d);
-    largest = std::max(largest, f.diagnostics.estimatedError);
+    EXPECT_GE(r.estimate[i], r.distance[i]) << "frame " << i;
+    EXPECT_LE(r.estimate[i], 10.0 * r.distance[i]) << "frame " << i;
   }
+  const double worst = *std::max_element(r.distance.begin(), r.distance.end());
+  const double largest = *std::max_element(r.estimate.begin(), r.estimate.end());
   std::printf("bar at Tolerance 1e-3: %zu nodes, %d steps, worst distance to the arcs %.2e, largest "
               "estimate %.2e\n",
-    plan->statistics().nodes, plan->statistics().continuationSteps, worst, largest);
+    r.nodes, r.steps, worst, largest);
   EXPECT_LE(largest, 2e-4); // the shell's segment errors alone were 4.1e-4
 }
