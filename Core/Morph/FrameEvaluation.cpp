@@ -470,10 +470,18 @@ Status MorphPlanImpl::refineFrame(double t, Frame& out, const ProgressCallback& 
     const int segments = int(path.segmentError.size());
     const int k = std::min(segments - 1,
       std::max(0, int(std::upper_bound(path.times.begin(), path.times.end(), t) - path.times.begin()) - 1));
-    if (t > path.times[std::size_t(k)])
+    const double ta = path.times[std::size_t(k)], tb = path.times[std::size_t(k) + 1];
+    if (t > ta)
     {
-      out.diagnostics.estimatedError +=
-        (path.refinedSegmentError[std::size_t(k)] - path.segmentError[std::size_t(k)]) / stats.diagonal;
+      // Piecewise linear through the measured points, zero at the states (refined exactly there: what is
+      // left at a state is its convergence and the model's, counted apart).
+      const std::array<double, 3>& e = path.refinedSegmentError[std::size_t(k)];
+      const double knots[5] = { 0.0, e[0] >= 0.0 ? e[0] : 0.5 * e[1], e[1], e[2] >= 0.0 ? e[2] : 0.5 * e[1],
+        0.0 };
+      const double u = std::min(4.0, std::max(0.0, 4.0 * (t - ta) / (tb - ta)));
+      const int i = std::min(3, int(u));
+      const double shaped = knots[i] + (u - i) * (knots[i + 1] - knots[i]);
+      out.diagnostics.estimatedError += (shaped - path.segmentError[std::size_t(k)]) / stats.diagonal;
     }
   }
   return Status::success();
@@ -637,36 +645,63 @@ Status MorphPlanImpl::measureRefinedSegments(const ProgressCallback& progress)
   {
     return Status::success(); // no midpoints kept: the shell's segment errors stand
   }
-  std::vector<double> errors(segments, 0.0);
+  std::vector<std::array<double, 3>> errors(segments, { -1.0, 0.0, -1.0 });
   for (std::size_t k = 0; k < segments; ++k)
   {
     if (!reportFine(progress, 1.0))
     {
       return Status::cancelled();
     }
-    const double tm = 0.5 * (path.times[k] + path.times[k + 1]);
-    Frame shown, converged;
-    if (Status s = interpolatedFrame(tm, shown, {}); !s)
+    const double ta = path.times[k], h = path.times[k + 1] - ta;
+    // A segment longer than the corrections' spacing also at its quarter points (a Gauss-Newton update
+    // from the interpolation there): the refined frames' error need not peak at the midpoint (the bar at
+    // 1e-2 takes one segment, and its frame at t = 0.75 was 1.2e-4 off where the midpoint said 1.0e-4).
+    for (const double s : { 0.5, 0.25, 0.75 })
     {
-      return s;
+      if (s != 0.5 && h <= FineCorrectionStep)
+      {
+        continue;
+      }
+      const double tq = ta + s * h;
+      std::vector<Eigen::Vector3d> x = path.midStates[k];
+      if (s != 0.5)
+      {
+        const StepState &A = path.states[k], &B = path.states[k + 1];
+        const double h00 = (2 * s - 3) * s * s + 1, h10 = ((s - 2) * s + 1) * s * h,
+                     h11 = (s - 1) * s * s * h;
+        for (std::size_t I = 0; I < x.size(); ++I)
+        {
+          x[I] = h00 * A.x[I] + (1 - h00) * B.x[I] + h10 * A.v[I] + h11 * B.v[I];
+        }
+        double update = 0.0;
+        if (Status st = gaussNewtonStep(x, tq, ta, false, nullptr, nullptr, &update); !st)
+        {
+          return st.code == Status::Code::Cancelled ? st : Status::success(); // the midpoint's stands
+        }
+      }
+      Frame shown, converged;
+      if (Status st = interpolatedFrame(tq, shown, {}); !st)
+      {
+        return st;
+      }
+      Points a, b;
+      gatherFrame(shown, a);
+      const CorrectionWeights w = correctionWeights(tq);
+      for (std::size_t p = 0; p < a.size(); ++p)
+      {
+        a[p] += correctionAt(w, p);
+      }
+      evaluateFrame(x, tq, converged);
+      gatherFrame(converged, b);
+      path.fine.refine(tq, b, placementTurn(tq, converged));
+      const RigidMotion fit = kabsch(a, b);
+      double worst = 0.0;
+      for (std::size_t p = 0; p < a.size(); ++p)
+      {
+        worst = std::max(worst, (fit.apply(a[p]) - b[p]).norm());
+      }
+      errors[k][s == 0.25 ? 0 : s == 0.5 ? 1 : 2] = worst;
     }
-    Points a, b;
-    gatherFrame(shown, a);
-    const CorrectionWeights w = correctionWeights(tm);
-    for (std::size_t p = 0; p < a.size(); ++p)
-    {
-      a[p] += correctionAt(w, p);
-    }
-    evaluateFrame(path.midStates[k], tm, converged);
-    gatherFrame(converged, b);
-    path.fine.refine(tm, b, placementTurn(tm, converged));
-    const RigidMotion fit = kabsch(a, b);
-    double worst = 0.0;
-    for (std::size_t p = 0; p < a.size(); ++p)
-    {
-      worst = std::max(worst, (fit.apply(a[p]) - b[p]).norm());
-    }
-    errors[k] = worst;
   }
   path.refinedSegmentError = std::move(errors);
   return Status::success();

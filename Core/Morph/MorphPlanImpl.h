@@ -26,6 +26,7 @@
 #include <Eigen/Geometry> // cross
 
 #include <algorithm>
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <memory>
@@ -129,10 +130,11 @@ struct PathData
   // With steps by need, per segment: the interpolated correction's largest distance at the midpoint from
   // the exact refinement there (part of EstimatedError).
   std::vector<double> fineSegmentError;
-  // With steps by need, per continuation segment: the frame a user gets at its midpoint (the interpolated
-  // path refined by the interpolated correction) against the refined converged midpoint, as shapes (after
-  // the rigid motion that best fits one onto the other). EstimatedError's path part where it is known.
-  std::vector<double> refinedSegmentError;
+  // With steps by need, per continuation segment: the frame a user gets at a quarter, half and three
+  // quarters of it (the interpolated path refined by the interpolated correction) against the refined
+  // converged frame there, as shapes (after the rigid motion that best fits one onto the other); the
+  // quarters only on segments longer than FineCorrectionStep (else -1). EstimatedError's path part.
+  std::vector<std::array<double, 3>> refinedSegmentError;
 };
 
 /// The frames' normals, set by orient() from the caller's directions (setReferenceNormals) whenever the

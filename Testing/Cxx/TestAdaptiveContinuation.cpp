@@ -571,7 +571,7 @@ TEST(AdaptiveContinuation, PartialBendAtTheDefaultEstimatesWithinTheTolerance)
   for (std::size_t i = 0; i < r.estimate.size(); ++i)
   {
     EXPECT_GE(r.estimate[i], r.distance[i]) << "frame " << i;
-    EXPECT_LE(r.estimate[i], 6.0 * r.distance[i]) << "frame " << i;
+    EXPECT_LE(r.estimate[i], 5.0 * r.distance[i]) << "frame " << i;
   }
   const double worst = *std::max_element(r.distance.begin(), r.distance.end());
   const double largest = *std::max_element(r.estimate.begin(), r.estimate.end());
@@ -581,25 +581,31 @@ TEST(AdaptiveContinuation, PartialBendAtTheDefaultEstimatesWithinTheTolerance)
   EXPECT_LE(largest, tolerance);
 }
 
-// The bar bent by 180 degrees at Tolerance 1e-3 (two continuation steps on 256 nodes): the path's part of
-// EstimatedError is measured on the frames a user gets (the interpolated path refined by the interpolated
-// correction, against the converged midpoint refined), not on the shell's, whose interpolation error the
-// fine level mostly takes out. Measured: estimates 1.1-6.0x the distance to the exact arcs (with the
-// shell's segment errors 2.8-32x, 4.1e-4 where the frames are 3.4e-5 off at most).
+// The bar bent by 180 degrees at Tolerance 1e-2 (one continuation step on 256 nodes) and 1e-3 (two): the
+// path's part of EstimatedError is measured on the frames a user gets (the interpolated path refined by the
+// interpolated correction, against the converged frame refined, at a segment's quarter points and
+// midpoint), not on the shell's, whose interpolation error the fine level mostly takes out. Measured:
+// estimates 1.24-2.61x the distance to the exact arcs at 1e-2 and 1.26-6.2x at 1e-3 (the frames' own
+// distances jitter by 2x from one t to the next); with the shell's segment errors 11.9-25x and 2.8-32x,
+// the largest 1.5e-3 and 4.1e-4 where the frames are 1.2e-4 and 3.4e-5 off at most.
 TEST(AdaptiveContinuation, BarEstimateMeasuredOnTheRefinedFrames)
 {
   const shapes::MorphCase bar = shapes::barCase();
-  const EstimatesAlongThePath r = estimatesAlongThePath(
-    bar, 1e-3, [&](double t) { return shapes::bendBar(bar.source.points, t * bar.barCurvature); });
-  for (std::size_t i = 0; i < r.estimate.size(); ++i)
+  const double tolerances[2] = { 1e-2, 1e-3 }, over[2] = { 4.0, 10.0 }, most[2] = { 5e-4, 2e-4 };
+  for (int c = 0; c < 2; ++c)
   {
-    EXPECT_GE(r.estimate[i], r.distance[i]) << "frame " << i;
-    EXPECT_LE(r.estimate[i], 10.0 * r.distance[i]) << "frame " << i;
+    const EstimatesAlongThePath r = estimatesAlongThePath(
+      bar, tolerances[c], [&](double t) { return shapes::bendBar(bar.source.points, t * bar.barCurvature); });
+    for (std::size_t i = 0; i < r.estimate.size(); ++i)
+    {
+      EXPECT_GE(r.estimate[i], r.distance[i]) << "tolerance " << tolerances[c] << ", frame " << i;
+      EXPECT_LE(r.estimate[i], over[c] * r.distance[i]) << "tolerance " << tolerances[c] << ", frame " << i;
+    }
+    const double worst = *std::max_element(r.distance.begin(), r.distance.end());
+    const double largest = *std::max_element(r.estimate.begin(), r.estimate.end());
+    std::printf("bar at Tolerance %.0e: %zu nodes, %d steps, worst distance to the arcs %.2e, largest "
+                "estimate %.2e\n",
+      tolerances[c], r.nodes, r.steps, worst, largest);
+    EXPECT_LE(largest, most[c]); // the shell's segment errors alone: 1.5e-3 and 4.1e-4
   }
-  const double worst = *std::max_element(r.distance.begin(), r.distance.end());
-  const double largest = *std::max_element(r.estimate.begin(), r.estimate.end());
-  std::printf("bar at Tolerance 1e-3: %zu nodes, %d steps, worst distance to the arcs %.2e, largest "
-              "estimate %.2e\n",
-    r.nodes, r.steps, worst, largest);
-  EXPECT_LE(largest, 2e-4); // the shell's segment errors alone were 4.1e-4
 }
