@@ -667,6 +667,11 @@ Status MorphPlanImpl::measureRefinedSegments(const ProgressCallback& progress)
       if (s != 0.5)
       {
         const StepState &A = path.states[k], &B = path.states[k + 1];
+        if (A.x.size() != x.size() || B.x.size() != x.size() || A.v.size() != x.size() ||
+          B.v.size() != x.size())
+        {
+          continue;
+        }
         const double h00 = (2 * s - 3) * s * s + 1, h10 = ((s - 2) * s + 1) * s * h,
                      h11 = (s - 1) * s * s * h;
         for (std::size_t I = 0; I < x.size(); ++I)
@@ -676,7 +681,11 @@ Status MorphPlanImpl::measureRefinedSegments(const ProgressCallback& progress)
         double update = 0.0;
         if (Status st = gaussNewtonStep(x, tq, ta, false, nullptr, nullptr, &update); !st)
         {
-          return st.code == Status::Code::Cancelled ? st : Status::success(); // the midpoint's stands
+          if (st.code == Status::Code::Cancelled)
+          {
+            return st;
+          }
+          continue; // no converged frame there: the quarter takes half the midpoint's, as a short segment's
         }
       }
       Frame shown, converged;
