@@ -70,9 +70,10 @@ Eigen::Matrix3d polarRotation(const Eigen::Matrix3d& M);
  * with w_ij = k_ij / (|e0| |e1|) (every edge counts by its relative change, measured alike from both inputs;
  * k_ij the mean of its ends' membrane stiffness E h, relative) and lambda = FineAnchorWeight x the
  * median w. The matrix (the graph Laplacian plus lambda I) depends on the two inputs only: factorised once
- * per target. Weights 1 / |e0|^2, from the source alone, bent 1.00-1.07x as far from the interpolated
- * dihedral angles (cat-05 1.13x ARAP-c's against 1.07x), and refactorised at each t with 1 / l(t)^2 they
- * gain nothing more (Benchmarks/FIDELITY.md, "Symmetric edge weights").
+ * per target. Weights 1 / |e0|^2, from the source alone, bent 1.00-1.04x as far from the interpolated
+ * dihedral angles on the poses (cat-05 1.13x ARAP-c's against 1.09x, horse-01 1.29x both) with more
+ * edge and area distortion, and refactorised at each t with 1 / l(t)^2 they gain nothing more
+ * (Benchmarks/FIDELITY.md, "Symmetric edge weights").
  *
  * The lengths are linear in t, as in ARAP, not those of the linearly interpolated metric the shell's
  * energy uses, sqrt((1 - t) l0^2 + t l1^2). Measured against ARAP-c (rotation fits about each point) (edge /
