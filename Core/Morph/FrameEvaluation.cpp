@@ -635,8 +635,9 @@ Status MorphPlanImpl::computeFineCorrections(const ProgressCallback& progress)
 }
 
 // Per continuation segment, the frame a user gets at the midpoint (the interpolated path plus the
-// interpolated correction) against the converged midpoint (path.midStates) refined exactly, after the
-// rigid motion that best fits the one onto the other (the placement follows the refinement).
+// interpolated correction) against the converged midpoint (path.midStates) refined exactly, and on a long
+// segment at its quarter points as well, after the rigid motion that best fits the one onto the other (the
+// placement follows the refinement).
 Status MorphPlanImpl::measureRefinedSegments(const ProgressCallback& progress)
 {
   path.refinedSegmentError.clear();

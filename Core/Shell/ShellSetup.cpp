@@ -7,8 +7,8 @@
 
 #include "Geometry/Neighborhoods.h"
 #include "Geometry/NodeSampling.h"
-#include "Shell/ShellEnergy.h" // MaxKernelNeighbors
 #include "Numerics/Parallel.h"
+#include "Shell/ShellEnergy.h" // MaxKernelNeighbors
 
 #include <algorithm>
 #include <cmath>
