@@ -178,8 +178,8 @@ void vtkPointMorphFilter::FillOutput(vtkPointSet* source, double t, pointmorph::
       const double floor = LogFloor(e.pathRange);
       auto logArray = LogArray((std::string("Log") + e.name).c_str(), *e.values, floor, extremes);
       const double logExtremes[2] = { FlooredLog10(extremes[0], floor), FlooredLog10(extremes[1], floor) };
-      ReportPathRange(logArray, std::log10(std::max(e.pathRange[0], floor)),
-        std::log10(std::max(e.pathRange[1], floor)), extremes[0] <= extremes[1] ? logExtremes : extremes);
+      ReportPathRange(logArray, FlooredLog10(e.pathRange[0], floor), FlooredLog10(e.pathRange[1], floor),
+        extremes[0] <= extremes[1] ? logExtremes : extremes);
       outPD->AddArray(logArray);
     }
     auto array = MoveToArray(e.name, 1, std::move(*e.values));
@@ -208,8 +208,8 @@ void vtkPointMorphFilter::FillOutput(vtkPointSet* source, double t, pointmorph::
       {
         const double floor = LogFloor(range);
         AddFieldRange(fd, (std::string(name) + "Range").c_str(), range[0], range[1]);
-        AddFieldRange(fd, (std::string("Log") + name + "Range").c_str(),
-          std::log10(std::max(range[0], floor)), std::log10(std::max(range[1], floor)));
+        AddFieldRange(fd, (std::string("Log") + name + "Range").c_str(), FlooredLog10(range[0], floor),
+          FlooredLog10(range[1], floor));
       }
     }
     if (this->Internals->Plan)
