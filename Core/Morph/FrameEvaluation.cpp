@@ -466,7 +466,9 @@ Status MorphPlanImpl::refineFrame(double t, Frame& out, const ProgressCallback& 
   if (path.refinedSegmentError.size() == path.segmentError.size() && !path.segmentError.empty())
   {
     // The path's part measured on the frames a user gets rather than on the shell's: the fine level's
-    // edges and kinematic turns take out much of the shell path's interpolation error.
+    // edges and kinematic turns take out much of the shell path's interpolation error. Here and not in
+    // interpolatedFrame's estimate: the first refined frame measures it (computeFineCorrections) after
+    // its interpolation, so the shell's part is taken back out.
     const int segments = int(path.segmentError.size());
     const int k = std::min(segments - 1,
       std::max(0, int(std::upper_bound(path.times.begin(), path.times.end(), t) - path.times.begin()) - 1));

@@ -559,8 +559,9 @@ TEST(AdaptiveContinuation, AutomaticModelTakesTheFixedModelWhereStepsStallWithou
 // The partial bend (the benchmark strip: its last quarter bends by 180 degrees) with the filter's
 // default, the automatic model at Tolerance 1e-3: every frame within the tolerance of the exact arcs, and
 // its EstimatedError at least that distance and within the tolerance, so that the default says nothing.
-// Measured: 256 nodes, distances 2e-5 - 1.9e-4, estimates 2.9-11x them, the largest 6.1e-4 (3.7e-3 while
-// the fine level's kinematic turn could take a branch two turns away near t = 1/2).
+// Measured: 256 nodes, distances 2e-5 - 1.9e-4, estimates 1.84-3.45x them, the largest 4.0e-4 (2.9-11x
+// and 6.1e-4 with the shell's segment errors; 3.7e-3 while the fine level's kinematic turn could take a
+// branch two turns away near t = 1/2).
 TEST(AdaptiveContinuation, PartialBendAtTheDefaultEstimatesWithinTheTolerance)
 {
   const shapes::MorphCase strip = shapes::partialBendCase();
