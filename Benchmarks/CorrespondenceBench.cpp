@@ -131,6 +131,7 @@ int main(int argc, char** argv)
   o.settleStages = int(num("settle", o.settleStages));
   o.globalCandidates = int(num("candidates", o.globalCandidates));
   o.intrinsicStart = num("intrinsic", 1) != 0;
+  o.reachStages = int(num("reach", o.reachStages));
   RegistrationResult r;
   const auto t0 = std::chrono::steady_clock::now();
   // nonormals=1: neither side's normals (a point cloud: Core estimates unoriented ones).
@@ -202,7 +203,7 @@ int main(int argc, char** argv)
               "seconds=%.3f error=%.5f residual=%.2e coverage=%.4f targetToOutput=%.2e normalsAgree=%.4f "
               "far=%.4f rigidResidual=%.4f rigidError=%.4f scale=%.4f candidates=%d factorizations=%d "
               "spectral=%d isometric=%d spectralError=%.5f untangle=%d folded=%zu placement=%s choice=%d/%d "
-              "intrinsic=%.3f stretch=%.3f far99=%.4f farMax=%.4f\n",
+              "intrinsic=%.3f stretch=%.3f far99=%.4f farMax=%.4f reached=%d far99Before=%.4f\n",
     name.c_str(), src.points.size() / 3, count, int(num("turn", 0)), o.landmarks.size(), r.nodes,
     o.stiffnessStages, o.iterationsPerStage, seconds,
     truthKnown ? shapes::meanPointError(r.positions, truth) : -1.0, r.meanResidual, r.targetCoverage,
@@ -210,6 +211,7 @@ int main(int argc, char** argv)
     double(far) / double(r.nearestTargetId.size()), r.rigidResidual, rigidError, r.scale, r.rigidCandidates,
     r.factorizations, o.spectralStart ? 1 : 0, o.isometric ? 1 : 0, spectralError, o.untangleIterations,
     r.foldedPoints, placement.c_str(), r.globalChoice, r.globalCandidates, r.intrinsicAgreement,
-    r.mapStretchMedian, r.targetToOutput99, r.targetToOutputMax);
+    r.mapStretchMedian, r.targetToOutput99, r.targetToOutputMax, r.reached ? 1 : 0,
+    r.targetToOutput99BeforeReach);
   return 0;
 }

@@ -99,6 +99,13 @@ struct RegistrationOptions
   /// first among the globalCandidates. Without landmarks only. Measured: horse-01, which no
   /// principal-axis placement brings to the right map (47.9% of the diagonal off), 2.5%.
   bool intrinsicStart = true;
+  /// The reach pass (docs/Correspondence.md, "Protrusions"): after the global choice, this many stages at
+  /// stiffnessEnd whose rest shape follows the output (set to it before every stage), pulled only by the
+  /// target samples farther from the output than ReachFarPull times their median distance: horns, ears
+  /// and legs that the first rest shape could not stretch into. Its map is kept where it lowers the far
+  /// tail (targetToOutput99) to at most ReachGain of what it was, and otherwise dropped. Not for poses of
+  /// one shape (isometric), whose target has no part the source lacks. 0: off.
+  int reachStages = 4;
   /// Skip the rigid start (the source is already placed roughly on the target).
   bool skipRigidStart = false;
   /// The map composed with the source's mirror symmetry (the filter's Symmetric Flip): for a source whose
@@ -145,12 +152,20 @@ struct RegistrationResult
   int globalChoice = 0;     ///< which of them won (0: the first: the intrinsic placement, if tried)
   /// The intrinsic placement's share of source samples whose signature match agrees with it (0: not tried).
   double intrinsicAgreement = 0.0;
+  /// Whether the reach pass's map was kept (RegistrationOptions::reachStages), and the far tail before it.
+  bool reached = false;
+  double targetToOutput99BeforeReach = 0.0;
 };
 
 /// RegistrationOptions::mirrorMap: the largest mean distance (in point spacings) of a source's mirror
 /// image from the source for which the source counts as mirror-symmetric (measured: the SMPL man 0.46,
 /// the bunny 1.58).
 constexpr double MirrorFit = 1.0;
+/// The reach pass (RegistrationOptions::reachStages): the target samples farther from the output than this
+/// multiple of their median distance pull it; the pass is kept where it lowers the far tail to at most
+/// ReachGain of what it was. Measured (docs/Correspondence.md, "Protrusions").
+constexpr double ReachFarPull = 1.5;
+constexpr double ReachGain = 0.8;
 /// Refinements of each candidate mirror plane (RegistrationOptions::mirrorMap).
 constexpr int MirrorIterations = 8;
 

@@ -229,6 +229,10 @@ int vtkPointCorrespondenceFilter::RequestData(
   AddField(output, "Implausibility", pointmorph::implausibility(result));
   AddField(output, "GlobalCandidate", static_cast<double>(result.globalChoice));
   AddField(output, "IntrinsicAgreement", result.intrinsicAgreement);
+  // 1 where the reach pass's map was kept (it brought the output into parts the first pass left
+  // uncovered), and the far tail before it.
+  AddField(output, "ReachPass", result.reached ? 1.0 : 0.0);
+  AddField(output, "TargetToOutput99BeforeReach", result.targetToOutput99BeforeReach);
   // The rigid start as a 4 x 4 matrix (row major, as vtkMatrix4x4): x -> scale R (x - c) + t, so that
   // it can be reused (Transform, a SlicerMorph-style alignment) or undone.
   {

@@ -38,11 +38,11 @@ Status checkOptions(const RegistrationOptions& o)
     return bad("globalCandidates must be in [1, 24] (4 is the default)");
   }
   if (o.stiffnessStages < 1 || o.poseStiffnessStages < 1 || o.iterationsPerStage < 1 ||
-    o.rigidIterations < 0 || o.untangleIterations < 0 || o.settleStages < 0)
+    o.rigidIterations < 0 || o.untangleIterations < 0 || o.settleStages < 0 || o.reachStages < 0)
   {
     return bad(
       "stiffnessStages, poseStiffnessStages and iterationsPerStage must be at least 1, rigidIterations, "
-      "settleStages and untangleIterations at least 0");
+      "settleStages, untangleIterations and reachStages at least 0");
   }
   if (!(o.thickness > 0.0) || !(o.pointToPoint >= 0.0) || !(o.symmetricWeight >= 0.0) ||
     !(o.symmetricWeightEnd >= 0.0) || !(o.landmarkWeight >= 0.0) || !(o.rejectDistance > 0.0) ||
@@ -127,6 +127,9 @@ Status registerFrom(const Similarity& start, const Points& source, const Points&
   const TargetSurface& target, const std::vector<LandmarkPair>& landmarks, const RegistrationOptions& options,
   Trial& trial, const ProgressCallback& progress);
 Status secondPass(const Trial& trial, const Points& source, const TargetSurface& target,
+  const std::vector<LandmarkPair>& landmarks, const RegistrationOptions& options, RegistrationResult& result,
+  Points& outNormals, const ProgressCallback& progress);
+Status reachPass(const Points& source, const Points& restNormals, const TargetSurface& target,
   const std::vector<LandmarkPair>& landmarks, const RegistrationOptions& options, RegistrationResult& result,
   const ProgressCallback& progress);
 
@@ -222,7 +225,12 @@ Status registerGuarded(const std::vector<double>& sourceXyz, const std::vector<d
   // the spectral start), which refines a map and does not choose one: 2 of the 8 non-rigid passes of a
   // four-candidate registration, not 8 of 8.
   const bool twoPasses = options.isometric || options.spectralStart;
-  const double choiceEnd = twoPasses ? 0.6 : 1.0;
+  // Poses of one shape have every part of the target in the source, with its own area: a far tail there
+  // is a part misplaced, not one unreached, and the reach pass only lets the points slide (cat-01 with
+  // PosesOfOneShape: 2.39% -> 2.48% of the diagonal from the true places, stretch 0.197 -> 0.241).
+  const bool reach = options.reachStages > 0 && !options.isometric;
+  const double reachStart = reach ? 0.9 : 1.0;
+  const double choiceEnd = twoPasses ? 0.6 * reachStart : reachStart;
   Trial best;
   double bestScore = std::numeric_limits<double>::infinity();
   for (std::size_t k = 0; k < tries; ++k)
@@ -247,9 +255,21 @@ Status registerGuarded(const std::vector<double>& sourceXyz, const std::vector<d
   }
   best.result.globalCandidates = int(tries);
   result = best.result;
+  Points lastNormals = best.firstNormals;
   if (twoPasses)
   {
-    if (Status s = secondPass(best, source, target, landmarks, options, result, share(choiceEnd, 1.0)); !s)
+    if (Status s = secondPass(
+          best, source, target, landmarks, options, result, lastNormals, share(choiceEnd, reachStart));
+        !s)
+    {
+      return s;
+    }
+  }
+  result.targetToOutput99BeforeReach = result.targetToOutput99;
+  if (reach)
+  {
+    if (Status s = reachPass(source, lastNormals, target, landmarks, options, result, share(reachStart, 1.0));
+        !s)
     {
       return s;
     }
@@ -317,7 +337,7 @@ Status registerFrom(const Similarity& start, const Points& source, const Points&
 
 Status secondPass(const Trial& trial, const Points& source, const TargetSurface& target,
   const std::vector<LandmarkPair>& landmarks, const RegistrationOptions& options, RegistrationResult& result,
-  const ProgressCallback& progress)
+  Points& outNormals, const ProgressCallback& progress)
 {
   auto share = [&](double lo, double hi) { return progressShare(progress, lo, hi); };
   const Points& placed = trial.placed;
@@ -374,6 +394,62 @@ Status secondPass(const Trial& trial, const Points& source, const TargetSurface&
     return s;
   }
   measureMap(source, registered, target, options, result);
+  outNormals = std::move(registeredNormals);
+  return Status::success();
+}
+
+// The reach pass (RegistrationOptions::reachStages): a map whose far tail stays above what its sampling
+// gives has left horns, ears or legs uncovered, because the first rest shape (a sphere's, say) resists
+// the stretch into them at any stiffness the rest of the map survives. Here the rest shape is the map
+// itself and follows it stage by stage, and only the target samples left far from the output pull, so the
+// covered surface stays. Kept only where it reaches: on maps between poses of one shape it mostly lets the
+// points slide (the SMPL pair's stretch 0.073 -> 0.086 with every sample pulling less) for no gain.
+Status reachPass(const Points& source, const Points& restNormals, const TargetSurface& target,
+  const std::vector<LandmarkPair>& landmarks, const RegistrationOptions& options, RegistrationResult& result,
+  const ProgressCallback& progress)
+{
+  auto share = [&](double lo, double hi) { return progressShare(progress, lo, hi); };
+  const std::size_t n = source.size();
+  Points rest(n);
+  for (std::size_t i = 0; i < n; ++i)
+  {
+    rest[i] = Eigen::Vector3d(&result.positions[3 * i]);
+  }
+  RegistrationOptions reach = options;
+  reach.stiffnessStages = options.reachStages;
+  reach.stiffnessStart = options.stiffnessEnd;
+  reach.symmetricWeight = options.symmetricWeightEnd;
+  PassKind kind;
+  kind.restFollows = true;
+  kind.farPull = ReachFarPull;
+  Points reached, reachedNormals;
+  std::size_t nodes = 0;
+  int more = 0;
+  if (Status s = nonrigidRegistration(rest, restNormals, target, landmarks, {}, reach, reached,
+        reachedNormals, nodes, more, share(0.0, 0.95), kind);
+      !s)
+  {
+    return s;
+  }
+  std::size_t folded = 0;
+  if (Status s = untangleFolds(source, reachedNormals, target, options, reached, folded, share(0.95, 1.0));
+      !s)
+  {
+    return s;
+  }
+  RegistrationResult candidate = result;
+  measureMap(source, reached, target, options, candidate);
+  candidate.factorizations += more;
+  candidate.reached = candidate.targetToOutput99 <= ReachGain * result.targetToOutput99;
+  if (candidate.reached)
+  {
+    candidate.foldedPoints = folded;
+    result = std::move(candidate);
+  }
+  else
+  {
+    result.factorizations = candidate.factorizations;
+  }
   return Status::success();
 }
 } // namespace

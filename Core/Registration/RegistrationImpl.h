@@ -112,6 +112,17 @@ Status spectralStart(const Points& placed, const Points& placedNormals, const Po
   const TargetSurface& target, const RegistrationOptions& options, std::vector<Guide>& guides,
   std::vector<std::pair<std::size_t, std::size_t>>& pairs, const ProgressCallback& progress);
 
+/// How a non-rigid pass treats its rest shape and its symmetric pulls (the reach pass's differ).
+struct PassKind
+{
+  /// The rest forms follow the shape: before every stage they become the current ones, so that the
+  /// shell resists that stage's change alone, and a protrusion can grow past what one rest shape allows.
+  bool restFollows = false;
+  /// Only target samples farther from the output than this multiple of their median distance pull it
+  /// (0: every sample), so that the covered surface is left where it is.
+  double farPull = 0.0;
+};
+
 /// The non-rigid stage (RegistrationNonrigid.cpp): moves `placed` (the rigidly placed source, also the
 /// shell's rest shape) onto the target; out gets every source point's registered position, outNormals its
 /// normal there oriented as placedNormals (zero without them). Guides (may be empty) pull their source
@@ -119,7 +130,7 @@ Status spectralStart(const Points& placed, const Points& placedNormals, const Po
 Status nonrigidRegistration(const Points& placed, const Points& placedNormals, const TargetSurface& target,
   const std::vector<LandmarkPair>& landmarks, const std::vector<Guide>& guides,
   const RegistrationOptions& options, Points& out, Points& outNormals, std::size_t& nodes,
-  int& factorizations, const ProgressCallback& progress);
+  int& factorizations, const ProgressCallback& progress, const PassKind& kind = {});
 
 /// Folds of the output smoothed out (RegistrationFolds.cpp): the points whose oriented normal faces
 /// against the target's, and two rings of the source's neighbours around them, are moved to their

@@ -42,7 +42,7 @@ constexpr double MinimumRejectDistance = 0.01;
 Status nonrigidRegistration(const Points& placed, const Points& placedNormals, const TargetSurface& target,
   const std::vector<LandmarkPair>& landmarks, const std::vector<Guide>& guides,
   const RegistrationOptions& options, Points& out, Points& outNormals, std::size_t& nodes,
-  int& factorizations, const ProgressCallback& progress)
+  int& factorizations, const ProgressCallback& progress, const PassKind& kind)
 {
   const std::size_t n = placed.size();
   const double buildShare = 0.15;
@@ -150,6 +150,18 @@ Status nonrigidRegistration(const Points& placed, const Points& placedNormals, c
     const double s = stages == 1 ? options.stiffnessEnd
                                  : options.stiffnessStart *
         std::pow(options.stiffnessEnd / options.stiffnessStart, double(stage) / double(stages - 1));
+    if (kind.restFollows)
+    {
+      for (std::size_t q = 0; q < n; ++q)
+      {
+        SurfaceGeometry geo;
+        if (impl.plan.surfels[q].valid && impl.plan.geometryAt(q, x, geo))
+        {
+          impl.target.gT[q] = geo.g;
+          impl.target.bT[q] = geo.b;
+        }
+      }
+    }
     for (std::size_t q = 0; q < alpha0.size(); ++q) // one value for a uniform material
     {
       impl.material.alpha[q] = s * diag * diag * alpha0[q];
@@ -190,7 +202,7 @@ Status nonrigidRegistration(const Points& placed, const Points& placedNormals, c
       const double limit =
         std::max(options.rejectDistance * sorted[nq / 2], MinimumRejectDistance * target.diagonal);
 
-      if (Status st = impl.assemble(x, 0.0, 0.0, false, true, f); !st)
+      if (Status st = impl.assemble(x, kind.restFollows ? 1.0 : 0.0, 0.0, false, true, f); !st)
       {
         return st;
       }
@@ -239,14 +251,31 @@ Status nonrigidRegistration(const Points& placed, const Points& placedNormals, c
       if (options.symmetricWeight > 0.0)
       {
         const PointIndex outputIndex(pos);
-        std::vector<std::size_t> idx;
-        std::vector<double> d2;
-        for (std::size_t t : targetSamples)
+        std::vector<std::size_t> idx, nearestOutput(targetSamples.size());
+        std::vector<double> d2, back(targetSamples.size());
+        for (std::size_t k = 0; k < targetSamples.size(); ++k)
         {
-          outputIndex.nearest(target.points[t], 1, idx, d2);
+          outputIndex.nearest(target.points[targetSamples[k]], 1, idx, d2);
+          nearestOutput[k] = idx[0];
+          back[k] = d2[0];
+        }
+        double farther = 0.0; // squared: the samples nearer than this do not pull (PassKind::farPull)
+        if (kind.farPull > 0.0 && !back.empty())
+        {
+          std::vector<double> sortedBack = back;
+          const auto middle = sortedBack.begin() + std::ptrdiff_t(sortedBack.size() / 2);
+          std::nth_element(sortedBack.begin(), middle, sortedBack.end());
+          farther = kind.farPull * kind.farPull * *middle;
+        }
+        for (std::size_t k = 0; k < targetSamples.size(); ++k)
+        {
           // No normal test here: it rejected the pulls that bring a turned limb over (cat-01: 3.9% ->
           // 7.4% mean error with it).
-          addTerm(idx[0], sampleWeight * I3, pos[idx[0]] - target.points[t]);
+          if (back[k] >= farther)
+          {
+            const std::size_t j = nearestOutput[k];
+            addTerm(j, sampleWeight * I3, pos[j] - target.points[targetSamples[k]]);
+          }
         }
       }
       for (std::size_t k = 0; guideWeight > 0.0 && k < guides.size(); ++k)

@@ -347,13 +347,20 @@ TEST(Registration, SphereToSpot)
   std::printf("sphere -> spot: the map turns the sphere by %.2f degrees\n", degrees);
   EXPECT_TRUE(r.rotation.isIdentity(0.0));
   EXPECT_LE(degrees, 5.0);
+  // The reach pass brings the output into the horns, ears and legs: the far tail (the 99th percentile of
+  // the target -> output distance, over the diagonal) measured 3.04% before it and 1.73% after; the
+  // issue's 1% is under what 5402 points give (evenly spread over spot, 0.88%), and not reached.
+  std::printf("sphere -> spot: far tail %.4f before the reach pass, %.4f after (kept: %d)\n",
+    r.targetToOutput99BeforeReach, r.targetToOutput99, int(r.reached));
+  EXPECT_TRUE(r.reached);
+  EXPECT_LE(r.targetToOutput99, 0.022);
+  EXPECT_LE(r.targetToOutput99, 0.7 * r.targetToOutput99BeforeReach);
 }
 
-// A sphere onto the bunny: the non-rigid stage leaves folds at the ears' roots and the neck (normals
-// agree at 98.13%, 38 points facing against every nearest target normal); the fold removal smooths
-// them out on the target: 99.24% (99.02% before the map lost its turn, Correspondence.md), the 99%
-// (target-to-output 6.2e-3 -> 6.8e-3, coverage 97.4% -> 96.2%). The bound holds the measured level; the gain
-// (0.89 points) must stay.
+// A sphere onto the bunny: the non-rigid stages leave folds at the ears' roots and the neck (normals
+// agree at 98.20% without the fold removal); the fold removal smooths them out on the target: 99.20%, the
+// issue's 99% (target-to-output 5.7e-3 either way, coverage 98.8% -> 99.1%). The bound holds the measured
+// level; the gain (1.0 point) must stay.
 TEST(Registration, SphereToBunnyFoldRemoval)
 {
   shapes::Mesh bunny;
@@ -365,7 +372,14 @@ TEST(Registration, SphereToBunnyFoldRemoval)
   const double after = sphereOnto(bunny, {}, smoothed);
   EXPECT_EQ(folded.foldedPoints, 0u); // not looked for
   EXPECT_GE(smoothed.foldedPoints, 20u);
-  EXPECT_LE(smoothed.foldedPoints, 80u); // measured 38
+  EXPECT_LE(smoothed.foldedPoints, 200u); // measured 106, in the reach pass (38 in the first pass)
+  // The reach pass takes the output into the ears: the far tail measured 5.72% of the diagonal before it,
+  // 1.95% after.
+  std::printf("sphere -> bunny: far tail %.4f before the reach pass, %.4f after (kept: %d)\n",
+    smoothed.targetToOutput99BeforeReach, smoothed.targetToOutput99, int(smoothed.reached));
+  EXPECT_TRUE(smoothed.reached);
+  EXPECT_LE(smoothed.targetToOutput99, 0.025);
+  EXPECT_LE(smoothed.targetToOutput99, 0.5 * smoothed.targetToOutput99BeforeReach);
   EXPECT_GE(after, 0.989);
   EXPECT_GE(after - before, 0.006);
   EXPECT_LE(smoothed.meanResidual, 1e-3);       // measured 3.7e-4

@@ -28,6 +28,14 @@ print("sphere -> spot: %d points, MeanResidual %s, MeanTargetToOutput %s, Target
 # The issue's bounds (the Core test on a cube sphere measures 2.4e-4 and 6.3e-3).
 ok.check(residual is not None and residual <= 1e-3, "the output lies on the cow (%s <= 1e-3)" % residual)
 ok.check(reach is not None and reach <= 1e-2, "it covers the cow (%s <= 1e-2)" % reach)
+# The reach pass takes the sphere into the horns, ears and legs: the far tail (TargetToOutput99) before
+# and after it, and the largest distance.
+far, before = pmt.field_value(c, "TargetToOutput99"), pmt.field_value(c, "TargetToOutput99BeforeReach")
+print("sphere -> spot: far tail %s before the reach pass, %s after (ReachPass %s), the farthest %s"
+      % (before, far, pmt.field_value(c, "ReachPass"), pmt.field_value(c, "TargetToOutputMax")))
+ok.check(pmt.field_value(c, "ReachPass") == 1.0, "the reach pass's map is kept")
+ok.check(far is not None and before is not None and far <= 0.8 * before,
+         "the reach pass lowers the far tail (%s -> %s)" % (before, far))
 
 physical = PointMorph(Input=sphere, Target=corr)
 linear = PointMorph(Input=sphere, Target=corr, Method="Linear")
