@@ -158,6 +158,16 @@ Status FineLevel::build(const Points& source, const Points& target, const std::v
   std::vector<Eigen::Matrix3d> R1, W1;
   // Once per path: by the Jacobi SVD, which keeps a rigid motion to round-off where the closed form
   // loses 1e-9 on a neighbourhood with near-equal extents (and the kinematic turn carries it to t).
+  FitCentre.assign(n, Eigen::Vector3d::Zero());
+  for (std::size_t i = 0; i < n; ++i)
+  {
+    Eigen::Vector3d c = source[i];
+    for (std::size_t k = 0; k < FitCount[i]; ++k)
+    {
+      c += source[Neighbours[i * std::size_t(KR) + k]];
+    }
+    FitCentre[i] = c / double(FitCount[i] + 1);
+  }
   rotations(target, W1, FineRotationNeighbours, true);
   rotations(target, R1, FineFitCore, true);
   LocalTurn.resize(n);
@@ -410,21 +420,30 @@ void FineLevel::rotations(const Points& y, std::vector<Eigen::Matrix3d>& R, int 
       // Kabsch about the neighbourhood's centroid, the point itself included (about the point alone,
       // its own offset from the surface tilted the fit: bend 1.55x / 1.57x ARAP-c's on horse-01 /
       // cat-05 against 1.53x / 1.48x about the centroid).
+      // The source side's centroid is the same for every frame (kept, for the frames' fits); the offsets
+      // s_k - cs sum to zero, so y's own centroid drops out: sum (y_k - y_i)(s_k - cs)^T is the same
+      // cross-covariance in one pass over the neighbours instead of two (the fits were a sixth of the
+      // strip's whole automatic-model run).
       const std::size_t count = std::min<std::size_t>(FitCount[i], std::size_t(most));
-      Eigen::Vector3d cy = y[i], cs = Source[i];
-      for (std::size_t k = 0; k < count; ++k)
+      const std::uint32_t* nb = Neighbours.data() + i * KR;
+      Eigen::Vector3d cs = Source[i];
+      if (count == FitCount[i] && !FitCentre.empty())
       {
-        const std::size_t j = Neighbours[i * KR + k];
-        cy += y[j];
-        cs += Source[j];
+        cs = FitCentre[i];
       }
-      cy /= double(count + 1);
-      cs /= double(count + 1);
-      Eigen::Matrix3d M = (y[i] - cy) * (Source[i] - cs).transpose();
+      else
+      {
+        for (std::size_t k = 0; k < count; ++k)
+        {
+          cs += Source[nb[k]];
+        }
+        cs /= double(count + 1);
+      }
+      Eigen::Matrix3d M = Eigen::Matrix3d::Zero(); // point i's own term, (y_i - y_i)(s_i - cs)^T, is zero
       for (std::size_t k = 0; k < count; ++k)
       {
-        const std::size_t j = Neighbours[i * KR + k];
-        M += (y[j] - cy) * (Source[j] - cs).transpose();
+        const std::size_t j = nb[k];
+        M.noalias() += (y[j] - y[i]) * (Source[j] - cs).transpose();
       }
       R[i] = precise ? polarRotation(M) : nearestRotation(M);
     }

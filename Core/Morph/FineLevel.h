@@ -127,6 +127,7 @@ private:
   Points Source;
   std::vector<std::uint32_t> Neighbours;   // FineRotationNeighbours per point (itself excluded)
   std::vector<std::uint8_t> FitCount;      // per point: how many of them the fits use (FineFitRadius)
+  std::vector<Eigen::Vector3d> FitCentre;  // per point: the centroid of the source's fit neighbourhood
   std::vector<std::uint32_t> EdgeI, EdgeJ; // i < j
   std::vector<double> Weight;
   std::vector<std::uint32_t> Twin;             // per point: the first point at exactly its position
