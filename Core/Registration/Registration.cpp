@@ -268,7 +268,9 @@ Status registerGuarded(const std::vector<double>& sourceXyz, const std::vector<d
   result.targetToOutput99BeforeReach = result.targetToOutput99;
   if (reach)
   {
-    if (Status s = reachPass(source, lastNormals, target, landmarks, options, result, share(reachStart, 1.0));
+    // Without the source's normals the passes' normals are zero, not oriented: the reach pass gets none.
+    if (Status s = reachPass(source, normals.empty() ? Points() : lastNormals, target, landmarks, options,
+          result, share(reachStart, 1.0));
         !s)
     {
       return s;
