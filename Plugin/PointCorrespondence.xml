@@ -16,7 +16,10 @@
         regularised by the same thin-shell energy the morph uses, with the placed Input as rest
         shape, the stiffness annealed from stiff to soft (Amberg et al. 2007, optimal step
         non-rigid ICP), solved by Gauss-Newton with CHOLMOD on the simulation nodes; each point
-        is finally projected onto the Target's tangent plane.
+        is finally projected onto the Target's tangent plane. Unless PosesOfOneShape is on, a
+        last pass whose rest shape follows the map, pulled by the Target points left far from
+        the output, brings it into horns, ears and legs the first pass did not reach; its map is
+        kept where it lowers the far tail (TargetToOutput99) by a fifth or more.
 
         Point arrays: TargetDistance (distance of each output point to the Target surface),
         NearestTargetId (the Target point nearest it), MapStretch (how much the map stretches
@@ -31,6 +34,7 @@
         registration, gave the map that folds and stretches the surface least: 0 the intrinsic
         placement, 1 to 3 the best principal-axis placements), IntrinsicAgreement (the share of
         samples whose wave kernel signature match agrees with the intrinsic placement),
+        ReachPass (1 where that last pass's map was kept), TargetToOutput99BeforeReach,
         RigidTransform (the rigid start as a 4 x 4 matrix, row major: scale, rotation,
         translation, to reuse or undo) and FoldedPoints (output points whose normal faced
         against the Target's after the non-rigid stage, a fold, and that were smoothed back onto
