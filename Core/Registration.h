@@ -152,9 +152,10 @@ struct RegistrationResult
   int globalChoice = 0;     ///< which of them won (0: the first: the intrinsic placement, if tried)
   /// The intrinsic placement's share of source samples whose signature match agrees with it (0: not tried).
   double intrinsicAgreement = 0.0;
-  /// Whether the reach pass's map was kept (RegistrationOptions::reachStages), and the far tail before it.
+  /// Whether the reach pass's map was kept (RegistrationOptions::reachStages), and the far tail and the
+  /// median stretch of the map before it (what implausibility judges).
   bool reached = false;
-  double targetToOutput99BeforeReach = 0.0;
+  double targetToOutput99BeforeReach = 0.0, mapStretchMedianBeforeReach = 0.0;
 };
 
 /// RegistrationOptions::mirrorMap: the largest mean distance (in point spacings) of a source's mirror
@@ -184,11 +185,15 @@ constexpr int MapStretchNeighbours = 8;
 /// 0.266, 1.09; horse-08: 1.57% and 0.170, 0.82; the SMPL pair 0.43).
 constexpr double ImplausibleFarTail = 0.018;
 constexpr double ImplausibleStretch = 0.22;
-/// The far tail and the stretch together (above 1: implausible; see ImplausibleFarTail).
+/// The far tail and the stretch together (above 1: implausible; see ImplausibleFarTail), of the map before
+/// the reach pass: that pass stretches a map into what it left uncovered, which would hide the far tail
+/// of a misplaced part (cat-05: 1.87% -> 1.43%, its stretch 0.253 -> 0.294).
 inline double implausibility(const RegistrationResult& r)
 {
-  return std::sqrt(
-    std::max(0.0, r.targetToOutput99 / ImplausibleFarTail * r.mapStretchMedian / ImplausibleStretch));
+  const bool before = r.targetToOutput99BeforeReach > 0.0;
+  const double farTail = before ? r.targetToOutput99BeforeReach : r.targetToOutput99;
+  const double stretch = before ? r.mapStretchMedianBeforeReach : r.mapStretchMedian;
+  return std::sqrt(std::max(0.0, farTail / ImplausibleFarTail * stretch / ImplausibleStretch));
 }
 
 /**

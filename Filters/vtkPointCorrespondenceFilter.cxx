@@ -265,9 +265,13 @@ int vtkPointCorrespondenceFilter::RequestData(
   }
   else if (pointmorph::implausibility(result) > 1.0)
   {
-    vtkWarningMacro("The map is implausible: it stretches the surface by a median of "
-      << result.mapStretchMedian << " (MapStretch) and leaves 1% of the Target's points more than "
-      << diagonalPercent * result.targetToOutput99
+    // Judged on the map before the reach pass (Registration.h, implausibility).
+    const bool before = result.targetToOutput99BeforeReach > 0.0;
+    vtkWarningMacro("The map is implausible: "
+      << (result.reached ? "before the reach pass " : "") << "it stretched the surface by a median of "
+      << (before ? result.mapStretchMedianBeforeReach : result.mapStretchMedian)
+      << " (MapStretch) and left 1% of the Target's points more than "
+      << diagonalPercent * (before ? result.targetToOutput99BeforeReach : result.targetToOutput99)
       << "% of its diagonal from the output; correct maps between poses of one shape stay near 0.17 and "
          "1.6% or below. It probably sends parts to the wrong places (head to tail, one leg to another). "
          "Give LandmarkPairs on both surfaces (three or more, spread over the shape) to fix the map.");

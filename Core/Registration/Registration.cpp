@@ -266,6 +266,7 @@ Status registerGuarded(const std::vector<double>& sourceXyz, const std::vector<d
     }
   }
   result.targetToOutput99BeforeReach = result.targetToOutput99;
+  result.mapStretchMedianBeforeReach = result.mapStretchMedian;
   if (reach)
   {
     // Without the source's normals the passes' normals are zero, not oriented: the reach pass gets none.
