@@ -29,7 +29,8 @@
         Target points within CoverageRadius of the output), MeanTargetToOutput (mean distance
         of the Target points to the output, over the diagonal), TargetToOutput99 and
         TargetToOutputMax (the 99th percentile and the largest of that distance: a missing horn
-        or tail shows here), MapStretchMedian, Implausibility (above 1 the map is implausible),
+        or tail shows here), MapStretchMedian, Implausibility (above 1 the map is implausible;
+        judged on the map before the reach pass, which would hide a misplaced part),
         GlobalCandidate (which of the placements tried, each carried through the
         registration, gave the map that folds and stretches the surface least: 0 the intrinsic
         placement, 1 to 3 the best principal-axis placements), IntrinsicAgreement (the share of
