@@ -174,6 +174,7 @@ Case makeCase(Rng& r)
   o.rigidIterations = chance(r, bad) ? -1 : integer(r, 0, 8);
   o.settleStages = chance(r, bad) ? -1 : integer(r, 0, 2);
   o.untangleIterations = chance(r, bad) ? -1 : integer(r, 0, 4);
+  o.reachStages = chance(r, bad) ? -1 : integer(r, 0, 2);
   if (!clean && chance(r, 0.1))
   {
     o.stiffnessStart = wild(r, 1.0);

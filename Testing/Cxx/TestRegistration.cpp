@@ -113,6 +113,7 @@ TEST(Registration, IntrinsicPlacementHorse01)
   ASSERT_TRUE(fine.status) << fine.status.message;
   EXPECT_LE(fine.error, 0.03);
   EXPECT_EQ(fine.result.globalChoice, 0); // the intrinsic placement's map
+  EXPECT_FALSE(fine.result.reached);      // poses of one shape take no reach pass
   RegistrationOptions axes = alone;
   axes.intrinsicStart = false;
   const Outcome wrong = registerResampled(ref, pose, 9000, 21, axes, false, "horse-01, principal axes");
@@ -436,6 +437,10 @@ TEST(Registration, BadInput)
   negative.settleStages = -2;
   expectError(registerSurfaces(sphere.points, {}, target, {}, negative, r), "negative settleStages",
     { "settleStages", "at least 0" });
+  negative = RegistrationOptions();
+  negative.reachStages = -1;
+  expectError(registerSurfaces(sphere.points, {}, target, {}, negative, r), "negative reachStages",
+    { "reachStages", "at least 0" });
 }
 
 TEST(Registration, ProgressAndAbort)
