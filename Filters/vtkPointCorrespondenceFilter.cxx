@@ -273,8 +273,10 @@ int vtkPointCorrespondenceFilter::RequestData(
       << " (MapStretch) and left 1% of the Target's points more than "
       << diagonalPercent * (before ? result.targetToOutput99BeforeReach : result.targetToOutput99)
       << "% of its diagonal from the output; correct maps between poses of one shape stay near 0.17 and "
-         "1.6% or below. It probably sends parts to the wrong places (head to tail, one leg to another). "
-         "Give LandmarkPairs on both surfaces (three or more, spread over the shape) to fix the map.");
+         "1.6% or below. If the two are poses of one shape, it probably sends parts to the wrong places "
+         "(head to tail, one leg to another): give LandmarkPairs on both surfaces (three or more, spread "
+         "over the shape) to fix the map. Between different shapes (a sphere onto an animal) a map "
+         "stretches by nature: there look at TargetToOutput99, which says whether every part was reached.");
   }
 
   if (result.targetCoverage < 0.95)
