@@ -428,17 +428,19 @@ Status reachPass(const Points& source, const Points& restNormals, const TargetSu
   Points reached, reachedNormals;
   std::size_t nodes = 0;
   int more = 0;
+  // The map so far is a registration already: where the pass cannot run on it (a map collapsed onto a
+  // plane or a line spans no surface for the shell), that map stays, and only an abort is passed on.
   if (Status s = nonrigidRegistration(rest, restNormals, target, landmarks, {}, reach, reached,
         reachedNormals, nodes, more, share(0.0, 0.95), kind);
       !s)
   {
-    return s;
+    return s.code == Status::Code::Cancelled ? s : Status::success();
   }
   std::size_t folded = 0;
   if (Status s = untangleFolds(source, reachedNormals, target, options, reached, folded, share(0.95, 1.0));
       !s)
   {
-    return s;
+    return s.code == Status::Code::Cancelled ? s : Status::success();
   }
   RegistrationResult candidate = result;
   measureMap(source, reached, target, options, candidate);
