@@ -405,8 +405,9 @@ Status secondPass(const Trial& trial, const Points& source, const TargetSurface&
 // gives has left horns, ears or legs uncovered, because the first rest shape (a sphere's, say) resists
 // the stretch into them at any stiffness the rest of the map survives. Here the rest shape is the map
 // itself and follows it stage by stage, and only the target samples left far from the output pull, so the
-// covered surface stays. Kept only where it reaches: on maps between poses of one shape it mostly lets the
-// points slide (the SMPL pair's stretch 0.073 -> 0.086 with every sample pulling less) for no gain.
+// covered surface stays (with every sample pulling, the SMPL pair's map slid: stretch 0.073 -> 0.143, mean
+// error 0.24% -> 0.35% of the diagonal). Kept only where it reaches: on a map that covers its target (the
+// SMPL pair, horse-08) it lowers the far tail by less than ReachGain asks, and the map stays.
 Status reachPass(const Points& source, const Points& restNormals, const TargetSurface& target,
   const std::vector<LandmarkPair>& landmarks, const RegistrationOptions& options, RegistrationResult& result,
   const ProgressCallback& progress)
