@@ -76,6 +76,10 @@ TEST(Registration, HumanManToWomanResampled)
     const Outcome o = registerResampled(man, woman, 8000, 11, RegistrationOptions(), turn, "human");
     ASSERT_TRUE(o.status) << o.status.message;
     EXPECT_LE(o.error, 0.005);
+    // A map that covers its target keeps its own: the reach pass did not lower the far tail enough.
+    std::printf(
+      "human: far tail %.4f, reach pass kept: %d\n", o.result.targetToOutput99, int(o.result.reached));
+    EXPECT_FALSE(o.result.reached);
   }
   // As point clouds, without normals on either side: measured 0.275%.
   const Outcome clouds =
