@@ -186,13 +186,12 @@ constexpr int MapStretchNeighbours = 8;
 constexpr double ImplausibleFarTail = 0.018;
 constexpr double ImplausibleStretch = 0.22;
 /// The far tail and the stretch together (above 1: implausible; see ImplausibleFarTail), of the map before
-/// the reach pass: that pass stretches a map into what it left uncovered, which would hide the far tail
-/// of a misplaced part (cat-05: 1.87% -> 1.43%, its stretch 0.253 -> 0.294).
+/// the reach pass where that pass's map was kept: it stretches a map into what it left uncovered, which
+/// would hide the far tail of a misplaced part (cat-05: 1.87% -> 1.43%, its stretch 0.253 -> 0.294).
 inline double implausibility(const RegistrationResult& r)
 {
-  const bool before = r.targetToOutput99BeforeReach > 0.0;
-  const double farTail = before ? r.targetToOutput99BeforeReach : r.targetToOutput99;
-  const double stretch = before ? r.mapStretchMedianBeforeReach : r.mapStretchMedian;
+  const double farTail = r.reached ? r.targetToOutput99BeforeReach : r.targetToOutput99;
+  const double stretch = r.reached ? r.mapStretchMedianBeforeReach : r.mapStretchMedian;
   return std::sqrt(std::max(0.0, farTail / ImplausibleFarTail * stretch / ImplausibleStretch));
 }
 

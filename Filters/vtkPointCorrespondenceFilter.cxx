@@ -266,9 +266,9 @@ int vtkPointCorrespondenceFilter::RequestData(
   else if (pointmorph::implausibility(result) > 1.0)
   {
     // Judged on the map before the reach pass (Registration.h, implausibility).
-    const bool before = result.targetToOutput99BeforeReach > 0.0;
+    const bool before = result.reached;
     vtkWarningMacro("The map is implausible: "
-      << (result.reached ? "before the reach pass " : "") << "it stretched the surface by a median of "
+      << (before ? "before the reach pass " : "") << "it stretched the surface by a median of "
       << (before ? result.mapStretchMedianBeforeReach : result.mapStretchMedian)
       << " (MapStretch) and left 1% of the Target's points more than "
       << diagonalPercent * (before ? result.targetToOutput99BeforeReach : result.targetToOutput99)
