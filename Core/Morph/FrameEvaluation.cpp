@@ -14,6 +14,37 @@
 namespace pointmorph
 {
 
+namespace
+{
+// The cubic Hermite weights at s in (0, 1) of a segment of length h (linear where the states have no
+// tangents: the paper's naive increments).
+struct HermiteWeights
+{
+  bool tangents;
+  double h00, h01, h10, h11;
+};
+HermiteWeights hermiteWeights(bool tangents, double s, double h)
+{
+  const double h00 = tangents ? (2 * s - 3) * s * s + 1 : 1 - s;
+  return { tangents, h00, 1 - h00, tangents ? ((s - 2) * s + 1) * s * h : 0.0,
+    tangents ? (s - 1) * s * s * h : 0.0 };
+}
+// The path's nodes between two states.
+void interpolateNodes(
+  const StepState& A, const StepState& B, const HermiteWeights& w, std::vector<Eigen::Vector3d>& x)
+{
+  x.resize(A.x.size());
+  for (std::size_t I = 0; I < x.size(); ++I)
+  {
+    x[I] = w.h00 * A.x[I] + w.h01 * B.x[I];
+    if (w.tangents)
+    {
+      x[I] += w.h10 * A.v[I] + w.h11 * B.v[I];
+    }
+  }
+}
+} // namespace
+
 // Unplaced surfel positions and energies of node configuration x (positions written to out.positions).
 void MorphPlanImpl::evaluateFrame(const std::vector<Eigen::Vector3d>& x, double t, Frame& out) const
 {
@@ -199,9 +230,7 @@ Status MorphPlanImpl::interpolatedFrame(double t, Frame& out, const ProgressCall
   }
   const StepState& A = path.states[std::size_t(k)];
   const StepState& B = path.states[std::size_t(std::min(k + 1, N))];
-  const bool hermite = between && !A.v.empty() && !B.v.empty();
-  const double h00 = hermite ? (2 * s - 3) * s * s + 1 : 1 - s, h01 = 1 - h00;
-  const double h10 = hermite ? ((s - 2) * s + 1) * s * dt : 0.0, h11 = hermite ? (s - 1) * s * s * dt : 0.0;
+  const HermiteWeights hw = hermiteWeights(between && !A.v.empty() && !B.v.empty(), s, dt);
   const int frameIterations = between && !naive ? solver.frameIterations : 0;
   if (!path.stateJets.empty() && frameIterations == 0)
   {
@@ -211,8 +240,8 @@ Status MorphPlanImpl::interpolatedFrame(double t, Frame& out, const ProgressCall
     {
       evaluateSurfels(
         [&](std::size_t j, std::size_t, ApproximantJet& jet) {
-          jet.columns = h00 * JA[2 * j].columns + h01 * JB[2 * j].columns + h10 * JA[2 * j + 1].columns +
-            h11 * JB[2 * j + 1].columns;
+          jet.columns = hw.h00 * JA[2 * j].columns + hw.h01 * JB[2 * j].columns +
+            hw.h10 * JA[2 * j + 1].columns + hw.h11 * JB[2 * j + 1].columns;
         },
         t, out);
     }
@@ -226,14 +255,7 @@ Status MorphPlanImpl::interpolatedFrame(double t, Frame& out, const ProgressCall
     std::vector<Eigen::Vector3d> x = A.x;
     if (between)
     {
-      for (std::size_t I = 0; I < x.size(); ++I)
-      {
-        x[I] = h00 * A.x[I] + h01 * B.x[I];
-        if (hermite)
-        {
-          x[I] += h10 * A.v[I] + h11 * B.v[I];
-        }
-      }
+      interpolateNodes(A, B, hw, x);
     }
     for (int it = 0; it < frameIterations; ++it)
     {
@@ -409,10 +431,11 @@ MorphPlanImpl::CorrectionWeights MorphPlanImpl::correctionWeights(double t) cons
   };
   slope(w.k, w.a0, w.a1, w.ia);
   slope(w.k + 1, w.b0, w.b1, w.ib);
-  w.h00 = (2 * s - 3) * s * s + 1;
-  w.h01 = 1 - w.h00;
-  w.h10 = ((s - 2) * s + 1) * s * h;
-  w.h11 = (s - 1) * s * s * h;
+  const HermiteWeights hw = hermiteWeights(true, s, h);
+  w.h00 = hw.h00;
+  w.h01 = hw.h01;
+  w.h10 = hw.h10;
+  w.h11 = hw.h11;
   return w;
 }
 
@@ -675,12 +698,7 @@ Status MorphPlanImpl::measureRefinedSegments(const ProgressCallback& progress)
         {
           continue;
         }
-        const double h00 = (2 * s - 3) * s * s + 1, h10 = ((s - 2) * s + 1) * s * h,
-                     h11 = (s - 1) * s * s * h;
-        for (std::size_t I = 0; I < x.size(); ++I)
-        {
-          x[I] = h00 * A.x[I] + (1 - h00) * B.x[I] + h10 * A.v[I] + h11 * B.v[I];
-        }
+        interpolateNodes(A, B, hermiteWeights(true, s, h), x);
         double update = 0.0;
         if (Status st = gaussNewtonStep(x, tq, ta, false, nullptr, nullptr, &update); !st)
         {
