@@ -1,14 +1,16 @@
 // The fine level alone (Core/Morph/FineLevel.h) on frames given from outside, so that its own floor can be
 // told from the shell's: Benchmarks/fine_level_floor.py feeds it ARAP-c's frames and the shell's.
 //
-//   FineLevelBench N SOURCE TARGET [T FRAME OUT]...
+//   FineLevelBench N SOURCE TARGET [--triangles FILE] [T FRAME OUT]...
 //
-// SOURCE, TARGET, FRAME: N x 3 doubles, raw, in point order; each FRAME at its T is refined (the placed
-// frame, as the filter's output is: no placement turn) and written to OUT. Prints the set-up and refine
-// times.
+// SOURCE, TARGET, FRAME: N x 3 doubles, raw, in point order; FILE: 3 point ids per triangle, raw 32-bit
+// unsigned (the triangle term; without it the level of a point cloud); each FRAME at its T is refined
+// (the placed frame, as the filter's output is: no placement turn) and written to OUT. Prints the set-up
+// and refine times.
 #include "Morph/FineLevel.h"
 
 #include <chrono>
+#include <cstdint>
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -37,9 +39,25 @@ bool readPointsFile(const char* path, std::size_t n, Points& out)
 
 int main(int argc, char** argv)
 {
-  if (argc < 4 || (argc - 4) % 3 != 0)
+  std::vector<std::uint32_t> triangles;
+  int first = 4;
+  if (argc > 5 && std::string(argv[4]) == "--triangles")
   {
-    std::fprintf(stderr, "usage: FineLevelBench N SOURCE TARGET [T FRAME OUT]...\n");
+    FILE* f = std::fopen(argv[5], "rb");
+    std::uint32_t id;
+    while (f && std::fread(&id, sizeof id, 1, f) == 1)
+    {
+      triangles.push_back(id);
+    }
+    if (f)
+    {
+      std::fclose(f);
+    }
+    first = 6;
+  }
+  if (argc < 4 || (argc - first) % 3 != 0)
+  {
+    std::fprintf(stderr, "usage: FineLevelBench N SOURCE TARGET [--triangles FILE] [T FRAME OUT]...\n");
     return 2;
   }
   const std::size_t n = std::stoul(argv[1]);
@@ -52,13 +70,13 @@ int main(int argc, char** argv)
   using Clock = std::chrono::steady_clock;
   const auto start = Clock::now();
   FineLevel level;
-  if (Status s = level.build(source, target); !s)
+  if (Status s = level.build(source, target, {}, triangles); !s)
   {
     std::fprintf(stderr, "FineLevel::build: %s\n", s.message.c_str());
     return 1;
   }
   const auto built = Clock::now();
-  for (int a = 4; a + 2 < argc; a += 3)
+  for (int a = first; a + 2 < argc; a += 3)
   {
     Points y;
     if (!readPointsFile(argv[a + 1], n, y))

@@ -40,7 +40,22 @@ namespace pointmorph
 namespace
 {
 constexpr double Pi = 3.14159265358979323846;
+
+// The mean of three nearby rotations: their quaternions, signs aligned with the first, summed and
+// normalised (exact to round-off for equal rotations, where the closed-form polar decomposition of their
+// sum would lose 1e-9).
+Eigen::Matrix3d meanRotation(const Eigen::Matrix3d& a, const Eigen::Matrix3d& b, const Eigen::Matrix3d& c)
+{
+  const Eigen::Quaterniond qa(a);
+  Eigen::Vector4d sum = qa.coeffs();
+  for (const Eigen::Matrix3d* m : { &b, &c })
+  {
+    const Eigen::Vector4d q = Eigen::Quaterniond(*m).coeffs();
+    sum += q.dot(qa.coeffs()) < 0.0 ? Eigen::Vector4d(-q) : q;
+  }
+  return Eigen::Quaterniond(sum.normalized()).toRotationMatrix();
 }
+} // namespace
 
 Eigen::Matrix3d nearestRotation(const Eigen::Matrix3d& M)
 {
@@ -87,7 +102,8 @@ void FineLevel::clear()
   *this = FineLevel();
 }
 
-Status FineLevel::build(const Points& source, const Points& target, const std::vector<double>& stiffness)
+Status FineLevel::build(const Points& source, const Points& target, const std::vector<double>& stiffness,
+  const std::vector<std::uint32_t>& triangles)
 {
   clear();
   const std::size_t n = source.size();
@@ -98,6 +114,12 @@ Status FineLevel::build(const Points& source, const Points& target, const std::v
   if (!stiffness.empty() && stiffness.size() != n)
   {
     return Status::invalid("the fine level needs one stiffness per source point, or none");
+  }
+  if (triangles.size() % 3 != 0 ||
+    std::any_of(triangles.begin(), triangles.end(), [n](std::uint32_t v) { return v >= n; }))
+  {
+    return Status::invalid(
+      "the fine level's triangles must be 3 point ids each, every id below the number of source points");
   }
   Source = source;
   const int KR = int(std::min<std::size_t>(FineRotationNeighbours, n - 1));
@@ -266,8 +288,18 @@ Status FineLevel::build(const Points& source, const Points& target, const std::v
     }
   }
   Lambda = FineAnchorWeight * median;
+  buildTriangles(target, triangles, stiffness, R1, std::accumulate(Weight.begin(), Weight.end(), 0.0));
   std::vector<Eigen::Triplet<double>> entries;
-  entries.reserve(n + 3 * m);
+  entries.reserve(n + 3 * m + 3 * TriangleWeight.size());
+  for (std::size_t k = 0; k < TriangleWeight.size(); ++k)
+  {
+    const std::size_t f = k / 3, corner = k % 3;
+    const int a = int(TriangleCorner[3 * f + (corner + 1) % 3]),
+              b = int(TriangleCorner[3 * f + (corner + 2) % 3]);
+    entries.emplace_back(a, a, TriangleWeight[k]);
+    entries.emplace_back(b, b, TriangleWeight[k]);
+    entries.emplace_back(std::min(a, b), std::max(a, b), -TriangleWeight[k]);
+  }
   for (std::size_t i = 0; i < n; ++i)
   {
     entries.emplace_back(int(i), int(i), Lambda);
@@ -285,6 +317,152 @@ Status FineLevel::build(const Points& source, const Points& target, const std::v
     return s;
   }
   return Status::success();
+}
+
+// The triangle term. Where the source's triangles are given, each triangle T adds the as-rigid-as-possible
+// (Poisson) interpolation of its own shape, written on its three edges: the affine map A = Q P^-1 of its
+// corners (P, Q: two edges and the normal over the square root of its length, in the source and the
+// target, as ARAP-c builds it), its polar decomposition A = R_T S_T, and at t the edge targets
+//   M_T(t) exp(t log(M_T(1)^T R_T)) ((1 - t) I + t S_T) e0,   M_T(t) = the mean of its corners' R_i(t),
+// weighted by 1/2 the cotangent of the opposite corner (that is the triangle's area times its squared
+// gradient misfit, exactly, for a target constant on the triangle). The point turns R_i are fitted over
+// 16 neighbours, so at a fold they blend its two sides, and the point graph's edges carry the rest of the
+// fold linearly; a triangle carries its own turn, relative to its corners' (a tenth of a radian to half a
+// fold), and takes the branch and the shell's steering from them. Measured with Core's level alone on
+// the shell's frames (Benchmarks/FIDELITY.md, "The triangle term"), bend against ARAP-c: horse-01
+// 1.29 -> 0.99, cat-05 1.07 -> 0.95, cat-01 1.11 -> 1.01, the SMPL arm raised 150 degrees 1.15 -> 1.05,
+// edge and area still below ARAP-c's. Tried and left: ARAP-c's own triangle turns exp(t log R_T) mixed
+// in, unsteered (the arm 1.36-1.51: the shell's path turns the arm another way, and the two terms then
+// disagree), steered by the corners' shell part but with their branch chosen by the nearest turn at t
+// (horse-01 1.19: six near-half-turn triangles of a fold-over took the other branch), or with those left
+// out (1.07-1.18); the steering halved or made 1.5x (the arm 1.34, 1.55); a share of 1 or 4 instead of 2
+// (within 0.03 either way). Triangles with no area in either input or a corner angle below about 0.006
+// degrees (|cot| above 1e4) are left out. Each triangle's cotangent form is positive semi-definite
+// (cot a cot b + cot b cot c + cot c cot a = 1), so the matrix stays positive definite.
+void FineLevel::buildTriangles(const Points& target, const std::vector<std::uint32_t>& triangles,
+  const std::vector<double>& stiffness, const std::vector<Eigen::Matrix3d>& local, double graphTrace)
+{
+  const std::size_t count = triangles.size() / 3, n = Source.size();
+  if (count == 0 || !(graphTrace > 0.0))
+  {
+    return;
+  }
+  double typical = 1.0;
+  if (!stiffness.empty())
+  {
+    std::vector<double> k = stiffness;
+    std::nth_element(k.begin(), k.begin() + std::ptrdiff_t(n / 2), k.end());
+    typical = k[n / 2] > 0.0 ? k[n / 2] : 1.0;
+  }
+  std::vector<std::uint8_t> keep(count, 0);
+  std::vector<Eigen::Vector3d> turn(count), edge(3 * count);
+  std::vector<Eigen::Matrix3d> stretch(count);
+  std::vector<double> weight(3 * count);
+  parallelFor(count, 512, [&](std::size_t b, std::size_t e) {
+    for (std::size_t f = b; f < e; ++f)
+    {
+      const std::uint32_t* c = triangles.data() + 3 * f;
+      if (c[0] == c[1] || c[1] == c[2] || c[2] == c[0])
+      {
+        continue;
+      }
+      const auto frameOf = [&](const Points& X, Eigen::Matrix3d& F) {
+        const Eigen::Vector3d e1 = X[c[1]] - X[c[0]], e2 = X[c[2]] - X[c[0]], normal = e1.cross(e2);
+        const double twice = normal.norm();
+        F << e1, e2, normal / std::sqrt(twice);
+        return twice > 0.0 && F.allFinite() ? twice : 0.0;
+      };
+      Eigen::Matrix3d P, Q;
+      const double twice = frameOf(Source, P);
+      if (!(twice > 0.0) || !(frameOf(target, Q) > 0.0))
+      {
+        continue;
+      }
+      const double k =
+        stiffness.empty() ? 1.0 : (stiffness[c[0]] + stiffness[c[1]] + stiffness[c[2]]) / (3.0 * typical);
+      bool usable = true;
+      for (std::size_t corner = 0; corner < 3 && usable; ++corner)
+      {
+        const Eigen::Vector3d p = Source[c[corner]], u = Source[c[(corner + 1) % 3]] - p,
+                              v = Source[c[(corner + 2) % 3]] - p;
+        const double cot = u.dot(v) / twice;
+        usable = std::isfinite(cot) && std::abs(cot) <= 1e4;
+        weight[3 * f + corner] = 0.5 * cot * k;
+        edge[3 * f + corner] = v - u; // from corner + 1 to corner + 2
+      }
+      const Eigen::Matrix3d A = Q * P.inverse();
+      if (!usable || !A.allFinite())
+      {
+        continue;
+      }
+      const Eigen::Matrix3d R = polarRotation(A);
+      stretch[f] = R.transpose() * A;
+      const Eigen::AngleAxisd own(
+        Eigen::Matrix3d(meanRotation(local[c[0]], local[c[1]], local[c[2]]).transpose() * R));
+      turn[f] = own.angle() * own.axis();
+      keep[f] = turn[f].allFinite() && stretch[f].allFinite() ? 1 : 0;
+    }
+  });
+  double trace = 0.0;
+  for (std::size_t f = 0; f < count; ++f)
+  {
+    if (keep[f])
+    {
+      trace +=
+        weight[3 * f] + weight[3 * f + 1] + weight[3 * f + 2]; // > 0: the cotangents sum to sum l^2 / 4 area
+    }
+  }
+  if (!(trace > 0.0))
+  {
+    return;
+  }
+  const double scale = FineTriangleWeight * graphTrace / trace;
+  for (std::size_t f = 0; f < count; ++f)
+  {
+    if (!keep[f])
+    {
+      continue;
+    }
+    TriangleCorner.insert(TriangleCorner.end(), triangles.begin() + std::ptrdiff_t(3 * f),
+      triangles.begin() + std::ptrdiff_t(3 * f + 3));
+    TriangleTurn.push_back(turn[f]);
+    TriangleStretch.push_back(stretch[f]);
+    for (std::size_t k = 0; k < 3; ++k)
+    {
+      TriangleEdge0.push_back(edge[3 * f + k]);
+      TriangleWeight.push_back(scale * weight[3 * f + k]);
+    }
+  }
+}
+
+void FineLevel::addTriangleTargets(
+  double t, const std::vector<Eigen::Matrix3d>& R, std::vector<Eigen::Vector3d>& rhs) const
+{
+  const std::size_t count = TriangleTurn.size();
+  std::vector<Eigen::Vector3d> d(3 * count);
+  parallelFor(count, 2048, [&](std::size_t b, std::size_t e) {
+    for (std::size_t f = b; f < e; ++f)
+    {
+      const std::uint32_t* c = TriangleCorner.data() + 3 * f;
+      Eigen::Matrix3d turn = meanRotation(R[c[0]], R[c[1]], R[c[2]]);
+      const double angle = TriangleTurn[f].norm();
+      if (angle > 0.0)
+      {
+        turn = turn * Eigen::AngleAxisd(t * angle, TriangleTurn[f] / angle).toRotationMatrix();
+      }
+      const Eigen::Matrix3d A = turn * ((1.0 - t) * Eigen::Matrix3d::Identity() + t * TriangleStretch[f]);
+      for (std::size_t k = 0; k < 3; ++k)
+      {
+        d[3 * f + k] = TriangleWeight[3 * f + k] * (A * TriangleEdge0[3 * f + k]);
+      }
+    }
+  });
+  for (std::size_t k = 0; k < d.size(); ++k)
+  {
+    const std::size_t f = k / 3, corner = k % 3;
+    rhs[TriangleCorner[3 * f + (corner + 1) % 3]] -= d[k];
+    rhs[TriangleCorner[3 * f + (corner + 2) % 3]] += d[k];
+  }
 }
 
 // Reorder each point's neighbours: those that are neighbours in the target as well first (a distance
@@ -563,6 +741,7 @@ void FineLevel::refine(double t, Points& y, const Eigen::Matrix3d& placed) const
     rhs[EdgeI[k]] -= d[k];
     rhs[EdgeJ[k]] += d[k];
   }
+  addTriangleTargets(t, R, rhs);
   Eigen::MatrixXd B(Eigen::Index(n), 3);
   for (std::size_t i = 0; i < n; ++i)
   {

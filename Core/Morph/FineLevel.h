@@ -32,6 +32,9 @@ constexpr double FineKeepShare = 0.5;
 constexpr double FineAnchorWeight = 1e-4; // the pull to the shell's frame, per median edge weight (weak:
                                           // the shell gives rotations, the edges the shape; FIDELITY.md)
 constexpr double FineWeightCap = 100.0;   // the largest edge weight, per median edge weight
+// Where the source's triangles are given, their term's share of the matrix: its trace per the point
+// graph's (FineLevel.cpp, "The triangle term").
+constexpr double FineTriangleWeight = 2.0;
 
 /// The rotation nearest to M (the rotation of its polar decomposition, det +1; for det M < 0 the one that
 /// flips the smallest singular direction). M of rank 2 (a neighbourhood on a plane) has one too.
@@ -102,7 +105,10 @@ public:
   /// material's membrane stiffness (any common scale; empty = uniform): an edge weighs the mean of its
   /// ends', so that a stiff part keeps its interpolated shape and a soft one takes the misfit, as in the
   /// shell.
-  Status build(const Points& source, const Points& target, const std::vector<double>& stiffness = {});
+  /// `triangles`: 3 source point ids per triangle of the source's polygons, in any orientation (empty:
+  /// a point cloud); where given, the triangle term joins the edges (FineLevel.cpp).
+  Status build(const Points& source, const Points& target, const std::vector<double>& stiffness = {},
+    const std::vector<std::uint32_t>& triangles = {});
   bool ready() const { return Factor.ready(); }
   void clear();
   /// Refine y (every point's frame position, in source order) in place at t in (0, 1). `placed`: the turn
@@ -123,6 +129,13 @@ private:
   /// R_i(t) of every point from the shell's wide fits W (FineLevel says how); `unplace` takes the
   /// kinematic turns to the frame's.
   void turnsAt(double t, const Eigen::Matrix3d& unplace, std::vector<Eigen::Matrix3d>& W) const;
+  /// The triangles' own turns, stretches and cotangent weights (`local`: the points' L_i).
+  void buildTriangles(const Points& target, const std::vector<std::uint32_t>& triangles,
+    const std::vector<double>& stiffness, const std::vector<Eigen::Matrix3d>& local, double graphTrace);
+  /// Every kept triangle's three weighted edge targets at t (`R`: the points' turns R_i(t)), added into
+  /// the right-hand side.
+  void addTriangleTargets(
+    double t, const std::vector<Eigen::Matrix3d>& R, std::vector<Eigen::Vector3d>& rhs) const;
 
   Points Source;
   std::vector<std::uint32_t> Neighbours;   // FineRotationNeighbours per point (itself excluded)
@@ -137,6 +150,14 @@ private:
   std::vector<Eigen::Vector3d> Turn;           // per point: log L_i
   std::vector<Eigen::Vector3d> E0, QI, QJ;     // e0, L_i^T e1 - S_i e0 and L_j^T e1 - S_j e0 per edge
   std::vector<double> Length0, Length1;        // |e0|, |e1|
+  // The triangle term (empty for a point cloud): per kept triangle its corners, its own turn
+  // log(mean(L_corners)^T R_T) and its stretch S_T; per triangle edge k (opposite corner k, from corner
+  // k + 1 to corner k + 2) its source vector and weight.
+  std::vector<std::uint32_t> TriangleCorner;
+  std::vector<Eigen::Vector3d> TriangleTurn;
+  std::vector<Eigen::Matrix3d> TriangleStretch;
+  std::vector<Eigen::Vector3d> TriangleEdge0;
+  std::vector<double> TriangleWeight;
   double Lambda = 0.0;
   SparseCholesky Factor;
 };
