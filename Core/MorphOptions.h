@@ -5,6 +5,7 @@
 #include "Numerics/LinearSolver.h"
 
 #include <cstddef>
+#include <cstdint>
 #include <vector>
 
 namespace pointmorph
@@ -64,6 +65,11 @@ struct GeometryOptions
   /// Optional per-point area weights (n values, e.g. one third of the incident triangle areas).
   /// Empty: estimated from the K-nearest-neighbour radius.
   std::vector<double> areas;
+  /// Optional triangles of the source's polygons: 3 source point ids each (any orientation). Where given,
+  /// the fine level adds each triangle's own turn and stretch to its point graph (FineLevel.cpp, "The
+  /// triangle term"): a mesh then bends as closely to its interpolated dihedral angles as ARAP-c.
+  /// Empty: a point cloud.
+  std::vector<std::uint32_t> triangles;
   /// Keep the shape functions of the surfels that are not quadrature points (those a frame reads and no
   /// solve does) in single precision: 576 instead of 1152 bytes a surfel at K = 24, half of a plan's
   /// memory at 1M surfels. The rest forms, detail offsets and target forms are computed from the rounded

@@ -10,6 +10,7 @@
 #include "Numerics/Parallel.h"
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <cmath>
 #include <utility>
@@ -195,6 +196,46 @@ std::vector<double> PointMorphAreasOf(const PointMorphTopology& topo, const std:
   bool any = false;
   std::vector<double> areas = PointMorphAreaSums(topo, xyz, any);
   return PointMorphUsableAreas(any, std::move(areas));
+}
+
+//------------------------------------------------------------------------------
+std::vector<std::uint32_t> PointMorphTrianglesOf(const PointMorphTopology& topo, std::size_t n)
+{
+  std::vector<std::uint32_t> triangles;
+  PointMorphForEachTriangle(topo, n, [&](vtkIdType a, vtkIdType b, vtkIdType c, bool flip, vtkIdType) {
+    triangles.insert(triangles.end(),
+      { static_cast<std::uint32_t>(a), static_cast<std::uint32_t>(flip ? c : b),
+        static_cast<std::uint32_t>(flip ? b : c) });
+  });
+  PointMorphCanonicalTriangles(triangles);
+  return triangles;
+}
+
+//------------------------------------------------------------------------------
+void PointMorphCanonicalTriangles(std::vector<std::uint32_t>& triangles)
+{
+  const std::size_t count = triangles.size() / 3;
+  using Key = std::array<std::uint32_t, 3>;
+  std::vector<std::pair<Key, std::size_t>> keys(count);
+  for (std::size_t f = 0; f < count; ++f)
+  {
+    Key k = { triangles[3 * f], triangles[3 * f + 1], triangles[3 * f + 2] };
+    std::sort(k.begin(), k.end());
+    keys[f] = { k, f };
+  }
+  std::sort(keys.begin(), keys.end()); // ties by position: the first of equal sets comes first
+  std::vector<std::uint32_t> out;
+  out.reserve(triangles.size());
+  for (std::size_t q = 0; q < count; ++q)
+  {
+    if (q > 0 && keys[q].first == keys[q - 1].first)
+    {
+      continue;
+    }
+    const std::size_t f = keys[q].second;
+    out.insert(out.end(), triangles.begin() + 3 * f, triangles.begin() + 3 * f + 3);
+  }
+  triangles.swap(out);
 }
 
 //------------------------------------------------------------------------------

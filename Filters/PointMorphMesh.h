@@ -17,6 +17,7 @@
 
 #include <algorithm>
 #include <cstddef>
+#include <cstdint>
 #include <memory>
 #include <vector>
 
@@ -116,6 +117,16 @@ std::vector<double> PointMorphAreaSums(
 /// The areas Core takes: the sums, or none (Core then estimates areas from the neighbourhoods) when
 /// there is no triangle or some point touches none.
 std::vector<double> PointMorphUsableAreas(bool any, std::vector<double> areas);
+
+/// Every triangle of the polygons and strips (PointMorphForEachTriangle), 3 point ids each, in the
+/// canonical order of PointMorphCanonicalTriangles: what Core's fine level takes (MorphOptions.h,
+/// GeometryOptions::triangles).
+std::vector<std::uint32_t> PointMorphTrianglesOf(const PointMorphTopology& topo, std::size_t n);
+
+/// Triangles (3 ids each) sorted by their corners as a set and each set kept once (the first's
+/// orientation), so that the list does not depend on the cells' order or on how a surface was cut into
+/// pieces, and a triangle that two pieces both hold counts once.
+void PointMorphCanonicalTriangles(std::vector<std::uint32_t>& triangles);
 
 /// PointMorphUsableAreas of PointMorphAreaSums.
 std::vector<double> PointMorphAreasOf(const PointMorphTopology& topo, const std::vector<double>& xyz);

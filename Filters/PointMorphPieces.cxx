@@ -461,8 +461,36 @@ void PointMorphWholeInput::GatherPoints(vtkMultiProcessController* controller, v
       }
     }
   }
+  this->WholeTriangles.clear();
   if (what.Surface)
   {
+    // Every piece's triangles, in its local ids, then in the whole's (ids exact as doubles up to 2^53).
+    const std::vector<std::uint32_t> mine =
+      n > 0 ? PointMorphTrianglesOf(topo, static_cast<std::size_t>(n)) : std::vector<std::uint32_t>();
+    const long long ownCount = static_cast<long long>(mine.size());
+    std::vector<long long> idsOf(static_cast<std::size_t>(processes));
+    controller->AllGather(&ownCount, idsOf.data(), 1);
+    std::vector<vtkIdType> idLengths(static_cast<std::size_t>(processes)), idOffsets(idLengths.size());
+    vtkIdType idTotal = 0;
+    for (int r = 0; r < processes; ++r)
+    {
+      idLengths[r] = static_cast<vtkIdType>(idsOf[r]);
+      idOffsets[r] = idTotal;
+      idTotal += idLengths[r];
+    }
+    std::vector<double> sent(mine.begin(), mine.end()), got(static_cast<std::size_t>(idTotal));
+    controller->AllGatherV(
+      sent.data(), got.data(), static_cast<vtkIdType>(sent.size()), idLengths.data(), idOffsets.data());
+    for (int r = 0; r < processes; ++r)
+    {
+      for (vtkIdType q = 0; q < idLengths[r]; ++q)
+      {
+        const auto k = static_cast<std::size_t>(got[static_cast<std::size_t>(idOffsets[r] + q)]);
+        this->WholeTriangles.push_back(
+          static_cast<std::uint32_t>(order.wholeOf[static_cast<std::size_t>(r)][k]));
+      }
+    }
+    PointMorphCanonicalTriangles(this->WholeTriangles);
     this->WholeAreas = PointMorphUsableAreas(triangles == 1, std::move(this->WholeAreas));
     this->NormalsEstimated = !givenNormals && triangles == 1;
     if (!givenNormals && triangles == 0)

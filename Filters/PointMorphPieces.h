@@ -25,6 +25,7 @@
 #include "vtkType.h"
 
 #include <string>
+#include <cstdint>
 #include <vector>
 
 class vtkMultiProcessController;
@@ -79,6 +80,9 @@ public:
   /// its cells (the pieces' own normals when every piece has them, else the pieces' sums added, else
   /// none), with estimated as PointMorphNormalsOf sets it.
   const std::vector<double>& Areas() const { return this->WholeAreas; }
+  /// With PointMorphGather::Surface: every piece's triangles in the whole's point ids, as
+  /// PointMorphTrianglesOf gives them for the whole with its cells.
+  const std::vector<std::uint32_t>& Triangles() const { return this->WholeTriangles; }
   const std::vector<double>& Normals(bool& estimated) const
   {
     estimated = this->NormalsEstimated;
@@ -99,6 +103,7 @@ private:
   PointMorphGather What;
   vtkSmartPointer<vtkPolyData> WholeData;
   std::vector<double> WholeAreas;
+  std::vector<std::uint32_t> WholeTriangles;
   std::vector<double> WholeNormals;
   bool NormalsEstimated = false;
   std::vector<vtkIdType> LocalIndex;

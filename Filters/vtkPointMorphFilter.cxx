@@ -501,6 +501,10 @@ bool vtkPointMorphFilter::UpdatePlan(vtkPointSet* source)
   const bool gathered = source == internals.WholeSource.Whole() && !internals.WholeSource.HasCells();
   geometry.areas =
     gathered ? internals.WholeSource.Areas() : PointMorphAreasOf(internals.TopologyFor(source), xyz);
+  // The triangles give the fine level each triangle's own turn (Core/Morph/FineLevel.cpp, "The
+  // triangle term"); a point cloud has none.
+  geometry.triangles = gathered ? internals.WholeSource.Triangles()
+                                : PointMorphTrianglesOf(internals.TopologyFor(source), xyz.size() / 3);
   pointmorph::Status status;
   internals.Plan = pointmorph::MorphPlan::build(
     xyz, geometry, status, ProgressIn(this, 0.0, 0.5, internals.Spreading()), internals.Spread);

@@ -309,6 +309,19 @@ Status checkGeometryOptions(const GeometryOptions& options, std::size_t numberOf
       }
     }
   }
+  if (options.triangles.size() % 3 != 0)
+  {
+    return Status::invalid("the triangle list has " + std::to_string(options.triangles.size()) +
+      " point ids: give 3 per triangle, or none for a point cloud");
+  }
+  for (const std::uint32_t v : options.triangles)
+  {
+    if (v >= numberOfPoints)
+    {
+      return Status::invalid("a triangle names point " + std::to_string(v) + " of a source of " +
+        std::to_string(numberOfPoints) + " points: triangle corners must be source point ids");
+    }
+  }
   return Status::success();
 }
 

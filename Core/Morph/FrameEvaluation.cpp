@@ -386,7 +386,7 @@ Status MorphPlanImpl::buildFineLevel(const ProgressCallback& progress)
         (m.thicknessPerPoint.empty() ? 1.0 : m.thicknessPerPoint[p]);
     }
   }
-  if (Status s = path.fine.build(plan.source, target.points, stiffness); !s)
+  if (Status s = path.fine.build(plan.source, target.points, stiffness, plan.geometry.triangles); !s)
   {
     return s;
   }
