@@ -25,11 +25,14 @@ data = os.environ.get("POINTMORPH_DATA_DIR", os.path.join(ROOT, "..", "shared", 
 KEYS = ("edge", "edge'", "bend", "area")
 
 
-def refined(V0, V1, frames, work):
-    """FineLevel on each frames[t]: the refined frames."""
+def refined(V0, V1, frames, work, F=None):
+    """FineLevel on each frames[t] (with the triangles F, as the filter gives a mesh's): the refined frames."""
     V0.astype(np.float64).tofile(os.path.join(work, "source"))
     V1.astype(np.float64).tofile(os.path.join(work, "target"))
     args = [bench, str(len(V0)), os.path.join(work, "source"), os.path.join(work, "target")]
+    if F is not None:
+        F.astype(np.uint32).tofile(os.path.join(work, "triangles"))
+        args += ["--triangles", os.path.join(work, "triangles")]
     for t in fd.TIMES:
         frames[t].astype(np.float64).tofile(os.path.join(work, "in%g" % t))
         args += ["%g" % t, os.path.join(work, "in%g" % t), os.path.join(work, "out%g" % t)]
@@ -47,8 +50,8 @@ for pair in pairs:
     pm = fd.run_pointmorph(src, tgt, topo, F, frames=False, normals=False)
     shell = fd.run_pointmorph(src, tgt, topo, F, frames=False, normals=False, FineLevel=0)
     with tempfile.TemporaryDirectory() as work:
-        on_shell = refined(V0, V1, shell["X"], work)
-        on_arap = refined(V0, V1, arap["X"], work)
+        on_shell = refined(V0, V1, shell["X"], work, F)
+        on_arap = refined(V0, V1, arap["X"], work, F)
     a = arap["mean"]
     cells = [pm["mean"]] + [fd.mean_over_t([topo.measure(X[t], t) for t in fd.TIMES]) for X in (on_shell, on_arap)]
     print("| %s | %s |" % (label, " | ".join(" / ".join("%.2f" % (m[k] / a[k]) for k in KEYS) for m in cells)), flush=True)

@@ -448,6 +448,54 @@ double edgeLengthDeviation(const Points& a, const Points& p0, const Points& p1, 
   return sum / double(edges.size());
 }
 
+double dihedralDeviation(const Points& a, const Points& p0, const Points& p1, double t, const Mesh& mesh)
+{
+  std::map<std::pair<int, int>, std::vector<std::size_t>> faces;
+  for (std::size_t f = 0; f < mesh.triangles.size(); ++f)
+  {
+    for (std::size_t k = 0; k < 3; ++k)
+    {
+      const int u = mesh.triangles[f][k], v = mesh.triangles[f][(k + 1) % 3];
+      faces[{ std::min(u, v), std::max(u, v) }].push_back(f);
+    }
+  }
+  const auto normal = [&](const Points& p, std::size_t f) {
+    const auto& c = mesh.triangles[f];
+    return Eigen::Vector3d((at(p, c[1]) - at(p, c[0])).cross(at(p, c[2]) - at(p, c[0])).normalized());
+  };
+  constexpr double Pi = 3.14159265358979323846;
+  double sum = 0.0;
+  std::size_t count = 0;
+  for (const auto& [edge, two] : faces)
+  {
+    if (two.size() != 2)
+    {
+      continue;
+    }
+    const auto angle = [&](const Points& p) {
+      const Eigen::Vector3d n1 = normal(p, two[0]), n2 = normal(p, two[1]);
+      const Eigen::Vector3d d = (at(p, edge.second) - at(p, edge.first)).normalized();
+      return std::atan2(n1.cross(n2).dot(d), n1.dot(n2));
+    };
+    const double a0 = angle(p0);
+    double a1 = angle(p1);
+    a1 = a0 + std::remainder(a1 - a0, 2.0 * Pi);
+    sum += std::abs(std::remainder(angle(a) - ((1.0 - t) * a0 + t * a1), 2.0 * Pi));
+    ++count;
+  }
+  return count ? sum / double(count) : 0.0;
+}
+
+std::vector<std::uint32_t> triangleIds(const Mesh& mesh)
+{
+  std::vector<std::uint32_t> ids;
+  for (const auto& c : mesh.triangles)
+  {
+    ids.insert(ids.end(), { std::uint32_t(c[0]), std::uint32_t(c[1]), std::uint32_t(c[2]) });
+  }
+  return ids;
+}
+
 double signedVolume(const Points& p, const std::vector<std::array<int, 3>>& triangles)
 {
   double v = 0.0;

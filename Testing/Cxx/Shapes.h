@@ -6,6 +6,7 @@
 #include <Eigen/Core>
 
 #include <array>
+#include <cstdint>
 #include <string>
 #include <utility>
 #include <vector>
@@ -101,6 +102,14 @@ double edgeLengthRms(const Points& a, const Points& ref, const Edges& edges);
 
 /// Mean over edges of | |e|_a - |e|_want | / |e|_want, with |e|_want interpolated (1-t) l0 + t l1.
 double edgeLengthDeviation(const Points& a, const Points& p0, const Points& p1, double t, const Edges& edges);
+
+/// Mean over the interior edges of mesh's triangles of |theta_a - theta_want| (radians), theta the
+/// dihedral angle and theta_want = (1 - t) theta_0 + t theta_1 (theta_1 taken within pi of theta_0): the
+/// issue's bend measure (Benchmarks/fidelity.py). With p0 = p1 = b it is the mean difference to b's angles.
+double dihedralDeviation(const Points& a, const Points& p0, const Points& p1, double t, const Mesh& mesh);
+
+/// The triangles as Core takes them (GeometryOptions::triangles): 3 point ids each.
+std::vector<std::uint32_t> triangleIds(const Mesh& mesh);
 
 /// Signed volume enclosed by a closed, consistently oriented triangle list.
 double signedVolume(const Points& p, const std::vector<std::array<int, 3>>& triangles);

@@ -427,3 +427,91 @@ TEST(TestFineLevel, TheKinematicBranchDoesNotJumpNearHalfTheWay)
   EXPECT_LT(highest, 1e-3);
   EXPECT_LT(highest, 1.5 * lowest) << "a frame jumped";
 }
+
+namespace
+{
+// A flat 2 x 1 sheet folded along x = 0: the half x > 0 turned about the y axis by `angle`.
+Points hinge(const Points& flat, double angle)
+{
+  Points out;
+  const Eigen::AngleAxisd turn(angle, Eigen::Vector3d::UnitY());
+  for (const auto& p : flat)
+  {
+    out.push_back(p.x() > 0.0 ? Eigen::Vector3d(turn * p) : p);
+  }
+  return out;
+}
+
+std::vector<double> flat(const Points& p)
+{
+  std::vector<double> xyz;
+  for (const auto& q : p)
+  {
+    xyz.insert(xyz.end(), { q.x(), q.y(), q.z() });
+  }
+  return xyz;
+}
+} // namespace
+
+TEST(TestFineLevel, TrianglesKeepTheEndsAndARigidMotion)
+{
+  // The triangle term's targets of a rigid motion are its turned edges too (each triangle's own turn
+  // relative to its corners' is the identity): the frame stays where it is.
+  const shapes::Mesh mesh = shapes::cubeSphere(12);
+  const Points source = toPoints(mesh.points);
+  const Eigen::AngleAxisd turn(110.0 * M_PI / 180.0, Eigen::Vector3d(1.0, 2.0, 0.5).normalized());
+  const Eigen::Vector3d move(0.3, -1.2, 2.0);
+  Points target;
+  for (const auto& p : source)
+  {
+    target.push_back(turn * p + move);
+  }
+  FineLevel fine;
+  ASSERT_TRUE(fine.build(source, target, {}, shapes::triangleIds(mesh)));
+  for (double t : { 1e-9, 0.3, 0.5, 1.0 - 1e-9 })
+  {
+    const Eigen::AngleAxisd r(t * turn.angle(), turn.axis());
+    Points y;
+    for (const auto& p : source)
+    {
+      y.push_back(r * p + t * move);
+    }
+    const Points exact = y;
+    fine.refine(t, y);
+    // Measured 2.4e-12 at t = 1e-9 growing to 3.5e-11 near t = 1: round-off.
+    EXPECT_LT(maxDistance(y, exact), 1e-10) << "t = " << t;
+  }
+  // Triangles that name no source point are refused.
+  EXPECT_FALSE(fine.build(source, target, {}, { 0, 1, std::uint32_t(source.size()) }));
+  EXPECT_FALSE(fine.build(source, target, {}, { 0, 1 }));
+}
+
+TEST(TestFineLevel, TrianglesFoldAHingeAsItTurns)
+{
+  // A sheet folded by 1.5 rad along one row of its grid, the frame given at the exact fold t 1.5 (the
+  // dihedral angles interpolated linearly): the level keeps the fold, and the triangles keep it closer
+  // than the point graph alone, whose turns blend the two sides over 16 neighbours.
+  // Measured (mean dihedral-angle error over the interior edges, radians): points 3.1e-4, 4.9e-4, 5.5e-4,
+  // with the triangles 2.9e-4, 4.7e-4, 4.4e-4 at t = 0.25, 0.5, 0.75.
+  const shapes::Mesh sheet = shapes::barGrid(41, 21, 2.0, 1.0); // spacing 0.05
+  const Points flatSheet = toPoints(sheet.points);
+  const double fold = 1.5;
+  const Points folded = hinge(flatSheet, fold);
+  FineLevel points, mesh;
+  ASSERT_TRUE(points.build(flatSheet, folded));
+  ASSERT_TRUE(mesh.build(flatSheet, folded, {}, shapes::triangleIds(sheet)));
+  for (double t : { 0.25, 0.5, 0.75 })
+  {
+    const Points exact = hinge(flatSheet, t * fold);
+    Points a = exact, b = exact;
+    points.refine(t, a);
+    mesh.refine(t, b);
+    const std::vector<double> want = flat(exact);
+    const double withPoints = shapes::dihedralDeviation(flat(a), want, want, t, sheet);
+    const double withTriangles = shapes::dihedralDeviation(flat(b), want, want, t, sheet);
+    std::printf(
+      "t = %.2f: mean dihedral error, points %.2e, with triangles %.2e\n", t, withPoints, withTriangles);
+    EXPECT_LT(withTriangles, withPoints) << "t = " << t;
+    EXPECT_LT(withTriangles, 1e-3) << "t = " << t;
+  }
+}

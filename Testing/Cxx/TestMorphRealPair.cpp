@@ -87,3 +87,38 @@ TEST(MorphRealPair, CatEveryPointANodeNoWorseThan2048Nodes)
   EXPECT_EQ(neighbours[1], 40); // 40 points a support
   EXPECT_LT(deviation[1], 1.04 * deviation[0]);
 }
+
+// The mesh's triangles (GeometryOptions::triangles, what the filter gives Core for polygons) let each
+// triangle carry its own turn through the folds (Core/Morph/FineLevel.cpp, "The triangle term"): the
+// in-between's dihedral angles come nearer the interpolated ones than the point graph alone brings them.
+TEST(MorphRealPair, HorseTrianglesBendAsTheAnglesInterpolate)
+{
+  shapes::Mesh src, tgt;
+  POINTMORPH_REQUIRE_DATA(shapes::readObj(shapes::dataPath("horse/horse_ref.obj"), src) &&
+      shapes::readObj(shapes::dataPath("horse/horse-01.obj"), tgt),
+    "horse/horse_ref.obj and horse/horse-01.obj");
+  double bend[2] = { 0.0, 0.0 }, edge[2] = { 0.0, 0.0 };
+  for (int k = 0; k < 2; ++k)
+  {
+    GeometryOptions geometry;
+    if (k == 1)
+    {
+      geometry.triangles = shapes::triangleIds(src);
+    }
+    Status st;
+    auto plan = MorphPlan::build(src.points, geometry, st);
+    ASSERT_TRUE(st.ok()) << st.message;
+    ASSERT_TRUE(plan->setTarget(tgt.points).ok());
+    Frame mid;
+    ASSERT_TRUE(plan->frame(0.5, mid).ok());
+    bend[k] = shapes::dihedralDeviation(mid.positions, src.points, tgt.points, 0.5, src);
+    edge[k] = shapes::edgeLengthDeviation(mid.positions, src.points, tgt.points, 0.5, src.edges);
+  }
+  std::printf("horse-01 at t = 0.5: mean dihedral error %.5f rad (points only) -> %.5f (triangles); mean "
+              "edge deviation %.5f -> %.5f\n",
+    bend[0], bend[1], edge[0], edge[1]);
+  // Measured 0.00942 -> 0.00736 rad (0.78x) and 0.00321 -> 0.00376 (1.17x: still below ARAP-c's, as
+  // Benchmarks/FIDELITY.md measures).
+  EXPECT_LT(bend[1], 0.85 * bend[0]);
+  EXPECT_LT(edge[1], 1.5 * edge[0]);
+}
