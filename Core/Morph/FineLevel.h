@@ -93,8 +93,13 @@ Eigen::Matrix3d polarRotation(const Eigen::Matrix3d& M);
  * MorphPlanImpl refines the cached continuation states only and interpolates their corrections between
  * them (FrameEvaluation.cpp, refineFrame).
  *
+ * Where the source's triangles are given (a mesh), each triangle adds its own as-rigid-as-possible term on
+ * its three edges (FineLevel.cpp, "The triangle term"): its turn relative to its corners' R_i(t), its
+ * stretch, cotangent weights, FineTriangleWeight of the matrix. Without them (a point cloud) the level
+ * is the point graph's alone.
+ *
  * At t = 0 and t = 1 every term is met exactly by the source and the target, so the endpoints stay exact
- * (the filter does not even solve there). No triangles are read: a point cloud gets the same level.
+ * (the filter does not even solve there).
  *
  * @sa MorphPlanImpl::frame
  */
