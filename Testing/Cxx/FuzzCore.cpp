@@ -99,6 +99,30 @@ Case makeCase(Rng& r)
       a = chance(r, 0.02) ? wild(r, 1.0) : logUniform(r, -6, 0);
     }
   }
+  if (chance(r, 0.3) && n >= 3)
+  {
+    // Triangles for the fine level: corners near each other in the point order (a grid's or a strip's
+    // neighbours), some repeated (no area), now and then a count that is no multiple of 3 or an id past
+    // the points (refused).
+    const int count = integer(r, 1, int(2 * n));
+    for (int f = 0; f < count; ++f)
+    {
+      const int a = integer(r, 0, int(n) - 1);
+      for (int k = 0; k < 3; ++k)
+      {
+        const int v = chance(r, 0.05) ? a : std::min(int(n) - 1, a + integer(r, 0, 6));
+        g.triangles.push_back(std::uint32_t(v));
+      }
+    }
+    if (chance(r, 0.03))
+    {
+      g.triangles.push_back(std::uint32_t(n));
+    }
+    else if (chance(r, 0.03))
+    {
+      g.triangles.back() = std::uint32_t(n + std::size_t(integer(r, 0, 3)));
+    }
+  }
   SolverOptions& s = c.solver;
   Material& m = s.material;
   if (chance(r, 0.3))
@@ -350,15 +374,16 @@ void describe(long i, const Case& c)
   const GeometryOptions& g = c.geometry;
   const SolverOptions& s = c.solver;
   const Material& m = s.material;
-  std::printf("case %ld: n %zu (%zu values), target %zu values; K %d nodes %zu basis %s cond %.3g areas %zu; "
+  std::printf("case %ld: n %zu (%zu values), target %zu values; K %d nodes %zu basis %s cond %.3g areas %zu "
+              "triangles %zu; "
               "direct %d alpha %.3g beta %.3g E %.3g nu %.3g h %.3g Escale %zu hpp %zu; steps %d its %d "
               "finalIts %d frameIts %d naive %d solver %d detail %d energies %d anchors %zu; times",
     i, c.source.size() / 3, c.source.size(), c.target.size(), g.neighborhoodSize, g.numberOfNodes,
-    g.basis == Basis::Linear ? "linear" : "quadratic", g.conditionLimit, g.areas.size(), int(m.direct),
-    m.alpha, m.beta, m.youngsModulus, m.poissonRatio, m.thickness, m.youngsModulusScale.size(),
-    m.thicknessPerPoint.size(), s.incrementalSteps, s.iterationsPerStep, s.finalIterations, s.frameIterations,
-    int(s.update == UpdateRule::NaiveIncrement), int(s.solver), int(s.detailOffsets), int(s.computeEnergies),
-    s.anchors.size());
+    g.basis == Basis::Linear ? "linear" : "quadratic", g.conditionLimit, g.areas.size(),
+    g.triangles.size() / 3, int(m.direct), m.alpha, m.beta, m.youngsModulus, m.poissonRatio, m.thickness,
+    m.youngsModulusScale.size(), m.thicknessPerPoint.size(), s.incrementalSteps, s.iterationsPerStep,
+    s.finalIterations, s.frameIterations, int(s.update == UpdateRule::NaiveIncrement), int(s.solver),
+    int(s.detailOffsets), int(s.computeEnergies), s.anchors.size());
   for (double t : c.times)
   {
     std::printf(" %.3g", t);
@@ -402,7 +427,7 @@ int main(int argc, char** argv)
     }
     if (error.empty() &&
       (!sameBits(c.source, copy.source) || !sameBits(c.target, copy.target) ||
-        !sameBits(c.geometry.areas, copy.geometry.areas)))
+        !sameBits(c.geometry.areas, copy.geometry.areas) || c.geometry.triangles != copy.geometry.triangles))
     {
       error = "an input was modified";
     }

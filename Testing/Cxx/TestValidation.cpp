@@ -161,6 +161,12 @@ TEST(Validation, MoreBadInput)
   expectBuildError(bar.points, areas, "area weight");
   areas.areas[3] = std::nan("");
   expectBuildError(bar.points, areas, "area weight");
+  // Triangles: 3 source point ids each.
+  GeometryOptions triangles;
+  triangles.triangles = { 0, 1, 2, 3 };
+  expectBuildError(bar.points, triangles, "triangle list");
+  triangles.triangles = { 0, 1, std::uint32_t(n) };
+  expectBuildError(bar.points, triangles, "triangle names point");
   // More nodes than points is the same as all points.
   GeometryOptions many;
   many.numberOfNodes = 10 * n;
