@@ -28,6 +28,7 @@
 #include <Eigen/Geometry>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <map>
@@ -355,7 +356,7 @@ void FineLevel::buildTriangles(const Points& target, const std::vector<std::uint
     typical = k[n / 2] > 0.0 ? k[n / 2] : 1.0;
   }
   std::vector<std::uint8_t> keep(count, 0);
-  std::vector<Eigen::Vector3d> turn(count), edge(3 * count);
+  std::vector<Eigen::Vector3d> turn(count);
   std::vector<Eigen::Matrix3d> stretch(count);
   std::vector<double> weight(3 * count);
   parallelFor(count, 512, [&](std::size_t b, std::size_t e) {
@@ -387,8 +388,7 @@ void FineLevel::buildTriangles(const Points& target, const std::vector<std::uint
                               v = Source[c[(corner + 2) % 3]] - p;
         const double cot = u.dot(v) / twice;
         usable = std::isfinite(cot) && std::abs(cot) <= 1e4;
-        weight[3 * f + corner] = 0.5 * cot * k;
-        edge[3 * f + corner] = v - u; // from corner + 1 to corner + 2
+        weight[3 * f + corner] = 0.5 * cot * k; // of the edge from corner + 1 to corner + 2
       }
       const Eigen::Matrix3d A = Q * P.inverse();
       if (!usable || !A.allFinite())
@@ -426,10 +426,10 @@ void FineLevel::buildTriangles(const Points& target, const std::vector<std::uint
     TriangleCorner.insert(TriangleCorner.end(), triangles.begin() + std::ptrdiff_t(3 * f),
       triangles.begin() + std::ptrdiff_t(3 * f + 3));
     TriangleTurn.push_back(turn[f]);
-    TriangleStretch.push_back(stretch[f]);
+    const Eigen::Matrix3d& S = stretch[f]; // symmetric: its upper triangle
+    TriangleStretch.push_back({ S(0, 0), S(0, 1), S(0, 2), S(1, 1), S(1, 2), S(2, 2) });
     for (std::size_t k = 0; k < 3; ++k)
     {
-      TriangleEdge0.push_back(edge[3 * f + k]);
       TriangleWeight.push_back(scale * weight[3 * f + k]);
     }
   }
@@ -450,10 +450,14 @@ void FineLevel::addTriangleTargets(
       {
         turn = turn * Eigen::AngleAxisd(t * angle, TriangleTurn[f] / angle).toRotationMatrix();
       }
-      const Eigen::Matrix3d A = turn * ((1.0 - t) * Eigen::Matrix3d::Identity() + t * TriangleStretch[f]);
+      const std::array<double, 6>& s = TriangleStretch[f];
+      Eigen::Matrix3d S;
+      S << s[0], s[1], s[2], s[1], s[3], s[4], s[2], s[4], s[5];
+      const Eigen::Matrix3d A = turn * ((1.0 - t) * Eigen::Matrix3d::Identity() + t * S);
       for (std::size_t k = 0; k < 3; ++k)
       {
-        d[3 * f + k] = TriangleWeight[3 * f + k] * (A * TriangleEdge0[3 * f + k]);
+        const Eigen::Vector3d e0 = Source[c[(k + 2) % 3]] - Source[c[(k + 1) % 3]];
+        d[3 * f + k] = TriangleWeight[3 * f + k] * (A * e0);
       }
     }
   });

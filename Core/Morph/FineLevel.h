@@ -7,6 +7,7 @@
 
 #include <Eigen/Core>
 
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <vector>
@@ -155,13 +156,12 @@ private:
   std::vector<Eigen::Vector3d> Turn;           // per point: log L_i
   std::vector<Eigen::Vector3d> E0, QI, QJ;     // e0, L_i^T e1 - S_i e0 and L_j^T e1 - S_j e0 per edge
   std::vector<double> Length0, Length1;        // |e0|, |e1|
-  // The triangle term (empty for a point cloud): per kept triangle its corners, its own turn
-  // log(mean(L_corners)^T R_T) and its stretch S_T; per triangle edge k (opposite corner k, from corner
-  // k + 1 to corner k + 2) its source vector and weight.
+  // The triangle term (empty for a point cloud), 108 bytes a kept triangle (about 216 a point of a
+  // closed mesh): its corners, its own turn log(mean(L_corners)^T R_T), the upper triangle of its
+  // stretch S_T, and per edge k (opposite corner k, from corner k + 1 to corner k + 2) its weight.
   std::vector<std::uint32_t> TriangleCorner;
   std::vector<Eigen::Vector3d> TriangleTurn;
-  std::vector<Eigen::Matrix3d> TriangleStretch;
-  std::vector<Eigen::Vector3d> TriangleEdge0;
+  std::vector<std::array<double, 6>> TriangleStretch;
   std::vector<double> TriangleWeight;
   double Lambda = 0.0;
   SparseCholesky Factor;
