@@ -290,6 +290,7 @@ Status FineLevel::build(const Points& source, const Points& target, const std::v
   }
   Lambda = FineAnchorWeight * median;
   buildTriangles(target, triangles, stiffness, R1, std::accumulate(Weight.begin(), Weight.end(), 0.0));
+  KinematicShare = TriangleTurn.empty() ? FineKinematicShare : FineKinematicShareWithTriangles;
   std::vector<Eigen::Triplet<double>> entries;
   entries.reserve(n + 3 * m + 3 * TriangleWeight.size());
   for (std::size_t k = 0; k < TriangleWeight.size(); ++k)
@@ -634,8 +635,9 @@ void FineLevel::rotations(const Points& y, std::vector<Eigen::Matrix3d>& R, int 
 
 // R_i(t) from the shell's wide fits W_i(t): the shell's local turn W_i(t) exp(t log(W_i(1)^T L_i)) and the
 // as-rigid-as-possible turn exp(t (theta + 2 pi k) a) of L_i = exp(theta a), with the k whose turn is
-// nearest the shell's, and their mean. Measured on the poses (ratios to ARAP-c, edge / edge' /
-// bend / area, with FineKeepRatio and the components linked; Benchmarks/FIDELITY.md):
+// nearest the shell's, and a point between them (FineKinematicShare). Measured on the poses (ratios
+// to ARAP-c, edge / edge' / bend / area, with FineKeepRatio and the components linked;
+// Benchmarks/FIDELITY.md):
 //   the shell's wide turn W_i(t) alone          horse-01 0.63 / 0.66 / 1.43 / 0.99, cat-05 0.61 / 0.64 /
 //                                               1.24 / 0.95, arm-150 0.83 / 0.60 / 1.58 / 1.00;
 //   as rigid as possible alone                  horse-01 0.75 / 0.77 / 1.37 / 1.00, cat-05 0.71 / 0.72 /
@@ -646,7 +648,13 @@ void FineLevel::rotations(const Points& y, std::vector<Eigen::Matrix3d>& R, int 
 //                                               1.09 / 0.98, arm-150 0.79 / 0.76 / 1.27 / 0.94.
 // The shell's turn keeps lengths and areas (its frame is a surface), the kinematic one follows each
 // point's own turn where the shell's frame lags at a joint. Weights 0.3 / 0.7 instead of the mean: bend
-// geometric means 1.27 / 1.23 against 1.19 over the four poses, edge 0.64 / 0.72 against 0.69.
+// geometric means 1.27 / 1.23 against 1.19 over the four poses, edge 0.64 / 0.72 against 0.69. With the
+// triangle term the balance moves: the triangles keep the lengths and areas that the shell's turn held,
+// and 0.7 of the way to the kinematic turn (FineKinematicShareWithTriangles) bends horse-01 / cat-05 /
+// cat-01 / arm-150 0.98 / 0.92 / 0.99 / 0.98x ARAP-c's on the level alone against 0.99 / 0.95 / 1.01 /
+// 1.05 half way (0.6: 0.98 / 0.93 / 1.00 / 1.01; 0.8: 0.98 / 0.92 / 0.99 / 0.97, edge and area higher,
+// cat-05's area 0.96); for a point cloud 0.7 bent 1.29 / 1.06 / 1.10 / 1.14 against 1.29 / 1.07 / 1.11 /
+// 1.15, with 5-10% more edge and area distortion, so it keeps half way.
 // Refitting the turns on the refined frame (a local-global loop) gained 1% in bend and lost 8% in edge.
 // The kinematic turn is the placed frame's, taken back by the placement's turn (`unplace`): taken in the
 // unplaced frame instead, a shell path that drifts about another axis tilted it (the bar of density
@@ -690,10 +698,10 @@ void FineLevel::turnsAt(double t, const Eigen::Matrix3d& unplace, std::vector<Ei
           }
         }
       }
-      // The geodesic midpoint (exact for equal turns, where a projection of their sum would lose 1e-9
-      // in the polar decomposition of a multiple of a rotation).
+      // On the geodesic between them (exact for equal turns, where a projection of their weighted sum
+      // would lose 1e-9 in the polar decomposition of a multiple of a rotation).
       const Eigen::AngleAxisd between(Eigen::Matrix3d(W[i].transpose() * best));
-      W[i] = W[i] * Eigen::AngleAxisd(0.5 * between.angle(), between.axis()).toRotationMatrix();
+      W[i] = W[i] * Eigen::AngleAxisd(KinematicShare * between.angle(), between.axis()).toRotationMatrix();
     }
   });
 }

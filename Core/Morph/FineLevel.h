@@ -36,6 +36,10 @@ constexpr double FineWeightCap = 100.0;   // the largest edge weight, per median
 // Where the source's triangles are given, their term's share of the matrix: its trace per the point
 // graph's (FineLevel.cpp, "The triangle term").
 constexpr double FineTriangleWeight = 2.0;
+// How far each point's turn R_i(t) goes from the shell's turn toward the kinematic one (FineLevel.cpp,
+// turnsAt): half way for a point cloud, 0.7 of the way with the triangles.
+constexpr double FineKinematicShare = 0.5;
+constexpr double FineKinematicShareWithTriangles = 0.7;
 
 /// The rotation nearest to M (the rotation of its polar decomposition, det +1; for det M < 0 the one that
 /// flips the smallest singular direction). M of rank 2 (a neighbourhood on a plane) has one too.
@@ -56,8 +60,9 @@ Eigen::Matrix3d polarRotation(const Eigen::Matrix3d& M);
  * is joined to its FineEdgeNeighbours nearest source points; edge ij has its source vector e0 and target
  * vector e1 (neighbours are points near each other in both inputs: FineKeepRatio). L_i, the rotation of
  * the polar decomposition of the best linear fit of the target's FineFitCore neighbourhood of i to the
- * source's, is how the surface there turns from source to target. Its path at t, R_i(t), is the
- * geodesic mean of two estimates: the shell's, W_i(t) exp(t log(W_i(1)^T L_i)) with W_i(t) the rotation
+ * source's, is how the surface there turns from source to target. Its path at t, R_i(t), lies on the
+ * geodesic between two estimates (half way for a point cloud, 0.7 of the way to the second with
+ * triangles: FineKinematicShare): the shell's, W_i(t) exp(t log(W_i(1)^T L_i)) with W_i(t) the rotation
  * of y's wider FineRotationNeighbours neighbourhood (wide, because the shell's frame is noisy at the
  * node spacing), and the as-rigid-as-possible one, exp(t log L_i) (Alexa 2000), with the logarithm's
  * branch (its angle plus a multiple of 2 pi) the one nearest the shell's: a turn past 180 degrees is
@@ -163,6 +168,7 @@ private:
   std::vector<Eigen::Vector3d> TriangleTurn;
   std::vector<std::array<double, 6>> TriangleStretch;
   std::vector<double> TriangleWeight;
+  double KinematicShare = FineKinematicShare;
   double Lambda = 0.0;
   SparseCholesky Factor;
 };

@@ -583,7 +583,12 @@ Status MorphPlanImpl::computeFineCorrections(const ProgressCallback& progress)
   // The times: the states', with every segment longer than FineCorrectionStep split evenly (the
   // articulated model's two or three steps left the correction at a quarter of the path to the Hermite
   // curve between zero at an end and the state at its middle: horse-01's edge distortion 1.41x the
-  // fixed model's against 0.98x with the split).
+  // fixed model's against 0.98x with the split). On the articulated path ArticulatedCorrectionStep: a
+  // correction interpolated over 0.2 lost cat-01 0.04 of its bend against ARAP-c's (1.03 against 0.99 at
+  // 0.1 apart; Benchmarks/FIDELITY.md, "The triangle term"), for 1.05x the time. Not on a path with an
+  // estimate: its fine part is the interpolation error at the midpoints, and at 0.1 it fell below the
+  // bar's distance to its exact arcs at three frames (TestAdaptiveContinuation).
+  const double spacing = articulatedPath() ? ArticulatedCorrectionStep : FineCorrectionStep;
   const int states = int(path.states.size()) - 1;
   const auto stateTime = [&](
                            int k) { return stepsByNeed() ? path.times[std::size_t(k)] : double(k) / states; };
@@ -591,7 +596,7 @@ Status MorphPlanImpl::computeFineCorrections(const ProgressCallback& progress)
   for (int k = 0; k < states; ++k)
   {
     const double a = stateTime(k), b = stateTime(k + 1);
-    const int parts = std::max(1, int(std::ceil((b - a) / FineCorrectionStep - 1e-9)));
+    const int parts = std::max(1, int(std::ceil((b - a) / spacing - 1e-9)));
     for (int q = 1; q <= parts; ++q)
     {
       path.fineTimes.push_back(q == parts ? b : a + (b - a) * q / parts);
