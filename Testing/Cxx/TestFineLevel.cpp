@@ -492,7 +492,7 @@ TEST(TestFineLevel, TrianglesFoldAHingeAsItTurns)
   // dihedral angles interpolated linearly): the level keeps the fold, and the triangles keep it closer
   // than the point graph alone, whose turns blend the two sides over 16 neighbours.
   // Measured (mean dihedral-angle error over the interior edges, radians): points 3.1e-4, 4.9e-4, 5.5e-4,
-  // with the triangles 2.9e-4, 4.7e-4, 4.4e-4 at t = 0.25, 0.5, 0.75.
+  // with the triangles 1.8e-4, 3.0e-4, 3.0e-4 at t = 0.25, 0.5, 0.75.
   const shapes::Mesh sheet = shapes::barGrid(41, 21, 2.0, 1.0); // spacing 0.05
   const Points flatSheet = toPoints(sheet.points);
   const double fold = 1.5;
@@ -511,7 +511,7 @@ TEST(TestFineLevel, TrianglesFoldAHingeAsItTurns)
     const double withTriangles = shapes::dihedralDeviation(flat(b), want, want, t, sheet);
     std::printf(
       "t = %.2f: mean dihedral error, points %.2e, with triangles %.2e\n", t, withPoints, withTriangles);
-    EXPECT_LT(withTriangles, withPoints) << "t = " << t;
+    EXPECT_LT(withTriangles, 0.8 * withPoints) << "t = " << t;
     EXPECT_LT(withTriangles, 1e-3) << "t = " << t;
   }
 }

@@ -117,7 +117,7 @@ TEST(MorphRealPair, HorseTrianglesBendAsTheAnglesInterpolate)
   std::printf("horse-01 at t = 0.5: mean dihedral error %.5f rad (points only) -> %.5f (triangles); mean "
               "edge deviation %.5f -> %.5f\n",
     bend[0], bend[1], edge[0], edge[1]);
-  // Measured 0.00942 -> 0.00736 rad (0.78x) and 0.00321 -> 0.00376 (1.17x: still below ARAP-c's, as
+  // Measured 0.00942 -> 0.00730 rad (0.77x) and 0.00321 -> 0.00398 (1.24x: still below ARAP-c's, as
   // Benchmarks/FIDELITY.md measures).
   EXPECT_LT(bend[1], 0.85 * bend[0]);
   EXPECT_LT(edge[1], 1.5 * edge[0]);
