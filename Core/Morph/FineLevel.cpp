@@ -332,15 +332,16 @@ Status FineLevel::build(const Points& source, const Points& target, const std::v
 // fold linearly; a triangle carries its own turn, relative to its corners' (a tenth of a radian to half a
 // fold), and takes the branch and the shell's steering from them. Measured with Core's level alone on
 // the shell's frames (Benchmarks/FIDELITY.md, "The triangle term"), bend against ARAP-c: horse-01
-// 1.29 -> 0.99, cat-05 1.07 -> 0.95, cat-01 1.11 -> 1.01, the SMPL arm raised 150 degrees 1.15 -> 1.05,
-// edge and area still below ARAP-c's. Tried and left: ARAP-c's own triangle turns exp(t log R_T) mixed
-// in, unsteered (the arm 1.36-1.51: the shell's path turns the arm another way, and the two terms then
-// disagree), steered by the corners' shell part but with their branch chosen by the nearest turn at t
-// (horse-01 1.19: six near-half-turn triangles of a fold-over took the other branch), or with those left
-// out (1.07-1.18); the steering halved or made 1.5x (the arm 1.34, 1.55); a share of 1 or 4 instead of 2
-// (within 0.03 either way). Triangles with no area in either input or a corner angle below about 0.006
-// degrees (|cot| above 1e4) are left out. Each triangle's cotangent form is positive semi-definite
-// (cot a cot b + cot b cot c + cot c cot a = 1), so the matrix stays positive definite.
+// 1.29 -> 0.99, cat-05 1.07 -> 0.95, cat-01 1.11 -> 1.01, the SMPL arm raised 150 degrees 1.15 -> 1.05
+// with the point turns half way to the kinematic ones, 0.98 / 0.92 / 0.99 / 0.98 with them 0.7 of the way
+// (FineKinematicShareWithTriangles: turnsAt says why), edge and area still below ARAP-c's. Tried and left:
+// ARAP-c's own triangle turns exp(t log R_T) mixed in, unsteered (the arm 1.36-1.51: the shell's path turns
+// the arm another way, and the two terms then disagree), steered by the corners' shell part but with their
+// branch chosen by the nearest turn at t (horse-01 1.19: six near-half-turn triangles of a fold-over took the
+// other branch), or with those left out (1.07-1.18); the steering halved or made 1.5x (the arm 1.34, 1.55); a
+// share of 1 or 4 instead of 2 (within 0.03 either way). Triangles with no area in either input or a corner
+// angle below about 0.006 degrees (|cot| above 1e4) are left out. Each triangle's cotangent form is positive
+// semi-definite (cot a cot b + cot b cot c + cot c cot a = 1), so the matrix stays positive definite.
 void FineLevel::buildTriangles(const Points& target, const std::vector<std::uint32_t>& triangles,
   const std::vector<double>& stiffness, const std::vector<Eigen::Matrix3d>& local, double graphTrace)
 {
