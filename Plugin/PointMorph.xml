@@ -423,7 +423,7 @@
           half by the shell's local rotation and half as rigidly as possible (the point's own turn from
           source to target, taken the way the shell turns), and where the Input has polygons each
           triangle adds its own turn and stretch, so that folds bend as the inputs' dihedral angles
-          interpolate; one sparse solve at most every 0.2 in time (0.1 on the articulated model's path),
+          interpolate; one sparse solve at most every 0.2 in time (0.1 without an EstimatedError: the articulated and the fixed model),
           on a factor computed once per path, the corrections interpolated between. Bends and areas
           then follow the inputs at the mesh's own scale; a heterogeneous material (Young's Modulus
           Scale Array Name, Thickness Array Name) weighs the edges as it weighs the shell. The ends stay exact. Off: the

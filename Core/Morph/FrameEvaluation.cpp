@@ -583,12 +583,14 @@ Status MorphPlanImpl::computeFineCorrections(const ProgressCallback& progress)
   // The times: the states', with every segment longer than FineCorrectionStep split evenly (the
   // articulated model's two or three steps left the correction at a quarter of the path to the Hermite
   // curve between zero at an end and the state at its middle: horse-01's edge distortion 1.41x the
-  // fixed model's against 0.98x with the split). On the articulated path ArticulatedCorrectionStep: a
-  // correction interpolated over 0.2 lost cat-01 0.04 of its bend against ARAP-c's (1.03 against 0.99 at
-  // 0.1 apart; Benchmarks/FIDELITY.md, "The triangle term"), for 1.05x the time. Not on a path with an
-  // estimate: its fine part is the interpolation error at the midpoints, and at 0.1 it fell below the
-  // bar's distance to its exact arcs at three frames (TestAdaptiveContinuation).
-  const double spacing = articulatedPath() ? ArticulatedCorrectionStep : FineCorrectionStep;
+  // fixed model's against 0.98x with the split). On a path without an estimate (the articulated
+  // model's, the fixed model's) FineCorrectionStepWithoutEstimate: a correction interpolated over 0.2
+  // lost cat-01 0.04 of its bend against ARAP-c's (1.03 against 0.99 at 0.1 apart; Benchmarks/
+  // FIDELITY.md, "The triangle term"), for 1.05x the time. Not on a path with an estimate: its fine part is
+  // the interpolation error at the midpoints, and at 0.1 it fell below the bar's distance to its exact
+  // arcs at three frames (TestAdaptiveContinuation). Both fixed-step paths alike, so that the articulated
+  // model's frames stay those of the fixed model with its nodes, neighbours and steps.
+  const double spacing = stepsByNeed() ? FineCorrectionStep : FineCorrectionStepWithoutEstimate;
   const int states = int(path.states.size()) - 1;
   const auto stateTime = [&](
                            int k) { return stepsByNeed() ? path.times[std::size_t(k)] : double(k) / states; };

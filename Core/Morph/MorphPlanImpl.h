@@ -47,10 +47,11 @@ constexpr std::size_t ParallelWork = 100000;
 constexpr double FinalTolerance = 1e-6;
 constexpr int MaxExtraFinalIterations = 20;
 // The fine level's corrections are computed at most this far apart in t (FrameEvaluation.cpp,
-// computeFineCorrections): the default 5 steps' states, and between the articulated model's, whose poses
-// turn parts far between states, half that (the correction turns with them).
+// computeFineCorrections) on a path with an EstimatedError, and half that on one without (the
+// articulated model's poses turn parts far between states, and the correction turns with them; the
+// fixed model's path alike).
 constexpr double FineCorrectionStep = 0.2;
-constexpr double ArticulatedCorrectionStep = 0.1;
+constexpr double FineCorrectionStepWithoutEstimate = 0.1;
 // The automatic model shares the tolerance: this part for the nodes (ModelControl.cpp), the rest for the
 // continuation steps (StepControl.cpp).
 constexpr double AutomaticNodeShare = 0.5;
