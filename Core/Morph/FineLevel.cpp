@@ -56,6 +56,20 @@ Eigen::Matrix3d meanRotation(const Eigen::Matrix3d& a, const Eigen::Matrix3d& b,
   }
   return Eigen::Quaterniond(sum.normalized()).toRotationMatrix();
 }
+
+// The median of the per-point stiffness (1 where it is empty or not positive): edges and triangles weigh
+// the material relative to it, so that the pull keeps its weight.
+double typicalStiffness(const std::vector<double>& stiffness)
+{
+  if (stiffness.empty())
+  {
+    return 1.0;
+  }
+  std::vector<double> k = stiffness;
+  const auto middle = k.begin() + std::ptrdiff_t(k.size() / 2);
+  std::nth_element(k.begin(), middle, k.end());
+  return *middle > 0.0 ? *middle : 1.0;
+}
 } // namespace
 
 Eigen::Matrix3d nearestRotation(const Eigen::Matrix3d& M)
@@ -280,9 +294,7 @@ Status FineLevel::build(const Points& source, const Points& target, const std::v
   if (!stiffness.empty())
   {
     // The material's stiffness on top (relative to its median, so that the pull keeps its weight).
-    std::vector<double> k = stiffness;
-    std::nth_element(k.begin(), k.begin() + std::ptrdiff_t(n / 2), k.end());
-    const double typical = k[n / 2] > 0.0 ? k[n / 2] : 1.0;
+    const double typical = typicalStiffness(stiffness);
     for (std::size_t e = 0; e < m; ++e)
     {
       Weight[e] *= 0.5 * (stiffness[EdgeI[e]] + stiffness[EdgeJ[e]]) / typical;
@@ -345,18 +357,12 @@ Status FineLevel::build(const Points& source, const Points& target, const std::v
 void FineLevel::buildTriangles(const Points& target, const std::vector<std::uint32_t>& triangles,
   const std::vector<double>& stiffness, const std::vector<Eigen::Matrix3d>& local, double graphTrace)
 {
-  const std::size_t count = triangles.size() / 3, n = Source.size();
+  const std::size_t count = triangles.size() / 3;
   if (count == 0 || !(graphTrace > 0.0))
   {
     return;
   }
-  double typical = 1.0;
-  if (!stiffness.empty())
-  {
-    std::vector<double> k = stiffness;
-    std::nth_element(k.begin(), k.begin() + std::ptrdiff_t(n / 2), k.end());
-    typical = k[n / 2] > 0.0 ? k[n / 2] : 1.0;
-  }
+  const double typical = typicalStiffness(stiffness);
   std::vector<std::uint8_t> keep(count, 0);
   std::vector<Eigen::Vector3d> turn(count);
   std::vector<Eigen::Matrix3d> stretch(count);

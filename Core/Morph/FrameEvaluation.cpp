@@ -585,7 +585,7 @@ Status MorphPlanImpl::computeFineCorrections(const ProgressCallback& progress)
   // curve between zero at an end and the state at its middle: horse-01's edge distortion 1.41x the
   // fixed model's against 0.98x with the split). On a path without an estimate (the articulated
   // model's, the fixed model's) FineCorrectionStepWithoutEstimate: a correction interpolated over 0.2
-  // lost cat-01 0.04 of its bend against ARAP-c's (1.03 against 0.99 at 0.1 apart; Benchmarks/
+  // lost cat-01 0.05 of its bend against ARAP-c's (1.04 against 0.99 at 0.1 apart; Benchmarks/
   // FIDELITY.md, "The triangle term"), for 1.05x the time. Not on a path with an estimate: its fine part is
   // the interpolation error at the midpoints, and at 0.1 it fell below the bar's distance to its exact
   // arcs at three frames (TestAdaptiveContinuation). Both fixed-step paths alike, so that the articulated
