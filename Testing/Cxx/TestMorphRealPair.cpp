@@ -9,6 +9,21 @@
 
 using namespace pointmorph;
 
+namespace
+{
+// The plan of src -> tgt with the given geometry, its frame at t = 0.5 and its statistics.
+void midFrame(const shapes::Mesh& src, const shapes::Mesh& tgt, const GeometryOptions& geometry, Frame& mid,
+  PlanStatistics& stats)
+{
+  Status st;
+  auto plan = MorphPlan::build(src.points, geometry, st);
+  ASSERT_TRUE(st.ok()) << st.message;
+  ASSERT_TRUE(plan->setTarget(tgt.points).ok());
+  ASSERT_TRUE(plan->frame(0.5, mid).ok());
+  stats = plan->statistics();
+}
+} // namespace
+
 TEST(MorphRealPair, HorseReferenceToPose01)
 {
   shapes::Mesh src, tgt;
@@ -56,7 +71,8 @@ TEST(MorphRealPair, HorseReferenceToPose01)
 // More nodes must not make the in-between worse: with every point a node the supports would shrink to K
 // points, and on the cat's uneven sampling the approximant followed the points' own roughness (the mean
 // edge-length deviation at t = 0.5 was 1.15x the 2048 nodes', 0.00690 against 0.00601); a support now holds
-// at least 40 points (measured 1.02x, 0.00613).
+// at least 40 points (measured 1.02x, 0.00613; 0.995x, 0.00592 against 0.00595, with the fine level's
+// corrections 0.1 apart on the fixed model's path).
 TEST(MorphRealPair, CatEveryPointANodeNoWorseThan2048Nodes)
 {
   shapes::Mesh src, tgt;
@@ -71,15 +87,12 @@ TEST(MorphRealPair, CatEveryPointANodeNoWorseThan2048Nodes)
   {
     GeometryOptions geometry;
     geometry.numberOfNodes = counts[k];
-    Status st;
-    auto plan = MorphPlan::build(src.points, geometry, st);
-    ASSERT_TRUE(st.ok()) << st.message;
-    ASSERT_TRUE(plan->setTarget(tgt.points).ok());
     Frame mid;
-    ASSERT_TRUE(plan->frame(0.5, mid).ok());
+    PlanStatistics stats;
+    ASSERT_NO_FATAL_FAILURE(midFrame(src, tgt, geometry, mid, stats));
     deviation[k] = shapes::edgeLengthDeviation(mid.positions, src.points, tgt.points, 0.5, src.edges);
-    neighbours[k] = plan->statistics().neighbors;
-    EXPECT_EQ(plan->statistics().nodes, counts[k]);
+    neighbours[k] = stats.neighbors;
+    EXPECT_EQ(stats.nodes, counts[k]);
   }
   std::printf("cat-05: mean edge deviation at t=0.5 with 2048 nodes (K %d) %.5f, every point (K %d) %.5f\n",
     neighbours[0], deviation[0], neighbours[1], deviation[1]);
@@ -105,19 +118,16 @@ TEST(MorphRealPair, HorseTrianglesBendAsTheAnglesInterpolate)
     {
       geometry.triangles = shapes::triangleIds(src);
     }
-    Status st;
-    auto plan = MorphPlan::build(src.points, geometry, st);
-    ASSERT_TRUE(st.ok()) << st.message;
-    ASSERT_TRUE(plan->setTarget(tgt.points).ok());
     Frame mid;
-    ASSERT_TRUE(plan->frame(0.5, mid).ok());
+    PlanStatistics stats;
+    ASSERT_NO_FATAL_FAILURE(midFrame(src, tgt, geometry, mid, stats));
     bend[k] = shapes::dihedralDeviation(mid.positions, src.points, tgt.points, 0.5, src);
     edge[k] = shapes::edgeLengthDeviation(mid.positions, src.points, tgt.points, 0.5, src.edges);
   }
   std::printf("horse-01 at t = 0.5: mean dihedral error %.5f rad (points only) -> %.5f (triangles); mean "
               "edge deviation %.5f -> %.5f\n",
     bend[0], bend[1], edge[0], edge[1]);
-  // Measured 0.00942 -> 0.00730 rad (0.77x) and 0.00321 -> 0.00398 (1.24x: still below ARAP-c's, as
+  // Measured 0.00941 -> 0.00729 rad (0.77x) and 0.00319 -> 0.00395 (1.24x: still below ARAP-c's, as
   // Benchmarks/FIDELITY.md measures).
   EXPECT_LT(bend[1], 0.85 * bend[0]);
   EXPECT_LT(edge[1], 1.5 * edge[0]);
